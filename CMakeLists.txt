@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(cellwatch VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless told otherwise: the tests' property suites scale with the build type.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CELLWATCH_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(CELLWATCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CELLWATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(CELLWATCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CellwatchOptions)
+include(CellwatchDependencies)
+
+if(CELLWATCH_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+# Dependencies point one way: tools, bench -> engine -> robot -> sensors -> kernels.
+foreach(dir kernels sensors robot engine tools bench tests)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    if((dir STREQUAL "tests" AND NOT CELLWATCH_BUILD_TESTS) OR
+       (dir STREQUAL "bench" AND NOT CELLWATCH_BUILD_BENCH))
+      continue()
+    endif()
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,36 @@
+# Compiler settings shared by every cellwatch target: cellwatch_defaults(<target>).
+add_library(cellwatch_flags INTERFACE)
+target_compile_options(cellwatch_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(CELLWATCH_WERROR)
+  target_compile_options(cellwatch_flags INTERFACE -Werror)
+endif()
+if(CELLWATCH_SANITIZE)
+  target_compile_options(cellwatch_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=undefined)
+  target_link_options(cellwatch_flags INTERFACE -fsanitize=address,undefined)
+endif()
+# Source root on the include path: headers are included as "kernels/aabb.h", "engine/engine.h".
+target_include_directories(cellwatch_flags INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+
+function(cellwatch_defaults target)
+  target_link_libraries(${target} PRIVATE cellwatch_flags)
+endfunction()
+
+# cellwatch_test(<name> SOURCES ... LIBS ...): one GoogleTest executable, registered with ctest.
+function(cellwatch_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  cellwatch_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} cellwatch_test_support GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "CELLWATCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# cellwatch_bench(<name> SOURCES ... LIBS ...): one Google Benchmark program in bench/.
+function(cellwatch_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  cellwatch_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
+endfunction()

@@ -1,0 +1,6 @@
+add_library(cellwatch_kernels
+  pose.cpp
+  convex_polytope.cpp
+)
+cellwatch_defaults(cellwatch_kernels)
+target_link_libraries(cellwatch_kernels PUBLIC cellwatch_flags PRIVATE Eigen3::Eigen)

@@ -1,0 +1,84 @@
+#include "kernels/convex_polytope.h"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+TEST(ConvexPolytope, AxisAlignedBoxIsExact) {
+  const auto box = ConvexPolytope::box(Aabb::from_min_max({-1, 0, 2}, {3, 0.5, 5}));
+  EXPECT_EQ(box.validate(1e-12), "");
+  EXPECT_EQ(box.vertices().size(), 8u);
+  EXPECT_EQ(box.face_count(), 6);
+  EXPECT_DOUBLE_EQ(box.volume(), 4 * 0.5 * 3);
+  const Vec3 c = box.centroid();
+  EXPECT_NEAR(c.x, 1, 1e-14);
+  EXPECT_NEAR(c.y, 0.25, 1e-14);
+  EXPECT_NEAR(c.z, 3.5, 1e-14);
+  EXPECT_TRUE(box.contains({3, 0.5, 5}));
+  EXPECT_FALSE(box.contains({3 + 1e-9, 0.5, 5}));
+  EXPECT_TRUE(box.contains({3 + 1e-9, 0.5, 5}, 2e-9));
+  EXPECT_NEAR(box.max_plane_distance({0, 0.25, 3.5}), -0.25, 1e-15);
+  EXPECT_EQ(box.triangles().size(), 12u);
+}
+
+TEST(ConvexPolytope, EmptyBoxGivesEmptyPolytope) {
+  const auto p = ConvexPolytope::box(Aabb{});
+  EXPECT_TRUE(p.empty());
+  EXPECT_EQ(p.volume(), 0);
+  EXPECT_FALSE(p.contains({0, 0, 0}, 1e9));
+  EXPECT_EQ(p.validate(0), "");
+}
+
+TEST(ConvexPolytope, TransformKeepsVolumeAndMovesPlanes) {
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> u(-2, 2), s(0.1, 3);
+  for (int i = 0; i < testing::property_cases(500); ++i) {
+    const Vec3 size{s(rng), s(rng), s(rng)};
+    const Pose X = Pose::from_rpy({u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)});
+    const auto box = ConvexPolytope::box(X, size);
+    ASSERT_EQ(box.validate(1e-12), "");
+    EXPECT_NEAR(box.volume(), size.x * size.y * size.z, 1e-12);
+    // A point given in box coordinates is inside exactly when its coordinates are within half-size.
+    const Vec3 local{u(rng) * size.x / 3, u(rng) * size.y / 3, u(rng) * size.z / 3};
+    const bool inside = std::abs(local.x) <= size.x / 2 && std::abs(local.y) <= size.y / 2 &&
+                        std::abs(local.z) <= size.z / 2;
+    EXPECT_EQ(box.contains(X * local, 0), inside);
+    const Vec3 c = box.centroid();
+    EXPECT_NEAR(norm(c - X.t), 0, 1e-12);
+    for (const Vec3& v : box.vertices()) EXPECT_TRUE(box.bounds().contains(v));
+  }
+}
+
+TEST(ConvexPolytope, NewellPlanesOfATetrahedron) {
+  ConvexPolytope t;
+  for (const Vec3& v : {Vec3{0, 0, 0}, Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}}) t.add_vertex(v);
+  t.add_face({0, 2, 1});
+  t.add_face({0, 1, 3});
+  t.add_face({0, 3, 2});
+  t.add_face({1, 2, 3});
+  EXPECT_EQ(t.validate(1e-12), "");
+  EXPECT_NEAR(t.volume(), 1.0 / 6, 1e-15);
+  EXPECT_NEAR(t.plane(3).normal.x, 1 / std::sqrt(3.0), 1e-15);
+  EXPECT_NEAR(t.plane(3).offset, 1 / std::sqrt(3.0), 1e-15);
+  const Vec3 c = t.centroid();
+  EXPECT_NEAR(c.x, 0.25, 1e-15);
+}
+
+TEST(ConvexPolytope, ValidateReportsBrokenPolytopes) {
+  auto box = ConvexPolytope::box(Aabb::from_min_max({0, 0, 0}, {1, 1, 1}));
+  ConvexPolytope missing_face;
+  for (const Vec3& v : box.vertices()) missing_face.add_vertex(v);
+  for (int f = 0; f < 5; ++f) missing_face.add_face(box.face(f), box.plane(f));
+  EXPECT_NE(missing_face.validate(1e-12).find("no twin"), std::string::npos);
+  ConvexPolytope outside = box;
+  outside.add_vertex({2, 2, 2});
+  EXPECT_NE(outside.validate(1e-12).find("outside face"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cellwatch
