@@ -1,0 +1,5 @@
+add_library(cellwatch_sensors
+  config_node.cpp
+)
+cellwatch_defaults(cellwatch_sensors)
+target_link_libraries(cellwatch_sensors PUBLIC cellwatch_kernels PRIVATE yaml-cpp)

@@ -1,0 +1,3 @@
+cellwatch_test(cellwatch_sensors_tests
+  SOURCES config_node_test.cpp
+  LIBS cellwatch_sensors)

@@ -1,0 +1,9 @@
+add_executable(cellwatch
+  main.cpp
+  commands.cpp
+  version_command.cpp
+)
+cellwatch_defaults(cellwatch)
+target_include_directories(cellwatch SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
+target_compile_definitions(cellwatch PRIVATE CELLWATCH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(cellwatch PRIVATE cellwatch_sensors)

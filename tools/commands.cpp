@@ -1,0 +1,13 @@
+#include "tools/commands.h"
+
+namespace cellwatch::tools {
+
+// Add a verb: declare its add_<verb>_command here and list it in kCommands.
+void add_version_command(CLI::App& app);
+
+const AddCommand kCommands[] = {
+    add_version_command,
+};
+const int kCommandCount = sizeof(kCommands) / sizeof(kCommands[0]);
+
+}  // namespace cellwatch::tools
