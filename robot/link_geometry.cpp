@@ -1,0 +1,220 @@
+#include "robot/link_geometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <utility>
+
+namespace cellwatch {
+
+const char* to_string(ShapeType type) {
+  switch (type) {
+    case ShapeType::mesh: return "mesh";
+    case ShapeType::box: return "box";
+    case ShapeType::cylinder: return "cylinder";
+    case ShapeType::sphere: return "sphere";
+  }
+  return "?";
+}
+
+CollisionShape CollisionShape::box(const Pose& X_LS, const Vec3& size) {
+  CollisionShape s;
+  s.type = ShapeType::box;
+  s.X_LS = X_LS;
+  s.box_size = size;
+  s.mesh = tessellate_box(size);
+  s.source = "box";
+  return s;
+}
+
+CollisionShape CollisionShape::cylinder(const Pose& X_LS, double radius, double length) {
+  CollisionShape s;
+  s.type = ShapeType::cylinder;
+  s.X_LS = X_LS;
+  s.radius = radius;
+  s.length = length;
+  s.mesh = tessellate_cylinder(radius, length);
+  s.source = "cylinder";
+  return s;
+}
+
+CollisionShape CollisionShape::sphere(const Pose& X_LS, double radius) {
+  CollisionShape s;
+  s.type = ShapeType::sphere;
+  s.X_LS = X_LS;
+  s.radius = radius;
+  s.mesh = tessellate_sphere(radius);
+  s.source = "sphere";
+  return s;
+}
+
+CollisionShape CollisionShape::from_mesh(const Pose& X_LS, TriangleMesh mesh, std::string source) {
+  CollisionShape s;
+  s.type = ShapeType::mesh;
+  s.X_LS = X_LS;
+  s.mesh = std::move(mesh);
+  s.source = std::move(source);
+  return s;
+}
+
+TriangleMesh tessellate_box(const Vec3& size) {
+  const ConvexPolytope box = ConvexPolytope::box(Aabb::from_center_size({}, size));
+  TriangleMesh m;
+  m.vertices.assign(box.vertices().begin(), box.vertices().end());
+  box.triangulate(m.triangles);
+  return m;
+}
+
+TriangleMesh tessellate_cylinder(double radius, double length, int segments) {
+  // Vertices at radius / cos(pi / n) put every edge of the n-gon tangent to the circle, so the
+  // prism contains the cylinder.
+  const double rc = radius / std::cos(std::numbers::pi / segments);
+  const double h = 0.5 * length;
+  TriangleMesh m;
+  const int n = segments;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * std::numbers::pi * (i + 0.5) / n;
+    m.vertices.push_back({rc * std::cos(a), rc * std::sin(a), -h});
+    m.vertices.push_back({rc * std::cos(a), rc * std::sin(a), h});
+  }
+  const int bottom = 2 * n, top = 2 * n + 1;
+  m.vertices.push_back({0, 0, -h});
+  m.vertices.push_back({0, 0, h});
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    const int b0 = 2 * i, t0 = 2 * i + 1, b1 = 2 * j, t1 = 2 * j + 1;
+    m.triangles.push_back({b0, b1, t1});
+    m.triangles.push_back({b0, t1, t0});
+    m.triangles.push_back({bottom, b1, b0});
+    m.triangles.push_back({top, t0, t1});
+  }
+  return m;
+}
+
+TriangleMesh tessellate_sphere(double radius, int subdivisions) {
+  const BallCover& cover = unit_ball_cover(subdivisions);
+  TriangleMesh m;
+  m.vertices.reserve(cover.vertices.size());
+  for (const Vec3& v : cover.vertices) m.vertices.push_back(radius * v);
+  m.triangles = cover.triangles;
+  return m;
+}
+
+namespace {
+
+BallCover make_ball_cover(int subdivisions) {
+  const double g = (1 + std::sqrt(5.0)) / 2;
+  std::vector<Vec3> v = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0}, {0, -1, g}, {0, 1, g},
+                         {0, -1, -g}, {0, 1, -g}, {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+  for (Vec3& p : v) p = normalized(p);
+  std::vector<std::array<int, 3>> t = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int level = 0; level < subdivisions; ++level) {
+    std::map<std::pair<int, int>, int> midpoint;
+    auto mid = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto it = midpoint.find(key);
+      if (it != midpoint.end()) return it->second;
+      v.push_back(normalized(v[a] + v[b]));
+      const int id = static_cast<int>(v.size()) - 1;
+      midpoint.emplace(key, id);
+      return id;
+    };
+    std::vector<std::array<int, 3>> next;
+    next.reserve(4 * t.size());
+    for (const auto& [a, b, c] : t) {
+      const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+      next.push_back({a, ab, ca});
+      next.push_back({b, bc, ab});
+      next.push_back({c, ca, bc});
+      next.push_back({ab, bc, ca});
+    }
+    t = std::move(next);
+  }
+  // Inradius: the nearest face plane. Scaling by its inverse puts every face plane at distance >= 1.
+  double inradius = 1;
+  for (const auto& [a, b, c] : t) {
+    const Vec3 n = normalized(cross(v[b] - v[a], v[c] - v[a]));
+    inradius = std::min(inradius, dot(n, v[a]));
+  }
+  // Rounding: shrink the inradius estimate a little so the scaled faces are surely outside the ball.
+  inradius *= 1 - 1e-12;
+  BallCover cover;
+  cover.circumradius = 1 / inradius;
+  for (Vec3& p : v) p *= cover.circumradius;
+  cover.vertices = std::move(v);
+  cover.triangles = std::move(t);
+  return cover;
+}
+
+}  // namespace
+
+const BallCover& unit_ball_cover(int subdivisions) {
+  // Built once per level; levels beyond 4 (5k faces) are never useful here.
+  static const std::array<BallCover, 5> covers = {make_ball_cover(0), make_ball_cover(1), make_ball_cover(2),
+                                                  make_ball_cover(3), make_ball_cover(4)};
+  return covers[std::clamp(subdivisions, 0, 4)];
+}
+
+HullStatus link_hull(std::span<const CollisionShape> shapes, ConvexPolytope& out) {
+  std::vector<Vec3> points;
+  for (const CollisionShape& s : shapes)
+    for (const Vec3& v : s.mesh.vertices) points.push_back(s.X_LS * v);
+  if (points.empty()) {
+    out.clear();
+    return HullStatus::empty_input;
+  }
+  return convex_hull(points, out);
+}
+
+HullStatus inflate(const ConvexPolytope& p, double margin, ConvexPolytope& out, int subdivisions) {
+  if (p.empty()) {
+    out.clear();
+    return HullStatus::empty_input;
+  }
+  if (margin == 0) {
+    out = p;
+    return HullStatus::ok;
+  }
+  const BallCover& cover = unit_ball_cover(subdivisions);
+  std::vector<Vec3> points;
+  points.reserve(p.vertices().size() * cover.vertices.size());
+  for (const Vec3& v : p.vertices())
+    for (const Vec3& c : cover.vertices) points.push_back(v + margin * c);
+  return convex_hull(points, out);
+}
+
+double inflation_excess_bound(double margin, int subdivisions) {
+  return margin * (unit_ball_cover(subdivisions).circumradius - 1);
+}
+
+double ball_sum_volume(const ConvexPolytope& p, double s) {
+  if (p.empty()) return 4.0 / 3.0 * std::numbers::pi * s * s * s;
+  const auto v = p.vertices();
+  double area = 0;
+  std::map<std::pair<int, int>, int> edge_face;  // directed edge -> face
+  for (int f = 0; f < p.face_count(); ++f) {
+    const auto idx = p.face(f);
+    Vec3 twice_area;
+    for (size_t k = 0; k < idx.size(); ++k) {
+      const int a = idx[k], b = idx[(k + 1) % idx.size()];
+      twice_area += cross(v[a], v[b]);
+      edge_face[{a, b}] = f;
+    }
+    area += 0.5 * norm(twice_area);
+  }
+  double mean_curvature = 0;
+  for (const auto& [edge, f] : edge_face) {
+    if (edge.first > edge.second) continue;  // each undirected edge once
+    const auto twin = edge_face.find({edge.second, edge.first});
+    if (twin == edge_face.end()) continue;
+    const double c = std::clamp(dot(p.plane(f).normal, p.plane(twin->second).normal), -1.0, 1.0);
+    mean_curvature += 0.5 * norm(v[edge.second] - v[edge.first]) * std::acos(c);
+  }
+  return p.volume() + area * s + mean_curvature * s * s + 4.0 / 3.0 * std::numbers::pi * s * s * s;
+}
+
+}  // namespace cellwatch

@@ -1,0 +1,95 @@
+// Collision geometry of robot links: the shapes a link is made of (meshes and URDF primitives), their
+// conservative tessellation, the link's convex hull, and inflation of a hull by a safety margin.
+//
+// Conservativeness: safety zones must contain the robot, so every polyhedral stand-in for a curved
+// primitive is circumscribed (it contains the exact shape), a non-convex mesh becomes its convex hull
+// (a superset of the mesh's solid), and inflation contains the Minkowski sum with the margin ball.
+#pragma once
+
+#include <array>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "kernels/convex_hull.h"
+#include "kernels/convex_polytope.h"
+#include "kernels/pose.h"
+#include "kernels/vec3.h"
+
+namespace cellwatch {
+
+struct TriangleMesh {
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 3>> triangles;  // counter-clockwise seen from outside where known
+
+  bool empty() const { return triangles.empty(); }
+};
+
+enum class ShapeType { mesh, box, cylinder, sphere };
+const char* to_string(ShapeType type);
+
+// One collision element of a link (a URDF <collision>, or a box of a DH model).
+struct CollisionShape {
+  ShapeType type = ShapeType::mesh;
+  Pose X_LS;             // shape frame S in the link frame L
+  Vec3 box_size;         // box: edge lengths along S's axes, centred at S's origin
+  double radius = 0;     // cylinder, sphere
+  double length = 0;     // cylinder: along S's z axis, centred at S's origin
+  // In the shape frame S: the (scaled) mesh itself, or for a primitive its conservative
+  // tessellation (exact for boxes, circumscribed for cylinders and spheres).
+  TriangleMesh mesh;
+  std::string source;    // mesh file, or the primitive's name, for messages
+
+  static CollisionShape box(const Pose& X_LS, const Vec3& size);
+  static CollisionShape cylinder(const Pose& X_LS, double radius, double length);
+  static CollisionShape sphere(const Pose& X_LS, double radius);
+  static CollisionShape from_mesh(const Pose& X_LS, TriangleMesh mesh, std::string source);
+};
+
+// Segments of the polygon that circumscribes a cylinder's circle, and subdivision level of the
+// icosphere that circumscribes a sphere (162 vertices): the tessellation's excess over the exact
+// primitive is radius * (1 / cos(pi / 32) - 1) = 0.5 % of the radius for cylinders and
+// radius * (unit_ball_cover(2).circumradius - 1) for spheres.
+inline constexpr int kCylinderSegments = 32;
+inline constexpr int kSphereSubdivisions = 2;
+
+TriangleMesh tessellate_box(const Vec3& size);
+TriangleMesh tessellate_cylinder(double radius, double length, int segments = kCylinderSegments);
+TriangleMesh tessellate_sphere(double radius, int subdivisions = kSphereSubdivisions);
+
+// A polyhedron that contains the unit ball: an icosphere (icosahedron subdivided `subdivisions`
+// times, vertices on the sphere) scaled so that every face plane is at distance >= 1 from the centre.
+struct BallCover {
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 3>> triangles;
+  double circumradius = 1;  // distance of every vertex from the centre (> 1)
+};
+const BallCover& unit_ball_cover(int subdivisions);
+
+// Subdivisions of the ball cover used for inflation: 42 vertices, circumradius 1.0705, so zones
+// exceed the exact Minkowski sum by at most 7 % of the margin (3.5 mm at 5 cm). Level 2 (162
+// vertices, 1.018) would cost about 5x the load time and 1.5x the zone vertices.
+inline constexpr int kInflationSubdivisions = 1;
+
+// The convex hull of every shape's tessellation, in the link frame (an empty polytope for a link
+// without shapes). A non-convex mesh becomes its hull: a superset, which is what safety zones need.
+HullStatus link_hull(std::span<const CollisionShape> shapes, ConvexPolytope& out);
+
+// out ⊇ p ⊕ B(margin), computed as the hull of {v + margin * c}: v over p's vertices, c over the
+// unit ball cover's vertices. This is exactly p ⊕ (margin * cover), and margin * cover ⊇ B(margin),
+// so out contains every point within `margin` of p. Unlike pushing p's face planes out by `margin`
+// (whose excess grows without bound at sharp vertices and edges), the excess is uniform: every
+// point of out lies within margin * circumradius of p (inflation_excess_bound). margin == 0 copies p.
+// Load-time routine (qhull allocates).
+HullStatus inflate(const ConvexPolytope& p, double margin, ConvexPolytope& out,
+                   int subdivisions = kInflationSubdivisions);
+
+// How much further than `margin` a point of inflate(p, margin) can be from p (Hausdorff excess).
+double inflation_excess_bound(double margin, int subdivisions = kInflationSubdivisions);
+
+// Volume of p ⊕ B(s) by Steiner's formula for polytopes: V + A s + M s^2 + 4/3 pi s^3 with A the
+// surface area and M = 1/2 sum over edges of length * (angle between the two face normals). Used to
+// bound inflation: vol(p ⊕ B(m)) <= vol(inflate(p, m)) <= vol(p ⊕ B(m * circumradius)).
+double ball_sum_volume(const ConvexPolytope& p, double s);
+
+}  // namespace cellwatch

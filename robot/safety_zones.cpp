@@ -1,0 +1,121 @@
+#include "robot/safety_zones.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sensors/config_error.h"
+
+namespace cellwatch {
+
+SafetyZoneGenerator::SafetyZoneGenerator(const RobotModel& model, const SafetyZoneOptions& options)
+    : model_(&model), options_(options) {
+  if (!(options.margin >= 0) || !std::isfinite(options.margin))
+    throw ConfigError("safety margin must be finite and >= 0, got " + std::to_string(options.margin));
+  if (!(options.sweep_tolerance > 0) || !std::isfinite(options.sweep_tolerance))
+    throw ConfigError("sweep tolerance must be finite and > 0, got " + std::to_string(options.sweep_tolerance));
+  if (options.max_sweep_samples < 1)
+    throw ConfigError("max_sweep_samples must be >= 1, got " + std::to_string(options.max_sweep_samples));
+  inflated_.resize(model.link_count());
+  inflated_sweep_.resize(model.link_count());
+  for (const int l : model.geometry_links()) {
+    const ConvexPolytope& hull = model.link(l).hull;
+    for (auto [margin, out] : {std::pair{options.margin, &inflated_[l]},
+                               std::pair{options.margin + options.sweep_tolerance, &inflated_sweep_[l]}}) {
+      const HullStatus status = inflate(hull, margin, *out);
+      if (status != HullStatus::ok && status != HullStatus::thickened)
+        throw ConfigError(model.source() + ": link '" + model.link(l).name + "': inflating its hull by " +
+                          std::to_string(margin) + " m failed (" + to_string(status) + ")");
+    }
+  }
+  X_WL_.resize(model.link_count());
+  q_.resize(model.dof());
+}
+
+double SafetyZoneGenerator::excess_bound() const { return inflation_excess_bound(options_.margin); }
+
+void SafetyZoneGenerator::generate(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out,
+                                   bool transform_polytopes) {
+  const auto links = model_->geometry_links();
+  const int n = configs.count() * static_cast<int>(links.size());
+  out.zones.resize(transform_polytopes ? n : 0);
+  out.sources.resize(n);
+  out.X_WL.resize(n);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Pose invalid{Mat3{{{nan, nan, nan}, {nan, nan, nan}, {nan, nan, nan}}}, {nan, nan, nan}};
+  int z = 0;
+  for (int k = 0; k < configs.count(); ++k) {
+    const auto q = configs[k];
+    const bool finite = std::all_of(q.begin(), q.end(), [](double v) { return std::isfinite(v); });
+    if (finite) model_->link_poses(q, X_WB, X_WL_);
+    for (const int l : links) {
+      out.sources[z] = {k, l};
+      out.X_WL[z] = finite ? X_WL_[l] : invalid;
+      if (transform_polytopes) {
+        ConvexPolytope& zone = out.zones[z];
+        if (finite) {
+          zone = inflated_[l];  // copy-assignment reuses the zone's capacity
+          zone.transform(X_WL_[l]);
+        } else {
+          zone.clear();
+        }
+      }
+      ++z;
+    }
+  }
+}
+
+SweptZoneResult SafetyZoneGenerator::swept_zone(int link, std::span<const double> qa, std::span<const double> qb,
+                                                const Pose& X_WB, ConvexPolytope& out) {
+  SweptZoneResult result;
+  out.clear();
+  const int dof = model_->dof();
+  for (int j = 0; j < dof; ++j)
+    if (!std::isfinite(qa[j]) || !std::isfinite(qb[j])) return result;
+  const ConvexPolytope& shape = inflated_sweep_[link];
+  if (shape.empty()) {
+    result.status = HullStatus::empty_input;
+    return result;
+  }
+  // Bounds along the path s in [0, 1], walking from the link to the root: `reach` bounds the
+  // distance of a link point from the current joint frame's origin (on the joint's axis).
+  // speed V >= |dc/ds| of any link point c; turn W = sum of revolute |dq| bounds the rotation rate.
+  double reach = model_->link(link).hull_radius;
+  double speed = 0, turn = 0;
+  for (int jt = model_->link(link).parent_joint; jt >= 0; jt = model_->link(model_->joint(jt).parent_link).parent_joint) {
+    const Joint& j = model_->joint(jt);
+    reach += norm(j.child_offset.t);
+    if (j.movable()) {
+      const double dq = std::fabs(qb[j.q_index] - qa[j.q_index]);
+      if (j.type == JointType::prismatic) {
+        speed += dq;
+        reach += std::max(std::fabs(qa[j.q_index]), std::fabs(qb[j.q_index]));
+      } else {
+        speed += dq * reach;
+        turn += dq;
+      }
+    }
+    reach += norm(j.origin.t);
+  }
+  // Between samples h = 1/m apart a point strays from its sampled positions by at most V h / 2 (arc
+  // length), and from the chord between them (inside the hull of the two sampled link hulls) by at
+  // most A h^2 / 8 with A = 3 V W >= |d2c/ds2|. Take the m that meets the tolerance first.
+  const double tol = options_.sweep_tolerance;
+  const double accel = 3 * speed * turn;
+  const double steps = std::max(1.0, std::min(std::ceil(speed / (2 * tol)), std::ceil(std::sqrt(accel / (8 * tol)))));
+  if (!(steps <= options_.max_sweep_samples - 1)) return result;
+  const int m = static_cast<int>(steps);
+  points_.clear();
+  for (int i = 0; i <= m; ++i) {
+    const double s = static_cast<double>(i) / m;
+    for (int j = 0; j < dof; ++j) q_[j] = qa[j] + s * (qb[j] - qa[j]);
+    model_->link_poses(q_, X_WB, X_WL_);
+    for (const Vec3& v : shape.vertices()) points_.push_back(X_WL_[link] * v);
+  }
+  result.samples = m + 1;
+  result.deviation_bound = std::min(speed / (2 * m), accel / (8.0 * m * m));
+  result.status = convex_hull(points_, out);
+  return result;
+}
+
+}  // namespace cellwatch

@@ -1,0 +1,86 @@
+// Shared helpers of the robot tests: random directions, surface samples, pose comparison.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+#include <cmath>
+#include <numbers>
+
+#include "kernels/convex_polytope.h"
+#include "kernels/pose.h"
+#include "robot/link_geometry.h"
+#include "robot/robot_model.h"
+#include "sensors/config_error.h"
+
+namespace cellwatch::testing {
+
+inline Vec3 random_unit(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0, 1);
+  for (;;) {
+    const Vec3 v{n(rng), n(rng), n(rng)};
+    if (norm(v) > 1e-9) return normalized(v);
+  }
+}
+
+// A uniformly random point of a uniformly chosen triangle of the mesh.
+inline Vec3 random_surface_point(const TriangleMesh& m, std::mt19937_64& rng) {
+  std::uniform_int_distribution<size_t> pick(0, m.triangles.size() - 1);
+  std::uniform_real_distribution<double> u(0, 1);
+  const auto& t = m.triangles[pick(rng)];
+  double a = u(rng), b = u(rng);
+  if (a + b > 1) a = 1 - a, b = 1 - b;
+  const Vec3 p0 = m.vertices[t[0]], p1 = m.vertices[t[1]], p2 = m.vertices[t[2]];
+  return p0 + a * (p1 - p0) + b * (p2 - p0);
+}
+
+inline TriangleMesh polytope_mesh(const ConvexPolytope& p) {
+  TriangleMesh m;
+  m.vertices.assign(p.vertices().begin(), p.vertices().end());
+  p.triangulate(m.triangles);
+  return m;
+}
+
+// Random joint values within the model's limits, clamped to [-pi, pi] for continuous joints.
+inline std::vector<double> random_q(const RobotModel& m, std::mt19937_64& rng) {
+  std::vector<double> q(m.dof());
+  for (int i = 0; i < m.dof(); ++i) {
+    const Joint& j = m.movable_joint(i);
+    std::uniform_real_distribution<double> u(std::max(j.lower, -std::numbers::pi), std::min(j.upper, std::numbers::pi));
+    q[i] = u(rng);
+  }
+  return q;
+}
+
+// The message of the ConfigError f throws, or "(no error)".
+inline std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Largest entry-wise difference of rotation plus translation distance.
+inline double pose_error(const Pose& a, const Pose& b) {
+  double e = norm(a.t - b.t);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) e = std::max(e, std::abs(a.R.m[r][c] - b.R.m[r][c]));
+  return e;
+}
+
+inline std::string pose_text(const Pose& X) {
+  const Vec3 rpy = X.R.to_rpy();
+  return "t=(" + std::to_string(X.t.x) + ", " + std::to_string(X.t.y) + ", " + std::to_string(X.t.z) + ") rpy=(" +
+         std::to_string(rpy.x) + ", " + std::to_string(rpy.y) + ", " + std::to_string(rpy.z) + ")";
+}
+
+#define EXPECT_POSE_NEAR(a, b, tol)                                                                   \
+  EXPECT_LE(::cellwatch::testing::pose_error((a), (b)), (tol))                                        \
+      << "got " << ::cellwatch::testing::pose_text(a) << "\nwant " << ::cellwatch::testing::pose_text(b)
+
+}  // namespace cellwatch::testing

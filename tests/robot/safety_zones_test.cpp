@@ -1,0 +1,126 @@
+// Safety zones: inflated link hulls at lookahead configurations, and swept zones between two.
+#include "robot/safety_zones.h"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "robot/model_library.h"
+#include "tests/robot/robot_test_util.h"
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+const RobotModel& rx160() {
+  static const RobotModel m = load_builtin_robot("rx160");
+  return m;
+}
+
+// A point within `margin` of link l (a link-frame surface sample plus an offset), in the world.
+Vec3 near_link_point(const RobotModel& m, int l, const Pose& X_WL, double margin, std::mt19937_64& rng) {
+  const Link& link = m.link(l);
+  std::uniform_int_distribution<size_t> pick(0, link.shapes.size() - 1);
+  const CollisionShape& s = link.shapes[pick(rng)];
+  std::uniform_real_distribution<double> u(0, 1);
+  return X_WL * (s.X_LS * testing::random_surface_point(s.mesh, rng)) + margin * std::cbrt(u(rng)) * testing::random_unit(rng);
+}
+
+TEST(SafetyZones, OneInflatedHullPerLinkAndConfiguration) {
+  const RobotModel& m = rx160();
+  SafetyZoneGenerator gen(m, {.margin = 0.05});
+  auto rng = testing::test_rng();
+  const Pose X_WB = Pose::from_rpy({1, 2, 0.1}, {0, 0, 0.7});
+  JointConfigurations configs;
+  configs.resize(5, m.dof());
+  for (int k = 0; k < 5; ++k) {
+    const auto q = testing::random_q(m, rng);
+    std::copy(q.begin(), q.end(), configs[k].begin());
+  }
+  SafetyZones zones;
+  gen.generate(configs, X_WB, zones);
+  const int links = static_cast<int>(m.geometry_links().size());
+  ASSERT_EQ(zones.size(), 5 * links);
+  for (int z = 0; z < zones.size(); ++z) {
+    const ZoneSource src = zones.sources[z];
+    EXPECT_EQ(src.config, z / links);
+    EXPECT_EQ(src.link, m.geometry_links()[z % links]);
+    const auto X = m.link_poses(configs[src.config], X_WB);
+    for (int i = 0; i < testing::property_cases(300); ++i) {
+      const Vec3 p = near_link_point(m, src.link, X[src.link], 0.05, rng);
+      ASSERT_TRUE(zones.zones[z].contains(p, 1e-9)) << "zone " << z;
+    }
+    EXPECT_NEAR(zones.zones[z].volume(), gen.inflated_hull(src.link).volume(), 1e-9);
+    EXPECT_POSE_NEAR(zones.X_WL[z], X[src.link], 1e-15);
+  }
+  SafetyZones poses_only;
+  gen.generate(configs, X_WB, poses_only, false);
+  EXPECT_EQ(poses_only.size(), zones.size());
+  EXPECT_TRUE(poses_only.zones.empty());
+  for (int z = 0; z < zones.size(); ++z) EXPECT_POSE_NEAR(poses_only.X_WL[z], zones.X_WL[z], 0);
+  // Warm: a second generation reuses every buffer.
+  std::vector<const Vec3*> storage;
+  for (const auto& z : zones.zones) storage.push_back(z.vertices().data());
+  const ConvexPolytope* zone_storage = zones.zones.data();
+  gen.generate(configs, Pose::identity(), zones);
+  EXPECT_EQ(zones.zones.data(), zone_storage);
+  for (int z = 0; z < zones.size(); ++z) EXPECT_EQ(zones.zones[z].vertices().data(), storage[z]);
+}
+
+TEST(SafetyZones, NonFiniteConfigurationsGiveEmptyZones) {
+  const RobotModel m = load_builtin_robot("rx130");
+  SafetyZoneGenerator gen(m, {});
+  JointConfigurations configs;
+  configs.resize(2, m.dof());
+  for (int j = 0; j < m.dof(); ++j) configs[0][j] = 0, configs[1][j] = 0;
+  configs[1][3] = std::nan("");
+  SafetyZones zones;
+  gen.generate(configs, Pose::identity(), zones);
+  ASSERT_EQ(zones.size(), 14);
+  EXPECT_FALSE(zones.zones[0].empty());
+  EXPECT_TRUE(zones.zones[7].empty());
+  EXPECT_TRUE(std::isnan(zones.X_WL[7].t.x));
+}
+
+TEST(SafetyZones, SweptZoneContainsTheLinkAllAlongTheMotion) {
+  const RobotModel& m = rx160();
+  const double margin = 0.03;
+  SafetyZoneGenerator gen(m, {.margin = margin, .sweep_tolerance = 0.01});
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> step(-0.6, 0.6), u(0, 1);
+  ConvexPolytope swept;
+  for (int c = 0; c < testing::property_cases(8); ++c) {
+    const auto qa = testing::random_q(m, rng);
+    std::vector<double> qb = qa;
+    for (double& v : qb) v += step(rng);
+    const int l = m.geometry_links()[1 + c % 6];
+    const SweptZoneResult r = gen.swept_zone(l, qa, qb, Pose::identity(), swept);
+    ASSERT_EQ(r.status, HullStatus::ok);
+    EXPECT_GE(r.samples, 2);
+    EXPECT_LE(r.deviation_bound, 0.01 + 1e-12);
+    // Dense check: at random times along the motion, points within the margin of the link.
+    for (int i = 0; i < testing::property_cases(1000); ++i) {
+      const double s = u(rng);
+      std::vector<double> q(m.dof());
+      for (int j = 0; j < m.dof(); ++j) q[j] = qa[j] + s * (qb[j] - qa[j]);
+      const Vec3 p = near_link_point(m, l, m.link_poses(q)[l], margin, rng);
+      ASSERT_TRUE(swept.contains(p, 1e-9)) << "case " << c << " s " << s << " outside by " << swept.max_plane_distance(p);
+    }
+  }
+  // A motion needing more samples than allowed fails instead of under-sampling.
+  SafetyZoneGenerator tight(m, {.margin = margin, .sweep_tolerance = 1e-4, .max_sweep_samples = 4});
+  const std::vector<double> qa(6, 0.0), qb{1, 1, 1, 1, 1, 1};
+  EXPECT_EQ(tight.swept_zone(m.geometry_links()[6], qa, qb, Pose::identity(), swept).status, HullStatus::failed);
+  EXPECT_TRUE(swept.empty());
+}
+
+TEST(SafetyZones, OptionErrors) {
+  const RobotModel& m = rx160();
+  EXPECT_EQ(testing::error_of([&] { SafetyZoneGenerator(m, {.margin = -0.1}); }),
+            "safety margin must be finite and >= 0, got -0.100000");
+  EXPECT_EQ(testing::error_of([&] { SafetyZoneGenerator(m, {.margin = 0.1, .sweep_tolerance = 0}); }),
+            "sweep tolerance must be finite and > 0, got 0.000000");
+}
+
+}  // namespace
+}  // namespace cellwatch
