@@ -187,6 +187,34 @@ HullStatus inflate(const ConvexPolytope& p, double margin, ConvexPolytope& out, 
   return convex_hull(points, out);
 }
 
+HullStatus simplify_hull(const ConvexPolytope& p, double tolerance, ConvexPolytope& out, double& deviation) {
+  deviation = 0;
+  const auto v = p.vertices();
+  if (v.empty()) {
+    out.clear();
+    return HullStatus::empty_input;
+  }
+  // Farthest-point sampling from the first vertex: distance[i] = distance of v[i] to its nearest
+  // representative so far.
+  std::vector<double> distance(v.size(), Aabb::kInf);
+  std::vector<Vec3> reps;
+  size_t next = 0;
+  for (;;) {
+    const Vec3 rep = v[next];
+    reps.push_back(rep);
+    deviation = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+      distance[i] = std::min(distance[i], norm(v[i] - rep));
+      if (distance[i] > deviation) {
+        deviation = distance[i];
+        next = i;
+      }
+    }
+    if (deviation <= tolerance) break;
+  }
+  return convex_hull(reps, out);
+}
+
 double inflation_excess_bound(double margin, int subdivisions) {
   return margin * (unit_ball_cover(subdivisions).circumradius - 1);
 }

@@ -84,6 +84,14 @@ HullStatus link_hull(std::span<const CollisionShape> shapes, ConvexPolytope& out
 HullStatus inflate(const ConvexPolytope& p, double margin, ConvexPolytope& out,
                    int subdivisions = kInflationSubdivisions);
 
+// A coarser stand-in for p with fewer vertices: the hull of representatives of p's vertices chosen by
+// farthest-point sampling until every vertex of p is within `tolerance` of a representative. Sets
+// `deviation` to the largest such distance (<= tolerance); then p ⊆ out ⊕ B(deviation) (p is the
+// hull of its vertices, and out ⊕ B(deviation) is convex and contains them) and out ⊆ p, so
+// inflate(out, margin + deviation) ⊇ p ⊕ B(margin) at an extra excess of at most deviation.
+// Load-time routine.
+HullStatus simplify_hull(const ConvexPolytope& p, double tolerance, ConvexPolytope& out, double& deviation);
+
 // How much further than `margin` a point of inflate(p, margin) can be from p (Hausdorff excess).
 double inflation_excess_bound(double margin, int subdivisions = kInflationSubdivisions);
 

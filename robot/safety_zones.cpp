@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include "sensors/config_error.h"
 
@@ -16,23 +18,34 @@ SafetyZoneGenerator::SafetyZoneGenerator(const RobotModel& model, const SafetyZo
     throw ConfigError("sweep tolerance must be finite and > 0, got " + std::to_string(options.sweep_tolerance));
   if (options.max_sweep_samples < 1)
     throw ConfigError("max_sweep_samples must be >= 1, got " + std::to_string(options.max_sweep_samples));
+  if (!(options.simplify_tolerance >= 0) || !std::isfinite(options.simplify_tolerance))
+    throw ConfigError("simplify tolerance must be finite and >= 0, got " + std::to_string(options.simplify_tolerance));
   inflated_.resize(model.link_count());
   inflated_sweep_.resize(model.link_count());
+  const double cover = unit_ball_cover(kInflationSubdivisions).circumradius;
+  excess_bound_ = inflation_excess_bound(options.margin);
   for (const int l : model.geometry_links()) {
-    const ConvexPolytope& hull = model.link(l).hull;
-    for (auto [margin, out] : {std::pair{options.margin, &inflated_[l]},
-                               std::pair{options.margin + options.sweep_tolerance, &inflated_sweep_[l]}}) {
-      const HullStatus status = inflate(hull, margin, *out);
+    const std::string where = model.source() + ": link '" + model.link(l).name + "': ";
+    ConvexPolytope simplified;
+    double deviation = 0;
+    if (options.simplify_tolerance > 0) {
+      const HullStatus status = simplify_hull(model.link(l).hull, options.simplify_tolerance, simplified, deviation);
       if (status != HullStatus::ok && status != HullStatus::thickened)
-        throw ConfigError(model.source() + ": link '" + model.link(l).name + "': inflating its hull by " +
-                          std::to_string(margin) + " m failed (" + to_string(status) + ")");
+        throw ConfigError(where + "simplifying its hull failed (" + to_string(status) + ")");
+      excess_bound_ = std::max(excess_bound_, (options.margin + deviation) * cover - options.margin);
+    }
+    const ConvexPolytope& base = options.simplify_tolerance > 0 ? simplified : model.link(l).hull;
+    for (auto [margin, out] : {std::pair{options.margin + deviation, &inflated_[l]},
+                               std::pair{options.margin + deviation + options.sweep_tolerance, &inflated_sweep_[l]}}) {
+      const HullStatus status = inflate(base, margin, *out);
+      if (status != HullStatus::ok && status != HullStatus::thickened)
+        throw ConfigError(where + "inflating its hull by " + std::to_string(margin) + " m failed (" +
+                          to_string(status) + ")");
     }
   }
   X_WL_.resize(model.link_count());
   q_.resize(model.dof());
 }
-
-double SafetyZoneGenerator::excess_bound() const { return inflation_excess_bound(options_.margin); }
 
 void SafetyZoneGenerator::generate(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out,
                                    bool transform_polytopes) {

@@ -36,6 +36,10 @@ struct SafetyZoneOptions {
   // zones use hulls inflated by margin + sweep_tolerance.
   double sweep_tolerance = 0.01;
   int max_sweep_samples = 256;
+  // m: when > 0, zones are built from simplify_hull(link hull, simplify_tolerance) inflated by
+  // margin + its deviation: still a superset of hull ⊕ B(margin), up to simplify_tolerance larger,
+  // with 2-4x fewer vertices for mesh links at 1-2 cm (cheaper copies and GJK supports).
+  double simplify_tolerance = 0;
 };
 
 struct SweptZoneResult {
@@ -55,8 +59,8 @@ class SafetyZoneGenerator {
   const SafetyZoneOptions& options() const { return options_; }
   // The inflated hull of a geometry link in its link frame (empty for links without geometry).
   const ConvexPolytope& inflated_hull(int link) const { return inflated_[link]; }
-  // Every point of a zone is within margin + this of the link's hull (see inflate()).
-  double excess_bound() const;
+  // Every point of a zone is within margin + this of the link's hull (see inflate(), simplify_hull()).
+  double excess_bound() const { return excess_bound_; }
 
   // One zone per geometry link per configuration, configuration-major (configuration k's zones are
   // contiguous, links in model().geometry_links() order). Never throws; allocation-free once `out`
@@ -87,6 +91,7 @@ class SafetyZoneGenerator {
  private:
   const RobotModel* model_;
   SafetyZoneOptions options_;
+  double excess_bound_ = 0;
   std::vector<ConvexPolytope> inflated_;        // per link, margin
   std::vector<ConvexPolytope> inflated_sweep_;  // per link, margin + sweep_tolerance
   std::vector<Pose> X_WL_;                      // scratch

@@ -2,8 +2,9 @@ add_executable(cellwatch
   main.cpp
   commands.cpp
   version_command.cpp
+  robot_command.cpp
 )
 cellwatch_defaults(cellwatch)
 target_include_directories(cellwatch SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_compile_definitions(cellwatch PRIVATE CELLWATCH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(cellwatch PRIVATE cellwatch_sensors)
+target_link_libraries(cellwatch PRIVATE cellwatch_sensors cellwatch_robot nlohmann_json::nlohmann_json)

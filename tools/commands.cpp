@@ -4,9 +4,11 @@ namespace cellwatch::tools {
 
 // Add a verb: declare its add_<verb>_command here and list it in kCommands.
 void add_version_command(CLI::App& app);
+void add_robot_command(CLI::App& app);
 
 const AddCommand kCommands[] = {
     add_version_command,
+    add_robot_command,
 };
 const int kCommandCount = sizeof(kCommands) / sizeof(kCommands[0]);
 

@@ -114,6 +114,30 @@ TEST(LinkGeometry, InflationContainsTheMinkowskiSumOfRealLinks) {
   }
 }
 
+TEST(LinkGeometry, SimplifiedHullsStayWithinTheirDeviation) {
+  const RobotModel model = load_builtin_robot("ur5e");
+  auto rng = testing::test_rng();
+  for (const int l : model.geometry_links()) {
+    const ConvexPolytope& p = model.link(l).hull;
+    SCOPED_TRACE(model.link(l).name);
+    ConvexPolytope s;
+    double deviation = -1;
+    ASSERT_EQ(simplify_hull(p, 0.02, s, deviation), HullStatus::ok);
+    EXPECT_GE(deviation, 0);
+    EXPECT_LE(deviation, 0.02);
+    EXPECT_LT(s.vertices().size(), p.vertices().size());
+    for (const Vec3& v : s.vertices()) EXPECT_TRUE(p.contains(v, 1e-9));  // s ⊆ p
+    // p ⊆ s ⊕ B(deviation): so inflating s by margin + deviation covers p ⊕ B(margin).
+    ConvexPolytope zone;
+    ASSERT_EQ(inflate(s, 0.05 + deviation, zone), HullStatus::ok);
+    const TriangleMesh surface = testing::polytope_mesh(p);
+    for (int i = 0; i < testing::property_cases(2000); ++i) {
+      const Vec3 x = testing::random_surface_point(surface, rng) + 0.05 * testing::random_unit(rng);
+      ASSERT_TRUE(zone.contains(x, 1e-9)) << "outside by " << zone.max_plane_distance(x);
+    }
+  }
+}
+
 TEST(LinkGeometry, ZeroMarginCopiesAndEmptyStaysEmpty) {
   const auto box = ConvexPolytope::box(Aabb::from_min_max({0, 0, 0}, {1, 1, 1}));
   ConvexPolytope out;

@@ -26,9 +26,12 @@ Vec3 near_link_point(const RobotModel& m, int l, const Pose& X_WL, double margin
   return X_WL * (s.X_LS * testing::random_surface_point(s.mesh, rng)) + margin * std::cbrt(u(rng)) * testing::random_unit(rng);
 }
 
-TEST(SafetyZones, OneInflatedHullPerLinkAndConfiguration) {
+class SafetyZonesBySimplification : public ::testing::TestWithParam<double> {};
+
+TEST_P(SafetyZonesBySimplification, OneInflatedHullPerLinkAndConfiguration) {
   const RobotModel& m = rx160();
-  SafetyZoneGenerator gen(m, {.margin = 0.05});
+  SafetyZoneGenerator gen(m, {.margin = 0.05, .simplify_tolerance = GetParam()});
+  EXPECT_LE(gen.excess_bound(), 0.05 * (unit_ball_cover(kInflationSubdivisions).circumradius - 1) + 1.08 * GetParam());
   auto rng = testing::test_rng();
   const Pose X_WB = Pose::from_rpy({1, 2, 0.1}, {0, 0, 0.7});
   JointConfigurations configs;
@@ -66,6 +69,8 @@ TEST(SafetyZones, OneInflatedHullPerLinkAndConfiguration) {
   EXPECT_EQ(zones.zones.data(), zone_storage);
   for (int z = 0; z < zones.size(); ++z) EXPECT_EQ(zones.zones[z].vertices().data(), storage[z]);
 }
+
+INSTANTIATE_TEST_SUITE_P(ExactAndSimplified, SafetyZonesBySimplification, ::testing::Values(0.0, 0.02));
 
 TEST(SafetyZones, NonFiniteConfigurationsGiveEmptyZones) {
   const RobotModel m = load_builtin_robot("rx130");

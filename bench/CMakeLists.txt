@@ -1,0 +1,1 @@
+cellwatch_bench(cellwatch_robot_bench SOURCES robot_bench.cpp LIBS cellwatch_robot)

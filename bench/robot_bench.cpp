@@ -1,0 +1,87 @@
+// Robot benchmarks: forward kinematics, safety-zone generation for a lookahead of 10 configurations.
+//   build/bench/cellwatch_robot_bench
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "robot/model_library.h"
+#include "robot/safety_zones.h"
+#include "robot/trajectory.h"
+
+namespace cellwatch {
+namespace {
+
+const RobotModel& model(const char* name) {
+  static const RobotModel rx130 = load_builtin_robot("rx130");
+  static const RobotModel rx160 = load_builtin_robot("rx160");
+  static const RobotModel ur5e = load_builtin_robot("ur5e");
+  const std::string n = name;
+  return n == "rx130" ? rx130 : n == "rx160" ? rx160 : ur5e;
+}
+
+Trajectory sweep(const RobotModel& m) {
+  std::vector<double> a(m.dof(), 0.0), b(m.dof(), 0.0);
+  for (int j = 0; j < m.dof(); ++j) {
+    a[j] = 0.3 * m.movable_joint(j).lower;
+    b[j] = 0.3 * m.movable_joint(j).upper;
+  }
+  return Trajectory({{0.0, a}, {4.0, b}});
+}
+
+void BM_LinkPoses(benchmark::State& state, const char* name) {
+  const RobotModel& m = model(name);
+  std::vector<double> q(m.dof(), 0.3);
+  std::vector<Pose> X(m.link_count());
+  for (auto _ : state) {
+    q[1] += 1e-9;
+    m.link_poses(q, Pose::identity(), X);
+    benchmark::DoNotOptimize(X.data());
+  }
+}
+BENCHMARK_CAPTURE(BM_LinkPoses, rx130, "rx130");
+BENCHMARK_CAPTURE(BM_LinkPoses, rx160, "rx160");
+BENCHMARK_CAPTURE(BM_LinkPoses, ur5e, "ur5e");
+
+// One cycle's zones: lookahead of 10 configurations, every geometry link inflated by 5 cm.
+void BM_SafetyZones(benchmark::State& state, const char* name, bool polytopes) {
+  const RobotModel& m = model(name);
+  SafetyZoneGenerator gen(m, {.margin = 0.05});
+  const Trajectory tr = sweep(m);
+  JointConfigurations configs;
+  SafetyZones zones;
+  double t = 0;
+  for (auto _ : state) {
+    tr.lookahead(t, {10, 0.05}, configs);
+    gen.generate(configs, Pose::identity(), zones, polytopes);
+    benchmark::DoNotOptimize(zones.X_WL.data());
+    t = t > 3.5 ? 0 : t + 0.01;
+  }
+  size_t vertices = 0;
+  for (const auto& z : zones.zones) vertices += z.vertices().size();
+  state.counters["zones"] = zones.size();
+  state.counters["zone_vertices"] = static_cast<double>(vertices);
+}
+BENCHMARK_CAPTURE(BM_SafetyZones, rx130, "rx130", true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SafetyZones, rx160, "rx160", true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SafetyZones, ur5e, "ur5e", true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SafetyZones, rx160_poses_only, "rx160", false)->Unit(benchmark::kMicrosecond);
+
+// Optional swept zone of the RX160's forearm between two lookahead configurations 50 ms apart.
+void BM_SweptZone(benchmark::State& state) {
+  const RobotModel& m = model("rx160");
+  SafetyZoneGenerator gen(m, {.margin = 0.05});
+  const Trajectory tr = sweep(m);
+  JointConfigurations configs;
+  tr.lookahead(1.0, {2, 0.05}, configs);
+  ConvexPolytope out;
+  SweptZoneResult r;
+  for (auto _ : state) r = gen.swept_zone(m.link_index("link_4"), configs[0], configs[1], Pose::identity(), out);
+  state.counters["samples"] = r.samples;
+  state.counters["vertices"] = static_cast<double>(out.vertices().size());
+}
+BENCHMARK(BM_SweptZone)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace cellwatch
+
+BENCHMARK_MAIN();
