@@ -1,6 +1,19 @@
 add_library(cellwatch_kernels
   pose.cpp
   convex_polytope.cpp
+  # Image kernels (SIMD via Highway runtime dispatch, scalar references alongside).
+  simd_targets.cpp
+  depth_filters.cpp
+  depth_filters_reference.cpp
+  mask_morphology.cpp
+  mask_morphology_reference.cpp
+  shadow_interval.cpp
+  shadow_interval_reference.cpp
+  segment_labels.cpp
 )
 cellwatch_defaults(cellwatch_kernels)
-target_link_libraries(cellwatch_kernels PUBLIC cellwatch_flags PRIVATE Eigen3::Eigen)
+target_link_libraries(cellwatch_kernels PUBLIC cellwatch_flags PRIVATE Eigen3::Eigen hwy::hwy)
+# SIMD kernels and their scalar references must round alike: no fused multiply-add contraction.
+set_source_files_properties(
+  depth_filters.cpp depth_filters_reference.cpp shadow_interval.cpp shadow_interval_reference.cpp
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -1,0 +1,48 @@
+// Size of a row-major image (pixel (x, y) at index y * width + x) and the size checks every image
+// kernel makes before touching its buffers.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <span>
+#include <vector>
+
+namespace cellwatch {
+
+struct ImageShape {
+  int width = 0;
+  int height = 0;
+
+  bool valid() const { return width >= 0 && height >= 0; }
+  std::size_t pixels() const {
+    return valid() ? static_cast<std::size_t>(width) * static_cast<std::size_t>(height) : 0;
+  }
+  friend bool operator==(const ImageShape&, const ImageShape&) = default;
+};
+
+// True when `buffer` holds exactly one element per pixel of `shape`.
+template <class T>
+bool fits(const ImageShape& shape, std::span<const T> buffer) {
+  return shape.valid() && buffer.size() == shape.pixels();
+}
+
+// True when the two buffers share memory: kernels that read neighbours cannot write in place.
+template <class A, class B>
+bool overlaps(std::span<const A> a, std::span<const B> b) {
+  if (a.empty() || b.empty()) return false;
+  const std::less<const void*> before;
+  const void* a_end = a.data() + a.size();
+  const void* b_end = b.data() + b.size();
+  return before(a.data(), b_end) && before(b.data(), a_end);
+}
+
+// The common prologue of an image kernel: `in` fits `shape`, `out` does not share its memory, and
+// `out` gets one element per pixel (reusing its capacity). False means: bad input, nothing done.
+template <class In, class Out>
+bool prepare_output(std::span<const In> in, const ImageShape& shape, std::vector<Out>& out) {
+  if (!fits(shape, in) || overlaps(in, std::span<const Out>(out.data(), out.capacity()))) return false;
+  out.resize(shape.pixels());
+  return true;
+}
+
+}  // namespace cellwatch

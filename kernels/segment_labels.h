@@ -1,0 +1,65 @@
+// Connected-component labelling of a segmentation mask with a depth-continuity rule (step A2:
+// segments of in-box pixels). Scalar union-find: labelling is branchy and not worth SIMD.
+//
+// Two 4-adjacent pixels a, b are connected when both are in the mask (nonzero) and
+//   - they have the same key (when a key image is given; e.g. the robot link id of a virtual
+//     image, -1 for none; pixels with different keys are never connected), and
+//   - either is PixelClass::kHidden (when a class image is given: an unknown ray joins whatever
+//     occludes it), or |t(a) - t(b)| <= jump_abs + jump_rel * min(t(a), t(b)) (when a t image is
+//     given: t is the ray parameter where the pixel's occupied interval starts, t_near). Non-finite
+//     t never passes this test.
+// Labels: 0 = background, 1..n in raster order of each segment's first pixel.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "kernels/image_shape.h"
+
+namespace cellwatch {
+
+struct LabelInputs {
+  ImageShape shape;
+  std::span<const std::uint8_t> mask;  // nonzero = in some segment
+  std::span<const float> t;            // continuity value per pixel; empty: no depth rule
+  std::span<const std::uint8_t> cls;   // PixelClass per pixel; empty: no pixel is hidden
+  std::span<const std::int32_t> key;   // split key per pixel; empty: one key for all
+};
+
+struct Segment {
+  std::int32_t pixels = 0;
+  int x_min = 0, y_min = 0, x_max = 0, y_max = 0;  // pixel bounding box, inclusive
+  std::int32_t key = -1;                           // key of its pixels (-1 without a key image)
+};
+
+class Labeller {
+ public:
+  struct Config {
+    float jump_abs = 0.05f;  // metres, >= 0
+    float jump_rel = 0.0f;   // per metre of t, >= 0
+  };
+
+  Labeller();
+  explicit Labeller(const Config& config);
+
+  // labels[p] for every pixel; segments() afterwards holds segment i + 1 at index i. Returns false
+  // (labels untouched, no segments) when a given image does not fit the shape. Allocation-free
+  // once called for an image of this size.
+  bool label(const LabelInputs& in, std::vector<std::int32_t>& labels);
+
+  std::span<const Segment> segments() const { return segments_; }
+  const Config& config() const { return config_; }
+
+ private:
+  bool connected(const LabelInputs& in, std::size_t a, std::size_t b) const;
+  std::int32_t find(std::int32_t p);
+  void unite(std::int32_t a, std::int32_t b);
+
+  Config config_;
+  std::vector<std::int32_t> parent_;  // union-find forest; a root is its set's smallest index
+  std::vector<Segment> segments_;
+};
+
+}  // namespace cellwatch
