@@ -16,20 +16,21 @@ HWY_INLINE hn::Mask<D> ValidDepth(D d, hn::Vec<D> v) {
   return hn::And(hn::Gt(v, hn::Zero(d)), hn::Lt(v, hn::Set(d, std::numeric_limits<float>::infinity())));
 }
 
+// kGate = false skips the range gate (an infinite gate accepts every valid neighbour anyway).
+template <bool kGate>
 struct MeanKernel {
   DepthMeanConfig config;
 
   template <class D>
   HWY_INLINE hn::Vec<D> operator()(D d, const float* above, const float* row,
                                    const float* below) const {
-    const auto inf = hn::Set(d, std::numeric_limits<float>::infinity());
     const auto centre = hn::LoadU(d, row + 1);
     const auto centre_valid = ValidDepth(d, centre);
     // An invalid centre (only used when filling) accepts every valid neighbour.
     const auto origin = hn::IfThenElseZero(centre_valid, centre);
     const auto gate = hn::IfThenElse(
         centre_valid, hn::Add(hn::Set(d, config.gate_abs), hn::Mul(hn::Set(d, config.gate_rel), centre)),
-        inf);
+        hn::Set(d, std::numeric_limits<float>::infinity()));
     const float* rows[3] = {above, row, below};
     auto sum = hn::Zero(d);
     auto count = hn::Zero(d);
@@ -38,7 +39,8 @@ struct MeanKernel {
       auto column_count = hn::Zero(d);
       for (int r = 0; r < 3; ++r) {
         const auto n = hn::LoadU(d, rows[r] + c);
-        const auto use = hn::And(ValidDepth(d, n), hn::Le(hn::Abs(hn::Sub(n, origin)), gate));
+        auto use = ValidDepth(d, n);
+        if (kGate) use = hn::And(use, hn::Le(hn::Abs(hn::Sub(n, origin)), gate));
         column_sum = hn::Add(column_sum, hn::IfThenElseZero(use, n));
         column_count = hn::Add(column_count, hn::IfThenElseZero(use, hn::Set(d, 1.0f)));
       }
@@ -88,8 +90,14 @@ struct FlyingKernel {
 void DepthMean3x3(const float* in, std::size_t width, std::size_t height,
                   const DepthMeanConfig& config, float* out) {
   const hn::ScalableTag<float> d;
-  ForEachWindow3x3(d, in, width, height, std::numeric_limits<float>::quiet_NaN(), out,
-                   MeanKernel{config});
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  // gate_abs = +inf is no gate at all, unless gate_rel is -inf or NaN (which make it NaN).
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  if (config.gate_abs == kInf && config.gate_rel > -kInf) {
+    ForEachWindow3x3(d, in, width, height, kNaN, out, MeanKernel<false>{config});
+  } else {
+    ForEachWindow3x3(d, in, width, height, kNaN, out, MeanKernel<true>{config});
+  }
 }
 
 void RejectFlyingPixels(const float* in, std::size_t width, std::size_t height,

@@ -11,16 +11,6 @@ Labeller::Labeller() = default;
 
 Labeller::Labeller(const Config& config) : config_(config) {}
 
-bool Labeller::connected(const LabelInputs& in, std::size_t a, std::size_t b) const {
-  if (!in.key.empty() && in.key[a] != in.key[b]) return false;
-  constexpr auto kHidden = static_cast<std::uint8_t>(PixelClass::kHidden);
-  if (!in.cls.empty() && (in.cls[a] == kHidden || in.cls[b] == kHidden)) return true;
-  if (in.t.empty()) return true;
-  const float ta = in.t[a];
-  const float tb = in.t[b];
-  return std::fabs(ta - tb) <= config_.jump_abs + config_.jump_rel * std::min(ta, tb);
-}
-
 std::int32_t Labeller::find(std::int32_t p) {
   while (parent_[p] != p) {
     parent_[p] = parent_[parent_[p]];  // path halving
@@ -29,14 +19,50 @@ std::int32_t Labeller::find(std::int32_t p) {
   return p;
 }
 
-void Labeller::unite(std::int32_t a, std::int32_t b) {
-  a = find(a);
-  b = find(b);
-  // The smaller index stays root, so a root is its segment's first pixel in raster order.
-  if (a < b) {
-    parent_[b] = a;
-  } else if (b < a) {
-    parent_[a] = b;
+namespace {
+
+// The adjacency rule of segment_labels.h, compiled per combination of given images so that the
+// per-pixel test has no checks for absent ones.
+template <bool kT, bool kCls, bool kKey>
+struct Adjacency {
+  const LabelInputs& in;
+  float jump_abs, jump_rel;
+
+  bool operator()(std::size_t a, std::size_t b) const {
+    if (kKey && in.key[a] != in.key[b]) return false;
+    constexpr auto kHidden = static_cast<std::uint8_t>(PixelClass::kHidden);
+    if (kCls && (in.cls[a] == kHidden || in.cls[b] == kHidden)) return true;
+    if (!kT) return true;
+    const float ta = in.t[a];
+    const float tb = in.t[b];
+    return std::fabs(ta - tb) <= jump_abs + jump_rel * std::min(ta, tb);
+  }
+};
+
+}  // namespace
+
+template <class Adjacent>
+void Labeller::link(const LabelInputs& in, const Adjacent& adjacent) {
+  const std::size_t w = static_cast<std::size_t>(in.shape.width);
+  const std::size_t h = static_cast<std::size_t>(in.shape.height);
+  for (std::size_t y = 0, p = 0; y < h; ++y) {
+    std::int32_t root = -1;  // root of the previous pixel's tree (kept exact across unions)
+    for (std::size_t x = 0; x < w; ++x, ++p) {
+      if (in.mask[p] == 0) continue;
+      const auto self = static_cast<std::int32_t>(p);
+      if (!(x > 0 && in.mask[p - 1] != 0 && adjacent(p, p - 1))) root = self;
+      parent_[p] = root;
+      if (y > 0 && in.mask[p - w] != 0 && adjacent(p, p - w)) {
+        // The smaller index stays root, so a root is its segment's first pixel in raster order.
+        const std::int32_t up = find(static_cast<std::int32_t>(p - w));
+        if (up < root) {
+          parent_[root] = up;
+          root = up;
+        } else if (root < up) {
+          parent_[up] = root;
+        }
+      }
+    }
   }
 }
 
@@ -53,40 +79,54 @@ bool Labeller::label(const LabelInputs& in, std::vector<std::int32_t>& labels) {
   }
   labels.resize(n);
 
-  const std::size_t w = static_cast<std::size_t>(in.shape.width);
-  for (std::size_t y = 0, p = 0; y < static_cast<std::size_t>(in.shape.height); ++y) {
-    for (std::size_t x = 0; x < w; ++x, ++p) {
-      if (in.mask[p] == 0) continue;
-      const auto self = static_cast<std::int32_t>(p);
-      parent_[p] = self;
-      if (x > 0 && in.mask[p - 1] != 0 && connected(in, p, p - 1)) unite(self, self - 1);
-      if (y > 0 && in.mask[p - w] != 0 && connected(in, p, p - w))
-        unite(self, static_cast<std::int32_t>(p - w));
-    }
+  const float a = config_.jump_abs;
+  const float b = config_.jump_rel;
+  const int variant = (in.t.empty() ? 0 : 1) | (in.cls.empty() ? 0 : 2) | (in.key.empty() ? 0 : 4);
+  switch (variant) {
+    case 0: link(in, Adjacency<false, false, false>{in, a, b}); break;
+    case 1: link(in, Adjacency<true, false, false>{in, a, b}); break;
+    case 2: link(in, Adjacency<false, true, false>{in, a, b}); break;
+    case 3: link(in, Adjacency<true, true, false>{in, a, b}); break;
+    case 4: link(in, Adjacency<false, false, true>{in, a, b}); break;
+    case 5: link(in, Adjacency<true, false, true>{in, a, b}); break;
+    case 6: link(in, Adjacency<false, true, true>{in, a, b}); break;
+    default: link(in, Adjacency<true, true, true>{in, a, b}); break;
   }
 
-  for (std::size_t y = 0, p = 0; y < static_cast<std::size_t>(in.shape.height); ++y) {
-    for (std::size_t x = 0; x < w; ++x, ++p) {
-      if (in.mask[p] == 0) {
-        labels[p] = 0;
-        continue;
+  // Raster order resolves every pixel from its parent, which precedes it (parent_[p] <= p) and is
+  // already labelled; roots (parent_[p] == p) are the first pixels of new segments. Statistics
+  // are added per run of equal labels within a row.
+  const auto add_run = [&](std::int32_t label, int x_first, int x_last, int y) {
+    if (label == 0) return;
+    Segment& s = segments_[label - 1];
+    s.pixels += x_last - x_first + 1;
+    s.x_min = std::min(s.x_min, x_first);
+    s.x_max = std::max(s.x_max, x_last);
+    s.y_max = y;
+  };
+  const int w = in.shape.width;
+  for (int y = 0, p = 0; y < in.shape.height; ++y) {
+    std::int32_t run_label = 0;
+    int run_first = 0;
+    for (int x = 0; x < w; ++x, ++p) {
+      std::int32_t label = 0;
+      if (in.mask[p] != 0) {
+        const std::int32_t parent = parent_[p];
+        if (parent == p) {
+          segments_.push_back({0, x, y, x, y, in.key.empty() ? -1 : in.key[p]});
+          label = static_cast<std::int32_t>(segments_.size());
+        } else {
+          label = labels[parent];
+        }
       }
-      const std::int32_t root = find(static_cast<std::int32_t>(p));
-      const int xi = static_cast<int>(x);
-      const int yi = static_cast<int>(y);
-      if (static_cast<std::size_t>(root) == p) {
-        // First pixel of a new segment (roots precede their members in raster order).
-        segments_.push_back({0, xi, yi, xi, yi, in.key.empty() ? -1 : in.key[p]});
-        labels[p] = static_cast<std::int32_t>(segments_.size());
-      } else {
-        labels[p] = labels[root];
+      labels[p] = label;
+      if (label != run_label) {
+        add_run(run_label, run_first, x - 1, y);
+        run_label = label;
+        run_first = x;
       }
-      Segment& s = segments_[labels[p] - 1];
-      ++s.pixels;
-      s.x_min = std::min(s.x_min, xi);
-      s.x_max = std::max(s.x_max, xi);
-      s.y_max = yi;
     }
+    add_run(run_label, run_first, w - 1, y);
   }
   return true;
 }

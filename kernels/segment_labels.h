@@ -53,9 +53,9 @@ class Labeller {
   const Config& config() const { return config_; }
 
  private:
-  bool connected(const LabelInputs& in, std::size_t a, std::size_t b) const;
+  template <class Adjacent>
+  void link(const LabelInputs& in, const Adjacent& adjacent);
   std::int32_t find(std::int32_t p);
-  void unite(std::int32_t a, std::int32_t b);
 
   Config config_;
   std::vector<std::int32_t> parent_;  // union-find forest; a root is its set's smallest index

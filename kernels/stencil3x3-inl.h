@@ -15,6 +15,7 @@
 #define CELLWATCH_KERNELS_STENCIL3X3_INL_H_
 #endif
 
+#include <algorithm>
 #include <cstddef>
 #include <cstring>
 
@@ -46,12 +47,13 @@ HWY_INLINE void ForEachWindow3x3(D d, const T* HWY_RESTRICT in, std::size_t widt
         continue;
       }
       // Border run: copy columns x-1 .. x+lanes of the three rows, padding outside the image.
+      // block[j] holds image column x - 1 + j; columns first .. first + count - 1 are in the image.
+      const std::size_t first = x == 0 ? 1 : 0;
+      const std::size_t count = std::min(lanes + 2 - first, width - (x + first - 1));
       for (std::size_t r = 0; r < 3; ++r) {
         T* b = block + r * kStride;
-        for (std::size_t j = 0; j < lanes + 2; ++j) {
-          const std::size_t col = x + j;  // image column + 1
-          b[j] = (rows[r] != nullptr && col >= 1 && col <= width) ? rows[r][col - 1] : pad;
-        }
+        std::fill(b, b + lanes + 2, pad);
+        if (rows[r] != nullptr) std::memcpy(b + first, rows[r] + x + first - 1, count * sizeof(T));
       }
       const auto v = kernel(d, block, block + kStride, block + 2 * kStride);
       const std::size_t n = width - x < lanes ? width - x : lanes;

@@ -113,8 +113,14 @@ TEST_P(DepthFilters, FlyingPixelNeighbourhoodAndThreshold) {
   wide.jump_abs = 0.5f;
   wide.jump_rel = 0.25f;
   EXPECT_EQ(flying_both(in, {3, 3}, wide)[4], 2.0f);
+  // A tie on either side alone keeps the pixel.
+  const std::vector<float> near_tie = {1, 2, 2, 2, 2, 2, 2, 2, 5};
+  const std::vector<float> far_tie = {0.5f, 2, 2, 2, 2, 2, 2, 2, 3};
+  EXPECT_EQ(flying_both(near_tie, {3, 3}, wide)[4], 2.0f);
+  EXPECT_EQ(flying_both(far_tie, {3, 3}, wide)[4], 2.0f);
   wide.jump_abs = 0.49f;
   EXPECT_TRUE(std::isnan(flying_both(in, {3, 3}, wide)[4]));
+  EXPECT_TRUE(std::isnan(flying_both(near_tie, {3, 3}, wide)[4]));
 }
 
 TEST_P(DepthFilters, FlyingPixelIgnoresInvalidNeighboursAndKeepsInvalidPixels) {
