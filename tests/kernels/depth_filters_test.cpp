@@ -158,31 +158,30 @@ FlyingPixelConfig random_flying_config(std::mt19937_64& rng) {
 TEST_P(DepthFilters, MatchReferenceBitForBitOnRandomImages) {
   auto rng = testing::test_rng();
   std::uniform_real_distribution<double> u(0, 1);
-  const int rounds = testing::property_cases(4);
   std::vector<float> simd, ref;
   long rejected = 0;
   long mean_valid = 0;
-  for (int round = 0; round < rounds; ++round) {
-    for (const ImageShape& shape : testing::stress_shapes(rng, 30)) {
-      const double p_invalid = round == 0 ? 1.0 : (u(rng) < 0.2 ? 0.0 : u(rng) * 0.3);
-      const auto depth = random_depth(rng, shape, p_invalid);
-      const auto mean_config = random_mean_config(rng);
-      ASSERT_TRUE(depth_mean_3x3(depth, shape, mean_config, simd));
-      ASSERT_TRUE(reference::depth_mean_3x3(depth, shape, mean_config, ref));
-      ASSERT_TRUE(same_bits(ref, simd, shape.width))
-          << "mean " << shape.width << "x" << shape.height << " fill " << mean_config.fill_invalid
-          << " gate " << mean_config.gate_abs << "+" << mean_config.gate_rel;
-      for (float v : ref) mean_valid += is_valid_depth(v);
+  const auto shapes = testing::stress_shapes(rng, testing::property_cases(200));
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    const ImageShape& shape = shapes[k];
+    const double p_invalid = k % 10 == 3 ? 1.0 : (u(rng) < 0.2 ? 0.0 : u(rng) * 0.3);
+    const auto depth = random_depth(rng, shape, p_invalid);
+    const auto mean_config = random_mean_config(rng);
+    ASSERT_TRUE(depth_mean_3x3(depth, shape, mean_config, simd));
+    ASSERT_TRUE(reference::depth_mean_3x3(depth, shape, mean_config, ref));
+    ASSERT_TRUE(same_bits(ref, simd, shape.width))
+        << "mean " << shape.width << "x" << shape.height << " fill " << mean_config.fill_invalid
+        << " gate " << mean_config.gate_abs << "+" << mean_config.gate_rel;
+    for (float v : ref) mean_valid += is_valid_depth(v);
 
-      const auto flying_config = random_flying_config(rng);
-      ASSERT_TRUE(reject_flying_pixels(depth, shape, flying_config, simd));
-      ASSERT_TRUE(reference::reject_flying_pixels(depth, shape, flying_config, ref));
-      ASSERT_TRUE(same_bits(ref, simd, shape.width))
-          << "flying " << shape.width << "x" << shape.height << " thr " << flying_config.jump_abs
-          << "+" << flying_config.jump_rel;
-      for (std::size_t i = 0; i < depth.size(); ++i)
-        rejected += is_valid_depth(depth[i]) && !is_valid_depth(ref[i]);
-    }
+    const auto flying_config = random_flying_config(rng);
+    ASSERT_TRUE(reject_flying_pixels(depth, shape, flying_config, simd));
+    ASSERT_TRUE(reference::reject_flying_pixels(depth, shape, flying_config, ref));
+    ASSERT_TRUE(same_bits(ref, simd, shape.width))
+        << "flying " << shape.width << "x" << shape.height << " thr " << flying_config.jump_abs
+        << "+" << flying_config.jump_rel;
+    for (std::size_t i = 0; i < depth.size(); ++i)
+      rejected += is_valid_depth(depth[i]) && !is_valid_depth(ref[i]);
   }
   // The random images exercise both kernels' interesting branches.
   EXPECT_GT(rejected, 100);

@@ -60,39 +60,38 @@ TEST_P(MaskMorphology, OpenRemovesSpecksCloseFillsPinholes) {
 TEST_P(MaskMorphology, MatchReferenceAndMorphologyLaws) {
   auto rng = testing::test_rng();
   std::uniform_real_distribution<double> u(0, 1);
-  const int rounds = testing::property_cases(4);
   Mask scratch, out[4], ref, again, complement_in, complement_out;
-  for (int round = 0; round < rounds; ++round) {
-    for (const ImageShape& shape : testing::stress_shapes(rng, 30)) {
-      const Mask in = round == 0 ? Mask(shape.pixels(), u(rng) < 0.5 ? 0 : 3)
-                                 : testing::random_mask(rng, shape, u(rng) * 0.2);
-      for (int k = 0; k < 4; ++k) {
-        ASSERT_TRUE(morphology_3x3(kOps[k], in, shape, scratch, out[k]));
-        ASSERT_TRUE(reference::morphology_3x3(kOps[k], in, shape, scratch, ref));
-        ASSERT_TRUE(same_values<std::uint8_t>(ref, out[k], shape.width))
-            << "op " << k << " on " << shape.width << "x" << shape.height;
-      }
-      const Mask& eroded = out[0];
-      const Mask& dilated = out[1];
-      const Mask& opened = out[2];
-      const Mask& closed = out[3];
-      for (std::size_t i = 0; i < in.size(); ++i) {
-        const int m = in[i] != 0;
-        ASSERT_TRUE(eroded[i] <= opened[i] && opened[i] <= m && m <= closed[i] &&
-                    closed[i] <= dilated[i])
-            << "erode <= open <= mask <= close <= dilate fails at " << i;
-      }
-      // Duality: erosion is the complement of the dilated complement.
-      complement_in.resize(in.size());
-      for (std::size_t i = 0; i < in.size(); ++i) complement_in[i] = in[i] == 0;
-      ASSERT_TRUE(morphology_3x3(Morphology::kDilate, complement_in, shape, scratch, complement_out));
-      for (std::size_t i = 0; i < in.size(); ++i) ASSERT_EQ(eroded[i], 1 - complement_out[i]);
-      // Open and close are idempotent.
-      ASSERT_TRUE(morphology_3x3(Morphology::kOpen, opened, shape, scratch, again));
-      ASSERT_EQ(again, opened);
-      ASSERT_TRUE(morphology_3x3(Morphology::kClose, closed, shape, scratch, again));
-      ASSERT_EQ(again, closed);
+  const auto shapes = testing::stress_shapes(rng, testing::property_cases(200));
+  for (std::size_t i_shape = 0; i_shape < shapes.size(); ++i_shape) {
+    const ImageShape& shape = shapes[i_shape];
+    const Mask in = i_shape % 10 == 3 ? Mask(shape.pixels(), u(rng) < 0.5 ? 0 : 3)
+                               : testing::random_mask(rng, shape, u(rng) * 0.2);
+    for (int k = 0; k < 4; ++k) {
+      ASSERT_TRUE(morphology_3x3(kOps[k], in, shape, scratch, out[k]));
+      ASSERT_TRUE(reference::morphology_3x3(kOps[k], in, shape, scratch, ref));
+      ASSERT_TRUE(same_values<std::uint8_t>(ref, out[k], shape.width))
+          << "op " << k << " on " << shape.width << "x" << shape.height;
     }
+    const Mask& eroded = out[0];
+    const Mask& dilated = out[1];
+    const Mask& opened = out[2];
+    const Mask& closed = out[3];
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      const int m = in[i] != 0;
+      ASSERT_TRUE(eroded[i] <= opened[i] && opened[i] <= m && m <= closed[i] &&
+                  closed[i] <= dilated[i])
+          << "erode <= open <= mask <= close <= dilate fails at " << i;
+    }
+    // Duality: erosion is the complement of the dilated complement.
+    complement_in.resize(in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) complement_in[i] = in[i] == 0;
+    ASSERT_TRUE(morphology_3x3(Morphology::kDilate, complement_in, shape, scratch, complement_out));
+    for (std::size_t i = 0; i < in.size(); ++i) ASSERT_EQ(eroded[i], 1 - complement_out[i]);
+    // Open and close are idempotent.
+    ASSERT_TRUE(morphology_3x3(Morphology::kOpen, opened, shape, scratch, again));
+    ASSERT_EQ(again, opened);
+    ASSERT_TRUE(morphology_3x3(Morphology::kClose, closed, shape, scratch, again));
+    ASSERT_EQ(again, closed);
   }
 }
 

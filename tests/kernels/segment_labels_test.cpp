@@ -107,66 +107,64 @@ TEST(Labeller, DepthThresholdGrowsWithDistance) {
 TEST(Labeller, MatchesFloodFillOnRandomImages) {
   auto rng = testing::test_rng();
   std::uniform_real_distribution<double> u(0, 1);
-  const int rounds = testing::property_cases(6);
   std::vector<std::int32_t> labels;
   Labeller labeller;
   long segments_seen = 0;
-  for (int round = 0; round < rounds; ++round) {
-    for (const ImageShape& shape : testing::stress_shapes(rng, 25)) {
-      const std::size_t n = shape.pixels();
-      const auto mask = testing::random_mask(rng, shape, u(rng) * 0.3);
-      // Continuity values: the depth generator's planes and steps (invalid pixels become inf).
-      auto t = testing::random_depth(rng, shape, 0.05);
-      for (float& v : t) {
-        if (!std::isfinite(v)) v = std::numeric_limits<float>::infinity();
-      }
-      std::vector<std::uint8_t> cls(n);
-      for (auto& c : cls) c = static_cast<std::uint8_t>(u(rng) < 0.05 ? kHidden : 1);
-      std::vector<std::int32_t> key(n);
-      const int keys = 1 + static_cast<int>(u(rng) * 3);
-      for (int y = 0; y < shape.height; ++y)
-        for (int x = 0; x < shape.width; ++x)
-          key[static_cast<std::size_t>(y) * shape.width + x] = (x * keys / shape.width) - 1;
-      Labeller::Config config{static_cast<float>(u(rng) * 0.2), static_cast<float>(u(rng) * 0.02)};
-      labeller = Labeller(config);
-      LabelInputs in{shape, mask, {}, {}, {}};
-      if (u(rng) < 0.8) in.t = t;
-      if (u(rng) < 0.5) in.cls = cls;
-      if (u(rng) < 0.5) in.key = key;
-      ASSERT_TRUE(labeller.label(in, labels));
-      const auto expected = flood_fill(in, config);
-      ASSERT_EQ(labels, expected) << shape.width << "x" << shape.height;
+  const auto shapes = testing::stress_shapes(rng, testing::property_cases(200));
+  for (const ImageShape& shape : shapes) {
+    const std::size_t n = shape.pixels();
+    const auto mask = testing::random_mask(rng, shape, u(rng) * 0.3);
+    // Continuity values: the depth generator's planes and steps (invalid pixels become inf).
+    auto t = testing::random_depth(rng, shape, 0.05);
+    for (float& v : t) {
+      if (!std::isfinite(v)) v = std::numeric_limits<float>::infinity();
+    }
+    std::vector<std::uint8_t> cls(n);
+    for (auto& c : cls) c = static_cast<std::uint8_t>(u(rng) < 0.05 ? kHidden : 1);
+    std::vector<std::int32_t> key(n);
+    const int keys = 1 + static_cast<int>(u(rng) * 3);
+    for (int y = 0; y < shape.height; ++y)
+      for (int x = 0; x < shape.width; ++x)
+        key[static_cast<std::size_t>(y) * shape.width + x] = (x * keys / shape.width) - 1;
+    Labeller::Config config{static_cast<float>(u(rng) * 0.2), static_cast<float>(u(rng) * 0.02)};
+    labeller = Labeller(config);
+    LabelInputs in{shape, mask, {}, {}, {}};
+    if (u(rng) < 0.8) in.t = t;
+    if (u(rng) < 0.5) in.cls = cls;
+    if (u(rng) < 0.5) in.key = key;
+    ASSERT_TRUE(labeller.label(in, labels));
+    const auto expected = flood_fill(in, config);
+    ASSERT_EQ(labels, expected) << shape.width << "x" << shape.height;
 
-      // Segment statistics from the oracle's labels.
-      const std::int32_t count = *std::max_element(expected.begin(), expected.end());
-      ASSERT_EQ(labeller.segments().size(), static_cast<std::size_t>(count));
-      segments_seen += count;
-      std::vector<Segment> stats(count);
-      std::vector<bool> seen(count, false);
-      for (int y = 0; y < shape.height; ++y) {
-        for (int x = 0; x < shape.width; ++x) {
-          const std::size_t p = static_cast<std::size_t>(y) * shape.width + x;
-          if (expected[p] == 0) continue;
-          Segment& s = stats[expected[p] - 1];
-          if (!seen[expected[p] - 1]) {
-            seen[expected[p] - 1] = true;
-            s = {0, x, y, x, y, in.key.empty() ? -1 : in.key[p]};
-          }
-          ++s.pixels;
-          s.x_min = std::min(s.x_min, x);
-          s.x_max = std::max(s.x_max, x);
-          s.y_min = std::min(s.y_min, y);
-          s.y_max = std::max(s.y_max, y);
-          ASSERT_EQ(s.key, in.key.empty() ? -1 : in.key[p]);
+    // Segment statistics from the oracle's labels.
+    const std::int32_t count = *std::max_element(expected.begin(), expected.end());
+    ASSERT_EQ(labeller.segments().size(), static_cast<std::size_t>(count));
+    segments_seen += count;
+    std::vector<Segment> stats(count);
+    std::vector<bool> seen(count, false);
+    for (int y = 0; y < shape.height; ++y) {
+      for (int x = 0; x < shape.width; ++x) {
+        const std::size_t p = static_cast<std::size_t>(y) * shape.width + x;
+        if (expected[p] == 0) continue;
+        Segment& s = stats[expected[p] - 1];
+        if (!seen[expected[p] - 1]) {
+          seen[expected[p] - 1] = true;
+          s = {0, x, y, x, y, in.key.empty() ? -1 : in.key[p]};
         }
+        ++s.pixels;
+        s.x_min = std::min(s.x_min, x);
+        s.x_max = std::max(s.x_max, x);
+        s.y_min = std::min(s.y_min, y);
+        s.y_max = std::max(s.y_max, y);
+        ASSERT_EQ(s.key, in.key.empty() ? -1 : in.key[p]);
       }
-      for (std::int32_t i = 0; i < count; ++i) {
-        const Segment& a = labeller.segments()[i];
-        const Segment& b = stats[i];
-        ASSERT_TRUE(a.pixels == b.pixels && a.x_min == b.x_min && a.y_min == b.y_min &&
-                    a.x_max == b.x_max && a.y_max == b.y_max && a.key == b.key)
-            << "segment " << i + 1;
-      }
+    }
+    for (std::int32_t i = 0; i < count; ++i) {
+      const Segment& a = labeller.segments()[i];
+      const Segment& b = stats[i];
+      ASSERT_TRUE(a.pixels == b.pixels && a.x_min == b.x_min && a.y_min == b.y_min &&
+                  a.x_max == b.x_max && a.y_max == b.y_max && a.key == b.key)
+          << "segment " << i + 1;
     }
   }
   EXPECT_GT(segments_seen, 1000);
