@@ -1,0 +1,3 @@
+cellwatch_test(cellwatch_engine_tests
+  SOURCES velocity_limit_test.cpp
+  LIBS cellwatch_engine)
