@@ -1,0 +1,17 @@
+// o_j of the paper: the intersection of one shadow hull from every sensor. Pseudo-objects (tuples
+// whose hulls come from different real objects) are indistinguishable and kept: they are obstacles.
+#pragma once
+
+#include <vector>
+
+#include "kernels/convex_polytope.h"
+
+namespace cellwatch {
+
+struct FusedObject {
+  ConvexPolytope polytope;  // world frame, clipped to the surveilled space
+  std::vector<int> tuple;   // provenance: tuple[i] = index, in sensor i's hull list, of the hull that made it
+  bool all_robot = false;   // every hull of the tuple came from robot-labelled pixels
+};
+
+}  // namespace cellwatch

@@ -1,0 +1,18 @@
+// o^i_j of the paper: what one segment of one sensor's image may hide — the convex hull of the
+// segment's measured surface (pulled towards the sensor by the noise margin, at pixel footprints)
+// and of everything behind it up to where its rays leave the clip box.
+#pragma once
+
+#include "kernels/convex_polytope.h"
+
+namespace cellwatch {
+
+struct ShadowHull {
+  ConvexPolytope polytope;  // world frame
+  int sensor = -1;          // index of the sensor in the engine's configuration
+  int segment = -1;         // index of this hull in its sensor's list
+  int link = -1;            // robot link whose pixels these are (known-object split), -1 unknown
+  int pixels = 0;           // pixels in the segment
+};
+
+}  // namespace cellwatch

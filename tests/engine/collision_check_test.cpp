@@ -1,0 +1,114 @@
+#include "engine/collision_check.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+ConvexPolytope box(const Vec3& lo, const Vec3& hi) { return ConvexPolytope::box(Aabb::from_min_max(lo, hi)); }
+FusedObject object(const Vec3& lo, const Vec3& hi) {
+  FusedObject o;
+  o.polytope = box(lo, hi);
+  return o;
+}
+
+TEST(CollisionCheck, DistanceBetweenSeparatedBoxesIsExact) {
+  const std::vector<ConvexPolytope> zones = {box({0, 0, 0}, {1, 1, 1})};
+  const std::vector<SafetyZoneRef> refs = {{0, 0}};
+  const std::vector<FusedObject> objects = {object({4, 0, 0}, {5, 1, 1}), object({1, 1, 3}, {2, 2, 4})};
+  CollisionCheck check({});
+  const auto& r = check.check(zones, refs, objects, {});
+  ASSERT_TRUE(r.ok);
+  EXPECT_FALSE(r.collision);
+  EXPECT_NEAR(r.min_distance, 2.0, 1e-9);
+  EXPECT_EQ(r.closest_object, 1);
+}
+
+TEST(CollisionCheck, FirstCollidingConfigurationIsReported) {
+  // Config 0 clear (distance 1), config 1 and 2 collide.
+  const std::vector<ConvexPolytope> zones = {box({0, 0, 0}, {1, 1, 1}), box({1.5, 0, 0}, {2.5, 1, 1}),
+                                             box({2.5, 0, 0}, {3.5, 1, 1})};
+  const std::vector<SafetyZoneRef> refs = {{0, 4}, {1, 4}, {2, 4}};
+  const std::vector<FusedObject> objects = {object({2, 0, 0}, {3, 1, 1})};
+  CollisionCheck check({});
+  const auto& r = check.check(zones, refs, objects, {});
+  ASSERT_TRUE(r.ok);
+  EXPECT_TRUE(r.collision);
+  EXPECT_EQ(r.collision_config, 1);
+  EXPECT_EQ(r.collision_zone, 1);
+  EXPECT_EQ(r.min_distance, 0);
+}
+
+TEST(CollisionCheck, ObjectsInsideKnownVolumesAreTheRobot) {
+  const std::vector<ConvexPolytope> zones = {box({0, 0, 0}, {1, 1, 1})};
+  const std::vector<SafetyZoneRef> refs = {{0, 0}};
+  const std::vector<FusedObject> objects = {object({0.2, 0.2, 0.2}, {0.8, 0.8, 0.8})};
+  const std::vector<FusedObject> known = {object({0.1, 0.1, 0.1}, {0.9, 0.9, 0.9})};
+  CollisionCheck check({});
+  const auto& r = check.check(zones, refs, objects, known);
+  EXPECT_FALSE(r.collision);
+  EXPECT_EQ(r.skipped_known, 1);
+  EXPECT_TRUE(std::isinf(r.min_distance));
+  // Without the known volume it is a collision.
+  EXPECT_TRUE(check.check(zones, refs, objects, {}).collision);
+}
+
+TEST(CollisionCheck, ExplainedOverlapStillMeasuresTheUnexplainedRest) {
+  // The object straddles the known volume; the zone overlaps it only inside the known volume.
+  // The rest of the object (x > 2) is 1 m from the zone (x <= 1).
+  const std::vector<ConvexPolytope> zones = {box({0, 0, 0}, {1, 1, 1})};
+  const std::vector<SafetyZoneRef> refs = {{0, 0}};
+  const std::vector<FusedObject> objects = {object({0.5, 0, 0}, {3, 1, 1})};
+  const std::vector<FusedObject> known = {object({0, -1, -1}, {2, 2, 2})};
+  CollisionCheck check({});
+  const auto& r = check.check(zones, refs, objects, known);
+  ASSERT_TRUE(r.ok);
+  EXPECT_FALSE(r.collision);
+  EXPECT_EQ(r.explained_overlaps, 1);
+  EXPECT_NEAR(r.min_distance, 1.0, 1e-5);
+  // An overlap partly outside the known volume is a collision.
+  const std::vector<FusedObject> small_known = {object({0, -1, -1}, {0.8, 2, 2})};
+  EXPECT_TRUE(check.check(zones, refs, objects, small_known).collision);
+}
+
+TEST(CollisionCheck, MatchesBruteForceWithoutKnownVolumes) {
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> c(-3, 3), s(0.1, 1.5);
+  std::uniform_int_distribution<int> nz(1, 6), no(0, 6);
+  for (int iter = 0; iter < testing::property_cases(500); ++iter) {
+    std::vector<ConvexPolytope> zones;
+    std::vector<SafetyZoneRef> refs;
+    const int z = nz(rng);
+    for (int n = 0; n < z; ++n) {
+      const Vec3 lo{c(rng), c(rng), c(rng)};
+      zones.push_back(ConvexPolytope::box(Pose::from_rpy(lo, {c(rng), c(rng), c(rng)}), {s(rng), s(rng), s(rng)}));
+      refs.push_back({n / 2, n % 2});
+    }
+    std::vector<FusedObject> objects(no(rng));
+    for (auto& o : objects) {
+      const Vec3 lo{c(rng), c(rng), c(rng)};
+      o.polytope = box(lo, lo + Vec3{s(rng), s(rng), s(rng)});
+    }
+    CollisionCheck check({});
+    const auto& r = check.check(zones, refs, objects, {});
+    ASSERT_TRUE(r.ok);
+    double best = INFINITY;
+    int first_collision_config = -1;
+    for (int n = 0; n < z; ++n)
+      for (const auto& o : objects) {
+        const DistanceResult d = distance(zones[n], o.polytope);
+        if (d.status == DistanceStatus::overlapping && first_collision_config < 0) first_collision_config = refs[n].config;
+        best = std::min(best, d.distance);
+      }
+    EXPECT_EQ(r.collision, first_collision_config >= 0);
+    EXPECT_EQ(r.collision_config, first_collision_config);
+    if (!r.collision) EXPECT_NEAR(r.min_distance, best, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace cellwatch
