@@ -1,0 +1,66 @@
+// One cycle's answer. Filled in place by Engine::process (its vectors keep their capacity, so a
+// warmed-up engine does not allocate for it). Geometry views stay valid until the next cycle.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/fused_object.h"
+#include "kernels/convex_polytope.h"
+#include "kernels/vec3.h"
+
+namespace cellwatch {
+
+// Why a cycle is unsafe; `none` when it is safe.
+enum class UnsafeReason {
+  none,
+  collision,           // a lookahead configuration's zone meets an unexplained obstacle
+  frame_missing,       // a sensor delivered no frame
+  frame_stale,         // a frame is older (or newer) than the cycle by more than max_frame_age
+  frame_size,          // a frame's size differs from its sensor's resolution
+  joint_state,         // q_now or a lookahead configuration has the wrong size or is not finite
+  hull_failed,         // a convex hull failed
+  fusion_overflow,     // more fused objects than the configured bound
+  distance_failed,     // a GJK distance did not converge
+  too_close,           // no collision, but the minimum distance is zero (an overlap inside a known
+                       // volume touches the unexplained rest of the object)
+};
+const char* to_string(UnsafeReason reason);
+
+struct StageTimes {  // milliseconds
+  double sensors = 0, fusion = 0, known = 0, distance = 0, total = 0;
+};
+
+struct CycleReport {
+  long frame = 0;
+  double time = 0;
+  bool safe = false;
+  UnsafeReason reason = UnsafeReason::none;
+  std::string reason_text;  // human-readable, names the sensor/zone/object; empty when safe
+  int reason_sensor = -1;   // the sensor a frame problem came from
+
+  double min_distance = 0;  // metres between safety zones and unexplained obstacles; +inf: none
+  int closest_zone = -1, closest_object = -1;
+  Vec3 closest_point_zone, closest_point_object;
+
+  bool collision = false;
+  int collision_config = -1, collision_zone = -1, collision_object = -1;
+
+  double velocity_scale = 0;  // the applied limit, fraction of max speed
+  double log_scale = 0;       // the paper's logarithmic map (after its rate limit)
+  double ssm_speed_mps = 0;   // ISO/TS 15066 speed and separation monitoring
+
+  std::vector<int> segments;  // per sensor: shadow hulls built from the real image
+  int fused = 0;              // fused objects (pseudo-objects included)
+  int robot_pieces = 0;       // fused objects wholly inside a known volume (the robot itself)
+  int known = 0;              // known volumes
+  int zones = 0;
+  StageTimes stage_ms;
+
+  std::span<const FusedObject> fused_objects;
+  std::span<const FusedObject> known_volumes;
+  std::span<const ConvexPolytope> safety_zones;
+};
+
+}  // namespace cellwatch

@@ -1,0 +1,75 @@
+#include "engine/report_json.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+namespace cellwatch {
+
+namespace {
+
+using nlohmann::json;
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json mesh(const ConvexPolytope& p) {
+  json vertices = json::array(), faces = json::array();
+  for (const Vec3& v : p.vertices()) vertices.push_back({v.x, v.y, v.z});
+  for (const auto& t : p.triangles()) faces.push_back({t[0], t[1], t[2]});
+  return {{"vertices", std::move(vertices)}, {"faces", std::move(faces)}};
+}
+
+}  // namespace
+
+const char* to_string(UnsafeReason r) {
+  switch (r) {
+    case UnsafeReason::none: return "none";
+    case UnsafeReason::collision: return "collision";
+    case UnsafeReason::frame_missing: return "frame_missing";
+    case UnsafeReason::frame_stale: return "frame_stale";
+    case UnsafeReason::frame_size: return "frame_size";
+    case UnsafeReason::joint_state: return "joint_state";
+    case UnsafeReason::hull_failed: return "hull_failed";
+    case UnsafeReason::fusion_overflow: return "fusion_overflow";
+    case UnsafeReason::distance_failed: return "distance_failed";
+    case UnsafeReason::too_close: return "too_close";
+  }
+  return "unknown";
+}
+
+std::string to_json_line(const CycleReport& r, bool dump) {
+  json j;
+  j["frame"] = r.frame;
+  j["time"] = r.time;
+  j["safe"] = r.safe;
+  j["reason"] = r.safe ? json(nullptr) : json(r.reason_text);
+  j["reason_code"] = to_string(r.reason);
+  j["min_distance"] = number_or_null(r.min_distance);
+  j["closest"] = r.closest_zone >= 0 ? json{{"zone", r.closest_zone}, {"object", r.closest_object}} : json(nullptr);
+  j["collision"] = r.collision ? json{{"config", r.collision_config}, {"zone", r.collision_zone},
+                                      {"object", r.collision_object}}
+                               : json(nullptr);
+  j["velocity_scale"] = r.velocity_scale;
+  j["log_scale"] = r.log_scale;
+  j["ssm_speed_mps"] = r.ssm_speed_mps;
+  j["counts"] = {{"segments", r.segments}, {"fused", r.fused}, {"robot_pieces", r.robot_pieces},
+                 {"known", r.known},       {"zones", r.zones}};
+  j["stage_ms"] = {{"sensors", r.stage_ms.sensors}, {"fusion", r.stage_ms.fusion}, {"known", r.stage_ms.known},
+                   {"distance", r.stage_ms.distance}, {"total", r.stage_ms.total}};
+  if (dump) {
+    json fused = json::array(), known = json::array(), zones = json::array();
+    for (const FusedObject& o : r.fused_objects) {
+      json m = mesh(o.polytope);
+      m["tuple"] = o.tuple;
+      fused.push_back(std::move(m));
+    }
+    for (const FusedObject& k : r.known_volumes) known.push_back(mesh(k.polytope));
+    for (const ConvexPolytope& z : r.safety_zones) zones.push_back(mesh(z));
+    j["fused_objects"] = std::move(fused);
+    j["known_volumes"] = std::move(known);
+    j["safety_zones"] = std::move(zones);
+  }
+  return j.dump();
+}
+
+}  // namespace cellwatch

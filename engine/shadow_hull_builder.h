@@ -1,0 +1,93 @@
+// Step A3 for one segment: the convex hull of everything its pixels may hide inside the clip box.
+//
+// Points fed to the hull:
+//  - near points: every footprint corner of the segment's pixels, at the smallest (pulled) depth of
+//    the segment pixels sharing that corner, on the corner's ray. For planar depth the footprint's
+//    cap is then exactly planar; for radial depth the chord through the corners lies nearer than
+//    the spherical cap, so either way each pixel's footprint pyramid beyond its depth is covered;
+//  - far points: where the segment's rays leave the clip box, bounded exactly and cheaply as the
+//    vertices of the back-facing box faces of (cone over the segment's footprint) ∩ (clip box),
+//    the cone being spanned by the 2D convex hull of the footprint corners in the image.
+// Every ray of every footprint enters the hull at or before its measured surface and stays in it
+// up to the box exit, so the hull contains each pixel's shadow inside the box (see DESIGN.md).
+//
+// Point reduction (exact, optional): corner rays of one image row (or column) lie in one plane
+// through the optical centre. In that plane, a near point lying behind the chord between two
+// other near points of the row — on the far side from the centre — is inside the hull of those two
+// and of its own box exit, so it can be dropped. A monotone-chain pass per row and then per column
+// keeps only the near-side convex chains: flat and concave surfaces shrink to their outline.
+// Points are dropped only when their ray meets the box and they lie before its exit (the premise of
+// the argument). Slack: a point within `reduction_epsilon` in front of a chord counts as on it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "kernels/aabb.h"
+#include "kernels/convex_hull.h"
+#include "kernels/convex_polytope.h"
+#include "kernels/intersect.h"
+#include "sensors/sensor.h"
+
+namespace cellwatch {
+
+// Inclusive pixel rectangle.
+struct PixelBox {
+  int u0 = 0, v0 = 0, u1 = -1, v1 = -1;
+};
+
+class ShadowHullBuilder {
+ public:
+  struct Config {
+    bool reduce_points = true;
+    double reduction_epsilon = 1e-7;  // metres, see above
+  };
+
+  // Precomputes corner rays (double precision) and their exits from `clip_box`.
+  ShadowHullBuilder(const Sensor& sensor, const Aabb& clip_box, const Config& config);
+
+  // Builds the hull of segment `label` of `labels` (width x height, row-major), whose pixels lie in
+  // `box`. near_range[p] is where pixel p's occupied interval starts: range along its centre ray,
+  // already pulled towards the sensor by the noise margin. Reuses `out`.
+  HullStatus build(const std::int32_t* labels, const float* near_range, std::int32_t label, const PixelBox& box,
+                   ConvexPolytope& out);
+
+  // Points given to the hull by the last build() (after reduction), for tests and statistics.
+  int last_point_count() const { return static_cast<int>(points_.size()); }
+  int last_near_count_before_reduction() const { return near_before_reduction_; }
+
+ private:
+  // One monotone-chain pass over the kept near points of one corner row (or column) of the
+  // current segment box.
+  void reduce_line(bool along_rows, int fixed, int count);
+  bool removable(size_t local) const;
+  void add_far_points(const PixelBox& box, const std::int32_t* labels, std::int32_t label);
+
+  const Sensor& sensor_;
+  Aabb clip_box_;
+  Config config_;
+  int corner_columns_ = 0;
+  std::vector<Vec3> corner_dir_S_;         // unit corner rays, sensor frame (double precision)
+  std::vector<double> corner_factor_;      // range per metre of depth, per corner
+  std::vector<double> corner_exit_depth_;  // depth value where the corner ray leaves the box; NaN: misses
+  std::vector<double> center_factor_;      // range per metre of depth, per pixel
+  ConvexPolytope box_polytope_;
+  std::vector<bool> back_facing_;          // per box face (ConvexPolytope::box order): rays exit here
+
+  // Scratch, reused per build.
+  std::vector<double> corner_depth_;       // over the segment box's corners; +inf unused
+  std::vector<unsigned char> keep_;        // per corner of the segment box
+  std::vector<Vec3> near_S_;               // near point per corner of the segment box, sensor frame
+  PixelBox box_;                           // the segment box of the current build
+  int box_corner_columns_ = 0;
+  std::vector<size_t> chain_;
+  std::vector<Vec3> points_;
+  std::vector<double> footprint_x_, footprint_y_;  // 2D hull of the footprint, image coordinates
+  std::vector<int> hull2d_;
+  std::vector<unsigned char> far_mark_;   // per vertex of the clipped cone: already a far point
+  ConvexPolytope cone_box_;
+  PolytopeClipper clipper_;
+  int near_before_reduction_ = 0;
+};
+
+}  // namespace cellwatch
