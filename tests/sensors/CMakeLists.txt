@@ -1,3 +1,6 @@
 cellwatch_test(cellwatch_sensors_tests
-  SOURCES config_node_test.cpp
+  SOURCES
+    config_node_test.cpp
+    raycast_scene_test.cpp
+    sensor_test.cpp
   LIBS cellwatch_sensors)

@@ -1,0 +1,528 @@
+#include "sensors/raycast_scene.h"
+
+#include <embree3/rtcore.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sensors/config_error.h"
+
+namespace cellwatch {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---- exact ray intervals of the analytic primitives (double precision, part frame) ----
+
+// The ray o + t d meets a convex primitive in [t0, t1] (normals n0 at entry, n1 at exit).
+struct Interval {
+  double t0 = kInf, t1 = -kInf;
+  Vec3 n0, n1;
+  bool empty() const { return !(t0 <= t1); }
+  void intersect(const Interval& o) {
+    if (o.t0 > t0) { t0 = o.t0; n0 = o.n0; }
+    if (o.t1 < t1) { t1 = o.t1; n1 = o.n1; }
+  }
+  void unite(const Interval& o) {  // valid when the union of the two intervals is an interval
+    if (o.empty()) return;
+    if (empty()) {
+      *this = o;
+      return;
+    }
+    if (o.t0 < t0) { t0 = o.t0; n0 = o.n0; }
+    if (o.t1 > t1) { t1 = o.t1; n1 = o.n1; }
+  }
+  static Interval all() { Interval i; i.t0 = -kInf; i.t1 = kInf; return i; }
+};
+
+// Sphere of radius r at c. Closest-approach form: no cancellation for distant small spheres.
+Interval sphere_interval(const Vec3& o, const Vec3& d, const Vec3& c, double r) {
+  Interval in;
+  const double a = dot(d, d);
+  const Vec3 oc = o - c;
+  const double tc = -dot(oc, d) / a;
+  const Vec3 q = oc + tc * d;
+  const double h2 = dot(q, q);
+  if (h2 > r * r) return in;
+  const double half = std::sqrt((r * r - h2) / a);
+  in.t0 = tc - half;
+  in.t1 = tc + half;
+  in.n0 = (oc + in.t0 * d) / r;
+  in.n1 = (oc + in.t1 * d) / r;
+  return in;
+}
+
+// Slab |x_axis| <= h along one axis.
+Interval slab_interval(double o, double d, double h, int axis) {
+  Interval in;
+  if (d == 0) {
+    if (std::fabs(o) <= h) return Interval::all();
+    return in;
+  }
+  double ta = (-h - o) / d, tb = (h - o) / d;
+  Vec3 na, nb;
+  na[axis] = -1;
+  nb[axis] = 1;
+  if (ta > tb) { std::swap(ta, tb); std::swap(na, nb); }
+  in.t0 = ta; in.n0 = na;
+  in.t1 = tb; in.n1 = nb;
+  return in;
+}
+
+// Infinite cylinder x^2 + y^2 <= r^2 around z.
+Interval lateral_interval(const Vec3& o, const Vec3& d, double r) {
+  const double a = d.x * d.x + d.y * d.y;
+  if (a == 0) {
+    if (o.x * o.x + o.y * o.y <= r * r) return Interval::all();
+    return {};
+  }
+  Interval in;
+  const double tc = -(o.x * d.x + o.y * d.y) / a;
+  const double qx = o.x + tc * d.x, qy = o.y + tc * d.y;
+  const double h2 = qx * qx + qy * qy;
+  if (h2 > r * r) return in;
+  const double half = std::sqrt((r * r - h2) / a);
+  in.t0 = tc - half;
+  in.t1 = tc + half;
+  in.n0 = Vec3{o.x + in.t0 * d.x, o.y + in.t0 * d.y, 0} / r;
+  in.n1 = Vec3{o.x + in.t1 * d.x, o.y + in.t1 * d.y, 0} / r;
+  return in;
+}
+
+Interval cylinder_interval(const Vec3& o, const Vec3& d, double r, double half_height) {
+  Interval in = lateral_interval(o, d, r);
+  in.intersect(slab_interval(o.z, d.z, half_height, 2));
+  return in;
+}
+
+enum class PrimitiveKind { box, sphere, cylinder, capsule };
+
+struct Primitive {
+  PrimitiveKind kind = PrimitiveKind::box;
+  Vec3 half;  // box: half sizes
+  double radius = 0;
+  double half_length = 0;  // cylinder: half height; capsule: half segment length
+
+  Interval interval(const Vec3& o, const Vec3& d) const {
+    switch (kind) {
+      case PrimitiveKind::box: {
+        Interval in = slab_interval(o.x, d.x, half.x, 0);
+        in.intersect(slab_interval(o.y, d.y, half.y, 1));
+        in.intersect(slab_interval(o.z, d.z, half.z, 2));
+        return in;
+      }
+      case PrimitiveKind::sphere: return sphere_interval(o, d, {}, radius);
+      case PrimitiveKind::cylinder: return cylinder_interval(o, d, radius, half_length);
+      case PrimitiveKind::capsule: {
+        // A convex union of a capped cylinder and two spheres: entry = earliest entry, exit =
+        // latest exit.
+        Interval in = cylinder_interval(o, d, radius, half_length);
+        in.unite(sphere_interval(o, d, {0, 0, half_length}, radius));
+        in.unite(sphere_interval(o, d, {0, 0, -half_length}, radius));
+        return in;
+      }
+    }
+    return {};
+  }
+
+  Aabb bounds() const {
+    switch (kind) {
+      case PrimitiveKind::box: return {-half, half};
+      case PrimitiveKind::sphere: return {-Vec3{radius, radius, radius}, Vec3{radius, radius, radius}};
+      case PrimitiveKind::cylinder: return {-Vec3{radius, radius, half_length}, Vec3{radius, radius, half_length}};
+      case PrimitiveKind::capsule: {
+        const double hz = half_length + radius;
+        return {-Vec3{radius, radius, hz}, Vec3{radius, radius, hz}};
+      }
+    }
+    return {};
+  }
+};
+
+void primitive_bounds(const RTCBoundsFunctionArguments* args) {
+  const Aabb b = static_cast<const Primitive*>(args->geometryUserPtr)->bounds();
+  RTCBounds* o = args->bounds_o;
+  // Rounded outwards so that float bounds never cut the exact surface.
+  o->lower_x = std::nextafter(static_cast<float>(b.min.x), -INFINITY);
+  o->lower_y = std::nextafter(static_cast<float>(b.min.y), -INFINITY);
+  o->lower_z = std::nextafter(static_cast<float>(b.min.z), -INFINITY);
+  o->upper_x = std::nextafter(static_cast<float>(b.max.x), INFINITY);
+  o->upper_y = std::nextafter(static_cast<float>(b.max.y), INFINITY);
+  o->upper_z = std::nextafter(static_cast<float>(b.max.z), INFINITY);
+}
+
+void primitive_intersect(const RTCIntersectFunctionNArguments* args) {
+  const auto* prim = static_cast<const Primitive*>(args->geometryUserPtr);
+  const unsigned n = args->N;
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, n);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
+  for (unsigned i = 0; i < n; ++i) {
+    if (args->valid[i] != -1) continue;
+    const Vec3 o{RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i), RTCRayN_org_z(ray, n, i)};
+    const Vec3 d{RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i)};
+    const double tnear = RTCRayN_tnear(ray, n, i), tfar = RTCRayN_tfar(ray, n, i);
+    const Interval in = prim->interval(o, d);
+    if (in.empty()) continue;
+    double t;
+    Vec3 normal;
+    if (in.t0 >= tnear && in.t0 <= tfar) {
+      t = in.t0;
+      normal = in.n0;
+    } else if (in.t0 < tnear && in.t1 >= tnear && in.t1 <= tfar) {  // ray starts inside
+      t = in.t1;
+      normal = in.n1;
+    } else {
+      continue;
+    }
+    RTCRayN_tfar(ray, n, i) = static_cast<float>(t);
+    RTCHitN_Ng_x(hit, n, i) = static_cast<float>(normal.x);
+    RTCHitN_Ng_y(hit, n, i) = static_cast<float>(normal.y);
+    RTCHitN_Ng_z(hit, n, i) = static_cast<float>(normal.z);
+    RTCHitN_u(hit, n, i) = 0;
+    RTCHitN_v(hit, n, i) = 0;
+    RTCHitN_primID(hit, n, i) = args->primID;
+    RTCHitN_geomID(hit, n, i) = args->geomID;
+    RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
+  }
+}
+
+std::string number(double x) {
+  std::ostringstream s;
+  s.precision(10);
+  s << x;
+  return s.str();
+}
+
+void require_positive(double x, const char* what) {
+  if (!(std::isfinite(x) && x > 0))
+    throw ConfigError(std::string("RaycastScene: ") + what + " must be positive, got " + number(x));
+}
+
+// Flush-to-zero and denormals-are-zero while tracing (Embree's advice), restoring the caller's mode.
+class FlushDenormals {
+ public:
+  FlushDenormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }
+  ~FlushDenormals() { _mm_setcsr(saved_); }
+  FlushDenormals(const FlushDenormals&) = delete;
+  FlushDenormals& operator=(const FlushDenormals&) = delete;
+
+ private:
+  unsigned saved_;
+};
+
+constexpr int kTile = 4;  // 4 x 4 pixels = one rtcIntersect16 packet
+
+}  // namespace
+
+struct RaycastScene::Impl {
+  struct Part {
+    int id = 0;
+    Primitive primitive{};  // user data of analytic parts (address must stay stable)
+    RTCScene child = nullptr;
+    RTCGeometry instance = nullptr;
+    Pose X_WP;
+    bool enabled = true;
+    Aabb bounds_P;
+  };
+
+  RTCDevice device = nullptr;
+  RTCScene top = nullptr;
+  std::vector<std::unique_ptr<Part>> parts;
+  bool dirty = false;
+
+  Impl() {
+    device = rtcNewDevice(nullptr);
+    if (!device) throw std::runtime_error("RaycastScene: cannot create an Embree device");
+    top = rtcNewScene(device);
+    // A handful of instances, moved every cycle: fast rebuilds beat BVH quality here.
+    rtcSetSceneFlags(top, RTC_SCENE_FLAG_DYNAMIC);
+    rtcSetSceneBuildQuality(top, RTC_BUILD_QUALITY_LOW);
+  }
+  ~Impl() {
+    for (auto& p : parts) {
+      rtcReleaseGeometry(p->instance);
+      rtcReleaseScene(p->child);
+    }
+    if (top) rtcReleaseScene(top);
+    if (device) rtcReleaseDevice(device);
+  }
+
+  Part& new_part(int id, const Aabb& bounds_P) {
+    auto p = std::make_unique<Part>();
+    p->id = id;
+    p->bounds_P = bounds_P;
+    p->child = rtcNewScene(device);
+    parts.push_back(std::move(p));
+    return *parts.back();
+  }
+
+  // Commits the part's child scene and attaches its instance to the top scene under the part index.
+  int finish_part(Part& p) {
+    rtcCommitScene(p.child);
+    p.instance = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(p.instance, p.child);
+    rtcSetGeometryTimeStepCount(p.instance, 1);
+    write_transform(p);
+    const unsigned index = static_cast<unsigned>(parts.size() - 1);
+    rtcAttachGeometryByID(top, p.instance, index);
+    dirty = true;
+    return static_cast<int>(index);
+  }
+
+  static void write_transform(Part& p) {
+    const Mat3& R = p.X_WP.R;
+    const float xfm[12] = {float(R.m[0][0]), float(R.m[1][0]), float(R.m[2][0]),
+                           float(R.m[0][1]), float(R.m[1][1]), float(R.m[2][1]),
+                           float(R.m[0][2]), float(R.m[1][2]), float(R.m[2][2]),
+                           float(p.X_WP.t.x), float(p.X_WP.t.y), float(p.X_WP.t.z)};
+    rtcSetGeometryTransform(p.instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+    rtcCommitGeometry(p.instance);
+  }
+
+  int add_primitive(const Primitive& prim, int id) {
+    Part& p = new_part(id, prim.bounds());
+    p.primitive = prim;
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(g, 1);
+    rtcSetGeometryUserData(g, &p.primitive);
+    rtcSetGeometryBoundsFunction(g, primitive_bounds, nullptr);
+    rtcSetGeometryIntersectFunction(g, primitive_intersect);
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(p.child, g);
+    rtcReleaseGeometry(g);
+    return finish_part(p);
+  }
+
+  const Part* find(int part) const {
+    return part >= 0 && part < static_cast<int>(parts.size()) ? parts[static_cast<size_t>(part)].get() : nullptr;
+  }
+};
+
+RaycastScene::RaycastScene() : impl_(std::make_unique<Impl>()) {}
+RaycastScene::~RaycastScene() = default;
+RaycastScene::RaycastScene(RaycastScene&&) noexcept = default;
+RaycastScene& RaycastScene::operator=(RaycastScene&&) noexcept = default;
+
+int RaycastScene::add_mesh(std::span<const Vec3> vertices_P, std::span<const std::array<int, 3>> triangles, int id) {
+  if (vertices_P.empty() || triangles.empty()) throw ConfigError("RaycastScene: empty mesh");
+  Aabb bounds;
+  for (const Vec3& v : vertices_P) {
+    if (!is_finite(v)) throw ConfigError("RaycastScene: mesh has a non-finite vertex");
+    bounds.extend(v);
+  }
+  const int nv = static_cast<int>(vertices_P.size());
+  for (const auto& t : triangles)
+    for (int k : t)
+      if (k < 0 || k >= nv)
+        throw ConfigError("RaycastScene: mesh triangle index " + std::to_string(k) + " outside [0, " +
+                          std::to_string(nv) + ")");
+  Impl::Part& p = impl_->new_part(id, bounds);
+  RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                        3 * sizeof(float), vertices_P.size()));
+  for (size_t i = 0; i < vertices_P.size(); ++i) {
+    v[3 * i] = static_cast<float>(vertices_P[i].x);
+    v[3 * i + 1] = static_cast<float>(vertices_P[i].y);
+    v[3 * i + 2] = static_cast<float>(vertices_P[i].z);
+  }
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                             3 * sizeof(unsigned), triangles.size()));
+  for (size_t i = 0; i < triangles.size(); ++i)
+    for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(triangles[i][k]);
+  rtcCommitGeometry(g);
+  rtcAttachGeometry(p.child, g);
+  rtcReleaseGeometry(g);
+  return impl_->finish_part(p);
+}
+
+int RaycastScene::add_box(const Vec3& size, int id) {
+  require_positive(size.x, "box size x");
+  require_positive(size.y, "box size y");
+  require_positive(size.z, "box size z");
+  Primitive p;
+  p.kind = PrimitiveKind::box;
+  p.half = 0.5 * size;
+  return impl_->add_primitive(p, id);
+}
+
+int RaycastScene::add_sphere(double radius, int id) {
+  require_positive(radius, "sphere radius");
+  Primitive p;
+  p.kind = PrimitiveKind::sphere;
+  p.radius = radius;
+  return impl_->add_primitive(p, id);
+}
+
+int RaycastScene::add_cylinder(double radius, double height, int id) {
+  require_positive(radius, "cylinder radius");
+  require_positive(height, "cylinder height");
+  Primitive p;
+  p.kind = PrimitiveKind::cylinder;
+  p.radius = radius;
+  p.half_length = height / 2;
+  return impl_->add_primitive(p, id);
+}
+
+int RaycastScene::add_capsule(double radius, double length, int id) {
+  require_positive(radius, "capsule radius");
+  if (!(std::isfinite(length) && length >= 0))
+    throw ConfigError("RaycastScene: capsule length must be non-negative, got " + number(length));
+  Primitive p;
+  p.kind = PrimitiveKind::capsule;
+  p.radius = radius;
+  p.half_length = length / 2;
+  return impl_->add_primitive(p, id);
+}
+
+bool RaycastScene::set_pose(int part, const Pose& X_WP) {
+  const Impl::Part* found = impl_->find(part);
+  if (!found || !is_finite(X_WP.t) || !(X_WP.R.orthonormality_error() <= Sensor::kMaxOrthonormalityError))
+    return false;
+  Impl::Part& p = *impl_->parts[static_cast<size_t>(part)];
+  p.X_WP = X_WP;
+  Impl::write_transform(p);
+  impl_->dirty = true;
+  return true;
+}
+
+bool RaycastScene::set_enabled(int part, bool enabled) {
+  if (!impl_->find(part)) return false;
+  Impl::Part& p = *impl_->parts[static_cast<size_t>(part)];
+  if (p.enabled == enabled) return true;
+  p.enabled = enabled;
+  if (enabled) rtcEnableGeometry(p.instance);
+  else rtcDisableGeometry(p.instance);
+  impl_->dirty = true;
+  return true;
+}
+
+void RaycastScene::commit() {
+  rtcCommitScene(impl_->top);
+  impl_->dirty = false;
+}
+
+int RaycastScene::part_count() const { return static_cast<int>(impl_->parts.size()); }
+int RaycastScene::part_id(int part) const { return impl_->parts.at(static_cast<size_t>(part))->id; }
+const Pose& RaycastScene::part_pose(int part) const { return impl_->parts.at(static_cast<size_t>(part))->X_WP; }
+bool RaycastScene::part_enabled(int part) const { return impl_->parts.at(static_cast<size_t>(part))->enabled; }
+Aabb RaycastScene::part_bounds_P(int part) const { return impl_->parts.at(static_cast<size_t>(part))->bounds_P; }
+
+Aabb RaycastScene::part_bounds_W(int part) const {
+  const Impl::Part& p = *impl_->parts.at(static_cast<size_t>(part));
+  Aabb w;
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 c{(i & 1) ? p.bounds_P.max.x : p.bounds_P.min.x, (i & 2) ? p.bounds_P.max.y : p.bounds_P.min.y,
+                 (i & 4) ? p.bounds_P.max.z : p.bounds_P.min.z};
+    w.extend(p.X_WP * c);
+  }
+  return w;
+}
+
+bool RaycastScene::render(const Sensor& sensor, DepthImage& depth, IdImage& ids, const RenderOptions& options) const {
+  const int w = sensor.width(), h = sensor.height();
+  depth.resize(w, h, kInvalidDepth);
+  ids.resize(w, h, kNoId);
+  if (impl_->dirty) return false;
+
+  // Tiles to trace: those overlapping the projected bounding rectangle of an enabled part.
+  const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+  thread_local std::vector<unsigned char> tile_mask;
+  tile_mask.assign(static_cast<size_t>(tiles_x) * static_cast<size_t>(tiles_y), options.restrict_to_parts ? 0 : 1);
+  auto mark = [&](int u0, int v0, int u1, int v1) {
+    for (int ty = v0 / kTile; ty <= v1 / kTile; ++ty)
+      for (int tx = u0 / kTile; tx <= u1 / kTile; ++tx) tile_mask[static_cast<size_t>(ty) * tiles_x + tx] = 1;
+  };
+  if (options.restrict_to_parts) {
+    for (int i = 0; i < part_count(); ++i) {
+      if (!impl_->parts[static_cast<size_t>(i)]->enabled) continue;
+      const Aabb b = part_bounds_W(i);
+      // Beyond the largest range any ray of this sensor can reach: invisible.
+      if (b.distance(Aabb{sensor.origin_W(), sensor.origin_W()}) > sensor.max_ray_range()) continue;
+      double u_lo = kInf, v_lo = kInf, u_hi = -kInf, v_hi = -kInf;
+      int in_front = 0;
+      for (int c = 0; c < 8; ++c) {
+        const Vec3 p{(c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y, (c & 4) ? b.max.z : b.min.z};
+        double u, v, d;
+        if (!sensor.project(p, u, v, d)) continue;
+        ++in_front;
+        u_lo = std::min(u_lo, u);
+        u_hi = std::max(u_hi, u);
+        v_lo = std::min(v_lo, v);
+        v_hi = std::max(v_hi, v);
+      }
+      if (in_front == 0) continue;  // wholly behind the sensor plane
+      if (in_front < 8) {           // straddles the sensor plane: its projection is unbounded
+        mark(0, 0, w - 1, h - 1);
+        continue;
+      }
+      // Pixels whose centre lies in [u_lo, u_hi] x [v_lo, v_hi], one pixel of slack for rounding.
+      const int u0 = static_cast<int>(std::clamp(std::floor(u_lo) - 1, 0.0, double(w)));
+      const int u1 = static_cast<int>(std::clamp(std::ceil(u_hi) + 1, -1.0, double(w - 1)));
+      const int v0 = static_cast<int>(std::clamp(std::floor(v_lo) - 1, 0.0, double(h)));
+      const int v1 = static_cast<int>(std::clamp(std::ceil(v_hi) + 1, -1.0, double(h - 1)));
+      if (u0 <= u1 && v0 <= v1) mark(u0, v0, u1, v1);
+    }
+  }
+
+  FlushDenormals flush;
+  const RayGrid& rays = sensor.center_rays();
+  const Vec3& o = sensor.origin_W();
+  const float min_range = static_cast<float>(sensor.min_range()), max_range = static_cast<float>(sensor.max_range());
+  const float pull = static_cast<float>(options.pull_towards_sensor);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 packet;
+  alignas(64) int valid[16];
+  for (int ty = 0; ty < tiles_y; ++ty) {
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      if (!tile_mask[static_cast<size_t>(ty) * tiles_x + tx]) continue;
+      for (int l = 0; l < 16; ++l) {
+        const int u = tx * kTile + l % kTile, v = ty * kTile + l / kTile;
+        if (u >= w || v >= h) {
+          valid[l] = 0;
+          continue;
+        }
+        valid[l] = -1;
+        const size_t k = rays.index(u, v);
+        packet.ray.org_x[l] = static_cast<float>(o.x);
+        packet.ray.org_y[l] = static_cast<float>(o.y);
+        packet.ray.org_z[l] = static_cast<float>(o.z);
+        packet.ray.dir_x[l] = rays.x_W[k];
+        packet.ray.dir_y[l] = rays.y_W[k];
+        packet.ray.dir_z[l] = rays.z_W[k];
+        packet.ray.tnear[l] = 0;
+        packet.ray.tfar[l] = max_range * rays.range_factor[k];
+        packet.ray.time[l] = 0;
+        packet.ray.mask[l] = 0xFFFFFFFFu;
+        packet.ray.id[l] = static_cast<unsigned>(l);
+        packet.ray.flags[l] = 0;
+        packet.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+        packet.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect16(valid, impl_->top, &context, &packet);
+      for (int l = 0; l < 16; ++l) {
+        if (!valid[l] || packet.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
+        const int u = tx * kTile + l % kTile, v = ty * kTile + l / kTile;
+        const size_t k = rays.index(u, v);
+        const float range = packet.ray.tfar[l];
+        const float factor = rays.range_factor[k];
+        const float d = range / factor;
+        if (!(d >= min_range && d <= max_range)) continue;
+        depth.pixels[k] = std::max(range - pull, 0.0f) / factor;
+        ids.pixels[k] = impl_->parts[packet.hit.instID[0][l]]->id;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace cellwatch
