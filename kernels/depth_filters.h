@@ -16,7 +16,9 @@
 
 namespace cellwatch {
 
-inline bool is_valid_depth(float d) {
+// What the filters count as a measurement. (sensors/image.h's is_valid_depth only rejects NaN, the
+// simulated sensors' marker; real images also carry 0 or inf for "no return".)
+inline bool is_positive_finite(float d) {
   return d > 0 && d < std::numeric_limits<float>::infinity();
 }
 

@@ -23,7 +23,7 @@ bool depth_mean_3x3(std::span<const float> depth, const ImageShape& shape,
   for (int y = 0; y < shape.height; ++y) {
     for (int x = 0; x < shape.width; ++x) {
       const float c = depth_at(depth, shape, x, y);
-      const bool centre_valid = is_valid_depth(c);
+      const bool centre_valid = is_positive_finite(c);
       float& result = out[static_cast<std::size_t>(y) * shape.width + x];
       result = kNaN;
       if (!centre_valid && !config.fill_invalid) continue;
@@ -35,7 +35,7 @@ bool depth_mean_3x3(std::span<const float> depth, const ImageShape& shape,
         float column_count = 0;
         for (int dy = -1; dy <= 1; ++dy) {
           const float n = depth_at(depth, shape, x + dx, y + dy);
-          if (!is_valid_depth(n)) continue;
+          if (!is_positive_finite(n)) continue;
           if (centre_valid && !(std::fabs(n - c) <= gate)) continue;
           column_sum += n;
           column_count += 1;
@@ -57,7 +57,7 @@ bool reject_flying_pixels(std::span<const float> depth, const ImageShape& shape,
       const float d = depth_at(depth, shape, x, y);
       float& result = out[static_cast<std::size_t>(y) * shape.width + x];
       result = d;
-      if (!is_valid_depth(d)) continue;
+      if (!is_positive_finite(d)) continue;
       const float thr = config.jump_abs + config.jump_rel * d;
       bool nearer = false;
       bool farther = false;
@@ -66,7 +66,7 @@ bool reject_flying_pixels(std::span<const float> depth, const ImageShape& shape,
           if (dx == 0 && dy == 0) continue;
           if (config.neighbourhood == Neighbourhood::k4 && dx != 0 && dy != 0) continue;
           const float n = depth_at(depth, shape, x + dx, y + dy);
-          if (!is_valid_depth(n)) continue;
+          if (!is_positive_finite(n)) continue;
           nearer = nearer || n < d - thr;
           farther = farther || n > d + thr;
         }

@@ -179,9 +179,15 @@ SlabSetup make_slab_setup(const Vec3& origin_W, const Aabb& box_W) {
   return slab;
 }
 
+namespace {
+bool directions_fit(const PixelRays& rays, std::size_t n) {
+  return rays.dx.size() == n && rays.dy.size() == n && rays.dz.size() == n;
+}
+}  // namespace
+
 bool prepare_clip(const PixelRays& rays, RayBoxClip& out) {
   const std::size_t n = rays.dx.size();
-  if (rays.dy.size() != n || rays.dz.size() != n) return false;
+  if (!directions_fit(rays, n)) return false;
   out.t_in.resize(n);
   out.t_out.resize(n);
   return true;
@@ -194,6 +200,11 @@ bool prepare_shadow(std::span<const float> range_factor, std::span<const float> 
   out.t_far.resize(pixels);
   out.cls.resize(pixels);
   return true;
+}
+
+bool prepare_shadow(const PixelRays& rays, std::span<const float> depth, ShadowIntervals& out) {
+  return directions_fit(rays, depth.size()) &&
+         prepare_shadow(rays.range_factor, depth, depth.size(), out);
 }
 
 }  // namespace detail
@@ -221,14 +232,11 @@ bool shadow_intervals(const RayBoxClip& clip, std::span<const float> range_facto
 bool shadow_intervals(const PixelRays& rays, const Vec3& origin_W, const Aabb& box_W,
                       std::span<const float> depth, const ShadowConfig& config,
                       ShadowIntervals& out) {
-  const std::size_t n = rays.dx.size();
-  if (rays.dy.size() != n || rays.dz.size() != n ||
-      !detail::prepare_shadow(rays.range_factor, depth, n, out))
-    return false;
+  if (!detail::prepare_shadow(rays, depth, out)) return false;
   HWY_DYNAMIC_DISPATCH(ShadowFused)(detail::make_slab_setup(origin_W, box_W), config,
                                     rays.dx.data(), rays.dy.data(), rays.dz.data(),
-                                    rays.range_factor.data(), depth.data(), n, out.t_near.data(),
-                                    out.t_far.data(), out.cls.data());
+                                    rays.range_factor.data(), depth.data(), depth.size(),
+                                    out.t_near.data(), out.t_far.data(), out.cls.data());
   return true;
 }
 

@@ -97,6 +97,7 @@ SlabSetup make_slab_setup(const Vec3& origin_W, const Aabb& box_W);
 bool prepare_clip(const PixelRays& rays, RayBoxClip& out);
 bool prepare_shadow(std::span<const float> range_factor, std::span<const float> depth,
                     std::size_t pixels, ShadowIntervals& out);
+bool prepare_shadow(const PixelRays& rays, std::span<const float> depth, ShadowIntervals& out);
 }  // namespace detail
 
 }  // namespace cellwatch

@@ -55,10 +55,8 @@ bool clip_rays_to_box(const PixelRays& rays, const Vec3& origin_W, const Aabb& b
 bool shadow_intervals(const PixelRays& rays, const Vec3& origin_W, const Aabb& box_W,
                       std::span<const float> depth, const ShadowConfig& config,
                       ShadowIntervals& out) {
-  const std::size_t n = rays.dx.size();
-  if (rays.dy.size() != n || rays.dz.size() != n ||
-      !detail::prepare_shadow(rays.range_factor, depth, n, out))
-    return false;
+  if (!detail::prepare_shadow(rays, depth, out)) return false;
+  const std::size_t n = depth.size();
   const detail::SlabSetup slab = detail::make_slab_setup(origin_W, box_W);
   for (std::size_t i = 0; i < n; ++i) {
     const Clip c = clip_ray(slab, rays.dx[i], rays.dy[i], rays.dz[i]);

@@ -172,7 +172,7 @@ TEST_P(DepthFilters, MatchReferenceBitForBitOnRandomImages) {
     ASSERT_TRUE(same_bits(ref, simd, shape.width))
         << "mean " << shape.width << "x" << shape.height << " fill " << mean_config.fill_invalid
         << " gate " << mean_config.gate_abs << "+" << mean_config.gate_rel;
-    for (float v : ref) mean_valid += is_valid_depth(v);
+    for (float v : ref) mean_valid += is_positive_finite(v);
 
     const auto flying_config = random_flying_config(rng);
     ASSERT_TRUE(reject_flying_pixels(depth, shape, flying_config, simd));
@@ -181,7 +181,7 @@ TEST_P(DepthFilters, MatchReferenceBitForBitOnRandomImages) {
         << "flying " << shape.width << "x" << shape.height << " thr " << flying_config.jump_abs
         << "+" << flying_config.jump_rel;
     for (std::size_t i = 0; i < depth.size(); ++i)
-      rejected += is_valid_depth(depth[i]) && !is_valid_depth(ref[i]);
+      rejected += is_positive_finite(depth[i]) && !is_positive_finite(ref[i]);
   }
   // The random images exercise both kernels' interesting branches.
   EXPECT_GT(rejected, 100);
