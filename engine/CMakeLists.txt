@@ -2,6 +2,9 @@ add_library(cellwatch_engine
   velocity_limit.cpp
   fusion.cpp
   collision_check.cpp
+  shadow_hull_builder.cpp
+  report_json.cpp
+  sensor_stage.cpp
 )
 cellwatch_defaults(cellwatch_engine)
-target_link_libraries(cellwatch_engine PUBLIC cellwatch_sensors PRIVATE TBB::tbb)
+target_link_libraries(cellwatch_engine PUBLIC cellwatch_sensors PRIVATE TBB::tbb nlohmann_json::nlohmann_json)

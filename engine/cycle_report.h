@@ -23,8 +23,6 @@ enum class UnsafeReason {
   hull_failed,         // a convex hull failed
   fusion_overflow,     // more fused objects than the configured bound
   distance_failed,     // a GJK distance did not converge
-  too_close,           // no collision, but the minimum distance is zero (an overlap inside a known
-                       // volume touches the unexplained rest of the object)
 };
 const char* to_string(UnsafeReason reason);
 

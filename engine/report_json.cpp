@@ -32,7 +32,6 @@ const char* to_string(UnsafeReason r) {
     case UnsafeReason::hull_failed: return "hull_failed";
     case UnsafeReason::fusion_overflow: return "fusion_overflow";
     case UnsafeReason::distance_failed: return "distance_failed";
-    case UnsafeReason::too_close: return "too_close";
   }
   return "unknown";
 }
