@@ -11,15 +11,16 @@ Labeller::Labeller() = default;
 
 Labeller::Labeller(const Config& config) : config_(config) {}
 
-std::int32_t Labeller::find(std::int32_t p) {
-  while (parent_[p] != p) {
-    parent_[p] = parent_[parent_[p]];  // path halving
-    p = parent_[p];
+namespace {
+
+// On raw pointers: the loops below then keep the forest's address in a register.
+std::int32_t find_root(std::int32_t* parent, std::int32_t p) {
+  while (parent[p] != p) {
+    parent[p] = parent[parent[p]];  // path halving
+    p = parent[p];
   }
   return p;
 }
-
-namespace {
 
 // The adjacency rule of segment_labels.h, compiled per combination of given images so that the
 // per-pixel test has no checks for absent ones.
@@ -45,21 +46,22 @@ template <class Adjacent>
 void Labeller::link(const LabelInputs& in, const Adjacent& adjacent) {
   const std::size_t w = static_cast<std::size_t>(in.shape.width);
   const std::size_t h = static_cast<std::size_t>(in.shape.height);
+  std::int32_t* parent = parent_.data();
   for (std::size_t y = 0, p = 0; y < h; ++y) {
     std::int32_t root = -1;  // root of the previous pixel's tree (kept exact across unions)
     for (std::size_t x = 0; x < w; ++x, ++p) {
       if (in.mask[p] == 0) continue;
       const auto self = static_cast<std::int32_t>(p);
       if (!(x > 0 && in.mask[p - 1] != 0 && adjacent(p, p - 1))) root = self;
-      parent_[p] = root;
+      parent[p] = root;
       if (y > 0 && in.mask[p - w] != 0 && adjacent(p, p - w)) {
         // The smaller index stays root, so a root is its segment's first pixel in raster order.
-        const std::int32_t up = find(static_cast<std::int32_t>(p - w));
+        const std::int32_t up = find_root(parent, static_cast<std::int32_t>(p - w));
         if (up < root) {
-          parent_[root] = up;
+          parent[root] = up;
           root = up;
         } else if (root < up) {
-          parent_[up] = root;
+          parent[up] = root;
         }
       }
     }
@@ -105,21 +107,22 @@ bool Labeller::label(const LabelInputs& in, std::vector<std::int32_t>& labels) {
     s.y_max = y;
   };
   const int w = in.shape.width;
+  const std::int32_t* parent = parent_.data();
+  std::int32_t* label_of = labels.data();
   for (int y = 0, p = 0; y < in.shape.height; ++y) {
     std::int32_t run_label = 0;
     int run_first = 0;
     for (int x = 0; x < w; ++x, ++p) {
       std::int32_t label = 0;
       if (in.mask[p] != 0) {
-        const std::int32_t parent = parent_[p];
-        if (parent == p) {
+        if (parent[p] == p) {
           segments_.push_back({0, x, y, x, y, in.key.empty() ? -1 : in.key[p]});
           label = static_cast<std::int32_t>(segments_.size());
         } else {
-          label = labels[parent];
+          label = label_of[parent[p]];
         }
       }
-      labels[p] = label;
+      label_of[p] = label;
       if (label != run_label) {
         add_run(run_label, run_first, x - 1, y);
         run_label = label;

@@ -55,7 +55,6 @@ class Labeller {
  private:
   template <class Adjacent>
   void link(const LabelInputs& in, const Adjacent& adjacent);
-  std::int32_t find(std::int32_t p);
 
   Config config_;
   std::vector<std::int32_t> parent_;  // union-find forest; a root is its set's smallest index
