@@ -29,9 +29,10 @@ inline bool is_positive_finite(float d) {
 // Range gate (edge-preserving mean): a neighbour n of a valid centre c only counts when
 // |n - c| <= gate_abs + gate_rel * c. The default gate (infinite) is the paper's plain mean. A
 // plain mean moves pixels on a depth edge towards the far side (a foreground pixel next to the
-// background gets a depth behind the real surface): downstream that frees space in front of the
-// pulled pixel, so the engine's noise margin must cover how far a mean can move a depth (at most
-// the gate, with a gate). For a valid centre, the result lies within [c - gate, c + gate].
+// background gets a depth behind the real surface): downstream, the space between the real
+// surface and the pulled depth then counts as seen through. The engine's noise margin must cover
+// how far the mean can move a depth: with a gate, the result for a valid centre c lies within
+// [c - gate, c + gate]; without one, it is unbounded at depth edges.
 // Summation order (fixed, so that every target rounds alike): per window column, top + centre +
 // bottom; then left + middle + right column; then one division by the count.
 struct DepthMeanConfig {
