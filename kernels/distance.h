@@ -1,6 +1,15 @@
 // Distance and overlap between convex polytopes: libccd GJK/MPR for overlap and penetration, FCL's
 // libccd-based GJK for separation distance with witness points. A routine that does not converge
 // reports `failed`, which callers treat as unsafe (never as far).
+//
+// What is guaranteed. All three functions share one overlap decision, so they always agree:
+// "separated"/"disjoint" is reported only with a certificate, a separating axis u along which the
+// gap min_b(b.u) - max_a(a.u) over the vertices exceeds kDistanceTolerance (that gap is an exact
+// lower bound on the distance, up to the round-off of the dot products). Polytopes closer than
+// that count as overlapping (touching is contact, conservatively). The reported distance is GJK's
+// |point_b - point_a| when it is within kDistanceTolerance of the certified lower bound; otherwise
+// (GJK stalled) the lower bound itself. So distance <= true distance + kDistanceTolerance always,
+// and distance > kDistanceTolerance whenever separated.
 #pragma once
 
 #include "kernels/convex_polytope.h"
@@ -9,8 +18,8 @@
 namespace cellwatch {
 
 enum class DistanceStatus {
-  separated,    // distance > 0; witnesses are the closest points
-  overlapping,  // the polytopes touch or overlap; distance is 0
+  separated,    // distance > kDistanceTolerance, certified; witnesses are the closest points
+  overlapping,  // the polytopes touch or overlap (or are within kDistanceTolerance); distance is 0
   failed,       // GJK did not converge or an input was empty or non-finite: unsafe
 };
 
@@ -19,24 +28,35 @@ const char* to_string(DistanceStatus status);
 struct DistanceResult {
   DistanceStatus status = DistanceStatus::failed;
   double distance = 0;  // metres; 0 unless separated
-  Vec3 point_a, point_b;  // closest points on a and b (world frame) when separated
+  // Points on a and b (world frame) when separated: GJK's closest points. Their separation equals
+  // `distance` unless GJK stalled, in which case it is an upper bound and `distance` the lower one.
+  Vec3 point_a, point_b;
 };
 
 // Separation distance. Never larger than the true distance by more than kDistanceTolerance.
 inline constexpr double kDistanceTolerance = 1e-9;
 DistanceResult distance(const ConvexPolytope& a, const ConvexPolytope& b);
 
-enum class OverlapStatus { disjoint, overlapping, failed };
-// GJK intersection test (libccd).
+enum class OverlapStatus {
+  disjoint,     // certified separated (as DistanceStatus::separated)
+  overlapping,  // touching, overlapping or within kDistanceTolerance
+  failed,       // no decision (GJK did not converge) or an input was empty or non-finite: unsafe
+};
+const char* to_string(OverlapStatus status);
+
+// GJK intersection test (libccd's ccdGJKIntersect; its "no intersection" is checked against the
+// separating axis it stopped on, and FCL's GJK distance decides when that axis does not certify).
 OverlapStatus overlap(const ConvexPolytope& a, const ConvexPolytope& b);
 
 struct Penetration {
   OverlapStatus status = OverlapStatus::failed;
-  double depth = 0;  // metres a must move along `direction` to separate
+  double depth = 0;  // metres a must move along `direction` to separate (to touching contact)
   Vec3 direction;    // unit
   Vec3 position;     // a point in the overlap
 };
-// MPR penetration (libccd).
+// MPR penetration (libccd's ccdMPRPenetration) when overlap() says overlapping: MPR's estimate of
+// the depth along its portal normal, not necessarily the minimum translation. Touching contact
+// without depth gives depth 0.
 Penetration penetration(const ConvexPolytope& a, const ConvexPolytope& b);
 
 }  // namespace cellwatch

@@ -1,3 +1,15 @@
+# Oracles (qhull's C interface, exhaustive feature searches) and random shapes for the property
+# suites. Never Qhull::qhullcpp: it replaces qh_fprintf process-wide (see kernels/convex_hull.cpp).
+add_library(cellwatch_kernels_test_support STATIC random_polytopes.cpp polytope_oracles.cpp qhull_oracle.cpp)
+cellwatch_defaults(cellwatch_kernels_test_support)
+target_link_libraries(cellwatch_kernels_test_support PUBLIC cellwatch_kernels PRIVATE Qhull::qhull_r)
+
 cellwatch_test(cellwatch_kernels_tests
-  SOURCES pose_test.cpp convex_polytope_test.cpp
-  LIBS cellwatch_kernels)
+  SOURCES pose_test.cpp convex_polytope_test.cpp convex_hull_test.cpp
+  LIBS cellwatch_kernels cellwatch_kernels_test_support)
+
+# A binary that also loads libqhullcpp: the hull must fail safely there (see convex_hull.cpp).
+cellwatch_test(cellwatch_kernels_qhullcpp_guard_tests
+  SOURCES qhullcpp_guard_test.cpp
+  LIBS cellwatch_kernels Qhull::qhullcpp)
+target_link_options(cellwatch_kernels_qhullcpp_guard_tests PRIVATE -Wl,--no-as-needed)

@@ -1,0 +1,255 @@
+// FCL and Eigen stay inside this translation unit (see DEPENDENCIES.md: with AVX-512 flags Eigen's
+// alignment would differ from libfcl's; cellwatch builds without -march flags).
+#include "kernels/distance.h"
+
+#include <ccd/ccd.h>
+#include <fcl/narrowphase/detail/convexity_based_algorithm/gjk_libccd.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace cellwatch {
+
+const char* to_string(DistanceStatus status) {
+  switch (status) {
+    case DistanceStatus::separated: return "separated";
+    case DistanceStatus::overlapping: return "overlapping";
+    case DistanceStatus::failed: return "failed";
+  }
+  return "unknown";
+}
+
+const char* to_string(OverlapStatus status) {
+  switch (status) {
+    case OverlapStatus::disjoint: return "disjoint";
+    case OverlapStatus::overlapping: return "overlapping";
+    case OverlapStatus::failed: return "failed";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr unsigned kMaxIterations = 200;
+// FCL's GJK stops once an iteration improves the distance by less than this; the result is then
+// checked against a separating-plane lower bound (below), so this only trades speed for how often
+// the lower bound has to be reported instead.
+constexpr double kGjkTolerance = 1e-12;
+constexpr double kMprTolerance = 1e-10;
+
+// A polytope as libccd sees it: its vertices, and their mean (an interior point, for MPR).
+struct Shape {
+  explicit Shape(const ConvexPolytope& p) : v(p.vertices().data()), n(static_cast<int>(p.vertices().size())) {
+    for (int i = 0; i < n; ++i) centre += v[i];
+    centre /= n;
+  }
+  const Vec3* v;
+  int n;
+  Vec3 centre;
+  mutable Vec3 last_direction;  // the last direction GJK asked `a` for (see support_recording)
+};
+
+Vec3 to_vec(const ccd_vec3_t* c) { return {c->v[0], c->v[1], c->v[2]}; }
+void to_ccd(const Vec3& p, ccd_vec3_t* c) { ccdVec3Set(c, p.x, p.y, p.z); }
+
+int support_index(const Shape& s, const Vec3& d) {
+  int best = 0;
+  double best_dot = dot(s.v[0], d);
+  for (int i = 1; i < s.n; ++i) {
+    const double h = dot(s.v[i], d);
+    if (h > best_dot) best_dot = h, best = i;
+  }
+  return best;
+}
+
+void support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+  const Shape& s = *static_cast<const Shape*>(obj);
+  to_ccd(s.v[support_index(s, to_vec(dir))], out);
+}
+
+// For the first object of ccdGJKIntersect: when GJK gives up, its last direction is the best
+// separating axis it found, which we check ourselves.
+void support_recording(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+  static_cast<const Shape*>(obj)->last_direction = to_vec(dir);
+  support(obj, dir, out);
+}
+
+void centre(const void* obj, ccd_vec3_t* out) { to_ccd(static_cast<const Shape*>(obj)->centre, out); }
+
+void first_direction(const void* a, const void* b, ccd_vec3_t* dir) {
+  const Vec3 d = static_cast<const Shape*>(a)->centre - static_cast<const Shape*>(b)->centre;
+  to_ccd(squared_norm(d) > 0 ? d : Vec3{1, 0, 0}, dir);
+}
+
+ccd_t make_ccd(ccd_support_fn support_a) {
+  ccd_t ccd;
+  CCD_INIT(&ccd);
+  ccd.first_dir = first_direction;
+  ccd.support1 = support_a;
+  ccd.support2 = support;
+  ccd.center1 = centre;
+  ccd.center2 = centre;
+  ccd.max_iterations = kMaxIterations;
+  ccd.mpr_tolerance = kMprTolerance;
+  return ccd;
+}
+
+// Exact lower bound on the distance from a separating axis u (unit, pointing from a to b): the gap
+// between a's support plane and b's. Negative when u does not separate them.
+double gap_along(const Shape& a, const Shape& b, const Vec3& u) {
+  double a_max = -Aabb::kInf, b_min = Aabb::kInf;
+  for (int i = 0; i < a.n; ++i) a_max = std::max(a_max, dot(a.v[i], u));
+  for (int i = 0; i < b.n; ++i) b_min = std::min(b_min, dot(b.v[i], u));
+  return b_min - a_max;
+}
+
+bool usable(const ConvexPolytope& p) {
+  if (p.empty()) return false;
+  for (const Vec3& v : p.vertices()) {
+    if (!is_finite(v)) return false;
+  }
+  return true;
+}
+
+// FCL's libccd-based GJK distance. `upper` is |point_b - point_a| (both points lie on their
+// polytopes, so this bounds the distance from above); `lower` is the gap along their direction.
+struct GjkDistance {
+  bool converged = false;
+  double upper = 0, lower = -Aabb::kInf;
+  Vec3 point_a, point_b;
+};
+
+GjkDistance gjk_distance(const Shape& a, const Shape& b) {
+  GjkDistance r;
+  double dist = -1;
+  Eigen::Vector3d pa, pb;
+  const bool separated = fcl::detail::GJKDistance<double>(const_cast<Shape*>(&a), support, const_cast<Shape*>(&b),
+                                                          support, kMaxIterations, kGjkTolerance, &dist, &pa, &pb);
+  if (!separated || !std::isfinite(dist)) return r;  // in contact, or no convergence
+  r.converged = true;
+  r.point_a = {pa.x(), pa.y(), pa.z()};
+  r.point_b = {pb.x(), pb.y(), pb.z()};
+  r.upper = norm(r.point_b - r.point_a);
+  if (r.upper > 0) r.lower = gap_along(a, b, (r.point_b - r.point_a) / r.upper);
+  return r;
+}
+
+// Overlap decision shared by overlap(), distance() and penetration(), so that they always agree.
+// "disjoint" is certified: a separating axis with a gap above kDistanceTolerance was found.
+struct Classification {
+  OverlapStatus status = OverlapStatus::failed;
+  double lower = -Aabb::kInf;  // certified lower bound on the distance
+  Vec3 axis;                   // the axis of `lower` (from a towards b), unit, or zero
+  bool have_gjk = false;
+  GjkDistance gjk;
+};
+
+Classification classify(const Shape& a, const Shape& b) {
+  Classification c;
+  const ccd_t ccd = make_ccd(support_recording);
+  if (ccdGJKIntersect(&a, &b, &ccd)) {
+    c.status = OverlapStatus::overlapping;
+    return c;
+  }
+  // libccd also answers "no intersection" when the origin lies on its simplex (touching) or when
+  // it runs out of iterations: only a gap along its last direction proves separation.
+  const double len = norm(a.last_direction);
+  if (len > 0) {
+    c.axis = a.last_direction / len;  // GJK's separating test: max a.d < min b.d
+    c.lower = gap_along(a, b, c.axis);
+  }
+  if (c.lower > kDistanceTolerance) {
+    c.status = OverlapStatus::disjoint;
+    return c;
+  }
+  c.gjk = gjk_distance(a, b);
+  c.have_gjk = true;
+  if (!c.gjk.converged) {
+    // Neither algorithm separates them by more than the tolerance: treat as in contact.
+    c.status = OverlapStatus::overlapping;
+  } else if (c.gjk.lower > kDistanceTolerance) {
+    c.status = OverlapStatus::disjoint;
+    c.lower = c.gjk.lower;
+    c.axis = (c.gjk.point_b - c.gjk.point_a) / c.gjk.upper;
+  } else if (c.gjk.upper <= kDistanceTolerance) {
+    c.status = OverlapStatus::overlapping;  // touching within the tolerance
+  } else {
+    c.status = OverlapStatus::failed;  // GJK claims a distance it cannot back with a separating axis
+  }
+  return c;
+}
+
+}  // namespace
+
+DistanceResult distance(const ConvexPolytope& a, const ConvexPolytope& b) {
+  DistanceResult r;
+  if (!usable(a) || !usable(b)) return r;
+  const Shape sa(a), sb(b);
+  Classification c = classify(sa, sb);
+  if (c.status != OverlapStatus::disjoint) {
+    r.status = c.status == OverlapStatus::overlapping ? DistanceStatus::overlapping : DistanceStatus::failed;
+    return r;
+  }
+  if (!c.have_gjk) c.gjk = gjk_distance(sa, sb);
+  r.status = DistanceStatus::separated;
+  if (!c.gjk.converged) {
+    // Separated (certified) but GJK distance did not converge: report the certified bound with the
+    // support points along its axis.
+    r.distance = c.lower;
+    r.point_a = sa.v[support_index(sa, c.axis)];
+    r.point_b = sb.v[support_index(sb, -c.axis)];
+    return r;
+  }
+  const double lower = std::max(c.lower, c.gjk.lower);
+  // GJK's closest points when they are certified to within the tolerance, else the lower bound.
+  r.distance = c.gjk.upper - lower <= kDistanceTolerance ? c.gjk.upper : lower;
+  r.point_a = c.gjk.point_a;
+  r.point_b = c.gjk.point_b;
+  return r;
+}
+
+OverlapStatus overlap(const ConvexPolytope& a, const ConvexPolytope& b) {
+  if (!usable(a) || !usable(b)) return OverlapStatus::failed;
+  const Shape sa(a), sb(b);
+  return classify(sa, sb).status;
+}
+
+Penetration penetration(const ConvexPolytope& a, const ConvexPolytope& b) {
+  Penetration r;
+  if (!usable(a) || !usable(b)) return r;
+  const Shape sa(a), sb(b);
+  const Classification c = classify(sa, sb);
+  r.status = c.status;
+  if (c.status != OverlapStatus::overlapping) return r;
+  const ccd_t ccd = make_ccd(support);
+  ccd_real_t depth = 0;
+  ccd_vec3_t dir, pos;
+  if (ccdMPRPenetration(&sa, &sb, &ccd, &depth, &dir, &pos) == 0) {
+    // libccd moves b along dir; a moves the opposite way.
+    r.depth = std::max(0.0, static_cast<double>(depth));
+    r.direction = -to_vec(&dir);
+    r.position = to_vec(&pos);
+    const double len = norm(r.direction);
+    if (len > 0 && std::isfinite(len)) {
+      r.direction /= len;
+      return r;
+    }
+  }
+  // In contact without penetration (MPR reports touching or finds no portal): depth 0; a moves
+  // away from b along the best axis GJK found, else along the line between their centres.
+  Vec3 axis = c.axis;
+  if (!(norm(axis) > 0)) {
+    const Vec3 d = sb.centre - sa.centre;
+    if (!(norm(d) > 0)) {
+      r.status = OverlapStatus::failed;
+      return r;
+    }
+    axis = normalized(d);
+  }
+  r.depth = 0;
+  r.direction = -axis;
+  r.position = sa.v[support_index(sa, axis)];
+  return r;
+}
+
+}  // namespace cellwatch
