@@ -62,8 +62,20 @@ void for_each_tetrahedron(const ConvexPolytope& p, const Vec3& apex, F&& f) {
 
 double ConvexPolytope::volume() const {
   if (empty()) return 0;
+  // Sum of pyramids from the box centre: face area (Newell, signed by the face's winding against
+  // its normal) times the apex's height below the face. Unlike a fan of tetrahedra from the apex,
+  // the round-off scales with the faces' own extents, so slivers a tolerance thin keep a volume of
+  // the right sign.
+  const Vec3 apex = bounds_.center();
   double vol = 0;
-  for_each_tetrahedron(*this, bounds_.center(), [&](double tv, const Vec3&, const Vec3&, const Vec3&) { vol += tv; });
+  for (int f = 0; f < face_count(); ++f) {
+    const auto idx = face(f);
+    const Vec3& o = vertices_[idx[0]];
+    Vec3 twice_area;
+    for (size_t k = 1; k + 1 < idx.size(); ++k) twice_area += cross(vertices_[idx[k]] - o, vertices_[idx[k + 1]] - o);
+    const Vec3& n = planes_[f].normal;
+    vol += dot(twice_area, n) * dot(n, o - apex) / 6.0;
+  }
   return vol;
 }
 

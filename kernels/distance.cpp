@@ -103,6 +103,49 @@ double gap_along(const Shape& a, const Shape& b, const Vec3& u) {
   return b_min - a_max;
 }
 
+// A sharper lower bound from a nearly optimal axis u. Where the closest features are parallel
+// (face-face, parallel edges) the witness points are not unique and u may be tilted by their
+// round-off, which costs the tilt times the features' extent. The exact axis is orthogonal to both
+// closest features; these are the vertices within `slack` of a's maximum and b's minimum along u.
+// So u is projected onto the complement of their span, as is the line between the features.
+double polished_gap(const Shape& a, const Shape& b, const Vec3& u, double slack) {
+  double a_max = -Aabb::kInf, b_min = Aabb::kInf;
+  for (int i = 0; i < a.n; ++i) a_max = std::max(a_max, dot(a.v[i], u));
+  for (int i = 0; i < b.n; ++i) b_min = std::min(b_min, dot(b.v[i], u));
+  Vec3 basis[2];
+  int dim = 0;
+  bool spans_all = false;
+  auto add_feature = [&](const Shape& s, bool is_a, Vec3& anchor) {
+    bool have_anchor = false;
+    for (int i = 0; i < s.n && !spans_all; ++i) {
+      const double h = dot(s.v[i], u);
+      if (is_a ? h < a_max - slack : h > b_min + slack) continue;
+      if (!have_anchor) {
+        anchor = s.v[i];
+        have_anchor = true;
+        continue;
+      }
+      Vec3 d = s.v[i] - anchor;
+      const double length = norm(d);
+      for (int k = 0; k < dim; ++k) d -= dot(d, basis[k]) * basis[k];
+      if (norm(d) <= 1e-9 * length) continue;  // already in the span
+      if (dim == 2) spans_all = true;
+      else basis[dim++] = normalized(d);
+    }
+  };
+  Vec3 anchor_a, anchor_b;
+  add_feature(a, true, anchor_a);
+  add_feature(b, false, anchor_b);
+  if (spans_all) return -Aabb::kInf;
+  double best = -Aabb::kInf;
+  for (Vec3 axis : {u, anchor_b - anchor_a}) {
+    for (int k = 0; k < dim; ++k) axis -= dot(axis, basis[k]) * basis[k];
+    const double length = norm(axis);
+    if (length > 0 && std::isfinite(length)) best = std::max(best, gap_along(a, b, axis / length));
+  }
+  return best;
+}
+
 bool usable(const ConvexPolytope& p) {
   if (p.empty()) return false;
   for (const Vec3& v : p.vertices()) {
@@ -112,7 +155,8 @@ bool usable(const ConvexPolytope& p) {
 }
 
 // FCL's libccd-based GJK distance. `upper` is |point_b - point_a| (both points lie on their
-// polytopes, so this bounds the distance from above); `lower` is the gap along their direction.
+// polytopes, so this bounds the distance from above); `lower` is the gap along their direction,
+// polished when it falls short.
 struct GjkDistance {
   bool converged = false;
   double upper = 0, lower = -Aabb::kInf;
@@ -130,7 +174,11 @@ GjkDistance gjk_distance(const Shape& a, const Shape& b) {
   r.point_a = {pa.x(), pa.y(), pa.z()};
   r.point_b = {pb.x(), pb.y(), pb.z()};
   r.upper = norm(r.point_b - r.point_a);
-  if (r.upper > 0) r.lower = gap_along(a, b, (r.point_b - r.point_a) / r.upper);
+  if (r.upper > 0) {
+    const Vec3 u = (r.point_b - r.point_a) / r.upper;
+    r.lower = gap_along(a, b, u);
+    if (r.upper - r.lower > kDistanceTolerance) r.lower = std::max(r.lower, polished_gap(a, b, u, 2 * (r.upper - r.lower)));
+  }
   return r;
 }
 
@@ -147,12 +195,11 @@ struct Classification {
 Classification classify(const Shape& a, const Shape& b) {
   Classification c;
   const ccd_t ccd = make_ccd(support_recording);
-  if (ccdGJKIntersect(&a, &b, &ccd)) {
-    c.status = OverlapStatus::overlapping;
-    return c;
-  }
-  // libccd also answers "no intersection" when the origin lies on its simplex (touching) or when
-  // it runs out of iterations: only a gap along its last direction proves separation.
+  const bool intersecting = ccdGJKIntersect(&a, &b, &ccd);
+  // libccd answers "no intersection" also when it runs out of iterations or its direction
+  // vanishes, and "intersection" also for polytopes it considers touching (its tests compare
+  // unnormalised squared products with DBL_EPSILON): either way only a gap along its last search
+  // direction proves separation, and such a gap overrides its answer.
   const double len = norm(a.last_direction);
   if (len > 0) {
     c.axis = a.last_direction / len;  // GJK's separating test: max a.d < min b.d
@@ -160,6 +207,10 @@ Classification classify(const Shape& a, const Shape& b) {
   }
   if (c.lower > kDistanceTolerance) {
     c.status = OverlapStatus::disjoint;
+    return c;
+  }
+  if (intersecting) {
+    c.status = OverlapStatus::overlapping;
     return c;
   }
   c.gjk = gjk_distance(a, b);
@@ -200,11 +251,11 @@ DistanceResult distance(const ConvexPolytope& a, const ConvexPolytope& b) {
     r.point_b = sb.v[support_index(sb, -c.axis)];
     return r;
   }
-  const double lower = std::max(c.lower, c.gjk.lower);
-  // GJK's closest points when they are certified to within the tolerance, else the lower bound.
-  r.distance = c.gjk.upper - lower <= kDistanceTolerance ? c.gjk.upper : lower;
+  double lower = std::max(c.lower, c.gjk.lower), upper = c.gjk.upper;
   r.point_a = c.gjk.point_a;
   r.point_b = c.gjk.point_b;
+  // GJK's closest points when they are certified to within the tolerance, else the lower bound.
+  r.distance = upper - lower <= kDistanceTolerance ? upper : lower;
   return r;
 }
 

@@ -6,7 +6,11 @@
 // "separated"/"disjoint" is reported only with a certificate, a separating axis u along which the
 // gap min_b(b.u) - max_a(a.u) over the vertices exceeds kDistanceTolerance (that gap is an exact
 // lower bound on the distance, up to the round-off of the dot products). Polytopes closer than
-// that count as overlapping (touching is contact, conservatively). The reported distance is GJK's
+// that always count as overlapping (touching is contact, conservatively), and so may polytopes a
+// little further apart: libccd's GJK reports contact when unnormalised squared products fall below
+// DBL_EPSILON, i.e. within about 1.5e-8 m / l of the origin, l being the length of a Minkowski-
+// difference edge (about the polytopes' size in metres), unless its last search direction
+// separates them by more than kDistanceTolerance. The reported distance is GJK's
 // |point_b - point_a| when it is within kDistanceTolerance of the certified lower bound; otherwise
 // (GJK stalled) the lower bound itself. So distance <= true distance + kDistanceTolerance always,
 // and distance > kDistanceTolerance whenever separated.
@@ -19,7 +23,7 @@ namespace cellwatch {
 
 enum class DistanceStatus {
   separated,    // distance > kDistanceTolerance, certified; witnesses are the closest points
-  overlapping,  // the polytopes touch or overlap (or are within kDistanceTolerance); distance is 0
+  overlapping,  // the polytopes touch or overlap (or nearly: see above); distance is 0
   failed,       // GJK did not converge or an input was empty or non-finite: unsafe
 };
 
@@ -39,7 +43,7 @@ DistanceResult distance(const ConvexPolytope& a, const ConvexPolytope& b);
 
 enum class OverlapStatus {
   disjoint,     // certified separated (as DistanceStatus::separated)
-  overlapping,  // touching, overlapping or within kDistanceTolerance
+  overlapping,  // touching, overlapping or nearly (as DistanceStatus::overlapping)
   failed,       // no decision (GJK did not converge) or an input was empty or non-finite: unsafe
 };
 const char* to_string(OverlapStatus status);

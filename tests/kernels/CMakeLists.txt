@@ -5,7 +5,7 @@ cellwatch_defaults(cellwatch_kernels_test_support)
 target_link_libraries(cellwatch_kernels_test_support PUBLIC cellwatch_kernels PRIVATE Qhull::qhull_r)
 
 cellwatch_test(cellwatch_kernels_tests
-  SOURCES pose_test.cpp convex_polytope_test.cpp convex_hull_test.cpp
+  SOURCES pose_test.cpp convex_polytope_test.cpp convex_hull_test.cpp intersect_test.cpp distance_test.cpp allocation_counter.cpp
   LIBS cellwatch_kernels cellwatch_kernels_test_support)
 
 # A binary that also loads libqhullcpp: the hull must fail safely there (see convex_hull.cpp).

@@ -103,6 +103,34 @@ double point_face_distance(const Vec3& p, const ConvexPolytope& poly, int f) {
   return inside ? std::min(std::fabs(h), edge) : edge;
 }
 
+namespace {
+// True when the segment [p, q] meets face f of `poly` (the surfaces cross there).
+bool segment_meets_face(const Vec3& p, const Vec3& q, const ConvexPolytope& poly, int f) {
+  const auto v = poly.vertices();
+  const auto idx = poly.face(f);
+  const Vec3 n = poly.plane(f).normal;
+  const double hp = dot(n, p - v[idx[0]]), hq = dot(n, q - v[idx[0]]);
+  if ((hp > 0 && hq > 0) || (hp < 0 && hq < 0) || hp == hq) return false;
+  const Vec3 x = p + (hp / (hp - hq)) * (q - p);
+  for (size_t k = 0; k < idx.size(); ++k) {
+    const Vec3& s = v[idx[k]];
+    const Vec3& t = v[idx[(k + 1) % idx.size()]];
+    if (dot(cross(t - s, x - s), n) < 0) return false;
+  }
+  return true;
+}
+
+bool edge_pierces_face(const ConvexPolytope& a, const ConvexPolytope& b) {
+  const auto va = a.vertices();
+  for (const auto& [i, j] : edges_of(a)) {
+    for (int f = 0; f < b.face_count(); ++f) {
+      if (segment_meets_face(va[i], va[j], b, f)) return true;
+    }
+  }
+  return false;
+}
+}  // namespace
+
 double exact_distance(const ConvexPolytope& a, const ConvexPolytope& b) {
   for (const Vec3& v : a.vertices()) {
     if (b.contains(v)) return 0;
@@ -110,6 +138,8 @@ double exact_distance(const ConvexPolytope& a, const ConvexPolytope& b) {
   for (const Vec3& v : b.vertices()) {
     if (a.contains(v)) return 0;
   }
+  // Overlap without a vertex inside: some edge crosses a face.
+  if (edge_pierces_face(a, b) || edge_pierces_face(b, a)) return 0;
   double best = std::numeric_limits<double>::infinity();
   for (const Vec3& v : a.vertices()) {
     for (int f = 0; f < b.face_count(); ++f) best = std::min(best, point_face_distance(v, b, f));

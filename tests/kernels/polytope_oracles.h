@@ -29,9 +29,9 @@ double segment_segment_distance(const Vec3& p0, const Vec3& p1, const Vec3& q0, 
 // Distance from p to the (planar, convex) face f of `poly`.
 double point_face_distance(const Vec3& p, const ConvexPolytope& poly, int f);
 
-// Exact distance between convex polytopes: 0 if one holds a vertex of the other or their
-// surfaces meet, else the minimum over vertex-face and edge-edge feature pairs (which is where the
-// closest points of disjoint polytopes lie).
+// Exact distance between convex polytopes: 0 if one holds a vertex of the other or an edge of one
+// crosses a face of the other, else the minimum over vertex-face and edge-edge feature pairs
+// (which is where the closest points of disjoint polytopes lie).
 double exact_distance(const ConvexPolytope& a, const ConvexPolytope& b);
 
 // Minimum translation distance of overlapping polytopes by the separating-axis theorem over face
