@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <numbers>
 #include <span>
@@ -63,6 +64,11 @@ Sensor::Sensor(Config config) : config_(std::move(config)) {
   const Config& c = config_;
   const std::string& n = c.name;
   if (n.empty()) throw ConfigError("sensor: empty name");
+  // Names become file names in frame sets and render output.
+  const bool name_ok = n[0] != '.' && std::all_of(n.begin(), n.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+  });
+  if (!name_ok) throw ConfigError("sensor '" + n + "': name may only use letters, digits, '_', '-' and '.' (not first)");
   if (c.width < 1 || c.height < 1 || c.width > 16384 || c.height > 16384)
     fail(n, "resolution must be 1..16384 pixels per side, got " + std::to_string(c.width) + " x " +
                 std::to_string(c.height));

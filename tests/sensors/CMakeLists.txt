@@ -1,6 +1,9 @@
 cellwatch_test(cellwatch_sensors_tests
   SOURCES
+    calibration_test.cpp
     config_node_test.cpp
+    frame_set_test.cpp
+    image_io_test.cpp
     raycast_scene_test.cpp
     sensor_test.cpp
   LIBS cellwatch_sensors)

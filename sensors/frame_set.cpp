@@ -1,0 +1,166 @@
+#include "sensors/frame_set.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "sensors/calibration.h"
+#include "sensors/config_error.h"
+#include "sensors/config_node.h"
+#include "sensors/image_io.h"
+
+namespace cellwatch {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kIndex = "frames.yaml";
+constexpr const char* kFormat = "cellwatch-frames-1";
+
+std::string join(const std::string& dir, const std::string& name) { return (fs::path(dir) / name).string(); }
+
+std::string g17(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+}  // namespace
+
+std::string frame_file_name(int frame) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06d.png", frame);
+  return buf;
+}
+
+const char* to_string(FrameStatus s) {
+  switch (s) {
+    case FrameStatus::ok: return "ok";
+    case FrameStatus::missing: return "missing";
+    case FrameStatus::unreadable: return "unreadable";
+    case FrameStatus::wrong_size: return "wrong_size";
+  }
+  return "?";
+}
+
+FrameSetWriter::FrameSetWriter(const std::string& dir, std::span<const Sensor> sensors, bool overwrite) : dir_(dir) {
+  if (sensors.empty()) throw ConfigError(dir + ": a frame set needs at least one sensor");
+  std::set<std::string> seen;
+  for (const Sensor& s : sensors) {
+    if (!seen.insert(s.name()).second) throw ConfigError(dir + ": duplicate sensor name '" + s.name() + "'");
+    names_.push_back(s.name());
+    widths_.push_back(s.width());
+    heights_.push_back(s.height());
+  }
+  const std::string index = join(dir, kIndex);
+  std::error_code ec;
+  if (fs::exists(index, ec) && !overwrite)
+    throw ConfigError(index + ": a frame set exists already (not overwriting a recording)");
+  fs::create_directories(dir, ec);
+  if (ec) throw ConfigError(dir + ": cannot create directory: " + ec.message());
+  for (const Sensor& s : sensors) {
+    write_calibration(join(dir, s.name() + ".yaml"), s);
+    fs::create_directories(join(dir, s.name()), ec);
+    if (ec) throw ConfigError(join(dir, s.name()) + ": cannot create directory: " + ec.message());
+  }
+  std::ofstream out(index, std::ios::trunc);
+  out << "format: " << kFormat << "\n";
+  out << "# depth: <sensor>/NNNNNN.png, 16-bit PNG in millimetres, 0 = invalid; calibration: <sensor>.yaml\n";
+  out << "sensors: [";
+  for (size_t i = 0; i < names_.size(); ++i) out << (i ? ", " : "") << names_[i];
+  out << "]\nframes:\n";
+  if (!out) throw ConfigError(index + ": write failed");
+}
+
+void FrameSetWriter::write(int frame, double time, std::span<const DepthImage> depth) {
+  const std::string index = join(dir_, kIndex);
+  if (depth.size() != names_.size())
+    throw ConfigError(index + ": frame " + std::to_string(frame) + " has " + std::to_string(depth.size()) +
+                      " images for " + std::to_string(names_.size()) + " sensors");
+  if (frame <= last_frame_)
+    throw ConfigError(index + ": frame number " + std::to_string(frame) + " not above the previous " +
+                      std::to_string(last_frame_));
+  if (!std::isfinite(time) || time < last_time_)
+    throw ConfigError(index + ": frame " + std::to_string(frame) + " time " + g17(time) + " is not finite or decreases");
+  for (size_t i = 0; i < names_.size(); ++i) {
+    if (depth[i].width != widths_[i] || depth[i].height != heights_[i])
+      throw ConfigError(index + ": frame " + std::to_string(frame) + ": image of sensor '" + names_[i] + "' is " +
+                        std::to_string(depth[i].width) + "x" + std::to_string(depth[i].height) + ", expected " +
+                        std::to_string(widths_[i]) + "x" + std::to_string(heights_[i]));
+    write_depth_png(join(join(dir_, names_[i]), frame_file_name(frame)), depth[i]);
+  }
+  // The index line last: a frame is listed only once all its images exist.
+  std::ofstream out(index, std::ios::app);
+  out << "  - {frame: " << frame << ", time: " << g17(time) << "}\n";
+  if (!out) throw ConfigError(index + ": write failed");
+  last_frame_ = frame;
+  last_time_ = time;
+}
+
+FrameSet FrameSet::open(const std::string& dir) {
+  FrameSet fset;
+  fset.dir_ = dir;
+  const ConfigNode root = ConfigNode::load_file(join(dir, kIndex));
+  root.check_keys({"format", "sensors", "frames"});
+  const ConfigNode format = root["format"];
+  if (format.as_string() != kFormat) format.fail(std::string("expected ") + kFormat + ", got " + format.text());
+  const ConfigNode names = root["sensors"];
+  if (!names.is_sequence() || names.size() == 0) names.fail("expected a list of sensor names, got " + names.text());
+  for (size_t i = 0; i < names.size(); ++i) {
+    const std::string name = names[i].as_string();
+    fset.sensors_.push_back(load_calibration(join(dir, name + ".yaml")));
+    if (fset.sensors_.back().name() != name)
+      names[i].fail("calibration file " + name + ".yaml names camera '" + fset.sensors_.back().name() + "'");
+  }
+  const ConfigNode frames = root["frames"];
+  if (frames.exists() && !frames.is_sequence()) frames.fail("expected a list of {frame, time}, got " + frames.text());
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const ConfigNode f = frames[k];
+    f.check_keys({"frame", "time"});
+    const int number = f["frame"].as_int();
+    const double t = f["time"].as_double();
+    if (!fset.frames_.empty() && number <= fset.frames_.back())
+      f["frame"].fail("frame numbers must increase, got " + std::to_string(number) + " after " +
+                      std::to_string(fset.frames_.back()));
+    if (!fset.times_.empty() && t < fset.times_.back()) f["time"].fail("times must not decrease, got " + f["time"].text());
+    fset.frames_.push_back(number);
+    fset.times_.push_back(t);
+  }
+  return fset;
+}
+
+std::string FrameSet::depth_path(int k, int sensor) const {
+  return join(join(dir_, sensors_[static_cast<size_t>(sensor)].name()), frame_file_name(frame_number(k)));
+}
+
+FrameStatus FrameSet::read(int k, int sensor, DepthImage& depth, std::string* message) const {
+  const Sensor& s = sensors_[static_cast<size_t>(sensor)];
+  const std::string path = depth_path(k, sensor);
+  auto invalid = [&](FrameStatus status, const std::string& why) {
+    depth.resize(s.width(), s.height(), kInvalidDepth);
+    if (message) *message = path + ": " + why;
+    return status;
+  };
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return invalid(FrameStatus::missing, "missing");
+  try {
+    read_depth_png(path, depth);
+  } catch (const ConfigError& e) {
+    std::string what = e.what();
+    if (what.rfind(path + ": ", 0) == 0) what.erase(0, path.size() + 2);  // the path is prefixed below
+    return invalid(FrameStatus::unreadable, what);
+  }
+  if (depth.width != s.width() || depth.height != s.height())
+    return invalid(FrameStatus::wrong_size, "image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
+                                                ", sensor '" + s.name() + "' is " + std::to_string(s.width()) + "x" +
+                                                std::to_string(s.height()));
+  if (message) message->clear();
+  return FrameStatus::ok;
+}
+
+}  // namespace cellwatch

@@ -1,0 +1,116 @@
+#include "sensors/frame_set.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "sensors/image_io.h"
+#include "tests/sensors/sensors_test_support.h"
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+using testing::error_of;
+
+TEST(FrameSet, WriteAndReadBack) {
+  auto rng = testing::test_rng();
+  const std::string dir = testing::temp_dir() + "/seq";
+  std::vector<Sensor> sensors;
+  {
+    Sensor::Config a = testing::random_sensor(rng, DepthKind::radial, 16, 12).config();
+    a.name = "left";
+    Sensor::Config b = testing::random_sensor(rng, DepthKind::planar, 20, 10).config();
+    b.name = "right";
+    sensors = {Sensor(a), Sensor(b)};
+  }
+  std::vector<std::vector<DepthImage>> written;
+  {
+    FrameSetWriter w(dir, sensors);
+    for (int f = 0; f < 5; ++f) {
+      std::vector<DepthImage> frame;
+      for (const Sensor& s : sensors) {
+        DepthImage d(s.width(), s.height(), kInvalidDepth);
+        for (float& x : d.pixels)
+          if (testing::uniform(rng, 0, 1) > 0.2) x = static_cast<float>(testing::uniform(rng, 0.2, 7.5));
+        frame.push_back(d);
+      }
+      w.write(2 * f, 2 * f / 15.0, frame);
+      written.push_back(frame);
+    }
+    EXPECT_EQ(error_of([&] { w.write(8, 1.0, written[0]); }), dir + "/frames.yaml: frame number 8 not above the previous 8");
+    EXPECT_EQ(error_of([&] { w.write(9, 1.0, std::span<const DepthImage>(written[0].data(), 1)); }),
+              dir + "/frames.yaml: frame 9 has 1 images for 2 sensors");
+  }
+  const FrameSet fs = FrameSet::open(dir);
+  ASSERT_EQ(fs.sensors().size(), 2u);
+  EXPECT_EQ(fs.sensors()[1].name(), "right");
+  EXPECT_EQ(fs.sensors()[1].intrinsics(), sensors[1].intrinsics());
+  EXPECT_EQ(fs.sensors()[0].X_WS().t, sensors[0].X_WS().t);
+  ASSERT_EQ(fs.frame_count(), 5);
+  DepthImage d;
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_EQ(fs.frame_number(k), 2 * k);
+    EXPECT_DOUBLE_EQ(fs.time(k), 2 * k / 15.0);
+    for (int s = 0; s < 2; ++s) {
+      ASSERT_EQ(fs.read(k, s, d), FrameStatus::ok);
+      const DepthImage& ref = written[static_cast<size_t>(k)][static_cast<size_t>(s)];
+      ASSERT_EQ(d.size(), ref.size());
+      for (size_t p = 0; p < d.size(); ++p) {
+        if (std::isnan(ref.pixels[p])) EXPECT_TRUE(std::isnan(d.pixels[p]));
+        else EXPECT_NEAR(d.pixels[p], ref.pixels[p], 0.0005 + 1e-6);
+      }
+    }
+  }
+  // A recording is never overwritten by accident.
+  EXPECT_EQ(error_of([&] { FrameSetWriter again(dir, sensors); }),
+            dir + "/frames.yaml: a frame set exists already (not overwriting a recording)");
+}
+
+TEST(FrameSet, DamagedFramesGiveAStatusNotAnException) {
+  auto rng = testing::test_rng();
+  const std::string dir = testing::temp_dir();
+  const std::vector<Sensor> sensors = {testing::random_sensor(rng, DepthKind::radial, 8, 6)};
+  {
+    FrameSetWriter w(dir, sensors);
+    for (int f = 0; f < 3; ++f) w.write(f, f * 0.1, std::vector<DepthImage>{DepthImage(8, 6, 2.0f)});
+  }
+  const FrameSet fs = FrameSet::open(dir);
+  std::filesystem::remove(fs.depth_path(0, 0));
+  { std::ofstream(fs.depth_path(1, 0)) << "garbage"; }
+  write_depth_png(fs.depth_path(2, 0), DepthImage(4, 4, 1.0f));
+  DepthImage d;
+  std::string why;
+  EXPECT_EQ(fs.read(0, 0, d, &why), FrameStatus::missing);
+  EXPECT_EQ(why, fs.depth_path(0, 0) + ": missing");
+  EXPECT_EQ(d.width, 8);
+  EXPECT_TRUE(std::isnan(d.pixels[0]));
+  EXPECT_EQ(fs.read(1, 0, d, &why), FrameStatus::unreadable);
+  EXPECT_EQ(why, fs.depth_path(1, 0) + ": not a PNG file");
+  EXPECT_EQ(fs.read(2, 0, d, &why), FrameStatus::wrong_size);
+  EXPECT_EQ(why, fs.depth_path(2, 0) + ": image is 4x4, sensor 'cam' is 8x6");
+  EXPECT_EQ(d.width, 8);
+}
+
+TEST(FrameSet, IndexErrorsNameFileAndKey) {
+  auto rng = testing::test_rng();
+  const std::string dir = testing::temp_dir();
+  const std::vector<Sensor> sensors = {testing::random_sensor(rng, DepthKind::radial, 8, 6)};
+  { FrameSetWriter w(dir, sensors); }
+  auto with_index = [&](const std::string& text) {
+    std::ofstream(dir + "/frames.yaml") << text;
+    return error_of([&] { FrameSet::open(dir); });
+  };
+  EXPECT_EQ(with_index("format: cellwatch-frames-1\nsensors: [cam]\nframes:\n"), "");
+  EXPECT_EQ(with_index("format: other\nsensors: [cam]\n"),
+            dir + "/frames.yaml: format: expected cellwatch-frames-1, got other");
+  EXPECT_EQ(with_index("format: cellwatch-frames-1\nsensors: [nope]\n"),
+            dir + "/nope.yaml: cannot open file");
+  EXPECT_EQ(with_index("format: cellwatch-frames-1\nsensors: [cam]\nframes:\n  - {frame: 3, time: 0}\n  - {frame: 2, time: 1}\n"),
+            dir + "/frames.yaml: frames[1].frame: frame numbers must increase, got 2 after 3");
+}
+
+}  // namespace
+}  // namespace cellwatch
