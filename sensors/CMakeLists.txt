@@ -3,11 +3,17 @@ add_library(cellwatch_sensors
   config_node.cpp
   frame_set.cpp
   image_io.cpp
+  linear_motion.cpp
   look_at.cpp
+  mesh_file.cpp
+  noise_model.cpp
+  person.cpp
   pose_config.cpp
-  shape.cpp
   raycast_scene.cpp
+  scene_object.cpp
   sensor.cpp
+  shape.cpp
+  simulated_world.cpp
 )
 cellwatch_defaults(cellwatch_sensors)
-target_link_libraries(cellwatch_sensors PUBLIC cellwatch_kernels PRIVATE yaml-cpp embree PNG::PNG)
+target_link_libraries(cellwatch_sensors PUBLIC cellwatch_kernels PRIVATE yaml-cpp embree PNG::PNG assimp::assimp)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sensors/config_error.h"
+#include "sensors/shape.h"
 
 namespace cellwatch {
 
@@ -417,13 +418,7 @@ Aabb RaycastScene::part_bounds_P(int part) const { return impl_->parts.at(static
 
 Aabb RaycastScene::part_bounds_W(int part) const {
   const Impl::Part& p = *impl_->parts.at(static_cast<size_t>(part));
-  Aabb w;
-  for (int i = 0; i < 8; ++i) {
-    const Vec3 c{(i & 1) ? p.bounds_P.max.x : p.bounds_P.min.x, (i & 2) ? p.bounds_P.max.y : p.bounds_P.min.y,
-                 (i & 4) ? p.bounds_P.max.z : p.bounds_P.min.z};
-    w.extend(p.X_WP * c);
-  }
-  return w;
+  return transformed_bounds(p.bounds_P, p.X_WP);
 }
 
 bool RaycastScene::render(const Sensor& sensor, DepthImage& depth, IdImage& ids, const RenderOptions& options) const {

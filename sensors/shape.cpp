@@ -57,6 +57,23 @@ double mesh_signed_distance(const TriangleMesh& m, const Vec3& p) {
 
 }  // namespace
 
+Vec3 volume_centroid(const TriangleMesh& m) {
+  double volume = 0;
+  Vec3 moment;
+  Aabb box;
+  for (const Vec3& v : m.vertices) box.extend(v);
+  const Vec3 o = box.center();  // reference point near the mesh: less cancellation
+  for (const auto& t : m.triangles) {
+    const Vec3 a = m.vertices[t[0]] - o, b = m.vertices[t[1]] - o, c = m.vertices[t[2]] - o;
+    const double v = dot(a, cross(b, c)) / 6;
+    volume += v;
+    moment += v * (a + b + c) / 4;
+  }
+  const double scale = box.empty() ? 0 : box.volume();
+  if (!(std::fabs(volume) > 1e-9 * scale)) return o;
+  return o + moment / volume;
+}
+
 const char* to_string(ShapeType type) {
   switch (type) {
     case ShapeType::box: return "box";
@@ -177,6 +194,16 @@ void Shape::sample_interior(std::mt19937_64& rng, int n, std::vector<Vec3>& out)
     }
   }
 }
+
+Aabb transformed_bounds(const Aabb& b, const Pose& X) {
+  Aabb w;
+  if (b.empty()) return w;
+  for (int i = 0; i < 8; ++i)
+    w.extend(X * Vec3{(i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z});
+  return w;
+}
+
+Aabb PlacedShape::bounds_W() const { return transformed_bounds(shape.bounds(), X_WP); }
 
 int Shape::add_to(RaycastScene& scene, int id) const {
   switch (type) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "kernels/aabb.h"
+#include "kernels/pose.h"
 #include "kernels/vec3.h"
 
 namespace cellwatch {
@@ -24,6 +25,10 @@ struct TriangleMesh {
   std::vector<Vec3> vertices;
   std::vector<std::array<int, 3>> triangles;  // outward winding (counter-clockwise seen from outside)
 };
+
+// Volume centroid of a closed, outward-wound mesh (the centre of its bounding box when the volume
+// is (nearly) zero, i.e. for an open or flat surface).
+Vec3 volume_centroid(const TriangleMesh& mesh);
 
 struct Shape {
   ShapeType type = ShapeType::sphere;
@@ -54,5 +59,20 @@ struct Shape {
   // Adds this shape as a part of `scene` (exact primitive or triangle mesh); returns the part index.
   int add_to(RaycastScene& scene, int id) const;
 };
+
+// A shape at a pose in the world: the exact ground-truth primitive (type, parameters, X_WP) from
+// which distances can be computed.
+struct PlacedShape {
+  Shape shape;
+  Pose X_WP;
+
+  double signed_distance(const Vec3& p_W) const { return shape.signed_distance(X_WP.inverse() * p_W); }
+  bool contains(const Vec3& p_W) const { return signed_distance(p_W) <= 0; }
+  // The world box around shape.bounds() at X_WP.
+  Aabb bounds_W() const;
+};
+
+// World box around the part-frame box `b_P` placed at X_WP (its 8 corners transformed).
+Aabb transformed_bounds(const Aabb& b_P, const Pose& X_WP);
 
 }  // namespace cellwatch

@@ -4,6 +4,9 @@ cellwatch_test(cellwatch_sensors_tests
     config_node_test.cpp
     frame_set_test.cpp
     image_io_test.cpp
+    noise_model_test.cpp
     raycast_scene_test.cpp
+    scene_object_test.cpp
     sensor_test.cpp
+    shape_test.cpp
   LIBS cellwatch_sensors)

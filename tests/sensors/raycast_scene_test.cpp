@@ -12,7 +12,6 @@
 namespace cellwatch {
 namespace {
 
-using testing::PlacedShape;
 using testing::uniform;
 
 Shape random_shape(std::mt19937_64& rng, int kind) {

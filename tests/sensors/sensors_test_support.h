@@ -67,12 +67,6 @@ inline Sensor random_sensor(std::mt19937_64& rng, DepthKind kind, int width, int
   return Sensor(c);
 }
 
-struct PlacedShape {
-  Shape shape;
-  Pose X_WP;
-  double signed_distance(const Vec3& p_W) const { return shape.signed_distance(X_WP.inverse() * p_W); }
-};
-
 struct OracleHit {
   bool hit = false;
   double range = 0;  // along the unit ray
