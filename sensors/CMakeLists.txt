@@ -1,5 +1,7 @@
 add_library(cellwatch_sensors
   calibration.cpp
+  cell_scenario.cpp
+  cell_simulation.cpp
   config_node.cpp
   frame_set.cpp
   image_io.cpp
@@ -14,6 +16,7 @@ add_library(cellwatch_sensors
   sensor.cpp
   shape.cpp
   simulated_world.cpp
+  surveilled_space.cpp
 )
 cellwatch_defaults(cellwatch_sensors)
 target_link_libraries(cellwatch_sensors PUBLIC cellwatch_kernels PRIVATE yaml-cpp embree PNG::PNG assimp::assimp)

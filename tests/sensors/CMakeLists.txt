@@ -1,6 +1,7 @@
 cellwatch_test(cellwatch_sensors_tests
   SOURCES
     calibration_test.cpp
+    cell_scenario_test.cpp
     config_node_test.cpp
     frame_set_test.cpp
     image_io_test.cpp
@@ -9,4 +10,5 @@ cellwatch_test(cellwatch_sensors_tests
     scene_object_test.cpp
     sensor_test.cpp
     shape_test.cpp
+    surveilled_space_test.cpp
   LIBS cellwatch_sensors)
