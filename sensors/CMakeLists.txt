@@ -3,6 +3,7 @@ add_library(cellwatch_sensors
   cell_scenario.cpp
   cell_simulation.cpp
   config_node.cpp
+  depth_picture.cpp
   frame_set.cpp
   image_io.cpp
   linear_motion.cpp

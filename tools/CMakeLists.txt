@@ -1,6 +1,7 @@
 add_executable(cellwatch
   main.cpp
   commands.cpp
+  render_command.cpp
   version_command.cpp
 )
 cellwatch_defaults(cellwatch)

@@ -3,9 +3,11 @@
 namespace cellwatch::tools {
 
 // Add a verb: declare its add_<verb>_command here and list it in kCommands.
+void add_render_command(CLI::App& app);
 void add_version_command(CLI::App& app);
 
 const AddCommand kCommands[] = {
+    add_render_command,
     add_version_command,
 };
 const int kCommandCount = sizeof(kCommands) / sizeof(kCommands[0]);
