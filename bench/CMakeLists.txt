@@ -1,1 +1,2 @@
 cellwatch_bench(cellwatch_image_kernels_bench SOURCES image_kernels_bench.cpp LIBS cellwatch_kernels)
+cellwatch_bench(cellwatch_sensors_bench SOURCES sensors_bench.cpp LIBS cellwatch_sensors)

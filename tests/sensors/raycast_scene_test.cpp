@@ -153,10 +153,24 @@ TEST(RaycastScene, MeshMatchesTheEquivalentBox) {
   }
 }
 
+void expect_same_images(const DepthImage& a, const IdImage& ia, const DepthImage& b, const IdImage& ib) {
+  for (size_t k = 0; k < a.size(); ++k) {
+    if (std::isnan(b.pixels[k])) EXPECT_TRUE(std::isnan(a.pixels[k])) << "pixel " << k;
+    else EXPECT_EQ(a.pixels[k], b.pixels[k]) << "pixel " << k;
+    EXPECT_EQ(ia.pixels[k], ib.pixels[k]);
+  }
+}
+
 // Restricting rays to where parts can project changes nothing, including for parts that straddle
-// the sensor plane, lie behind the sensor or outside the image.
+// the sensor plane, lie behind the sensor or outside the image. World-axis-aligned boxes (their
+// bounds are tight, so their silhouettes reach the projected rectangles' edges) around the
+// sensor make both kinds of mistake visible.
 TEST(RaycastScene, RoiRenderingEqualsFullImageRendering) {
   auto rng = testing::test_rng();
+  RenderOptions full;
+  full.restrict_to_parts = false;
+  DepthImage d_roi, d_full;
+  IdImage i_roi, i_full;
   for (int i = 0; i < testing::property_cases(100); ++i) {
     RaycastScene scene;
     const int count = 1 + i % 5;
@@ -168,17 +182,20 @@ TEST(RaycastScene, RoiRenderingEqualsFullImageRendering) {
     scene.commit();
     const Sensor s = testing::random_sensor(rng, i % 2 ? DepthKind::radial : DepthKind::planar, 37, 29,
                                             testing::uniform_vec3(rng, -1, 1));
-    DepthImage d_roi, d_full;
-    IdImage i_roi, i_full;
     ASSERT_TRUE(scene.render(s, d_roi, i_roi));
-    RenderOptions full;
-    full.restrict_to_parts = false;
     ASSERT_TRUE(scene.render(s, d_full, i_full, full));
-    for (size_t k = 0; k < d_roi.size(); ++k) {
-      if (std::isnan(d_full.pixels[k])) EXPECT_TRUE(std::isnan(d_roi.pixels[k]));
-      else EXPECT_EQ(d_roi.pixels[k], d_full.pixels[k]);
-      EXPECT_EQ(i_roi.pixels[k], i_full.pixels[k]);
-    }
+    expect_same_images(d_roi, i_roi, d_full, i_full);
+  }
+  for (int i = 0; i < testing::property_cases(200); ++i) {
+    const Sensor s = testing::random_sensor(rng, i % 2 ? DepthKind::radial : DepthKind::planar, 37, 29);
+    RaycastScene scene;
+    for (int k = 0; k < 3; ++k)
+      scene.set_pose(scene.add_box(testing::uniform_vec3(rng, 0.05, 0.8), k),
+                     Pose::translation(s.origin_W() + testing::uniform_vec3(rng, -1.0, 1.0)));
+    scene.commit();
+    ASSERT_TRUE(scene.render(s, d_roi, i_roi));
+    ASSERT_TRUE(scene.render(s, d_full, i_full, full));
+    expect_same_images(d_roi, i_roi, d_full, i_full);
   }
 }
 
