@@ -2,7 +2,11 @@
 // sphere-tracing ray oracle on exact signed distances (independent of RaycastScene's intervals).
 #pragma once
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -63,12 +67,6 @@ inline Sensor random_sensor(std::mt19937_64& rng, DepthKind kind, int width, int
   return Sensor(c);
 }
 
-struct PlacedShape {
-  Shape shape;
-  Pose X_WP;
-  double signed_distance(const Vec3& p_W) const { return shape.signed_distance(X_WP.inverse() * p_W); }
-};
-
 struct OracleHit {
   bool hit = false;
   double range = 0;  // along the unit ray
@@ -100,6 +98,21 @@ inline OracleHit sphere_trace(const std::vector<PlacedShape>& shapes, const Vec3
     t += s;
   }
   return r;
+}
+
+}  // namespace cellwatch::testing
+
+namespace cellwatch::testing {
+
+// A fresh, empty directory for the running test (removed first if left over).
+inline std::string temp_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("cellwatch_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+                    std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
 }
 
 }  // namespace cellwatch::testing
