@@ -1,1 +1,3 @@
+cellwatch_bench(cellwatch_image_kernels_bench SOURCES image_kernels_bench.cpp LIBS cellwatch_kernels)
+cellwatch_bench(cellwatch_sensors_bench SOURCES sensors_bench.cpp LIBS cellwatch_sensors)
 cellwatch_bench(cellwatch_robot_bench SOURCES robot_bench.cpp LIBS cellwatch_robot)

@@ -1,6 +1,5 @@
 add_library(cellwatch_robot
   link_geometry.cpp
-  mesh_file.cpp
   robot_model.cpp
   dh_model.cpp
   urdf_model.cpp
@@ -11,6 +10,6 @@ add_library(cellwatch_robot
 )
 cellwatch_defaults(cellwatch_robot)
 target_link_libraries(cellwatch_robot PUBLIC cellwatch_sensors cellwatch_kernels
-                      PRIVATE Eigen3::Eigen urdfdom::urdfdom_model assimp::assimp)
+                      PRIVATE Eigen3::Eigen urdfdom::urdfdom_model)
 # The source tree's data/ (robots/...): the last fallback of data_directory().
 target_compile_definitions(cellwatch_robot PRIVATE CELLWATCH_DATA_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/data")

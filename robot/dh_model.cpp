@@ -66,7 +66,7 @@ DhTable rx130_dh_table() {
   // Boxes: centre in DH frame i, edge lengths along its axes. At q = 0 frame 0 is the base, frame 1
   // sits at the shoulder (x1 = x0, y1 = -z0, z1 = y0), frame 2 at the elbow with x2 along the upper
   // arm (up), frames 3 to 6 up the forearm and wrist (frame 4: y4 = -z0).
-  auto box = [](Vec3 centre, Vec3 size) { return CollisionShape::box(Pose::translation(centre), size); };
+  auto box = [](Vec3 centre, Vec3 size) { return CollisionShape{Shape::box(size), Pose::translation(centre), "box"}; };
   auto row = [&](const char* name, double a, double alpha, double d, double theta, double lo_deg, double hi_deg,
                  double speed_deg, CollisionShape shape) {
     DhJoint j;

@@ -5,100 +5,41 @@
 #include <map>
 #include <numbers>
 #include <utility>
+#include <vector>
 
 namespace cellwatch {
 
-const char* to_string(ShapeType type) {
-  switch (type) {
-    case ShapeType::mesh: return "mesh";
-    case ShapeType::box: return "box";
-    case ShapeType::cylinder: return "cylinder";
-    case ShapeType::sphere: return "sphere";
+void append_conservative_points(const Shape& shape, const Pose& X, std::vector<Vec3>& out) {
+  switch (shape.type) {
+    case ShapeType::box: {
+      const Vec3 h = 0.5 * shape.size;
+      for (int i = 0; i < 8; ++i) out.push_back(X * Vec3{(i & 1) ? h.x : -h.x, (i & 2) ? h.y : -h.y, (i & 4) ? h.z : -h.z});
+      return;
+    }
+    case ShapeType::cylinder: {
+      // Vertices at radius / cos(pi / n) put every edge of the n-gon tangent to the circle.
+      const double rc = shape.radius / std::cos(std::numbers::pi / kCylinderSegments);
+      for (int i = 0; i < kCylinderSegments; ++i) {
+        const double a = 2 * std::numbers::pi * (i + 0.5) / kCylinderSegments;
+        for (const double z : {-0.5 * shape.length, 0.5 * shape.length})
+          out.push_back(X * Vec3{rc * std::cos(a), rc * std::sin(a), z});
+      }
+      return;
+    }
+    case ShapeType::sphere:
+    case ShapeType::capsule: {
+      const double h = shape.type == ShapeType::capsule ? 0.5 * shape.length : 0;
+      for (const Vec3& c : unit_ball_cover(kSphereSubdivisions).vertices)
+        for (const double z : {-h, h}) {
+          out.push_back(X * (shape.radius * c + Vec3{0, 0, z}));
+          if (h == 0) break;
+        }
+      return;
+    }
+    case ShapeType::mesh:
+      for (const Vec3& v : shape.mesh->vertices) out.push_back(X * v);
+      return;
   }
-  return "?";
-}
-
-CollisionShape CollisionShape::box(const Pose& X_LS, const Vec3& size) {
-  CollisionShape s;
-  s.type = ShapeType::box;
-  s.X_LS = X_LS;
-  s.box_size = size;
-  s.mesh = tessellate_box(size);
-  s.source = "box";
-  return s;
-}
-
-CollisionShape CollisionShape::cylinder(const Pose& X_LS, double radius, double length) {
-  CollisionShape s;
-  s.type = ShapeType::cylinder;
-  s.X_LS = X_LS;
-  s.radius = radius;
-  s.length = length;
-  s.mesh = tessellate_cylinder(radius, length);
-  s.source = "cylinder";
-  return s;
-}
-
-CollisionShape CollisionShape::sphere(const Pose& X_LS, double radius) {
-  CollisionShape s;
-  s.type = ShapeType::sphere;
-  s.X_LS = X_LS;
-  s.radius = radius;
-  s.mesh = tessellate_sphere(radius);
-  s.source = "sphere";
-  return s;
-}
-
-CollisionShape CollisionShape::from_mesh(const Pose& X_LS, TriangleMesh mesh, std::string source) {
-  CollisionShape s;
-  s.type = ShapeType::mesh;
-  s.X_LS = X_LS;
-  s.mesh = std::move(mesh);
-  s.source = std::move(source);
-  return s;
-}
-
-TriangleMesh tessellate_box(const Vec3& size) {
-  const ConvexPolytope box = ConvexPolytope::box(Aabb::from_center_size({}, size));
-  TriangleMesh m;
-  m.vertices.assign(box.vertices().begin(), box.vertices().end());
-  box.triangulate(m.triangles);
-  return m;
-}
-
-TriangleMesh tessellate_cylinder(double radius, double length, int segments) {
-  // Vertices at radius / cos(pi / n) put every edge of the n-gon tangent to the circle, so the
-  // prism contains the cylinder.
-  const double rc = radius / std::cos(std::numbers::pi / segments);
-  const double h = 0.5 * length;
-  TriangleMesh m;
-  const int n = segments;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * std::numbers::pi * (i + 0.5) / n;
-    m.vertices.push_back({rc * std::cos(a), rc * std::sin(a), -h});
-    m.vertices.push_back({rc * std::cos(a), rc * std::sin(a), h});
-  }
-  const int bottom = 2 * n, top = 2 * n + 1;
-  m.vertices.push_back({0, 0, -h});
-  m.vertices.push_back({0, 0, h});
-  for (int i = 0; i < n; ++i) {
-    const int j = (i + 1) % n;
-    const int b0 = 2 * i, t0 = 2 * i + 1, b1 = 2 * j, t1 = 2 * j + 1;
-    m.triangles.push_back({b0, b1, t1});
-    m.triangles.push_back({b0, t1, t0});
-    m.triangles.push_back({bottom, b1, b0});
-    m.triangles.push_back({top, t0, t1});
-  }
-  return m;
-}
-
-TriangleMesh tessellate_sphere(double radius, int subdivisions) {
-  const BallCover& cover = unit_ball_cover(subdivisions);
-  TriangleMesh m;
-  m.vertices.reserve(cover.vertices.size());
-  for (const Vec3& v : cover.vertices) m.vertices.push_back(radius * v);
-  m.triangles = cover.triangles;
-  return m;
 }
 
 namespace {
@@ -161,8 +102,7 @@ const BallCover& unit_ball_cover(int subdivisions) {
 
 HullStatus link_hull(std::span<const CollisionShape> shapes, ConvexPolytope& out) {
   std::vector<Vec3> points;
-  for (const CollisionShape& s : shapes)
-    for (const Vec3& v : s.mesh.vertices) points.push_back(s.X_LS * v);
+  for (const CollisionShape& s : shapes) append_conservative_points(s.shape, s.X_LS, points);
   if (points.empty()) {
     out.clear();
     return HullStatus::empty_input;

@@ -1,5 +1,5 @@
-// Collision geometry of robot links: the shapes a link is made of (meshes and URDF primitives), their
-// conservative tessellation, the link's convex hull, and inflation of a hull by a safety margin.
+// Collision geometry of robot links: the shapes a link is made of (meshes and URDF primitives), the
+// link's convex hull, and inflation of a hull by a safety margin.
 //
 // Conservativeness: safety zones must contain the robot, so every polyhedral stand-in for a curved
 // primitive is circumscribed (it contains the exact shape), a non-convex mesh becomes its convex hull
@@ -15,47 +15,30 @@
 #include "kernels/convex_polytope.h"
 #include "kernels/pose.h"
 #include "kernels/vec3.h"
+#include "sensors/shape.h"
 
 namespace cellwatch {
 
-struct TriangleMesh {
-  std::vector<Vec3> vertices;
-  std::vector<std::array<int, 3>> triangles;  // counter-clockwise seen from outside where known
-
-  bool empty() const { return triangles.empty(); }
-};
-
-enum class ShapeType { mesh, box, cylinder, sphere };
-const char* to_string(ShapeType type);
-
-// One collision element of a link (a URDF <collision>, or a box of a DH model).
+// One collision element of a link (a URDF <collision>, or a box of a DH model): an exact shape
+// (sensors/shape.h: box, sphere, cylinder, capsule or triangle mesh) at a pose in the link frame.
+// The robot scene renders the exact shape; hulls and zones use append_conservative_points().
 struct CollisionShape {
-  ShapeType type = ShapeType::mesh;
-  Pose X_LS;             // shape frame S in the link frame L
-  Vec3 box_size;         // box: edge lengths along S's axes, centred at S's origin
-  double radius = 0;     // cylinder, sphere
-  double length = 0;     // cylinder: along S's z axis, centred at S's origin
-  // In the shape frame S: the (scaled) mesh itself, or for a primitive its conservative
-  // tessellation (exact for boxes, circumscribed for cylinders and spheres).
-  TriangleMesh mesh;
-  std::string source;    // mesh file, or the primitive's name, for messages
-
-  static CollisionShape box(const Pose& X_LS, const Vec3& size);
-  static CollisionShape cylinder(const Pose& X_LS, double radius, double length);
-  static CollisionShape sphere(const Pose& X_LS, double radius);
-  static CollisionShape from_mesh(const Pose& X_LS, TriangleMesh mesh, std::string source);
+  Shape shape;    // in the shape frame S
+  Pose X_LS;      // S in the link frame L
+  std::string source;  // mesh file, or the primitive's name, for messages
 };
 
 // Segments of the polygon that circumscribes a cylinder's circle, and subdivision level of the
-// icosphere that circumscribes a sphere (162 vertices): the tessellation's excess over the exact
-// primitive is radius * (1 / cos(pi / 32) - 1) = 0.5 % of the radius for cylinders and
-// radius * (unit_ball_cover(2).circumradius - 1) for spheres.
+// icosphere that circumscribes spheres and capsule caps (162 vertices): the points' hull exceeds
+// the exact primitive by at most radius * (1 / cos(pi / 32) - 1) = 0.5 % of the radius for
+// cylinders and radius * (unit_ball_cover(2).circumradius - 1) = 1.8 % for round parts.
 inline constexpr int kCylinderSegments = 32;
 inline constexpr int kSphereSubdivisions = 2;
 
-TriangleMesh tessellate_box(const Vec3& size);
-TriangleMesh tessellate_cylinder(double radius, double length, int segments = kCylinderSegments);
-TriangleMesh tessellate_sphere(double radius, int subdivisions = kSphereSubdivisions);
+// Appends X * p for points p whose convex hull contains the shape: box corners, a circumscribed
+// prism for cylinders, circumscribed icospheres for spheres (two for capsules), the vertices of a
+// mesh (its hull contains the mesh's solid, convex or not).
+void append_conservative_points(const Shape& shape, const Pose& X, std::vector<Vec3>& out);
 
 // A polyhedron that contains the unit ball: an icosphere (icosahedron subdivided `subdivisions`
 // times, vertices on the sphere) scaled so that every face plane is at distance >= 1 from the centre.
@@ -71,7 +54,7 @@ const BallCover& unit_ball_cover(int subdivisions);
 // vertices, 1.018) would cost about 5x the load time and 1.5x the zone vertices.
 inline constexpr int kInflationSubdivisions = 1;
 
-// The convex hull of every shape's tessellation, in the link frame (an empty polytope for a link
+// The convex hull of every shape's conservative points, in the link frame (an empty polytope for a link
 // without shapes). A non-convex mesh becomes its hull: a superset, which is what safety zones need.
 HullStatus link_hull(std::span<const CollisionShape> shapes, ConvexPolytope& out);
 

@@ -5,6 +5,7 @@
 #include "robot/model_library.h"
 #include "robot/urdf_model.h"
 #include "sensors/config_error.h"
+#include "sensors/pose_config.h"
 
 namespace cellwatch {
 
@@ -33,13 +34,7 @@ std::shared_ptr<const RobotModel> load_model(const ConfigNode& node) {
   }
 }
 
-Pose load_base(const ConfigNode& node) {
-  if (!node.exists()) return Pose::identity();
-  node.check_keys({"position", "rpy"});
-  const Vec3 position = node.has("position") ? node["position"].as_vec3() : Vec3{};
-  const Vec3 rpy = node.has("rpy") ? node["rpy"].as_vec3() : Vec3{};
-  return Pose::from_rpy(position, rpy);
-}
+Pose load_base(const ConfigNode& node) { return node.exists() ? read_pose(node) : Pose::identity(); }
 
 Trajectory load_trajectory(const ConfigNode& node, bool loop) {
   if (!node.is_sequence() || node.size() == 0)

@@ -1,7 +1,8 @@
 // The `robot` section of a scenario file (DESIGN.md):
 //   robot:
 //     model: builtin:rx130            # builtin:rx130|rx160|ur5e|ur10e, or {urdf: path, tool: link}
-//     base: {position: [x,y,z], rpy: [r,p,y]}            # optional, default: at the origin
+//     base: {position: [x,y,z], rpy: [r,p,y]}  # optional, default: at the origin; any form of
+//                                               # sensors/pose_config.h (rpy, matrix, look_at)
 //     trajectory: [{t: 0.0, q: [...]}, {t: 2.0, q: [...]}]  # radians/metres, linear in time
 //     loop: false                      # optional: repeat the trajectory instead of holding its end
 //     lookahead: {count: 10, dt: 0.05} # optional, these defaults

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <utility>
 
-#include "robot/mesh_file.h"
+#include "sensors/mesh_file.h"
 #include "sensors/config_error.h"
 
 namespace cellwatch {
@@ -40,27 +40,30 @@ CollisionShape to_shape(const urdf::Collision& c, const std::string& directory, 
       if (!(size.x > 0 && size.y > 0 && size.z > 0))
         throw ConfigError(where + ": box size must be positive, got " + std::to_string(size.x) + " " +
                           std::to_string(size.y) + " " + std::to_string(size.z));
-      return CollisionShape::box(X_LS, size);
+      return {Shape::box(size), X_LS, "box"};
     }
     case urdf::Geometry::CYLINDER: {
       const auto& cyl = static_cast<const urdf::Cylinder&>(*c.geometry);
       if (!(cyl.radius > 0 && cyl.length > 0))
         throw ConfigError(where + ": cylinder radius and length must be positive, got " +
                           std::to_string(cyl.radius) + " and " + std::to_string(cyl.length));
-      return CollisionShape::cylinder(X_LS, cyl.radius, cyl.length);
+      return {Shape::cylinder(cyl.radius, cyl.length), X_LS, "cylinder"};
     }
     case urdf::Geometry::SPHERE: {
       const double r = static_cast<const urdf::Sphere&>(*c.geometry).radius;
       if (!(r > 0)) throw ConfigError(where + ": sphere radius must be positive, got " + std::to_string(r));
-      return CollisionShape::sphere(X_LS, r);
+      return {Shape::sphere(r), X_LS, "sphere"};
     }
     case urdf::Geometry::MESH: {
       const auto& mesh = static_cast<const urdf::Mesh&>(*c.geometry);
       const std::string file = resolve_mesh_filename(mesh.filename, directory);
+      const std::string what = where + ": mesh '" + mesh.filename + "': ";
+      std::error_code ec;
+      if (!fs::is_regular_file(file, ec)) throw ConfigError(what + file + ": mesh file not found");
       try {
-        return CollisionShape::from_mesh(X_LS, load_mesh_file(file, to_vec3(mesh.scale)), file);
+        return {Shape::from_mesh(load_mesh_file(file, to_vec3(mesh.scale))), X_LS, file};
       } catch (const ConfigError& e) {
-        throw ConfigError(where + ": mesh '" + mesh.filename + "': " + e.what());
+        throw ConfigError(what + e.what());
       }
     }
   }

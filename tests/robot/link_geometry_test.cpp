@@ -15,9 +15,11 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-ConvexPolytope hull_of(const TriangleMesh& m) {
+ConvexPolytope hull_of(const Shape& shape) {
+  std::vector<Vec3> points;
+  append_conservative_points(shape, Pose::identity(), points);
   ConvexPolytope p;
-  EXPECT_EQ(convex_hull(m.vertices, p), HullStatus::ok);
+  EXPECT_EQ(convex_hull(points, p), HullStatus::ok);
   return p;
 }
 
@@ -36,28 +38,22 @@ TEST(LinkGeometry, BallCoversContainTheUnitBall) {
   EXPECT_NEAR(inflation_excess_bound(0.05), 0.05 * (unit_ball_cover(kInflationSubdivisions).circumradius - 1), 1e-15);
 }
 
-TEST(LinkGeometry, PrimitiveTessellationsContainThePrimitive) {
+TEST(LinkGeometry, ConservativePointsOfPrimitivesContainThePrimitive) {
   auto rng = testing::test_rng();
-  std::uniform_real_distribution<double> u(-1, 1), s(0.05, 1);
+  std::uniform_real_distribution<double> s(0.05, 1);
   for (int c = 0; c < testing::property_cases(100); ++c) {
     const double r = s(rng), len = s(rng);
-    const ConvexPolytope cyl = hull_of(tessellate_cylinder(r, len));
-    const ConvexPolytope sph = hull_of(tessellate_sphere(r));
-    EXPECT_EQ(cyl.validate(1e-9), "");
-    for (int i = 0; i < 200; ++i) {
-      // Points on the exact surfaces: rim of the cylinder, sphere surface.
-      const double a = 2 * pi * (u(rng) + 1) / 2;
-      EXPECT_TRUE(cyl.contains({r * std::cos(a), r * std::sin(a), 0.5 * len * u(rng)}, 1e-12));
-      EXPECT_TRUE(sph.contains(r * testing::random_unit(rng), 1e-12));
+    for (const Shape& shape : {Shape::cylinder(r, len), Shape::sphere(r), Shape::capsule(r, len),
+                               Shape::box({r, len, 0.5 * (r + len)})}) {
+      SCOPED_TRACE(to_string(shape.type));
+      const ConvexPolytope hull = hull_of(shape);
+      ASSERT_EQ(hull.validate(1e-9), "");
+      for (int i = 0; i < 200; ++i) EXPECT_TRUE(hull.contains(testing::random_point_of_shape(shape, rng), 1e-12));
+      // Tight: the circumscribed stand-ins exceed the exact volume only a little.
+      EXPECT_GE(hull.volume(), shape.volume() * (1 - 1e-12));
+      EXPECT_LE(hull.volume(), shape.volume() * (shape.type == ShapeType::cylinder ? 1.01 : 1.06));
     }
-    // Tight: the circumscribed n-gon's area, and the cover's volume, exceed the exact ones only a little.
-    EXPECT_NEAR(cyl.volume(), pi * r * r * len, 0.01 * pi * r * r * len);
-    EXPECT_NEAR(sph.volume(), 4.0 / 3 * pi * r * r * r, 0.03 * 4.0 / 3 * pi * r * r * r);
   }
-  const TriangleMesh box = tessellate_box({1, 2, 3});
-  EXPECT_EQ(box.vertices.size(), 8u);
-  EXPECT_EQ(box.triangles.size(), 12u);
-  EXPECT_NEAR(hull_of(box).volume(), 6, 1e-12);
 }
 
 TEST(LinkGeometry, SteinerVolumeOfABoxIsExact) {
@@ -151,8 +147,9 @@ TEST(LinkGeometry, LinkHullContainsEveryShapeInTheLinkFrame) {
   auto rng = testing::test_rng();
   const Pose X1 = Pose::from_rpy({0.1, 0.2, 0.3}, {0.3, -0.2, 1.0});
   const Pose X2 = Pose::from_rpy({-0.4, 0, 0}, {0, 0.5, 0});
-  const std::vector<CollisionShape> shapes{CollisionShape::cylinder(X1, 0.1, 0.6), CollisionShape::sphere(X2, 0.2),
-                                           CollisionShape::box(Pose::identity(), {0.2, 0.3, 0.4})};
+  const std::vector<CollisionShape> shapes{{Shape::cylinder(0.1, 0.6), X1, "cylinder"},
+                                           {Shape::sphere(0.2), X2, "sphere"},
+                                           {Shape::box({0.2, 0.3, 0.4}), Pose::identity(), "box"}};
   ConvexPolytope hull;
   ASSERT_EQ(link_hull(shapes, hull), HullStatus::ok);
   std::uniform_real_distribution<double> u(-1, 1);

@@ -105,7 +105,7 @@ TEST(RobotConfig, EveryErrorNamesKeyAndValue) {
   EXPECT_EQ(error("robot: {model: builtin:rx130, base: {position: [1, 2]}, " + traj + "}"),
             "s.yaml: robot.base.position: expected 3 numbers, got [1, 2]");
   EXPECT_EQ(error("robot: {model: builtin:rx130, base: {pos: [1, 2, 3]}, " + traj + "}"),
-            "s.yaml: robot.base.pos: unknown key 'pos' (allowed here: position, rpy)");
+            "s.yaml: robot.base.pos: unknown key 'pos' (allowed here: position, look_at, up, rpy, matrix)");
   EXPECT_EQ(error("robot: {model: builtin:rx130, lookahead: {count: 0}, " + traj + "}"),
             "s.yaml: robot.lookahead.count: expected a positive integer, got 0");
   EXPECT_EQ(error("robot: {model: builtin:rx130, lookahead: {count: 3, dt: -1}, " + traj + "}"),

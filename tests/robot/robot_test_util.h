@@ -37,6 +37,29 @@ inline Vec3 random_surface_point(const TriangleMesh& m, std::mt19937_64& rng) {
   return p0 + a * (p1 - p0) + b * (p2 - p0);
 }
 
+// A random point of the shape's surface (capsules: of one of the spheres along its axis).
+inline Vec3 random_point_of_shape(const Shape& s, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  switch (s.type) {
+    case ShapeType::mesh: return random_surface_point(*s.mesh, rng);
+    case ShapeType::sphere: return s.radius * random_unit(rng);
+    case ShapeType::capsule: return Vec3{0, 0, 0.5 * s.length * u(rng)} + s.radius * random_unit(rng);
+    case ShapeType::cylinder: {
+      const double a = std::numbers::pi * u(rng);
+      const bool cap = u(rng) > 0.5;
+      const double r = cap ? s.radius * std::sqrt(std::abs(u(rng))) : s.radius;
+      return {r * std::cos(a), r * std::sin(a), cap ? 0.5 * s.length * (u(rng) > 0 ? 1 : -1) : 0.5 * s.length * u(rng)};
+    }
+    case ShapeType::box: {
+      Vec3 p{0.5 * s.size.x * u(rng), 0.5 * s.size.y * u(rng), 0.5 * s.size.z * u(rng)};
+      const int axis = static_cast<int>(3 * (u(rng) + 1) / 2) % 3;
+      p[axis] = 0.5 * s.size[axis] * (u(rng) > 0 ? 1 : -1);
+      return p;
+    }
+  }
+  return {};
+}
+
 inline TriangleMesh polytope_mesh(const ConvexPolytope& p) {
   TriangleMesh m;
   m.vertices.assign(p.vertices().begin(), p.vertices().end());

@@ -23,7 +23,7 @@ Vec3 near_link_point(const RobotModel& m, int l, const Pose& X_WL, double margin
   std::uniform_int_distribution<size_t> pick(0, link.shapes.size() - 1);
   const CollisionShape& s = link.shapes[pick(rng)];
   std::uniform_real_distribution<double> u(0, 1);
-  return X_WL * (s.X_LS * testing::random_surface_point(s.mesh, rng)) + margin * std::cbrt(u(rng)) * testing::random_unit(rng);
+  return X_WL * (s.X_LS * testing::random_point_of_shape(s.shape, rng)) + margin * std::cbrt(u(rng)) * testing::random_unit(rng);
 }
 
 class SafetyZonesBySimplification : public ::testing::TestWithParam<double> {};

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <numbers>
 
-#include "robot/mesh_file.h"
+#include "sensors/mesh_file.h"
 #include "robot/model_library.h"
 #include "sensors/config_error.h"
 #include "tests/robot/robot_test_util.h"
@@ -59,8 +59,8 @@ TEST(Urdf, PrimitivesPrismaticAndContinuousJoints) {
   EXPECT_EQ(m.geometry_links().size(), 2u);
   const Link& slider = m.link(m.link_index("slider"));
   ASSERT_EQ(slider.shapes.size(), 2u);
-  EXPECT_EQ(slider.shapes[0].type, ShapeType::cylinder);
-  EXPECT_EQ(slider.shapes[1].type, ShapeType::sphere);
+  EXPECT_EQ(slider.shapes[0].shape.type, ShapeType::cylinder);
+  EXPECT_EQ(slider.shapes[1].shape.type, ShapeType::sphere);
   EXPECT_NEAR(slider.shapes[1].X_LS.t.z, 0.3, 1e-15);
   // Hull spans the cylinder (z -0.25) to the sphere's top (0.38), at least.
   EXPECT_LE(slider.hull.bounds().min.z, -0.25);
@@ -88,13 +88,14 @@ TEST(Urdf, StlMeshWithScaleAndPackageNames) {
                  <link name="b"><collision><geometry><mesh filename="../meshes/w.stl"/></geometry></collision></link>
                  <joint name="j" type="fixed"><parent link="a"/><child link="b"/></joint>)"));
   const RobotModel m = load_urdf((dir / "my_pkg" / "urdf" / "r.urdf").string());
-  const TriangleMesh raw = load_mesh_file(stl);
+  const TriangleMesh raw = *load_mesh_file(stl);
   ASSERT_GT(raw.triangles.size(), 10u);
   const Link& a = m.link(m.link_index("a"));
   const Link& b = m.link(m.link_index("b"));
   ASSERT_EQ(a.shapes.size(), 1u);
-  EXPECT_EQ(a.shapes[0].mesh.vertices.size(), raw.vertices.size());
-  for (size_t i = 0; i < raw.vertices.size(); ++i) EXPECT_EQ(a.shapes[0].mesh.vertices[i], 2.0 * raw.vertices[i]);
+  ASSERT_EQ(a.shapes[0].shape.type, ShapeType::mesh);
+  EXPECT_EQ(a.shapes[0].shape.mesh->vertices.size(), raw.vertices.size());
+  for (size_t i = 0; i < raw.vertices.size(); ++i) EXPECT_EQ(a.shapes[0].shape.mesh->vertices[i], 2.0 * raw.vertices[i]);
   EXPECT_NEAR(a.hull.volume(), 8 * b.hull.volume(), 1e-9 * a.hull.volume());
   EXPECT_EQ(resolve_mesh_filename("file:///x/y.stl", "/somewhere"), "/x/y.stl");
   EXPECT_EQ(resolve_mesh_filename("package://nowhere/m/y.stl", "/tmp/d"), "/tmp/d/m/y.stl");
@@ -120,7 +121,7 @@ TEST(Urdf, ColladaMeshHonoursUnitAndKeepsZUp) {
   <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#tet"/></node></visual_scene></library_visual_scenes>
   <scene><instance_visual_scene url="#s"/></scene>
 </COLLADA>)");
-  const TriangleMesh m = load_mesh_file((dir / "tet.dae").string());
+  const TriangleMesh m = *load_mesh_file((dir / "tet.dae").string());
   ASSERT_EQ(m.triangles.size(), 4u);
   Aabb box;
   for (const Vec3& v : m.vertices) box.extend(v);
@@ -139,8 +140,11 @@ TEST(Urdf, BuiltinsLoadWithTheirGeometry) {
     for (const int l : m.geometry_links()) {
       EXPECT_EQ(m.link(l).hull.validate(1e-9), "") << m.link(l).name;
       EXPECT_GT(m.link(l).hull.volume(), 1e-5) << m.link(l).name;
-      for (const CollisionShape& s : m.link(l).shapes)
-        for (const Vec3& v : s.mesh.vertices) EXPECT_TRUE(m.link(l).hull.contains(s.X_LS * v, 1e-9));
+      for (const CollisionShape& s : m.link(l).shapes) {
+        std::vector<Vec3> points;
+        append_conservative_points(s.shape, s.X_LS, points);
+        for (const Vec3& v : points) EXPECT_TRUE(m.link(l).hull.contains(v, 1e-9));
+      }
     }
   }
 }
