@@ -1,12 +1,15 @@
-// Robot benchmarks: forward kinematics, safety-zone generation for a lookahead of 10 configurations.
+// Robot benchmarks: forward kinematics, safety-zone generation for a lookahead of 10 configurations,
+// and the RX160's virtual depth image (instance update + render).
 //   build/bench/cellwatch_robot_bench
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
 #include "robot/model_library.h"
+#include "robot/robot_scene.h"
 #include "robot/safety_zones.h"
 #include "robot/trajectory.h"
+#include "sensors/look_at.h"
 
 namespace cellwatch {
 namespace {
@@ -80,6 +83,51 @@ void BM_SweptZone(benchmark::State& state) {
   state.counters["vertices"] = static_cast<double>(out.vertices().size());
 }
 BENCHMARK(BM_SweptZone)->Unit(benchmark::kMillisecond);
+
+// Per cycle: move the robot to the next configuration (instance transforms + commit) and render its
+// virtual depth image, pulled 3 cm towards the sensor, from a corner of the cell.
+void BM_VirtualDepth(benchmark::State& state) {
+  const RobotModel& m = model("rx160");
+  const int width = static_cast<int>(state.range(0)), height = width * 3 / 4;
+  Sensor::Config c;
+  c.name = "cam";
+  c.width = width;
+  c.height = height;
+  c.intrinsics = Intrinsics::from_fov(width, height, 60);
+  c.min_range = 0.2;
+  c.max_range = 7.5;
+  c.X_WS = look_at({2.5, -2.5, 2.6}, {0, 0, 1.0});
+  const Sensor sensor(c);
+  RobotScene scene(m);
+  const Trajectory tr = sweep(m);
+  std::vector<double> q(m.dof());
+  DepthImage depth;
+  IdImage ids;
+  double t = 0;
+  for (auto _ : state) {
+    tr.sample(t, q);
+    scene.set_configuration(q);
+    scene.render(sensor, depth, ids, 0.03);
+    benchmark::DoNotOptimize(depth.pixels.data());
+    t = t > 3.9 ? 0 : t + 0.05;
+  }
+  int hits = 0;
+  for (const int id : ids.pixels) hits += id != kNoId;
+  state.counters["robot_pixels"] = hits;
+}
+BENCHMARK(BM_VirtualDepth)->Arg(160)->Arg(640)->Unit(benchmark::kMicrosecond);
+
+// Instance updates alone (set_configuration: FK + one transform per part + commit).
+void BM_SceneUpdate(benchmark::State& state) {
+  const RobotModel& m = model("rx160");
+  RobotScene scene(m);
+  std::vector<double> q(m.dof(), 0.2);
+  for (auto _ : state) {
+    q[0] += 1e-6;
+    scene.set_configuration(q);
+  }
+}
+BENCHMARK(BM_SceneUpdate)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace cellwatch

@@ -7,6 +7,7 @@ add_library(cellwatch_robot
   trajectory.cpp
   safety_zones.cpp
   robot_config.cpp
+  robot_scene.cpp
 )
 cellwatch_defaults(cellwatch_robot)
 target_link_libraries(cellwatch_robot PUBLIC cellwatch_sensors cellwatch_kernels

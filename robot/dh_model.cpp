@@ -89,7 +89,7 @@ DhTable rx130_dh_table() {
   t.joints.push_back(row("joint_2", 0.625, 0, 0, -pi / 2, -137.5, 137.5, 200, box({-0.31, 0, 0}, {0.88, 0.26, 0.30})));
   t.joints.push_back(row("joint_3", 0, pi / 2, 0, pi / 2, -142.5, 142.5, 255, box({0, 0, 0.085}, {0.24, 0.24, 0.43})));
   t.joints.push_back(row("joint_4", 0, -pi / 2, 0.625, 0, -270, 270, 315, box({0, 0.1275, 0}, {0.18, 0.395, 0.18})));
-  t.joints.push_back(row("joint_5", 0, pi / 2, 0, 0, -105, 120, 360, box({0, 0, 0.01}, {0.14, 0.18, 0.16})));
+  t.joints.push_back(row("joint_5", 0, pi / 2, 0, 0, -105, 120, 360, box({0, 0, 0.01}, {0.14, 0.16, 0.16})));
   t.joints.push_back(row("joint_6", 0, 0, 0.11, 0, -270, 270, 870, box({0, 0, -0.01}, {0.10, 0.10, 0.02})));
   t.X_NT = Pose::identity();
   return t;
