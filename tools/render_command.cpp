@@ -1,5 +1,5 @@
 // cellwatch render SCENARIO --frame N --out DIR [--no-noise]: the simulated sensors' view of one
-// frame, as files a program reads (16-bit depth PNG in millimetres, id PNG, calibration) and a
+// frame (objects and the robot at its trajectory's configuration), as files a program reads (16-bit depth PNG in millimetres, id PNG, calibration) and a
 // picture a person reads (false-colour depth with object outlines).
 #include <CLI/CLI.hpp>
 
@@ -7,9 +7,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "robot/robot_config.h"
+#include "robot/robot_scene.h"
 #include "sensors/calibration.h"
 #include "sensors/cell_scenario.h"
 #include "sensors/cell_simulation.h"
@@ -38,7 +41,19 @@ void render(const RenderArgs& a) {
   if (!a.colour_range.empty() && !(a.colour_range[1] > a.colour_range[0]))
     throw ConfigError("--colour-range: expected NEAR < FAR");
   CellSimulation sim(scenario);
-  // Other RaycastScene parts (the robot's links) attach here with one call on sim.world().
+  // The robot's links join the world with ids after the objects', posed at q(t) of its trajectory.
+  std::optional<RobotConfig> robot;
+  std::optional<RobotParts> robot_parts;
+  std::vector<double> q;
+  if (scenario.robot.exists()) {
+    robot.emplace(load_robot_config(scenario.robot));
+    robot_parts.emplace(*robot->model, sim.world().scene(), sim.world().first_free_id());
+    q.resize(robot->model->dof());
+    sim.world().add_updater([&](double time, RaycastScene& scene) {
+      robot->trajectory.sample(time, q);
+      robot_parts->set_configuration(scene, q, robot->X_WB);
+    });
+  }
   std::vector<DepthImage> depth;
   std::vector<IdImage> ids;
   sim.render_frame(a.frame, depth, ids, !a.no_noise);
@@ -81,8 +96,10 @@ void render(const RenderArgs& a) {
                 pic.far, s.name().c_str());
     std::string seen;
     for (const auto& [id, count] : per_id) {
+      const int link = robot_parts ? robot_parts->link_of_id(id) : -1;
       const std::string name = id < static_cast<int>(scenario.objects.size()) ? scenario.objects[static_cast<size_t>(id)].name()
-                                                                               : "part " + std::to_string(id);
+                               : link >= 0 ? "robot " + robot->model->link(link).name
+                                           : "part " + std::to_string(id);
       seen += (seen.empty() ? "" : ", ") + name + " " + std::to_string(count);
     }
     std::printf("    pixels per object: %s\n", seen.empty() ? "(none)" : seen.c_str());
