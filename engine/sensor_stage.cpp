@@ -1,17 +1,21 @@
 #include "engine/sensor_stage.h"
 
+#include <algorithm>
 #include <limits>
 
+#include "kernels/footprint_dilation.h"
 #include "kernels/mask_morphology.h"
 
 namespace cellwatch {
 
 namespace {
-// Segment keys besides link ids: measured unknown surface, and hidden rays.
+// Segment keys besides link ids: measured unknown surface, and rays occupied from the centre.
 constexpr std::int32_t kUnknownKey = -1;
 constexpr std::int32_t kHiddenKey = -2;
 constexpr auto kEmpty = static_cast<std::uint8_t>(PixelClass::kEmpty);
+constexpr auto kSurface = static_cast<std::uint8_t>(PixelClass::kSurface);
 constexpr auto kHidden = static_cast<std::uint8_t>(PixelClass::kHidden);
+constexpr float kInf = std::numeric_limits<float>::infinity();
 }  // namespace
 
 SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& clip_box, const Config& config)
@@ -20,7 +24,8 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
       config_(config),
       shape_{sensor.width(), sensor.height()},
       builder_(sensor, clip_box, config.hull),
-      labeller_(config.segmentation) {
+      labeller_(config.segmentation),
+      focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)) {
   const RayGrid& rays = sensor.center_rays();
   const PixelRays pixel_rays{rays.x_W, rays.y_W, rays.z_W, rays.range_factor};
   clip_rays_to_box(pixel_rays, sensor.origin_W(), clip_box, clip_);
@@ -36,6 +41,17 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
                                  .invalid_is_empty = true};
 }
 
+void SensorStage::near_depths(const ShadowIntervals& iv, std::vector<float>& near) const {
+  // A hidden ray is occupied from where it enters the box, and its footprint pyramid may enter the
+  // box nearer than the centre ray does: its hull starts at the optical centre (fusion clips
+  // every result to the surveilled space).
+  const std::span<const float> factor = sensor_.center_rays().range_factor;
+  const float keep = static_cast<float>(std::max(0.0, 1.0 - config_.footprint_slope / focal_));
+  near.resize(iv.cls.size());
+  for (size_t p = 0; p < near.size(); ++p)
+    near[p] = iv.cls[p] == kSurface ? keep * (iv.t_near[p] / factor[p]) : (iv.cls[p] == kHidden ? 0.0f : kInf);
+}
+
 SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   out.hulls.clear();
   out.known_hulls.clear();
@@ -45,23 +61,24 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   const bool with_robot = !in.virtual_depth.empty();
   if (in.depth.size() != n || (with_robot && (in.virtual_depth.size() != n || in.virtual_links.size() != n)))
     return Status::frame_size;
-  const std::span<const float> factor = sensor_.center_rays().range_factor;
 
-  // Known objects: the virtual image, split by link.
+  // Known objects: the virtual image, one segment (or more) per link.
   if (with_robot) {
-    shadow_intervals(clip_, factor, in.virtual_depth, virtual_shadow_, virtual_);
-    mask_.resize(n);
-    key_.resize(n);
-    for (size_t p = 0; p < n; ++p) {
-      mask_[p] = virtual_.cls[p] != kEmpty && in.virtual_links[p] >= 0;
-      key_[p] = in.virtual_links[p];
-      if (virtual_.cls[p] == kHidden) virtual_.t_near[p] = 0;  // see below
+    shadow_intervals(clip_, sensor_.center_rays().range_factor, in.virtual_depth, virtual_shadow_, virtual_);
+    near_depths(virtual_, near_);
+    for (size_t p = 0; p < n; ++p)
+      if (in.virtual_links[p] < 0) near_[p] = kInf;
+    if (config_.dilate_footprints) {
+      dilate_footprints(near_, in.virtual_links, shape_, virtual_near_, virtual_links_);
+    } else {
+      virtual_near_ = near_;
+      virtual_links_.assign(in.virtual_links.begin(), in.virtual_links.end());
     }
-    const Status s = segment_and_hull(virtual_, mask_, key_, out.known_hulls);
+    const Status s = segment_and_hull(virtual_near_, virtual_links_, out.known_hulls);
     if (s != Status::ok) return s;
   }
 
-  // The real image: filters, then the shadow interval of every ray.
+  // The real image: filters, the shadow interval of every ray, footprint dilation.
   std::span<const float> depth = in.depth;
   if (config_.reject_flying_pixels) {
     reject_flying_pixels(depth, shape_, config_.flying_pixels, filtered_a_);
@@ -71,39 +88,47 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
     depth_mean_3x3(depth, shape_, config_.mean, filtered_b_);
     depth = filtered_b_;
   }
-  shadow_intervals(clip_, factor, depth, real_shadow_, real_);
-
-  mask_.resize(n);
-  for (size_t p = 0; p < n; ++p) mask_[p] = real_.cls[p] != kEmpty;
-  std::span<const std::uint8_t> mask = mask_;
+  shadow_intervals(clip_, sensor_.center_rays().range_factor, depth, real_shadow_, real_);
+  near_depths(real_, near_);
   if (config_.open_mask) {
-    morphology_3x3(Morphology::kOpen, mask, shape_, opened_, filtered_mask_);
-    mask = filtered_mask_;
+    mask_.resize(n);
+    for (size_t p = 0; p < n; ++p) mask_[p] = near_[p] < kInf;
+    morphology_3x3(Morphology::kOpen, mask_, shape_, opened_, classes_);
+    for (size_t p = 0; p < n; ++p)
+      if (!classes_[p]) near_[p] = kInf;
   }
+  if (config_.dilate_footprints) {
+    dilate_footprints(near_, shape_, real_near_);
+  } else {
+    real_near_ = near_;
+  }
+
   key_.resize(n);
   for (size_t p = 0; p < n; ++p) {
-    std::int32_t key = real_.cls[p] == kHidden ? kHiddenKey : kUnknownKey;
-    // The pixel's shadow lies inside link L's virtual shadow when the virtual image shows L and
-    // the real occupied interval starts no nearer than the virtual one.
-    if (with_robot && mask[p] && virtual_.cls[p] != kEmpty && in.virtual_links[p] >= 0 &&
-        (real_.cls[p] == kHidden ? 0.0f : real_.t_near[p]) >= virtual_.t_near[p]) {
-      key = in.virtual_links[p];
+    const float d = real_near_[p];
+    std::int32_t key = d == 0 ? kHiddenKey : kUnknownKey;
+    // The pixel's shadow lies inside link L's virtual shadow when the virtual image shows L there
+    // and the real occupied interval starts no nearer than the virtual one.
+    if (with_robot && d < kInf && virtual_links_[p] >= 0 && virtual_near_[p] < kInf && d >= virtual_near_[p]) {
+      key = virtual_links_[p];
       ++out.robot_pixels;
     }
     key_[p] = key;
-    if (mask[p] && real_.cls[p] == kHidden) ++out.hidden_pixels;
+    if (d == 0) ++out.hidden_pixels;
   }
-  // A hidden ray is occupied from where it enters the box; its footprint pyramid may enter the
-  // box nearer than the centre ray does, so its hull starts at the optical centre (the fusion clips
-  // every result to the surveilled space).
-  for (size_t p = 0; p < n; ++p)
-    if (real_.cls[p] == kHidden) real_.t_near[p] = 0;
-  return segment_and_hull(real_, mask, key_, out.hulls);
+  return segment_and_hull(real_near_, key_, out.hulls);
 }
 
-SensorStage::Status SensorStage::segment_and_hull(const ShadowIntervals& iv, std::span<const std::uint8_t> mask,
-                                                  std::span<const std::int32_t> key, ReusableList<ShadowHull>& hulls) {
-  const LabelInputs inputs{shape_, mask, iv.t_near, iv.cls, key};
+SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, std::span<const std::int32_t> key,
+                                                  ReusableList<ShadowHull>& hulls) {
+  const size_t n = near.size();
+  mask_.resize(n);
+  classes_.resize(n);
+  for (size_t p = 0; p < n; ++p) {
+    mask_[p] = near[p] < kInf;
+    classes_[p] = near[p] == 0 ? kHidden : (near[p] < kInf ? kSurface : kEmpty);
+  }
+  const LabelInputs inputs{shape_, mask_, near, classes_, key};
   labeller_.label(inputs, labels_);
   const auto segments = labeller_.segments();
   for (size_t s = 0; s < segments.size(); ++s) {
@@ -113,7 +138,7 @@ SensorStage::Status SensorStage::segment_and_hull(const ShadowIntervals& iv, std
     h.segment = static_cast<int>(hulls.size()) - 1;
     h.link = seg.key >= 0 ? seg.key : -1;
     h.pixels = seg.pixels;
-    const HullStatus hs = builder_.build(labels_.data(), iv.t_near.data(), static_cast<std::int32_t>(s + 1),
+    const HullStatus hs = builder_.build(labels_.data(), near.data(), static_cast<std::int32_t>(s + 1),
                                          PixelBox{seg.x_min, seg.y_min, seg.x_max, seg.y_max}, h.polytope);
     if (hs != HullStatus::ok && hs != HullStatus::thickened) return Status::hull_failed;
   }

@@ -36,6 +36,16 @@ class SensorStage {
     // Morphological 3x3 open of the real mask (the paper's choice against speckle). It removes
     // structures thinner than 3 pixels — including real thin objects — so it is off by default.
     bool open_mask = false;
+    // Footprint dilation (kernels/footprint_dilation.h): each pixel's occupied interval starts no
+    // farther than its 3x3 neighbours' — objects reaching into a footprint past its centre ray are
+    // covered. Switching it off trades that guarantee for one pixel of tightness.
+    bool dilate_footprints = true;
+    // Surfaces may come nearer inside a footprint than at any of the 3x3 centre samples (a convex
+    // peak such as a box corner or a sphere's apex between rays). Every near depth is pulled
+    // towards the sensor by this many footprint widths at its depth (depth / focal length): a
+    // surface whose depth changes by at most footprint_slope per footprint width is covered
+    // (1: faces up to 45 degrees from facing the sensor). Applied alike to real and virtual images.
+    double footprint_slope = 1.0;
     Labeller::Config segmentation{.jump_abs = 0.1f, .jump_rel = 0.02f};
     bool invalid_is_empty = false;  // UNSAFE: see ShadowConfig
     ShadowHullBuilder::Config hull;
@@ -62,12 +72,15 @@ class SensorStage {
   const Sensor& sensor() const { return sensor_; }
   // The last real pass's intermediate images (for pictures and tests).
   const ShadowIntervals& intervals() const { return real_; }
+  std::span<const float> near_depth() const { return real_near_; }  // after dilation
   std::span<const std::int32_t> labels() const { return labels_; }
 
  private:
-  // Segments `intervals` split by `key` and builds one hull per segment into `hulls`.
-  Status segment_and_hull(const ShadowIntervals& intervals, std::span<const std::uint8_t> mask,
-                          std::span<const std::int32_t> key, ReusableList<ShadowHull>& hulls);
+  // Near depth values (sensor convention; 0 = from the optical centre, +inf = empty) of a pass.
+  void near_depths(const ShadowIntervals& iv, std::vector<float>& near) const;
+  // Segments the occupied pixels of `near` split by `key` and builds one hull per segment.
+  Status segment_and_hull(std::span<const float> near, std::span<const std::int32_t> key,
+                          ReusableList<ShadowHull>& hulls);
 
   const Sensor& sensor_;
   int index_;
@@ -77,10 +90,13 @@ class SensorStage {
   ShadowConfig real_shadow_, virtual_shadow_;
   ShadowHullBuilder builder_;
   Labeller labeller_;
+  double focal_;  // pixels per unit of depth across a footprint (the smaller focal length)
 
   std::vector<float> filtered_a_, filtered_b_;
   ShadowIntervals real_, virtual_;
-  std::vector<std::uint8_t> mask_, opened_, filtered_mask_;
+  std::vector<float> near_, virtual_near_, real_near_;  // before / after dilation
+  std::vector<std::int32_t> virtual_links_;              // after dilation
+  std::vector<std::uint8_t> mask_, opened_, classes_;
   std::vector<std::int32_t> key_, labels_;
 };
 

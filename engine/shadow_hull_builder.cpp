@@ -50,9 +50,6 @@ ShadowHullBuilder::ShadowHullBuilder(const Sensor& sensor, const Aabb& clip_box,
       corner_exit_depth_[k] = hit ? t_out / corner_factor_[k] : std::numeric_limits<double>::quiet_NaN();
     }
   }
-  center_factor_.resize(static_cast<size_t>(w) * h);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) center_factor_[static_cast<size_t>(v) * w + u] = sensor.range_factor(u, v);
   box_polytope_ = ConvexPolytope::box(clip_box);
   back_facing_.resize(box_polytope_.face_count());
   // Rays leave the box through the faces whose inner side holds the optical centre (all of them
@@ -61,7 +58,7 @@ ShadowHullBuilder::ShadowHullBuilder(const Sensor& sensor, const Aabb& clip_box,
     back_facing_[f] = box_polytope_.plane(f).signed_distance(o) <= 1e-9;
 }
 
-HullStatus ShadowHullBuilder::build(const std::int32_t* labels, const float* near_range, std::int32_t label,
+HullStatus ShadowHullBuilder::build(const std::int32_t* labels, const float* near_depth, std::int32_t label,
                                     const PixelBox& box, ConvexPolytope& out) {
   const int w = sensor_.width();
   const int bw = box.u1 - box.u0 + 1, bh = box.v1 - box.v0 + 1;
@@ -76,7 +73,7 @@ HullStatus ShadowHullBuilder::build(const std::int32_t* labels, const float* nea
     for (int u = box.u0; u <= box.u1; ++u) {
       const size_t p = static_cast<size_t>(v) * w + u;
       if (labels[p] != label) continue;
-      const double depth = std::max(0.0, static_cast<double>(near_range[p]) / center_factor_[p]);
+      const double depth = std::max(0.0, static_cast<double>(near_depth[p]));
       origin_point = origin_point || depth == 0;
       const size_t c = static_cast<size_t>(v - box.v0) * cw + (u - box.u0);
       for (const size_t k : {c, c + 1, c + cw, c + cw + 1}) corner_depth_[k] = std::min(corner_depth_[k], depth);

@@ -47,9 +47,10 @@ class ShadowHullBuilder {
   ShadowHullBuilder(const Sensor& sensor, const Aabb& clip_box, const Config& config);
 
   // Builds the hull of segment `label` of `labels` (width x height, row-major), whose pixels lie in
-  // `box`. near_range[p] is where pixel p's occupied interval starts: range along its centre ray,
-  // already pulled towards the sensor by the noise margin. Reuses `out`.
-  HullStatus build(const std::int32_t* labels, const float* near_range, std::int32_t label, const PixelBox& box,
+  // `box`. near_depth[p] is where pixel p's occupied interval starts, as a depth value in the
+  // sensor's convention (already pulled towards the sensor by the noise margin; 0 puts the start
+  // at the optical centre). Reuses `out`.
+  HullStatus build(const std::int32_t* labels, const float* near_depth, std::int32_t label, const PixelBox& box,
                    ConvexPolytope& out);
 
   // Points given to the hull by the last build() (after reduction), for tests and statistics.
@@ -70,7 +71,6 @@ class ShadowHullBuilder {
   std::vector<Vec3> corner_dir_S_;         // unit corner rays, sensor frame (double precision)
   std::vector<double> corner_factor_;      // range per metre of depth, per corner
   std::vector<double> corner_exit_depth_;  // depth value where the corner ray leaves the box; NaN: misses
-  std::vector<double> center_factor_;      // range per metre of depth, per pixel
   ConvexPolytope box_polytope_;
   std::vector<bool> back_facing_;          // per box face (ConvexPolytope::box order): rays exit here
 

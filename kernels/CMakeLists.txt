@@ -4,6 +4,7 @@ add_library(cellwatch_kernels
   convex_hull.cpp
   intersect.cpp
   distance.cpp
+  footprint_dilation.cpp
   # Image kernels (SIMD via Highway runtime dispatch, scalar references alongside).
   simd_targets.cpp
   depth_filters.cpp

@@ -106,7 +106,13 @@ TEST(CollisionCheck, MatchesBruteForceWithoutKnownVolumes) {
       }
     EXPECT_EQ(r.collision, first_collision_config >= 0);
     EXPECT_EQ(r.collision_config, first_collision_config);
-    if (!r.collision) EXPECT_NEAR(r.min_distance, best, 1e-9);
+    if (!r.collision) {
+      if (std::isinf(best)) {
+        EXPECT_TRUE(std::isinf(r.min_distance));
+      } else {
+        EXPECT_NEAR(r.min_distance, best, 1e-9);
+      }
+    }
   }
 }
 

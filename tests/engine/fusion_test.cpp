@@ -23,25 +23,24 @@ const ConvexPolytope kSpace = ConvexPolytope::box(Aabb::from_min_max({-10, -10, 
 
 TEST(Fusion, TwoSensorsTwoObjectsGiveTheFigureTwoPseudoObjects) {
   // Fig. 2 of the paper from above: two objects seen by two sensors, each sensor's shadows are
-  // long boxes along its viewing direction (sensor 0 looks along +y, sensor 1 along +x).
-  // Objects at (0,0) and (2,2): sensor 0's shadows are x-stripes, sensor 1's are y-stripes.
+  // long boxes along its viewing direction: sensor 0 looks along +y, sensor 1 along -x.
+  // Objects at (0,0) and (2,2).
   std::vector<ShadowHull> s0 = {box_hull(0, 0, {-0.5, -0.5, 0}, {0.5, 10, 1}),
                                 box_hull(0, 1, {1.5, 1.5, 0}, {2.5, 10, 1})};
-  std::vector<ShadowHull> s1 = {box_hull(1, 0, {-0.5, -0.5, 0}, {10, 0.5, 1}),
-                                box_hull(1, 1, {1.5, 1.5, 0}, {10, 2.5, 1})};
+  std::vector<ShadowHull> s1 = {box_hull(1, 0, {-10, -0.5, 0}, {0.5, 0.5, 1}),
+                                box_hull(1, 1, {-10, 1.5, 0}, {2.5, 2.5, 1})};
   const std::span<const ShadowHull> hulls[] = {s0, s1};
   Fusion fusion({});
   ReusableList<FusedObject> out;
   ASSERT_EQ(fusion.fuse(hulls, kSpace, out), Fusion::Status::ok);
-  // Real objects (0,0) and (2,2), and the pseudo-object at (2,0): stripe x of object 2 meets
-  // stripe y of object 1 beyond it. (0,2) is not: sensor 0's stripe of object 1 starts at y=-0.5,
-  // and sensor 1's stripe of object 2 starts at x=1.5: they do not meet at x in [-0.5,0.5].
+  // Real objects (0,0) and (2,2), and the pseudo-object at (0,2) where sensor 0's shadow of the
+  // first object meets sensor 1's shadow of the second. At (2,0) the shadows do not meet.
   std::map<std::pair<int, int>, double> volumes;
   for (const FusedObject& o : out) volumes[{o.tuple[0], o.tuple[1]}] = o.polytope.volume();
   ASSERT_EQ(volumes.size(), 3u);
   EXPECT_NEAR(volumes.at({0, 0}), 1.0, 1e-6);
   EXPECT_NEAR(volumes.at({1, 1}), 1.0, 1e-6);
-  EXPECT_NEAR(volumes.at({1, 0}), 1.0 * 1.0, 1e-6);  // x in [1.5,2.5], y in [-0.5,0.5]
+  EXPECT_NEAR(volumes.at({0, 1}), 1.0, 1e-6);  // x in [-0.5,0.5], y in [1.5,2.5]
 }
 
 TEST(Fusion, MatchesBruteForceOverAllTuples) {

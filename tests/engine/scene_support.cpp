@@ -1,0 +1,105 @@
+#include "tests/engine/scene_support.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "kernels/distance.h"
+#include "sensors/look_at.h"
+#include "sensors/raycast_scene.h"
+
+namespace cellwatch::testing {
+
+RandomCell random_cell(std::mt19937_64& rng, const RandomCellOptions& o) {
+  std::uniform_real_distribution<double> u(0, 1);
+  RandomCell cell;
+  const Vec3 size{2 + 3 * u(rng), 2 + 3 * u(rng), 1.5 + 1.5 * u(rng)};
+  cell.clip_box = Aabb::from_min_max({-size.x / 2, -size.y / 2, 0}, {size.x / 2, size.y / 2, size.z});
+  const int n = std::uniform_int_distribution<int>(o.min_sensors, o.max_sensors)(rng);
+  const double phase = 6.283 * u(rng);
+  for (int i = 0; i < n; ++i) {
+    Sensor::Config c;
+    c.name = "cam" + std::to_string(i);
+    c.width = std::uniform_int_distribution<int>(o.min_width, o.max_width)(rng);
+    c.height = std::max(3, c.width * 3 / 4);
+    // Wide enough to see most of the box from where it stands.
+    c.intrinsics = Intrinsics::from_fov(c.width, c.height, 60 + 30 * u(rng), 45 + 25 * u(rng));
+    c.depth_kind = u(rng) < 0.5 ? DepthKind::radial : DepthKind::planar;
+    c.min_range = 0.1;
+    c.max_range = 40;
+    const double az = phase + 6.283 * (i + 0.3 * u(rng)) / n;
+    const double r = 0.6 * std::max(size.x, size.y) + 1.0 + u(rng);
+    const Vec3 pos{r * std::cos(az), r * std::sin(az), size.z + 0.3 + 1.5 * u(rng)};
+    const Vec3 target = cell.clip_box.center() + Vec3{u(rng) - 0.5, u(rng) - 0.5, -0.3 * u(rng)};
+    c.X_WS = look_at(pos, target);
+    cell.sensors.emplace_back(c);
+  }
+  const int m = std::uniform_int_distribution<int>(o.min_objects, o.max_objects)(rng);
+  for (int k = 0; k < m; ++k) {
+    const double kind = u(rng);
+    Shape s = kind < 0.4   ? Shape::box({0.1 + 0.6 * u(rng), 0.1 + 0.6 * u(rng), 0.1 + 1.2 * u(rng)})
+              : kind < 0.7 ? Shape::sphere(0.05 + 0.3 * u(rng))
+                           : Shape::capsule(0.05 + 0.2 * u(rng), 0.1 + 0.8 * u(rng));
+    const Vec3 c{(u(rng) - 0.5) * size.x * 0.8, (u(rng) - 0.5) * size.y * 0.8, 0.1 + u(rng) * size.z * 0.8};
+    cell.objects.push_back({s, Pose::from_rpy(c, {6.283 * u(rng), 6.283 * u(rng), 6.283 * u(rng)})});
+  }
+  render(cell);
+  return cell;
+}
+
+void render(RandomCell& cell) {
+  RaycastScene scene;
+  // The room: floor just below the clip box, walls and ceiling far outside, so that every ray
+  // returns a depth (a ray without a return would be unknown, hence occupied).
+  const Vec3 c = cell.clip_box.center();
+  const struct {
+    Vec3 center, size;
+  } room[] = {{{c.x, c.y, -0.07}, {30, 30, 0.1}}, {{c.x, c.y, 12}, {30, 30, 0.1}},
+              {{c.x - 15, c.y, 5}, {0.1, 30, 20}}, {{c.x + 15, c.y, 5}, {0.1, 30, 20}},
+              {{c.x, c.y - 15, 5}, {30, 0.1, 20}}, {{c.x, c.y + 15, 5}, {30, 0.1, 20}}};
+  for (const auto& wall : room) scene.set_pose(scene.add_box(wall.size, 1000), Pose::translation(wall.center));
+  for (size_t k = 0; k < cell.objects.size(); ++k) {
+    const int part = cell.objects[k].shape.add_to(scene, static_cast<int>(k));
+    scene.set_pose(part, cell.objects[k].X_WO);
+  }
+  scene.commit();
+  cell.depth.resize(cell.sensors.size());
+  IdImage ids;
+  for (size_t i = 0; i < cell.sensors.size(); ++i) scene.render(cell.sensors[i], cell.depth[i], ids);
+}
+
+double width_in_footprints(const RandomCell& cell, const TrueObject& o) {
+  const Shape& s = o.shape;
+  const double width = s.type == ShapeType::box ? std::min({s.size.x, s.size.y, s.size.z}) : 2 * s.radius;
+  double worst = INFINITY;
+  for (const Sensor& sensor : cell.sensors) {
+    double u, v, depth;
+    if (!sensor.project(o.X_WO.t, u, v, depth)) continue;
+    const double footprint = depth / std::min(sensor.intrinsics().fx, sensor.intrinsics().fy);
+    worst = std::min(worst, width / footprint);
+  }
+  return worst;
+}
+
+namespace {
+// A polytope standing in for a point or segment (thickened by 1e-9 m, far below the tolerances).
+ConvexPolytope thin_box(const Pose& X, const Vec3& size) {
+  return ConvexPolytope::box(X, cwise_max(size, Vec3{2e-9, 2e-9, 2e-9}));
+}
+}  // namespace
+
+double true_distance(const ConvexPolytope& zone, const TrueObject& o) {
+  const Shape& s = o.shape;
+  ConvexPolytope core;
+  double radius = 0;
+  switch (s.type) {
+    case ShapeType::box: core = ConvexPolytope::box(o.X_WO, s.size); break;
+    case ShapeType::sphere: core = thin_box(o.X_WO, {}); radius = s.radius; break;
+    case ShapeType::capsule: core = thin_box(o.X_WO, {0, 0, s.length}); radius = s.radius; break;
+    default: return -1;  // not generated here
+  }
+  const DistanceResult d = distance(zone, core);
+  if (d.status == DistanceStatus::failed) return -1;
+  return std::max(0.0, d.distance - radius - 2e-9);
+}
+
+}  // namespace cellwatch::testing

@@ -1,0 +1,47 @@
+// Random noise-free cells for the engine's ground-truth tests: a clip box, 1..8 sensors around and
+// above it looking in, and random boxes, spheres and capsules inside, rendered exactly.
+#pragma once
+
+#include <random>
+#include <vector>
+
+#include "kernels/aabb.h"
+#include "kernels/pose.h"
+#include "sensors/image.h"
+#include "sensors/sensor.h"
+#include "sensors/shape.h"
+
+namespace cellwatch::testing {
+
+struct TrueObject {
+  Shape shape;
+  Pose X_WO;
+};
+
+struct RandomCell {
+  Aabb clip_box;
+  std::vector<Sensor> sensors;
+  std::vector<TrueObject> objects;
+  std::vector<DepthImage> depth;  // per sensor, exact
+};
+
+struct RandomCellOptions {
+  int min_sensors = 1, max_sensors = 8;
+  int min_objects = 1, max_objects = 6;
+  int min_width = 96, max_width = 160;  // pixels; height follows the aspect 4:3
+};
+
+RandomCell random_cell(std::mt19937_64& rng, const RandomCellOptions& options = {});
+
+// Renders (or re-renders) every sensor's exact depth of the objects.
+void render(RandomCell& cell);
+
+// The object's smallest width (box: shortest edge; sphere, capsule: diameter) in pixel footprints
+// of the sensor that sees it coarsest (footprint = depth of its centre / focal length). Below
+// about 3 an object can slip between the pixel-centre rays of a sensor: the detection capability.
+double width_in_footprints(const RandomCell& cell, const TrueObject& object);
+
+// Exact Euclidean distance between a convex polytope and a true object (0 when they overlap).
+double true_distance(const ConvexPolytope& zone, const TrueObject& object);
+
+}  // namespace cellwatch::testing

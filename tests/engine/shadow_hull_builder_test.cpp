@@ -1,0 +1,192 @@
+#include "engine/shadow_hull_builder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "sensors/look_at.h"
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+// Range interval of a ray inside a box (oracle, double precision, independent of the builder).
+bool ray_box(const Vec3& o, const Vec3& d, const Aabb& b, double& t0, double& t1) {
+  t0 = 0;
+  t1 = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (std::fabs(d[a]) < 1e-300) {
+      if (o[a] < b.min[a] || o[a] > b.max[a]) return false;
+      continue;
+    }
+    double lo = (b.min[a] - o[a]) / d[a], hi = (b.max[a] - o[a]) / d[a];
+    if (lo > hi) std::swap(lo, hi);
+    t0 = std::max(t0, lo);
+    t1 = std::min(t1, hi);
+  }
+  return t0 <= t1;
+}
+
+struct Scene {
+  Sensor sensor;
+  Aabb box;
+  std::vector<std::int32_t> labels;
+  std::vector<float> near;  // depth value where the pixel's occupied interval starts
+  PixelBox bbox;
+};
+
+Scene random_scene(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  const Aabb box = Aabb::from_center_size({u(rng) - 0.5, u(rng) - 0.5, 1 + u(rng)},
+                                          {1 + 2 * u(rng), 1 + 2 * u(rng), 1 + 2 * u(rng)});
+  Sensor::Config c;
+  c.name = "test";
+  c.width = 4 + static_cast<int>(u(rng) * 30);
+  c.height = 3 + static_cast<int>(u(rng) * 24);
+  c.intrinsics = Intrinsics::from_fov(c.width, c.height, 30 + 60 * u(rng), 25 + 50 * u(rng));
+  c.depth_kind = u(rng) < 0.5 ? DepthKind::radial : DepthKind::planar;
+  c.min_range = 0.05;
+  c.max_range = 20;
+  // Mostly outside the box looking at it; sometimes inside it.
+  const double dist = u(rng) < 0.2 ? 0.0 : 2 + 3 * u(rng);
+  const double az = 6.283 * u(rng), el = 0.2 + 1.2 * u(rng);
+  const Vec3 target = box.center() + Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5} * 0.5;
+  const Vec3 pos = target + dist * Vec3{std::cos(az) * std::cos(el), std::sin(az) * std::cos(el), std::sin(el)} +
+                   Vec3{0.01, 0.02, 0.0};
+  c.X_WS = look_at(pos, dist == 0 ? target + Vec3{1, 0.3, -0.5} : target);
+  Scene s{Sensor(c), box, {}, {}, {}};
+  const int w = c.width, h = c.height;
+  s.labels.assign(static_cast<size_t>(w) * h, 0);
+  s.near.assign(s.labels.size(), 0);
+  // A random blob grown from a seed pixel whose ray meets the box.
+  const double smooth = u(rng);  // 0: rough depths, 1: a smooth surface
+  const double base = u(rng);
+  int seeded = 0;
+  for (int tries = 0; tries < 200 && !seeded; ++tries) {
+    const int su = static_cast<int>(u(rng) * w), sv = static_cast<int>(u(rng) * h);
+    double t0, t1;
+    if (!ray_box(s.sensor.origin_W(), s.sensor.X_WS().rotate(s.sensor.ray_S(su, sv)), box, t0, t1)) continue;
+    s.labels[static_cast<size_t>(sv) * w + su] = 1;
+    seeded = 1;
+  }
+  const int grow = static_cast<int>(u(rng) * w * h);
+  for (int g = 0; g < grow; ++g) {
+    const int pu = static_cast<int>(u(rng) * w), pv = static_cast<int>(u(rng) * h);
+    bool next = false;
+    for (const auto& [du, dv] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+      const int qu = pu + du, qv = pv + dv;
+      next = next || (qu >= 0 && qv >= 0 && qu < w && qv < h && s.labels[static_cast<size_t>(qv) * w + qu] == 1);
+    }
+    if (next) s.labels[static_cast<size_t>(pv) * w + pu] = 1;
+  }
+  // Near ranges: hidden (0), or a surface inside the box (or in front of it) along the centre ray.
+  s.bbox = {w, h, -1, -1};
+  for (int v = 0; v < h; ++v) {
+    for (int x = 0; x < w; ++x) {
+      const size_t p = static_cast<size_t>(v) * w + x;
+      if (s.labels[p] != 1) continue;
+      double t0, t1;
+      const bool hit = ray_box(s.sensor.origin_W(), s.sensor.X_WS().rotate(s.sensor.ray_S(x, v)), box, t0, t1);
+      const double frac = smooth * base + (1 - smooth) * u(rng);
+      const double range = t0 + frac * (t1 - t0) * 0.99;
+      s.near[p] = u(rng) < 0.05 || !hit ? 0.0f : static_cast<float>(range / s.sensor.range_factor(x, v));
+      s.bbox = {std::min(s.bbox.u0, x), std::min(s.bbox.v0, v), std::max(s.bbox.u1, x), std::max(s.bbox.v1, v)};
+    }
+  }
+  return s;
+}
+
+// Samples points of every labelled pixel's shadow inside the box: a random ray through the
+// pixel's footprint, at a depth value at or beyond the pixel's, before that ray leaves the box.
+void expect_shadows_inside(const Scene& s, const ConvexPolytope& hull, std::mt19937_64& rng, int per_pixel) {
+  std::uniform_real_distribution<double> u(0, 1);
+  const Sensor& sensor = s.sensor;
+  int outside = 0, checked = 0;
+  double worst = 0;
+  for (int v = s.bbox.v0; v <= s.bbox.v1; ++v) {
+    for (int x = s.bbox.u0; x <= s.bbox.u1; ++x) {
+      const size_t p = static_cast<size_t>(v) * sensor.width() + x;
+      if (s.labels[p] != 1) continue;
+      const double depth = s.near[p];
+      for (int k = 0; k < per_pixel; ++k) {
+        // Footprint corners included.
+        const double fx = x - 0.5 + (k < 4 ? (k & 1) : u(rng)), fy = v - 0.5 + (k < 4 ? (k >> 1) : u(rng));
+        const Vec3 dir = sensor.X_WS().rotate(sensor.ray_S(fx, fy));
+        double t0, t1;
+        if (!ray_box(sensor.origin_W(), dir, s.box, t0, t1)) continue;
+        const double from = std::max(t0, depth * sensor.range_factor(fx, fy));
+        if (from > t1) continue;
+        const double t = k % 3 == 0 ? t1 : from + u(rng) * (t1 - from);
+        const Vec3 q = sensor.origin_W() + t * dir;
+        const double d = hull.max_plane_distance(q);
+        ++checked;
+        if (d > 1e-6) {
+          ++outside;
+          worst = std::max(worst, d);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(outside, 0) << "of " << checked << " shadow points, worst " << worst << " m outside";
+}
+
+TEST(ShadowHullBuilder, HullContainsEveryPixelShadowAndReductionKeepsTheHull) {
+  auto rng = testing::test_rng();
+  for (int iter = 0; iter < testing::property_cases(300); ++iter) {
+    const Scene s = random_scene(rng);
+    if (s.bbox.u1 < 0) continue;
+    ShadowHullBuilder full(s.sensor, s.box, {.reduce_points = false});
+    ShadowHullBuilder reduced(s.sensor, s.box, {.reduce_points = true});
+    ConvexPolytope a, b;
+    const HullStatus sa = full.build(s.labels.data(), s.near.data(), 1, s.bbox, a);
+    const HullStatus sb = reduced.build(s.labels.data(), s.near.data(), 1, s.bbox, b);
+    ASSERT_TRUE(sa == HullStatus::ok || sa == HullStatus::thickened) << to_string(sa);
+    ASSERT_TRUE(sb == HullStatus::ok || sb == HullStatus::thickened) << to_string(sb);
+    EXPECT_LE(reduced.last_point_count(), full.last_point_count());
+    expect_shadows_inside(s, a, rng, 12);
+    expect_shadows_inside(s, b, rng, 12);
+    // Exact reduction: the same hull (within the documented epsilon).
+    EXPECT_NEAR(b.volume(), a.volume(), 1e-6 * std::max(1.0, a.volume())) << "iteration " << iter;
+  }
+}
+
+TEST(ShadowHullBuilder, FlatWallReducesToItsOutlineAndIsExact) {
+  // A planar sensor 3 m in front of a wall-like box face, looking along +x at a segment of pixels
+  // that all see the plane x = 0 (the box's near face): hull = the pyramid frustum behind it.
+  Sensor::Config c;
+  c.name = "wall";
+  c.width = 40;
+  c.height = 30;
+  c.intrinsics = Intrinsics::from_fov(40, 30, 40, 30);
+  c.depth_kind = DepthKind::planar;
+  c.min_range = 0.1;
+  c.max_range = 10;
+  c.X_WS = look_at({-3, 0, 0}, {0, 0, 0});
+  const Sensor sensor(c);
+  const Aabb box = Aabb::from_min_max({-1, -5, -5}, {2, 5, 5});
+  std::vector<std::int32_t> labels(40 * 30, 0);
+  std::vector<float> near(labels.size(), 0);
+  const PixelBox pb{10, 5, 29, 24};
+  for (int v = pb.v0; v <= pb.v1; ++v)
+    for (int u = pb.u0; u <= pb.u1; ++u) {
+      labels[v * 40 + u] = 1;
+      near[v * 40 + u] = 3.0f;  // plane x = 0: planar depth 3
+    }
+  ShadowHullBuilder builder(sensor, box, {});
+  ConvexPolytope hull;
+  ASSERT_EQ(builder.build(labels.data(), near.data(), 1, pb, hull), HullStatus::ok);
+  EXPECT_EQ(builder.last_near_count_before_reduction(), 21 * 21);
+  // Only the 4 corners of the outline are vertices of a planar patch; the reduction keeps at
+  // least those and at most the outline.
+  EXPECT_LE(builder.last_point_count() - 4, 4 * 21);
+  // Exact volume: frustum of the pyramid over the footprint [9.5, 29.5] x [4.5, 24.5] between
+  // depth 3 (x = 0) and depth 5 (x = 2, the box's far face).
+  const double fx = sensor.intrinsics().fx, fy = sensor.intrinsics().fy;
+  const double ax = 20 / fx, ay = 20 / fy;  // footprint extent per metre of depth
+  const double expected = ax * ay * (std::pow(5.0, 3) - std::pow(3.0, 3)) / 3;
+  EXPECT_NEAR(hull.volume(), expected, 1e-6 * expected);
+}
+
+}  // namespace
+}  // namespace cellwatch
