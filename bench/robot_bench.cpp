@@ -46,9 +46,9 @@ BENCHMARK_CAPTURE(BM_LinkPoses, rx160, "rx160");
 BENCHMARK_CAPTURE(BM_LinkPoses, ur5e, "ur5e");
 
 // One cycle's zones: lookahead of 10 configurations, every geometry link inflated by 5 cm.
-void BM_SafetyZones(benchmark::State& state, const char* name, bool polytopes) {
+void BM_SafetyZones(benchmark::State& state, const char* name, bool polytopes, double simplify = 0) {
   const RobotModel& m = model(name);
-  SafetyZoneGenerator gen(m, {.margin = 0.05});
+  SafetyZoneGenerator gen(m, {.margin = 0.05, .simplify_tolerance = simplify});
   const Trajectory tr = sweep(m);
   JointConfigurations configs;
   SafetyZones zones;
@@ -68,6 +68,8 @@ BENCHMARK_CAPTURE(BM_SafetyZones, rx130, "rx130", true)->Unit(benchmark::kMicros
 BENCHMARK_CAPTURE(BM_SafetyZones, rx160, "rx160", true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SafetyZones, ur5e, "ur5e", true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SafetyZones, rx160_poses_only, "rx160", false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SafetyZones, rx160_simplified_1cm, "rx160", true, 0.01)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SafetyZones, rx160_simplified_2cm, "rx160", true, 0.02)->Unit(benchmark::kMicrosecond);
 
 // Optional swept zone of the RX160's forearm between two lookahead configurations 50 ms apart.
 void BM_SweptZone(benchmark::State& state) {
