@@ -8,8 +8,8 @@ cellwatch_test(cellwatch_kernels_tests
   SOURCES pose_test.cpp convex_polytope_test.cpp convex_hull_test.cpp intersect_test.cpp distance_test.cpp allocation_counter.cpp
   LIBS cellwatch_kernels cellwatch_kernels_test_support)
 cellwatch_test(cellwatch_image_kernels_tests
-  SOURCES image_kernels_support.cpp depth_filters_test.cpp mask_morphology_test.cpp
-    shadow_interval_test.cpp segment_labels_test.cpp
+  SOURCES image_kernels_support.cpp allocation_counter.cpp depth_filters_test.cpp
+    mask_morphology_test.cpp shadow_interval_test.cpp segment_labels_test.cpp
   LIBS cellwatch_kernels)
 
 # A binary that also loads libqhullcpp: the hull must fail safely there (see convex_hull.cpp).

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "tests/kernels/allocation_counter.h"
 #include "tests/kernels/image_kernels_support.h"
 #include "tests/support/property.h"
 
@@ -200,16 +201,16 @@ TEST_P(DepthFilters, RejectBadBuffersAndDoNotAllocateAfterWarmUp) {
   EXPECT_FALSE(depth_mean_3x3(in_place, shape, {}, in_place));
   EXPECT_FALSE(reference::depth_mean_3x3(in_place, shape, {}, in_place));
   {
-    testing::AllocationCounter first_call;  // the counter sees the first call's allocation
-    ASSERT_TRUE(depth_mean_3x3(depth, shape, {}, out));
-    EXPECT_GT(first_call.count(), 0);
+    const auto first_call = testing::allocation_count();  // the counter sees the first call's
+    ASSERT_TRUE(depth_mean_3x3(depth, shape, {}, out));   // allocation
+    EXPECT_GT(testing::allocation_count(), first_call);
   }
-  testing::AllocationCounter allocations;
+  const auto allocations = testing::allocation_count();
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(depth_mean_3x3(depth, shape, {}, out));
     ASSERT_TRUE(reject_flying_pixels(depth, shape, {}, out));
   }
-  EXPECT_EQ(allocations.count(), 0);
+  EXPECT_EQ(testing::allocation_count(), allocations);
 }
 
 }  // namespace

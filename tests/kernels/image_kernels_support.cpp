@@ -1,40 +1,12 @@
 #include "tests/kernels/image_kernels_support.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cstdlib>
-#include <cstring>
+#include <iterator>
 #include <limits>
-#include <new>
 
 #include "kernels/simd_targets.h"
-
-namespace {
-thread_local long allocations = 0;
-}  // namespace
-
-// Replaced global allocation functions (counting for AllocationCounter).
-void* operator new(std::size_t size) {
-  ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, std::align_val_t align) {
-  ++allocations;
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace cellwatch::testing {
 
@@ -160,9 +132,5 @@ std::vector<std::uint8_t> random_mask(std::mt19937_64& rng, const ImageShape& sh
   }
   return ::testing::AssertionSuccess();
 }
-
-AllocationCounter::AllocationCounter() : start_(allocations) {}
-AllocationCounter::~AllocationCounter() = default;
-long AllocationCounter::count() const { return allocations - start_; }
 
 }  // namespace cellwatch::testing

@@ -1,6 +1,6 @@
 // Shared pieces of the image-kernel tests: running a suite once per compiled SIMD target, image
 // shapes that stress the vector loops, random depth images with every kind of invalid pixel,
-// bitwise comparison, and an allocation counter for the no-allocation-after-warm-up rule.
+// bitwise comparison.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -59,19 +59,5 @@ template <class T>
   }
   return ::testing::AssertionSuccess();
 }
-
-// Counts heap allocations made by this thread while alive (global operator new is replaced in
-// this test program).
-class AllocationCounter {
- public:
-  AllocationCounter();
-  ~AllocationCounter();
-  AllocationCounter(const AllocationCounter&) = delete;
-  AllocationCounter& operator=(const AllocationCounter&) = delete;
-  long count() const;
-
- private:
-  long start_;
-};
 
 }  // namespace cellwatch::testing

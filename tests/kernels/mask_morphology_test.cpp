@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/kernels/allocation_counter.h"
 #include "tests/kernels/image_kernels_support.h"
 #include "tests/support/property.h"
 
@@ -106,9 +107,9 @@ TEST_P(MaskMorphology, RejectBadBuffersAndDoNotAllocateAfterWarmUp) {
   EXPECT_FALSE(morphology_3x3(Morphology::kClose, in, shape, out, out));  // scratch is out
   EXPECT_FALSE(reference::morphology_3x3(Morphology::kClose, in, shape, out, out));
   for (Morphology op : kOps) ASSERT_TRUE(morphology_3x3(op, in, shape, scratch, out));
-  testing::AllocationCounter allocations;
+  const auto allocations = testing::allocation_count();
   for (Morphology op : kOps) ASSERT_TRUE(morphology_3x3(op, in, shape, scratch, out));
-  EXPECT_EQ(allocations.count(), 0);
+  EXPECT_EQ(testing::allocation_count(), allocations);
 }
 
 }  // namespace

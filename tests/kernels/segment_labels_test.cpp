@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "kernels/shadow_interval.h"
+#include "tests/kernels/allocation_counter.h"
 #include "tests/kernels/image_kernels_support.h"
 #include "tests/support/property.h"
 
@@ -185,11 +186,11 @@ TEST(Labeller, RejectsBadBuffersAndDoesNotAllocateAfterWarmUp) {
   std::vector<float> jumps(shape.pixels());
   for (std::size_t i = 0; i < jumps.size(); ++i) jumps[i] = static_cast<float>(i);
   const std::vector<std::uint8_t> full(shape.pixels(), 1);
-  testing::AllocationCounter allocations;
+  const auto allocations = testing::allocation_count();
   ASSERT_TRUE(labeller.label({shape, full, jumps, {}, {}}, labels));
   EXPECT_EQ(labeller.segments().size(), shape.pixels());
   ASSERT_TRUE(labeller.label({shape, mask, t, {}, {}}, labels));
-  EXPECT_EQ(allocations.count(), 0);
+  EXPECT_EQ(testing::allocation_count(), allocations);
 }
 
 }  // namespace

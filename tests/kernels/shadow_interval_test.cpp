@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "tests/kernels/allocation_counter.h"
 #include "tests/kernels/image_kernels_support.h"
 #include "tests/support/property.h"
 
@@ -260,11 +261,11 @@ TEST_P(ShadowInterval, RejectBadBuffersAndDoNotAllocateAfterWarmUp) {
   ASSERT_TRUE(clip_rays_to_box(rays.view(), {}, box, clip));
   EXPECT_FALSE(shadow_intervals(clip, std::span(rays.factor).first(3), depth, {}, out));
   ASSERT_TRUE(shadow_intervals(rays.view(), {}, box, depth, {}, out));
-  testing::AllocationCounter allocations;
+  const auto allocations = testing::allocation_count();
   ASSERT_TRUE(clip_rays_to_box(rays.view(), {}, box, clip));
   ASSERT_TRUE(shadow_intervals(clip, rays.factor, depth, {}, out));
   ASSERT_TRUE(shadow_intervals(rays.view(), {}, box, depth, {}, out));
-  EXPECT_EQ(allocations.count(), 0);
+  EXPECT_EQ(testing::allocation_count(), allocations);
 }
 
 }  // namespace
