@@ -17,7 +17,7 @@ std::vector<std::int64_t> available_targets();
 // automatic choice. Process-wide and not thread-safe: for tests and benchmarks only.
 void force_target(std::int64_t target);
 
-// Human-readable name of a target bit, e.g. "AVX3", "AVX2", "EMU128".
+// Human-readable name of a target bit, e.g. "AVX3", "AVX2", "SCALAR".
 std::string target_name(std::int64_t target);
 
 // The target the kernels dispatch to right now (proves that force_target() took effect).
