@@ -27,7 +27,9 @@ struct Cell {
   DepthImage depth;
   IdImage ids;
 
-  explicit Cell(int width) : sensor(resized(scenario.sensors[0], width)) { sim.world().set_time(scenario.run.frame_time(330)); }
+  explicit Cell(int width) : sensor(resized(scenario.sensors[0], width)) {
+    sim.world().set_time(scenario.run.frame_time(330));
+  }
 
   static Sensor resized(const Sensor& s, int width) {
     Sensor::Config c = s.config();
@@ -46,10 +48,15 @@ void BM_RenderPaperCell(benchmark::State& state) {
     cell.sim.world().scene().render(cell.sensor, cell.depth, cell.ids, options);
     benchmark::DoNotOptimize(cell.depth.pixels.data());
   }
-  state.counters["rays/s"] =
-      benchmark::Counter(static_cast<double>(cell.sensor.pixel_count()) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["rays/s"] = benchmark::Counter(static_cast<double>(cell.sensor.pixel_count()) * state.iterations(),
+                                                benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RenderPaperCell)->ArgNames({"width", "roi"})->Args({160, 1})->Args({160, 0})->Args({640, 1})->Args({640, 0})
+BENCHMARK(BM_RenderPaperCell)
+    ->ArgNames({"width", "roi"})
+    ->Args({160, 1})
+    ->Args({160, 0})
+    ->Args({640, 1})
+    ->Args({640, 0})
     ->Unit(benchmark::kMicrosecond);
 
 // Only a small part in view (e.g. one robot link in a virtual depth image): the ROI restriction
@@ -66,7 +73,12 @@ void BM_RenderSmallPart(benchmark::State& state) {
     benchmark::DoNotOptimize(cell.depth.pixels.data());
   }
 }
-BENCHMARK(BM_RenderSmallPart)->ArgNames({"width", "roi"})->Args({160, 1})->Args({160, 0})->Args({640, 1})->Args({640, 0})
+BENCHMARK(BM_RenderSmallPart)
+    ->ArgNames({"width", "roi"})
+    ->Args({160, 1})
+    ->Args({160, 0})
+    ->Args({640, 1})
+    ->Args({640, 0})
     ->Unit(benchmark::kMicrosecond);
 
 // Moving every part of the paper cell (14 rigid objects and the person's 10 capsules) to a new

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "sensors/config_error.h"
+#include "sensors/number_text.h"
 #include "sensors/pose_config.h"
 
 namespace cellwatch {
@@ -26,13 +27,6 @@ ConfigNode first_of(const ConfigNode& root, std::initializer_list<const char*> k
   for (const char* k : keys)
     if (root.has(k)) return root[k];
   return root[*keys.begin()];
-}
-
-std::string g17(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
 }
 
 }  // namespace
@@ -61,8 +55,8 @@ Sensor make_sensor(const Sensor::Config& config, const ConfigNode& node) {
 
 Sensor::Config read_calibration(const ConfigNode& root) {
   root.check_keys({"camera_name", "image_width", "image_height", "camera_matrix", "K", "k", "distortion_model",
-                   "distortion_coefficients", "D", "d", "rectification_matrix", "R", "r", "projection_matrix", "P",
-                   "p", "depth", "range", "pose"});
+                   "distortion_coefficients", "D", "d", "rectification_matrix", "R", "r", "projection_matrix", "P", "p",
+                   "depth", "range", "pose"});
   Sensor::Config c;
   c.name = root["camera_name"].as_string();
   c.width = root["image_width"].as_int();
@@ -78,8 +72,9 @@ Sensor::Config read_calibration(const ConfigNode& root) {
     if (dm.is_map()) dm.check_keys({"rows", "cols", "data"});
     for (double x : data.as_doubles())
       if (x != 0)
-        dm.fail("lens distortion is not modelled by cellwatch (rectify the images first); coefficients must be 0, got " +
-                dm.text());
+        dm.fail(
+            "lens distortion is not modelled by cellwatch (rectify the images first); coefficients must be 0, got " +
+            dm.text());
   }
   const ConfigNode rm = first_of(root, {"rectification_matrix", "R", "r"});
   if (rm.exists()) {
@@ -106,16 +101,16 @@ std::string calibration_yaml(const Sensor& s) {
        "# modelled (images are rectified), so the distortion coefficients are zero.\n";
   o << "camera_name: " << s.name() << "\n";
   o << "image_width: " << s.width() << "\nimage_height: " << s.height() << "\n";
-  o << "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [" << g17(k.fx) << ", 0, " << g17(k.cx) << ", 0, " << g17(k.fy)
-    << ", " << g17(k.cy) << ", 0, 0, 1]\n";
+  const auto x = [](double v) { return exact_number_text(v); };
+  o << "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [" << x(k.fx) << ", 0, " << x(k.cx) << ", 0, " << x(k.fy) << ", "
+    << x(k.cy) << ", 0, 0, 1]\n";
   o << "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [0, 0, 0, 0, 0]\n";
   o << "depth: " << to_string(s.depth_kind()) << "\n";
-  o << "range: [" << g17(s.min_range()) << ", " << g17(s.max_range()) << "]\n";
+  o << "range: [" << x(s.min_range()) << ", " << x(s.max_range()) << "]\n";
   o << "pose:  # X_WS: sensor frame (+z optical axis, +x right, +y down) in the world frame\n  matrix:\n";
   const Pose& X = s.X_WS();
   for (int r = 0; r < 3; ++r)
-    o << "    - [" << g17(X.R.m[r][0]) << ", " << g17(X.R.m[r][1]) << ", " << g17(X.R.m[r][2]) << ", " << g17(X.t[r])
-      << "]\n";
+    o << "    - [" << x(X.R.m[r][0]) << ", " << x(X.R.m[r][1]) << ", " << x(X.R.m[r][2]) << ", " << x(X.t[r]) << "]\n";
   o << "    - [0, 0, 0, 1]\n";
   return o.str();
 }

@@ -14,7 +14,8 @@ namespace {
 
 int read_count(const ConfigNode& n, int lo, int hi) {
   const int v = n.as_int();
-  if (v < lo || v > hi) n.fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + n.text());
+  if (v < lo || v > hi)
+    n.fail("expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + n.text());
   return v;
 }
 
@@ -34,7 +35,8 @@ Intrinsics read_intrinsics(const ConfigNode& s, int width, int height) {
     // A single number: horizontal angle, square pixels.
     const std::vector<double> a = fov.is_scalar() ? std::vector<double>{fov.as_double()} : fov.as_doubles(2);
     try {
-      return a.size() == 1 ? Intrinsics::from_fov(width, height, a[0]) : Intrinsics::from_fov(width, height, a[0], a[1]);
+      return a.size() == 1 ? Intrinsics::from_fov(width, height, a[0])
+                           : Intrinsics::from_fov(width, height, a[0], a[1]);
     } catch (const ConfigError& e) {
       fov.fail(std::string(e.what()) + " (" + fov.text() + ")");
     }
@@ -99,7 +101,8 @@ LinearMotion read_motion(const ConfigNode& m) {
     w.check_keys({"t", "position"});
     t.push_back(w["t"].as_double());
     p.push_back(w["position"].as_vec3());
-    if (i > 0 && !(t[i] > t[i - 1])) w["t"].fail("waypoint times must increase, got " + w["t"].text() + " after " + m[i - 1]["t"].text());
+    if (i > 0 && !(t[i] > t[i - 1]))
+      w["t"].fail("waypoint times must increase, got " + w["t"].text() + " after " + m[i - 1]["t"].text());
   }
   return LinearMotion(std::move(t), std::move(p));
 }
@@ -109,14 +112,16 @@ void read_placement(const ConfigNode& shape, const ConfigNode& motion, Mat3& R, 
   R = shape.has("rpy") ? Pose::from_rpy({}, shape["rpy"].as_vec3()).R : Mat3{};
   if (motion.exists()) {
     centre = read_motion(motion);
-    if (shape.has("center")) shape["center"].fail("give either center or the object's motion, not both (motion moves the centre)");
+    if (shape.has("center"))
+      shape["center"].fail("give either center or the object's motion, not both (motion moves the centre)");
   } else {
     centre = LinearMotion(shape["center"].as_vec3());
   }
 }
 
 std::vector<Vec3> read_path(const ConfigNode& path) {
-  if (!path.is_sequence() || path.size() == 0) path.fail("expected a list of [x, y] or [x, y, z] floor points, got " + path.text());
+  if (!path.is_sequence() || path.size() == 0)
+    path.fail("expected a list of [x, y] or [x, y, z] floor points, got " + path.text());
   std::vector<Vec3> out;
   for (size_t i = 0; i < path.size(); ++i) {
     const ConfigNode p = path[i];
@@ -211,7 +216,8 @@ CellScenario parse_cell_scenario(const ConfigNode& root) {
   sc.clip_box = read_clip_box(root["cell"]);
 
   const ConfigNode sensors = root["sensors"];
-  if (!sensors.is_sequence() || sensors.size() == 0) sensors.fail("expected a list of at least one sensor, got " + sensors.text());
+  if (!sensors.is_sequence() || sensors.size() == 0)
+    sensors.fail("expected a list of at least one sensor, got " + sensors.text());
   std::set<std::string> names;
   for (size_t i = 0; i < sensors.size(); ++i) {
     NoiseConfig noise;

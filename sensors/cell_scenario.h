@@ -17,9 +17,9 @@
 namespace cellwatch {
 
 struct RunConfig {
-  int frames = 1500;     // frames to simulate
-  double rate_hz = 15;   // frame k is at time k / rate_hz
-  uint64_t seed = 1;     // noise seed (sensors/noise_model.h)
+  int frames = 1500;    // frames to simulate
+  double rate_hz = 15;  // frame k is at time k / rate_hz
+  uint64_t seed = 1;    // noise seed (sensors/noise_model.h)
 
   double frame_time(int k) const { return k / rate_hz; }
 };
@@ -27,10 +27,10 @@ struct RunConfig {
 struct CellScenario {
   explicit CellScenario(const ConfigNode& root) : robot(root["robot"]), engine(root["engine"]) {}
 
-  std::string path;                // the scenario file
-  Aabb clip_box;                   // cell.clip_box, world frame
-  std::vector<Sensor> sensors;     // in file order
-  std::vector<NoiseConfig> noise;  // per sensor (all zero: noise-free)
+  std::string path;                  // the scenario file
+  Aabb clip_box;                     // cell.clip_box, world frame
+  std::vector<Sensor> sensors;       // in file order
+  std::vector<NoiseConfig> noise;    // per sensor (all zero: noise-free)
   std::vector<SceneObject> objects;  // object k has id k (file order)
   RunConfig run;
   // Sections for other modules (exists() is false when the file has none). Their messages name

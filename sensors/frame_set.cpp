@@ -11,6 +11,7 @@
 #include "sensors/config_error.h"
 #include "sensors/config_node.h"
 #include "sensors/image_io.h"
+#include "sensors/number_text.h"
 
 namespace cellwatch {
 
@@ -23,13 +24,6 @@ constexpr const char* kFormat = "cellwatch-frames-1";
 
 std::string join(const std::string& dir, const std::string& name) { return (fs::path(dir) / name).string(); }
 
-std::string g17(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
-
 }  // namespace
 
 std::string frame_file_name(int frame) {
@@ -40,10 +34,14 @@ std::string frame_file_name(int frame) {
 
 const char* to_string(FrameStatus s) {
   switch (s) {
-    case FrameStatus::ok: return "ok";
-    case FrameStatus::missing: return "missing";
-    case FrameStatus::unreadable: return "unreadable";
-    case FrameStatus::wrong_size: return "wrong_size";
+    case FrameStatus::ok:
+      return "ok";
+    case FrameStatus::missing:
+      return "missing";
+    case FrameStatus::unreadable:
+      return "unreadable";
+    case FrameStatus::wrong_size:
+      return "wrong_size";
   }
   return "?";
 }
@@ -86,7 +84,8 @@ void FrameSetWriter::write(int frame, double time, std::span<const DepthImage> d
     throw ConfigError(index + ": frame number " + std::to_string(frame) + " not above the previous " +
                       std::to_string(last_frame_));
   if (!std::isfinite(time) || time < last_time_)
-    throw ConfigError(index + ": frame " + std::to_string(frame) + " time " + g17(time) + " is not finite or decreases");
+    throw ConfigError(index + ": frame " + std::to_string(frame) + " time " + exact_number_text(time) +
+                      " is not finite or decreases");
   for (size_t i = 0; i < names_.size(); ++i) {
     if (depth[i].width != widths_[i] || depth[i].height != heights_[i])
       throw ConfigError(index + ": frame " + std::to_string(frame) + ": image of sensor '" + names_[i] + "' is " +
@@ -96,7 +95,7 @@ void FrameSetWriter::write(int frame, double time, std::span<const DepthImage> d
   }
   // The index line last: a frame is listed only once all its images exist.
   std::ofstream out(index, std::ios::app);
-  out << "  - {frame: " << frame << ", time: " << g17(time) << "}\n";
+  out << "  - {frame: " << frame << ", time: " << exact_number_text(time) << "}\n";
   if (!out) throw ConfigError(index + ": write failed");
   last_frame_ = frame;
   last_time_ = time;
@@ -127,7 +126,8 @@ FrameSet FrameSet::open(const std::string& dir) {
     if (!fset.frames_.empty() && number <= fset.frames_.back())
       f["frame"].fail("frame numbers must increase, got " + std::to_string(number) + " after " +
                       std::to_string(fset.frames_.back()));
-    if (!fset.times_.empty() && t < fset.times_.back()) f["time"].fail("times must not decrease, got " + f["time"].text());
+    if (!fset.times_.empty() && t < fset.times_.back())
+      f["time"].fail("times must not decrease, got " + f["time"].text());
     fset.frames_.push_back(number);
     fset.times_.push_back(t);
   }
@@ -156,9 +156,9 @@ FrameStatus FrameSet::read(int k, int sensor, DepthImage& depth, std::string* me
     return invalid(FrameStatus::unreadable, what);
   }
   if (depth.width != s.width() || depth.height != s.height())
-    return invalid(FrameStatus::wrong_size, "image is " + std::to_string(depth.width) + "x" + std::to_string(depth.height) +
-                                                ", sensor '" + s.name() + "' is " + std::to_string(s.width()) + "x" +
-                                                std::to_string(s.height()));
+    return invalid(FrameStatus::wrong_size, "image is " + std::to_string(depth.width) + "x" +
+                                                std::to_string(depth.height) + ", sensor '" + s.name() + "' is " +
+                                                std::to_string(s.width()) + "x" + std::to_string(s.height()));
   if (message) message->clear();
   return FrameStatus::ok;
 }

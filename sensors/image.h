@@ -30,7 +30,9 @@ struct Image {
 
   bool empty() const { return pixels.empty(); }
   size_t size() const { return pixels.size(); }
-  size_t index(int u, int v) const { return static_cast<size_t>(v) * static_cast<size_t>(width) + static_cast<size_t>(u); }
+  size_t index(int u, int v) const {
+    return static_cast<size_t>(v) * static_cast<size_t>(width) + static_cast<size_t>(u);
+  }
   bool contains(int u, int v) const { return u >= 0 && v >= 0 && u < width && v < height; }
 
   T& at(int u, int v) { return pixels[index(u, v)]; }

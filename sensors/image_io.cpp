@@ -111,9 +111,9 @@ std::string read_png_rows(PngReader& r, unsigned char* data, size_t row_bytes) {
 
 void write_gray16(const std::string& path, int width, int height, const std::vector<uint16_t>& values) {
   if (width < 1 || height < 1) fail(path, "cannot write an empty image");
-  const std::string e = write_png_rows(path.c_str(), width, height, 16, PNG_COLOR_TYPE_GRAY,
-                                       reinterpret_cast<const unsigned char*>(values.data()),
-                                       static_cast<size_t>(width) * 2);
+  const std::string e =
+      write_png_rows(path.c_str(), width, height, 16, PNG_COLOR_TYPE_GRAY,
+                     reinterpret_cast<const unsigned char*>(values.data()), static_cast<size_t>(width) * 2);
   if (!e.empty()) fail(path, e);
 }
 

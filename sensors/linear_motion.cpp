@@ -22,7 +22,8 @@ LinearMotion::LinearMotion(std::vector<double> times, std::vector<Vec3> position
     }
   }
   cumulative_.assign(times_.size(), 0.0);
-  for (size_t i = 1; i < times_.size(); ++i) cumulative_[i] = cumulative_[i - 1] + norm(positions_[i] - positions_[i - 1]);
+  for (size_t i = 1; i < times_.size(); ++i)
+    cumulative_[i] = cumulative_[i - 1] + norm(positions_[i] - positions_[i - 1]);
 }
 
 LinearMotion LinearMotion::along_path(const std::vector<Vec3>& path, double speed, double start) {

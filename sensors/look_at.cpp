@@ -12,7 +12,8 @@ Pose look_at(const Vec3& position, const Vec3& target, const Vec3& up) {
   const Vec3 z = normalized(forward);
   const Vec3 right = cross(z, normalized(up));
   // |right| = sin(angle between the view direction and up).
-  if (norm(right) < 1e-3) throw ConfigError("look_at: the view direction is (anti)parallel to up, image up is undefined");
+  if (norm(right) < 1e-3)
+    throw ConfigError("look_at: the view direction is (anti)parallel to up, image up is undefined");
   const Vec3 x = normalized(right);
   const Vec3 y = cross(z, x);
   return {Mat3::from_columns(x, y, z), position};

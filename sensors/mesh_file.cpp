@@ -11,8 +11,8 @@ namespace cellwatch {
 
 std::shared_ptr<TriangleMesh> load_mesh_file(const std::string& path, const Vec3& scale) {
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
   if (!scene) throw ConfigError(path + ": cannot read mesh: " + importer.GetErrorString());
   auto mesh = std::make_shared<TriangleMesh>();
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {

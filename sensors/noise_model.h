@@ -23,10 +23,10 @@
 namespace cellwatch {
 
 struct NoiseConfig {
-  double sigma = 0;        // metres, constant part of the standard deviation
-  double sigma_per_m = 0;  // growth of the standard deviation per metre of depth
-  double dropout = 0;      // probability per pixel, [0, 1]
-  double outliers = 0;     // probability per pixel, [0, 1]
+  double sigma = 0;                // metres, constant part of the standard deviation
+  double sigma_per_m = 0;          // growth of the standard deviation per metre of depth
+  double dropout = 0;              // probability per pixel, [0, 1]
+  double outliers = 0;             // probability per pixel, [0, 1]
   double flying_pixels = 0;        // probability per edge pixel, [0, 1] (scenario: true = 0.5)
   double flying_pixel_jump = 0.1;  // metres: depth difference that makes an edge
 

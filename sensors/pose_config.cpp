@@ -42,8 +42,9 @@ Pose read_matrix(const ConfigNode& m) {
 }  // namespace
 
 Pose read_pose(const ConfigNode& node) {
-  if (!node.is_map()) node.fail(node.exists() ? "expected a map {position, look_at | rpy} or {matrix}, got " + node.text()
-                                              : "missing (expected a pose)");
+  if (!node.is_map())
+    node.fail(node.exists() ? "expected a map {position, look_at | rpy} or {matrix}, got " + node.text()
+                            : "missing (expected a pose)");
   node.check_keys({"position", "look_at", "up", "rpy", "matrix"});
   if (node.has("matrix")) {
     for (const char* k : {"position", "look_at", "up", "rpy"})
@@ -58,9 +59,9 @@ Pose read_pose(const ConfigNode& node) {
     try {
       return look_at(position, target, up);
     } catch (const ConfigError& e) {
-      (node.has("up") ? node["up"] : node["look_at"]).fail(std::string(e.what()) + " (look_at " +
-                                                           node["look_at"].text() + ", position " +
-                                                           node["position"].text() + ")");
+      (node.has("up") ? node["up"] : node["look_at"])
+          .fail(std::string(e.what()) + " (look_at " + node["look_at"].text() + ", position " +
+                node["position"].text() + ")");
     }
   }
   if (node.has("up")) node["up"].fail("up is only meaningful with look_at");

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sensors/config_error.h"
+#include "sensors/number_text.h"
 #include "sensors/shape.h"
 
 namespace cellwatch {
@@ -29,8 +30,14 @@ struct Interval {
   Vec3 n0, n1;
   bool empty() const { return !(t0 <= t1); }
   void intersect(const Interval& o) {
-    if (o.t0 > t0) { t0 = o.t0; n0 = o.n0; }
-    if (o.t1 < t1) { t1 = o.t1; n1 = o.n1; }
+    if (o.t0 > t0) {
+      t0 = o.t0;
+      n0 = o.n0;
+    }
+    if (o.t1 < t1) {
+      t1 = o.t1;
+      n1 = o.n1;
+    }
   }
   void unite(const Interval& o) {  // valid when the union of the two intervals is an interval
     if (o.empty()) return;
@@ -38,10 +45,21 @@ struct Interval {
       *this = o;
       return;
     }
-    if (o.t0 < t0) { t0 = o.t0; n0 = o.n0; }
-    if (o.t1 > t1) { t1 = o.t1; n1 = o.n1; }
+    if (o.t0 < t0) {
+      t0 = o.t0;
+      n0 = o.n0;
+    }
+    if (o.t1 > t1) {
+      t1 = o.t1;
+      n1 = o.n1;
+    }
   }
-  static Interval all() { Interval i; i.t0 = -kInf; i.t1 = kInf; return i; }
+  static Interval all() {
+    Interval i;
+    i.t0 = -kInf;
+    i.t1 = kInf;
+    return i;
+  }
 };
 
 // Sphere of radius r at c. Closest-approach form: no cancellation for distant small spheres.
@@ -72,9 +90,14 @@ Interval slab_interval(double o, double d, double h, int axis) {
   Vec3 na, nb;
   na[axis] = -1;
   nb[axis] = 1;
-  if (ta > tb) { std::swap(ta, tb); std::swap(na, nb); }
-  in.t0 = ta; in.n0 = na;
-  in.t1 = tb; in.n1 = nb;
+  if (ta > tb) {
+    std::swap(ta, tb);
+    std::swap(na, nb);
+  }
+  in.t0 = ta;
+  in.n0 = na;
+  in.t1 = tb;
+  in.n1 = nb;
   return in;
 }
 
@@ -120,8 +143,10 @@ struct Primitive {
         in.intersect(slab_interval(o.z, d.z, half.z, 2));
         return in;
       }
-      case PrimitiveKind::sphere: return sphere_interval(o, d, {}, radius);
-      case PrimitiveKind::cylinder: return cylinder_interval(o, d, radius, half_length);
+      case PrimitiveKind::sphere:
+        return sphere_interval(o, d, {}, radius);
+      case PrimitiveKind::cylinder:
+        return cylinder_interval(o, d, radius, half_length);
       case PrimitiveKind::capsule: {
         // A convex union of a capped cylinder and two spheres: entry = earliest entry, exit =
         // latest exit.
@@ -136,9 +161,12 @@ struct Primitive {
 
   Aabb bounds() const {
     switch (kind) {
-      case PrimitiveKind::box: return {-half, half};
-      case PrimitiveKind::sphere: return {-Vec3{radius, radius, radius}, Vec3{radius, radius, radius}};
-      case PrimitiveKind::cylinder: return {-Vec3{radius, radius, half_length}, Vec3{radius, radius, half_length}};
+      case PrimitiveKind::box:
+        return {-half, half};
+      case PrimitiveKind::sphere:
+        return {-Vec3{radius, radius, radius}, Vec3{radius, radius, radius}};
+      case PrimitiveKind::cylinder:
+        return {-Vec3{radius, radius, half_length}, Vec3{radius, radius, half_length}};
       case PrimitiveKind::capsule: {
         const double hz = half_length + radius;
         return {-Vec3{radius, radius, hz}, Vec3{radius, radius, hz}};
@@ -195,16 +223,9 @@ void primitive_intersect(const RTCIntersectFunctionNArguments* args) {
   }
 }
 
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
-
 void require_positive(double x, const char* what) {
   if (!(std::isfinite(x) && x > 0))
-    throw ConfigError(std::string("RaycastScene: ") + what + " must be positive, got " + number(x));
+    throw ConfigError(std::string("RaycastScene: ") + what + " must be positive, got " + number_text(x));
 }
 
 // Flush-to-zero and denormals-are-zero while tracing (Embree's advice), restoring the caller's mode.
@@ -280,10 +301,9 @@ struct RaycastScene::Impl {
 
   static void write_transform(Part& p) {
     const Mat3& R = p.X_WP.R;
-    const float xfm[12] = {float(R.m[0][0]), float(R.m[1][0]), float(R.m[2][0]),
-                           float(R.m[0][1]), float(R.m[1][1]), float(R.m[2][1]),
-                           float(R.m[0][2]), float(R.m[1][2]), float(R.m[2][2]),
-                           float(p.X_WP.t.x), float(p.X_WP.t.y), float(p.X_WP.t.z)};
+    const float xfm[12] = {float(R.m[0][0]), float(R.m[1][0]),  float(R.m[2][0]),  float(R.m[0][1]),
+                           float(R.m[1][1]), float(R.m[2][1]),  float(R.m[0][2]),  float(R.m[1][2]),
+                           float(R.m[2][2]), float(p.X_WP.t.x), float(p.X_WP.t.y), float(p.X_WP.t.z)};
     rtcSetGeometryTransform(p.instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
     rtcCommitGeometry(p.instance);
   }
@@ -327,15 +347,15 @@ int RaycastScene::add_mesh(std::span<const Vec3> vertices_P, std::span<const std
                           std::to_string(nv) + ")");
   Impl::Part& p = impl_->new_part(id, bounds);
   RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                        3 * sizeof(float), vertices_P.size()));
+  auto* v = static_cast<float*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertices_P.size()));
   for (size_t i = 0; i < vertices_P.size(); ++i) {
     v[3 * i] = static_cast<float>(vertices_P[i].x);
     v[3 * i + 1] = static_cast<float>(vertices_P[i].y);
     v[3 * i + 2] = static_cast<float>(vertices_P[i].z);
   }
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                             3 * sizeof(unsigned), triangles.size()));
+  auto* idx = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles.size()));
   for (size_t i = 0; i < triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(triangles[i][k]);
   rtcCommitGeometry(g);
@@ -375,7 +395,7 @@ int RaycastScene::add_cylinder(double radius, double height, int id) {
 int RaycastScene::add_capsule(double radius, double length, int id) {
   require_positive(radius, "capsule radius");
   if (!(std::isfinite(length) && length >= 0))
-    throw ConfigError("RaycastScene: capsule length must be non-negative, got " + number(length));
+    throw ConfigError("RaycastScene: capsule length must be non-negative, got " + number_text(length));
   Primitive p;
   p.kind = PrimitiveKind::capsule;
   p.radius = radius;
@@ -385,8 +405,7 @@ int RaycastScene::add_capsule(double radius, double length, int id) {
 
 bool RaycastScene::set_pose(int part, const Pose& X_WP) {
   const Impl::Part* found = impl_->find(part);
-  if (!found || !is_finite(X_WP.t) || !(X_WP.R.orthonormality_error() <= Sensor::kMaxOrthonormalityError))
-    return false;
+  if (!found || !is_finite(X_WP.t) || !(X_WP.R.orthonormality_error() <= Sensor::kMaxOrthonormalityError)) return false;
   Impl::Part& p = *impl_->parts[static_cast<size_t>(part)];
   p.X_WP = X_WP;
   Impl::write_transform(p);
@@ -399,8 +418,10 @@ bool RaycastScene::set_enabled(int part, bool enabled) {
   Impl::Part& p = *impl_->parts[static_cast<size_t>(part)];
   if (p.enabled == enabled) return true;
   p.enabled = enabled;
-  if (enabled) rtcEnableGeometry(p.instance);
-  else rtcDisableGeometry(p.instance);
+  if (enabled)
+    rtcEnableGeometry(p.instance);
+  else
+    rtcDisableGeometry(p.instance);
   impl_->dirty = true;
   return true;
 }

@@ -9,17 +9,11 @@
 #include <sstream>
 
 #include "sensors/config_error.h"
+#include "sensors/number_text.h"
 
 namespace cellwatch {
 
 namespace {
-
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
 
 [[noreturn]] void fail(const std::string& sensor, const std::string& what) {
   throw ConfigError("sensor '" + sensor + "': " + what);
@@ -29,7 +23,7 @@ double degrees_to_radians(double deg) { return deg * std::numbers::pi / 180.0; }
 
 void check_fov(double deg, const char* which) {
   if (!(deg > 0 && deg < 180))
-    throw ConfigError(std::string(which) + " field of view must be in (0, 180) degrees, got " + number(deg));
+    throw ConfigError(std::string(which) + " field of view must be in (0, 180) degrees, got " + number_text(deg));
 }
 
 bool finite(const Pose& X) {
@@ -66,24 +60,26 @@ Sensor::Sensor(Config config) : config_(std::move(config)) {
   if (n.empty()) throw ConfigError("sensor: empty name");
   // Names become file names in frame sets and render output.
   const bool name_ok = n[0] != '.' && std::all_of(n.begin(), n.end(), [](char ch) {
-    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
-  });
-  if (!name_ok) throw ConfigError("sensor '" + n + "': name may only use letters, digits, '_', '-' and '.' (not first)");
+                         return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+                       });
+  if (!name_ok)
+    throw ConfigError("sensor '" + n + "': name may only use letters, digits, '_', '-' and '.' (not first)");
   if (c.width < 1 || c.height < 1 || c.width > 16384 || c.height > 16384)
     fail(n, "resolution must be 1..16384 pixels per side, got " + std::to_string(c.width) + " x " +
                 std::to_string(c.height));
   const Intrinsics& k = c.intrinsics;
-  if (!(std::isfinite(k.fx) && k.fx > 0)) fail(n, "focal length fx must be positive, got " + number(k.fx));
-  if (!(std::isfinite(k.fy) && k.fy > 0)) fail(n, "focal length fy must be positive, got " + number(k.fy));
+  if (!(std::isfinite(k.fx) && k.fx > 0)) fail(n, "focal length fx must be positive, got " + number_text(k.fx));
+  if (!(std::isfinite(k.fy) && k.fy > 0)) fail(n, "focal length fy must be positive, got " + number_text(k.fy));
   if (!std::isfinite(k.cx) || !std::isfinite(k.cy))
-    fail(n, "principal point must be finite, got (" + number(k.cx) + ", " + number(k.cy) + ")");
+    fail(n, "principal point must be finite, got (" + number_text(k.cx) + ", " + number_text(k.cy) + ")");
   if (!(std::isfinite(c.min_range) && std::isfinite(c.max_range) && c.min_range > 0 && c.max_range > c.min_range))
-    fail(n, "range must satisfy 0 < min < max (finite), got [" + number(c.min_range) + ", " + number(c.max_range) + "]");
+    fail(n, "range must satisfy 0 < min < max (finite), got [" + number_text(c.min_range) + ", " +
+                number_text(c.max_range) + "]");
   if (!finite(c.X_WS)) fail(n, "pose has a non-finite entry");
   const double err = c.X_WS.R.orthonormality_error();
   if (!(err <= kMaxOrthonormalityError))
-    fail(n, "pose rotation is not orthonormal (|R^T R - I|, |det R - 1| up to " + number(err) + ", allowed " +
-                number(kMaxOrthonormalityError) + ")");
+    fail(n, "pose rotation is not orthonormal (|R^T R - I|, |det R - 1| up to " + number_text(err) + ", allowed " +
+                number_text(kMaxOrthonormalityError) + ")");
 
   X_SW_ = c.X_WS.inverse();
   fill_grid(center_rays_, c.width, c.height, 0.0);

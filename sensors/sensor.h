@@ -53,9 +53,17 @@ struct RayGrid {
   std::vector<float> range_factor;   // range along the unit ray per metre of depth
 
   size_t size() const { return x_S.size(); }
-  size_t index(int i, int j) const { return static_cast<size_t>(j) * static_cast<size_t>(columns) + static_cast<size_t>(i); }
-  Vec3 direction_S(int i, int j) const { const size_t k = index(i, j); return {x_S[k], y_S[k], z_S[k]}; }
-  Vec3 direction_W(int i, int j) const { const size_t k = index(i, j); return {x_W[k], y_W[k], z_W[k]}; }
+  size_t index(int i, int j) const {
+    return static_cast<size_t>(j) * static_cast<size_t>(columns) + static_cast<size_t>(i);
+  }
+  Vec3 direction_S(int i, int j) const {
+    const size_t k = index(i, j);
+    return {x_S[k], y_S[k], z_S[k]};
+  }
+  Vec3 direction_W(int i, int j) const {
+    const size_t k = index(i, j);
+    return {x_W[k], y_W[k], z_W[k]};
+  }
 };
 
 class Sensor {

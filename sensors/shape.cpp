@@ -76,11 +76,16 @@ Vec3 volume_centroid(const TriangleMesh& m) {
 
 const char* to_string(ShapeType type) {
   switch (type) {
-    case ShapeType::box: return "box";
-    case ShapeType::sphere: return "sphere";
-    case ShapeType::cylinder: return "cylinder";
-    case ShapeType::capsule: return "capsule";
-    case ShapeType::mesh: return "mesh";
+    case ShapeType::box:
+      return "box";
+    case ShapeType::sphere:
+      return "sphere";
+    case ShapeType::cylinder:
+      return "cylinder";
+    case ShapeType::capsule:
+      return "capsule";
+    case ShapeType::mesh:
+      return "mesh";
   }
   return "?";
 }
@@ -130,10 +135,14 @@ Shape Shape::from_mesh(std::shared_ptr<const TriangleMesh> mesh) {
 
 Aabb Shape::bounds() const {
   switch (type) {
-    case ShapeType::box: return Aabb::from_center_size({}, size);
-    case ShapeType::sphere: return Aabb::from_center_size({}, Vec3{2 * radius, 2 * radius, 2 * radius});
-    case ShapeType::cylinder: return Aabb::from_center_size({}, Vec3{2 * radius, 2 * radius, length});
-    case ShapeType::capsule: return Aabb::from_center_size({}, Vec3{2 * radius, 2 * radius, length + 2 * radius});
+    case ShapeType::box:
+      return Aabb::from_center_size({}, size);
+    case ShapeType::sphere:
+      return Aabb::from_center_size({}, Vec3{2 * radius, 2 * radius, 2 * radius});
+    case ShapeType::cylinder:
+      return Aabb::from_center_size({}, Vec3{2 * radius, 2 * radius, length});
+    case ShapeType::capsule:
+      return Aabb::from_center_size({}, Vec3{2 * radius, 2 * radius, length + 2 * radius});
     case ShapeType::mesh: {
       Aabb b;
       for (const Vec3& v : mesh->vertices) b.extend(v);
@@ -146,10 +155,14 @@ Aabb Shape::bounds() const {
 double Shape::volume() const {
   constexpr double pi = std::numbers::pi;
   switch (type) {
-    case ShapeType::box: return size.x * size.y * size.z;
-    case ShapeType::sphere: return 4.0 / 3.0 * pi * radius * radius * radius;
-    case ShapeType::cylinder: return pi * radius * radius * length;
-    case ShapeType::capsule: return pi * radius * radius * length + 4.0 / 3.0 * pi * radius * radius * radius;
+    case ShapeType::box:
+      return size.x * size.y * size.z;
+    case ShapeType::sphere:
+      return 4.0 / 3.0 * pi * radius * radius * radius;
+    case ShapeType::cylinder:
+      return pi * radius * radius * length;
+    case ShapeType::capsule:
+      return pi * radius * radius * length + 4.0 / 3.0 * pi * radius * radius * radius;
     case ShapeType::mesh: {
       double v = 0;
       for (const auto& t : mesh->triangles)
@@ -166,7 +179,8 @@ double Shape::signed_distance(const Vec3& p) const {
       const Vec3 q{std::fabs(p.x) - size.x / 2, std::fabs(p.y) - size.y / 2, std::fabs(p.z) - size.z / 2};
       return norm(cwise_max(q, Vec3{})) + std::min(std::max({q.x, q.y, q.z}), 0.0);
     }
-    case ShapeType::sphere: return norm(p) - radius;
+    case ShapeType::sphere:
+      return norm(p) - radius;
     case ShapeType::cylinder: {
       const double dr = std::hypot(p.x, p.y) - radius, dz = std::fabs(p.z) - length / 2;
       return std::min(std::max(dr, dz), 0.0) + std::hypot(std::max(dr, 0.0), std::max(dz, 0.0));
@@ -175,7 +189,8 @@ double Shape::signed_distance(const Vec3& p) const {
       const double z = std::clamp(p.z, -length / 2, length / 2);
       return norm(p - Vec3{0, 0, z}) - radius;
     }
-    case ShapeType::mesh: return mesh_signed_distance(*mesh, p);
+    case ShapeType::mesh:
+      return mesh_signed_distance(*mesh, p);
   }
   return Aabb::kInf;
 }
@@ -207,11 +222,16 @@ Aabb PlacedShape::bounds_W() const { return transformed_bounds(shape.bounds(), X
 
 int Shape::add_to(RaycastScene& scene, int id) const {
   switch (type) {
-    case ShapeType::box: return scene.add_box(size, id);
-    case ShapeType::sphere: return scene.add_sphere(radius, id);
-    case ShapeType::cylinder: return scene.add_cylinder(radius, length, id);
-    case ShapeType::capsule: return scene.add_capsule(radius, length, id);
-    case ShapeType::mesh: return scene.add_mesh(mesh->vertices, mesh->triangles, id);
+    case ShapeType::box:
+      return scene.add_box(size, id);
+    case ShapeType::sphere:
+      return scene.add_sphere(radius, id);
+    case ShapeType::cylinder:
+      return scene.add_cylinder(radius, length, id);
+    case ShapeType::capsule:
+      return scene.add_capsule(radius, length, id);
+    case ShapeType::mesh:
+      return scene.add_mesh(mesh->vertices, mesh->triangles, id);
   }
   return -1;
 }

@@ -32,9 +32,9 @@ Vec3 volume_centroid(const TriangleMesh& mesh);
 
 struct Shape {
   ShapeType type = ShapeType::sphere;
-  Vec3 size;          // box edge lengths
-  double radius = 0;  // sphere, cylinder, capsule
-  double length = 0;  // cylinder height; capsule segment length (between hemisphere centres)
+  Vec3 size;                                 // box edge lengths
+  double radius = 0;                         // sphere, cylinder, capsule
+  double length = 0;                         // cylinder height; capsule segment length (between hemisphere centres)
   std::shared_ptr<const TriangleMesh> mesh;  // mesh only
 
   static Shape box(const Vec3& size);

@@ -12,8 +12,8 @@ namespace {
 
 std::string box_text(const Aabb& b) {
   std::ostringstream s;
-  s << "[" << b.min.x << ", " << b.min.y << ", " << b.min.z << "] .. [" << b.max.x << ", " << b.max.y << ", "
-    << b.max.z << "]";
+  s << "[" << b.min.x << ", " << b.min.y << ", " << b.min.z << "] .. [" << b.max.x << ", " << b.max.y << ", " << b.max.z
+    << "]";
   return s.str();
 }
 

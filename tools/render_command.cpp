@@ -2,7 +2,6 @@
 // frame, as files a program reads (16-bit depth PNG in millimetres, id PNG, calibration) and a
 // picture a person reads (false-colour depth with object outlines).
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -81,8 +80,9 @@ void render(const RenderArgs& a) {
                 pic.far, s.name().c_str());
     std::string seen;
     for (const auto& [id, count] : per_id) {
-      const std::string name = id < static_cast<int>(scenario.objects.size()) ? scenario.objects[static_cast<size_t>(id)].name()
-                                                                               : "part " + std::to_string(id);
+      const std::string name = id < static_cast<int>(scenario.objects.size())
+                                   ? scenario.objects[static_cast<size_t>(id)].name()
+                                   : "part " + std::to_string(id);
       seen += (seen.empty() ? "" : ", ") + name + " " + std::to_string(count);
     }
     std::printf("    pixels per object: %s\n", seen.empty() ? "(none)" : seen.c_str());

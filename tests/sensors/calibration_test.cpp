@@ -68,10 +68,10 @@ pose: {position: [1, 2, 2.5], look_at: [0, 0, 0]}
   EXPECT_EQ(c.depth_kind, DepthKind::planar);
   EXPECT_EQ(c.min_range, 0.3);
   // Message-style K/D lists too.
-  const Sensor::Config k = read_calibration(ConfigNode::parse(
-      "camera_name: c\nimage_width: 4\nimage_height: 3\nK: [2, 0, 1.5, 0, 2, 1, 0, 0, 1]\nD: []\n"
-      "depth: radial\nrange: [0.1, 2]\npose: {matrix: [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}\n",
-      "k.yaml"));
+  const Sensor::Config k = read_calibration(
+      ConfigNode::parse("camera_name: c\nimage_width: 4\nimage_height: 3\nK: [2, 0, 1.5, 0, 2, 1, 0, 0, 1]\nD: []\n"
+                        "depth: radial\nrange: [0.1, 2]\npose: {matrix: [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}\n",
+                        "k.yaml"));
   EXPECT_EQ(k.intrinsics, (Intrinsics{2, 2, 1.5, 1}));
 }
 
@@ -108,10 +108,11 @@ TEST(Calibration, ErrorsNameFileKeyAndValue) {
             "cam0.yaml: image_width: expected an integer, got wide");
   EXPECT_EQ(calibration_error("image_width: 160", "image_width: 0"),
             "cam0.yaml: (top level): sensor 'cam0': resolution must be 1..16384 pixels per side, got 0 x 120");
-  EXPECT_EQ(calibration_error("depth: radial", "depth: radial\nfov: 3"),
-            "cam0.yaml: fov: unknown key 'fov' (allowed here: camera_name, image_width, image_height, camera_matrix, "
-            "K, k, distortion_model, distortion_coefficients, D, d, rectification_matrix, R, r, projection_matrix, P, p, "
-            "depth, range, pose)");
+  EXPECT_EQ(
+      calibration_error("depth: radial", "depth: radial\nfov: 3"),
+      "cam0.yaml: fov: unknown key 'fov' (allowed here: camera_name, image_width, image_height, camera_matrix, "
+      "K, k, distortion_model, distortion_coefficients, D, d, rectification_matrix, R, r, projection_matrix, P, p, "
+      "depth, range, pose)");
 }
 
 TEST(PoseConfig, AllFormsAndTheirErrors) {
@@ -135,8 +136,9 @@ TEST(PoseConfig, AllFormsAndTheirErrors) {
   EXPECT_EQ(err("{matrix: [[2, 0, 0, 1], [0, 1, 0, 2], [0, 0, 1, 3], [0, 0, 0, 1]]}"),
             "p.yaml: matrix: rotation is not orthonormal (|R^T R - I|, |det R - 1| up to 3), got [[2, 0, 0, 1], [0, 1, "
             "0, 2], [0, 0, 1, 3], [0, 0, 0, 1]]");
-  EXPECT_EQ(err("{matrix: [[1, 0, 0, 1], [0, 1, 0, 2], [0, 0, 1, 3], [0, 0, 1, 1]]}"),
-            "p.yaml: matrix: last row must be [0, 0, 0, 1], got [[1, 0, 0, 1], [0, 1, 0, 2], [0, 0, 1, 3], [0, 0, 1, 1]]");
+  EXPECT_EQ(
+      err("{matrix: [[1, 0, 0, 1], [0, 1, 0, 2], [0, 0, 1, 3], [0, 0, 1, 1]]}"),
+      "p.yaml: matrix: last row must be [0, 0, 0, 1], got [[1, 0, 0, 1], [0, 1, 0, 2], [0, 0, 1, 3], [0, 0, 1, 1]]");
   EXPECT_EQ(err("{matrix: [1, 2, 3]}"),
             "p.yaml: matrix: expected a 4x4 matrix (4 rows of 4 numbers, or 16 numbers row-major), got [1, 2, 3]");
   EXPECT_EQ(err("{position: [0, 0], rpy: [0, 0, 0]}"), "p.yaml: position: expected 3 numbers, got [0, 0]");

@@ -40,7 +40,8 @@ TEST(FrameSet, WriteAndReadBack) {
       w.write(2 * f, 2 * f / 15.0, frame);
       written.push_back(frame);
     }
-    EXPECT_EQ(error_of([&] { w.write(8, 1.0, written[0]); }), dir + "/frames.yaml: frame number 8 not above the previous 8");
+    EXPECT_EQ(error_of([&] { w.write(8, 1.0, written[0]); }),
+              dir + "/frames.yaml: frame number 8 not above the previous 8");
     EXPECT_EQ(error_of([&] { w.write(9, 1.0, std::span<const DepthImage>(written[0].data(), 1)); }),
               dir + "/frames.yaml: frame 9 has 1 images for 2 sensors");
   }
@@ -59,8 +60,10 @@ TEST(FrameSet, WriteAndReadBack) {
       const DepthImage& ref = written[static_cast<size_t>(k)][static_cast<size_t>(s)];
       ASSERT_EQ(d.size(), ref.size());
       for (size_t p = 0; p < d.size(); ++p) {
-        if (std::isnan(ref.pixels[p])) EXPECT_TRUE(std::isnan(d.pixels[p]));
-        else EXPECT_NEAR(d.pixels[p], ref.pixels[p], 0.0005 + 1e-6);
+        if (std::isnan(ref.pixels[p]))
+          EXPECT_TRUE(std::isnan(d.pixels[p]));
+        else
+          EXPECT_NEAR(d.pixels[p], ref.pixels[p], 0.0005 + 1e-6);
       }
     }
   }
@@ -106,10 +109,11 @@ TEST(FrameSet, IndexErrorsNameFileAndKey) {
   EXPECT_EQ(with_index("format: cellwatch-frames-1\nsensors: [cam]\nframes:\n"), "");
   EXPECT_EQ(with_index("format: other\nsensors: [cam]\n"),
             dir + "/frames.yaml: format: expected cellwatch-frames-1, got other");
-  EXPECT_EQ(with_index("format: cellwatch-frames-1\nsensors: [nope]\n"),
-            dir + "/nope.yaml: cannot open file");
-  EXPECT_EQ(with_index("format: cellwatch-frames-1\nsensors: [cam]\nframes:\n  - {frame: 3, time: 0}\n  - {frame: 2, time: 1}\n"),
-            dir + "/frames.yaml: frames[1].frame: frame numbers must increase, got 2 after 3");
+  EXPECT_EQ(with_index("format: cellwatch-frames-1\nsensors: [nope]\n"), dir + "/nope.yaml: cannot open file");
+  EXPECT_EQ(
+      with_index(
+          "format: cellwatch-frames-1\nsensors: [cam]\nframes:\n  - {frame: 3, time: 0}\n  - {frame: 2, time: 1}\n"),
+      dir + "/frames.yaml: frames[1].frame: frame numbers must increase, got 2 after 3");
 }
 
 }  // namespace

@@ -15,7 +15,8 @@ using testing::error_of;
 
 DepthImage random_depth(std::mt19937_64& rng, int w, int h) {
   DepthImage d(w, h, kInvalidDepth);
-  for (float& x : d.pixels) x = testing::uniform(rng, 0, 1) < 0.1 ? kInvalidDepth : static_cast<float>(testing::uniform(rng, 0.001, 65.0));
+  for (float& x : d.pixels)
+    x = testing::uniform(rng, 0, 1) < 0.1 ? kInvalidDepth : static_cast<float>(testing::uniform(rng, 0.001, 65.0));
   return d;
 }
 
@@ -77,8 +78,10 @@ TEST(ImageIo, NpyRoundTripIsExact) {
   ASSERT_EQ(r.width, 33);
   ASSERT_EQ(r.height, 17);
   for (size_t k = 0; k < d.size(); ++k) {
-    if (std::isnan(d.pixels[k])) EXPECT_TRUE(std::isnan(r.pixels[k]));
-    else EXPECT_EQ(r.pixels[k], d.pixels[k]);
+    if (std::isnan(d.pixels[k]))
+      EXPECT_TRUE(std::isnan(r.pixels[k]));
+    else
+      EXPECT_EQ(r.pixels[k], d.pixels[k]);
   }
   // The header is what NumPy writes: a 64-byte aligned dict.
   std::ifstream in(path, std::ios::binary);
@@ -92,9 +95,7 @@ TEST(ImageIo, ReadErrorsNameTheFile) {
   const std::string dir = testing::temp_dir();
   EXPECT_EQ(error_of([&] { read_depth_png(dir + "/none.png"); }),
             dir + "/none.png: cannot open file: No such file or directory");
-  {
-    std::ofstream(dir + "/text.png") << "hello";
-  }
+  { std::ofstream(dir + "/text.png") << "hello"; }
   EXPECT_EQ(error_of([&] { read_depth_png(dir + "/text.png"); }), dir + "/text.png: not a PNG file");
   write_rgb_png(dir + "/rgb.png", 2, 2, std::vector<uint8_t>(12, 100));
   EXPECT_EQ(error_of([&] { read_depth_png(dir + "/rgb.png"); }),

@@ -118,8 +118,10 @@ TEST(NoiseModel, FlyingPixelsMixForegroundAndBackgroundAtEdges) {
         const float x = d.at(u, v);
         const bool at_edge = u == 79 || u == 80;
         if (!at_edge) {
-          if (u == 150) EXPECT_TRUE(std::isnan(x));
-          else EXPECT_EQ(x, u < 80 ? 2.0f : 5.0f) << u << "," << v;
+          if (u == 150)
+            EXPECT_TRUE(std::isnan(x));
+          else
+            EXPECT_EQ(x, u < 80 ? 2.0f : 5.0f) << u << "," << v;
           continue;
         }
         ++edge;
@@ -168,7 +170,8 @@ TEST(NoiseModel, ValidationNamesSensorAndValue) {
   EXPECT_EQ(testing::error_of([&] { validate(n, "cam2"); }), "sensor 'cam2': noise dropout must be in [0, 1], got 1.5");
   n = {};
   n.sigma = -0.1;
-  EXPECT_EQ(testing::error_of([&] { validate(n, "cam2"); }), "sensor 'cam2': noise sigma must be non-negative, got -0.1");
+  EXPECT_EQ(testing::error_of([&] { validate(n, "cam2"); }),
+            "sensor 'cam2': noise sigma must be non-negative, got -0.1");
 }
 
 }  // namespace

@@ -16,10 +16,14 @@ using testing::uniform;
 
 Shape random_shape(std::mt19937_64& rng, int kind) {
   switch (kind % 4) {
-    case 0: return Shape::sphere(uniform(rng, 0.05, 0.6));
-    case 1: return Shape::box(testing::uniform_vec3(rng, 0.05, 1.0));
-    case 2: return Shape::cylinder(uniform(rng, 0.05, 0.5), uniform(rng, 0.05, 1.2));
-    default: return Shape::capsule(uniform(rng, 0.05, 0.4), uniform(rng, 0.0, 1.0));
+    case 0:
+      return Shape::sphere(uniform(rng, 0.05, 0.6));
+    case 1:
+      return Shape::box(testing::uniform_vec3(rng, 0.05, 1.0));
+    case 2:
+      return Shape::cylinder(uniform(rng, 0.05, 0.5), uniform(rng, 0.05, 1.2));
+    default:
+      return Shape::capsule(uniform(rng, 0.05, 0.4), uniform(rng, 0.0, 1.0));
   }
 }
 
@@ -155,8 +159,10 @@ TEST(RaycastScene, MeshMatchesTheEquivalentBox) {
 
 void expect_same_images(const DepthImage& a, const IdImage& ia, const DepthImage& b, const IdImage& ib) {
   for (size_t k = 0; k < a.size(); ++k) {
-    if (std::isnan(b.pixels[k])) EXPECT_TRUE(std::isnan(a.pixels[k])) << "pixel " << k;
-    else EXPECT_EQ(a.pixels[k], b.pixels[k]) << "pixel " << k;
+    if (std::isnan(b.pixels[k]))
+      EXPECT_TRUE(std::isnan(a.pixels[k])) << "pixel " << k;
+    else
+      EXPECT_EQ(a.pixels[k], b.pixels[k]) << "pixel " << k;
     EXPECT_EQ(ia.pixels[k], ib.pixels[k]);
   }
 }
@@ -279,8 +285,12 @@ TEST(RaycastScene, PartQueriesAndStatus) {
 
 TEST(RaycastScene, InvalidPartsThrow) {
   RaycastScene scene;
-  EXPECT_EQ(testing::error_of([&] { scene.add_sphere(-1, 0); }), "RaycastScene: sphere radius must be positive, got -1");
-  EXPECT_EQ(testing::error_of([&] { scene.add_box({1, 0, 1}, 0); }), "RaycastScene: box size y must be positive, got 0");
+  EXPECT_EQ(testing::error_of([&] { scene.add_sphere(-1, 0); }),
+            "RaycastScene: sphere radius must be positive, got -1");
+  EXPECT_EQ(testing::error_of([&] {
+              scene.add_box({1, 0, 1}, 0);
+            }),
+            "RaycastScene: box size y must be positive, got 0");
   EXPECT_EQ(testing::error_of([&] { scene.add_capsule(0.1, -1, 0); }),
             "RaycastScene: capsule length must be non-negative, got -1");
   const std::vector<Vec3> v = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
@@ -295,7 +305,8 @@ TEST(RaycastScene, ConcurrentRendersEqualSerialOnes) {
   for (int k = 0; k < 6; ++k) scene.set_pose(random_shape(rng, k).add_to(scene, k), testing::random_pose(rng, 1));
   scene.commit();
   std::vector<Sensor> sensors;
-  for (int k = 0; k < 4; ++k) sensors.push_back(testing::random_sensor(rng, k % 2 ? DepthKind::radial : DepthKind::planar, 64, 48));
+  for (int k = 0; k < 4; ++k)
+    sensors.push_back(testing::random_sensor(rng, k % 2 ? DepthKind::radial : DepthKind::planar, 64, 48));
   std::vector<DepthImage> serial(4), parallel(4);
   std::vector<IdImage> ids(4), ids_parallel(4);
   for (int k = 0; k < 4; ++k) ASSERT_TRUE(scene.render(sensors[k], serial[k], ids[k]));
@@ -307,8 +318,10 @@ TEST(RaycastScene, ConcurrentRendersEqualSerialOnes) {
   for (auto& t : threads) t.join();
   for (int k = 0; k < 4; ++k) {
     for (size_t p = 0; p < serial[k].size(); ++p) {
-      if (std::isnan(serial[k].pixels[p])) EXPECT_TRUE(std::isnan(parallel[k].pixels[p]));
-      else EXPECT_EQ(serial[k].pixels[p], parallel[k].pixels[p]);
+      if (std::isnan(serial[k].pixels[p]))
+        EXPECT_TRUE(std::isnan(parallel[k].pixels[p]));
+      else
+        EXPECT_EQ(serial[k].pixels[p], parallel[k].pixels[p]);
     }
     EXPECT_EQ(ids[k].pixels, ids_parallel[k].pixels);
   }

@@ -33,8 +33,8 @@ TEST(LinearMotion, InterpolatesAndHolds) {
 
 TEST(SceneObject, RigidGroundTruthFollowsTheMotion) {
   const Mat3 R = Mat3::from_rpy(0.3, 0, 0.5);
-  const SceneObject o = SceneObject::rigid("cart", 4, Shape::box({0.5, 0.5, 1}), R,
-                                           LinearMotion({0, 4}, {{1, 1, 0.5}, {3, 1, 0.5}}));
+  const SceneObject o =
+      SceneObject::rigid("cart", 4, Shape::box({0.5, 0.5, 1}), R, LinearMotion({0, 4}, {{1, 1, 0.5}, {3, 1, 0.5}}));
   EXPECT_EQ(o.id(), 4);
   EXPECT_TRUE(o.contains({2, 1, 0.5}, 2));
   EXPECT_FALSE(o.contains({2, 1, 0.5}, 0));
@@ -133,7 +133,8 @@ TEST(Person, InteriorSamplesAreUniformOverTheUnion) {
 // Every rendered pixel lies on the surface of the object whose id it carries.
 TEST(SimulatedWorld, RenderedPointsLieOnTheGroundTruthSurface) {
   std::vector<SceneObject> objects;
-  objects.push_back(SceneObject::rigid("table", 0, Shape::box({1.2, 0.8, 0.05}), Mat3{}, LinearMotion(Vec3{0, 0, 0.75})));
+  objects.push_back(
+      SceneObject::rigid("table", 0, Shape::box({1.2, 0.8, 0.05}), Mat3{}, LinearMotion(Vec3{0, 0, 0.75})));
   objects.push_back(SceneObject::rigid("ball", 1, Shape::sphere(0.15), Mat3{},
                                        LinearMotion({0, 2}, {{-0.5, -0.5, 1.0}, {0.5, 0.5, 1.0}})));
   objects.push_back(SceneObject::person("worker", 2, walker()));

@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "sensors/look_at.h"
-#include "tests/support/property.h"
 #include "tests/sensors/sensors_test_support.h"
+#include "tests/support/property.h"
 
 namespace cellwatch {
 namespace {
@@ -224,7 +224,9 @@ TEST(LookAt, PointsTheOpticalAxisAtTheTargetWithWorldUp) {
 }
 
 TEST(LookAt, Errors) {
-  EXPECT_EQ(error_of([] { look_at({0, 0, 3}, {0, 0, 0}); }),
+  EXPECT_EQ(error_of([] {
+              look_at({0, 0, 3}, {0, 0, 0});
+            }),
             "look_at: the view direction is (anti)parallel to up, image up is undefined");
   EXPECT_EQ(error_of([] { look_at({1, 2, 3}, {1, 2, 3}); }), "look_at: target equals position");
   EXPECT_EQ(error_of([] { look_at({0, 0, 0}, {1, 0, 0}, {0, 0, 0}); }), "look_at: up vector is zero");

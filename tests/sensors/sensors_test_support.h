@@ -75,7 +75,8 @@ struct OracleHit {
 
 // First surface along origin + t * dir (dir unit) for t <= t_max, by sphere tracing the union's
 // signed distance (exact distances: steps never overshoot). Origins must be outside every shape.
-inline OracleHit sphere_trace(const std::vector<PlacedShape>& shapes, const Vec3& origin, const Vec3& dir, double t_max) {
+inline OracleHit sphere_trace(const std::vector<PlacedShape>& shapes, const Vec3& origin, const Vec3& dir,
+                              double t_max) {
   OracleHit r;
   double t = 0;
   for (int it = 0; it < 200000 && t <= t_max; ++it) {
@@ -107,9 +108,8 @@ namespace cellwatch::testing {
 // A fresh, empty directory for the running test (removed first if left over).
 inline std::string temp_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("cellwatch_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-                    std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() / ("cellwatch_" + std::string(info->test_suite_name()) + "_" +
+                                                             info->name() + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

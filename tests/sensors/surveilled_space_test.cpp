@@ -10,8 +10,8 @@
 namespace cellwatch {
 namespace {
 
-Sensor square_sensor(const std::string& name, DepthKind kind, const Vec3& position, const Vec3& target,
-                     double fov_deg, double min_range, double max_range) {
+Sensor square_sensor(const std::string& name, DepthKind kind, const Vec3& position, const Vec3& target, double fov_deg,
+                     double min_range, double max_range) {
   Sensor::Config c;
   c.name = name;
   c.width = 64;
@@ -85,10 +85,14 @@ TEST(SurveilledSpace, ContainsExactlyWhatEverySensorSees) {
 TEST(SurveilledSpace, EmptyIsAnErrorNamingTheSensors) {
   const Sensor a = square_sensor("left", DepthKind::planar, {0, 0, 0}, {-1, 0, 0}, 60, 0.1, 5);
   const Sensor b = square_sensor("right", DepthKind::planar, {0, 0, 0}, {1, 0, 0}, 60, 0.1, 5);
-  EXPECT_EQ(testing::error_of([&] { SurveilledSpace(std::vector<Sensor>{a, b}, kHuge); }),
+  EXPECT_EQ(testing::error_of([&] {
+              SurveilledSpace(std::vector<Sensor>{a, b}, kHuge);
+            }),
             "surveilled space is empty: the clip box [-100, -100, -100] .. [100, 100, 100] and the visible volumes of "
             "sensors 'left', 'right' have no common volume (sensor 'right' removes the rest)");
-  EXPECT_EQ(testing::error_of([&] { SurveilledSpace(std::vector<Sensor>{a}, Aabb::from_min_max({1, 1, 1}, {2, 2, 2})); }),
+  EXPECT_EQ(testing::error_of([&] {
+              SurveilledSpace(std::vector<Sensor>{a}, Aabb::from_min_max({1, 1, 1}, {2, 2, 2}));
+            }),
             "surveilled space is empty: the clip box [1, 1, 1] .. [2, 2, 2] and the visible volumes of sensors 'left' "
             "have no common volume");
   EXPECT_EQ(testing::error_of([&] { SurveilledSpace(std::vector<Sensor>{a}, Aabb{}); }),
