@@ -41,7 +41,7 @@ void depth_picture(const DepthImage& depth, const IdImage* ids, const PictureOpt
     for (int u = 0; u < depth.width; ++u) {
       uint8_t c[3] = {0, 0, 0};
       const float d = depth.at(u, v);
-      if (!std::isnan(d)) turbo((d - o.near) / (o.far - o.near), c);
+      if (!std::isnan(d)) turbo(0.05 + 0.9 * std::clamp((d - o.near) / (o.far - o.near), 0.0, 1.0), c);
       // Boundaries to the right and lower neighbour, drawn on the pixel's last output column / row:
       // one thin line per boundary at any scale.
       bool right = false, down = false;

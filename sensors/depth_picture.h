@@ -1,6 +1,7 @@
-// False-colour pictures of depth images for people: a colour map (Turbo: blue near, red far) over
-// a depth interval, invalid pixels black, optional white outlines where the object id changes, and
-// nearest-neighbour upscaling so that small sensor images are readable.
+// False-colour pictures of depth images for people: a colour map over a depth interval (Turbo,
+// indigo near to dark red far; its outer 5 % are left out, they are nearly black), invalid pixels
+// black, optional white outlines where the object id changes, and nearest-neighbour upscaling so
+// that small sensor images are readable.
 #pragma once
 
 #include <cstdint>
@@ -11,7 +12,7 @@
 namespace cellwatch {
 
 struct PictureOptions {
-  double near = 0, far = 1;  // metres mapped to the two ends of the colour map (clamped outside)
+  double near = 0, far = 1;  // metres mapped to the two ends of the colour map (clamped beyond)
   int scale = 1;             // output pixels per image pixel (>= 1)
   bool outlines = true;      // white where a 4-neighbour has a different id (needs ids)
 };

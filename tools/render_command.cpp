@@ -75,7 +75,7 @@ void render(const RenderArgs& a) {
       valid += std::isnan(depth[i].pixels[k]) ? 0 : 1;
       if (ids[i].pixels[k] != kNoId) ++per_id[ids[i].pixels[k]];
     }
-    std::printf("  %s: %dx%d %s, %d/%zu valid, colours %.2f m (blue) .. %.2f m (red); %s_{depth,ids,color}.png\n",
+    std::printf("  %s: %dx%d %s, %d/%zu valid, colours %.2f m (indigo) .. %.2f m (dark red); %s_{depth,ids,color}.png\n",
                 s.name().c_str(), s.width(), s.height(), to_string(s.depth_kind()), valid, depth[i].size(), pic.near,
                 pic.far, s.name().c_str());
     std::string seen;
@@ -97,7 +97,7 @@ void add_render_command(CLI::App& app) {
       "render",
       "Render one frame of a scenario's simulated sensors. Writes per sensor: NAME_depth.png (16-bit, "
       "millimetres, 0 = invalid), NAME_ids.png (16-bit, object id + 1, 0 = nothing), NAME_color.png "
-      "(false colour: blue near, red far, black invalid, white object outlines) and NAME.yaml (calibration).");
+      "(false colour: indigo near, dark red far, black invalid, white object outlines) and NAME.yaml (calibration).");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")->capture_default_str();
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
@@ -105,7 +105,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--scale", args->scale, "Upscaling of the colour picture (default: to >= 480 pixels wide)")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--colour-range", args->colour_range,
-                  "NEAR FAR: metres mapped to blue and red (default: 1st..99th percentile of the valid depths)")
+                  "NEAR FAR: metres mapped to the colour map's ends (default: 1st..99th percentile of the valid depths)")
       ->expected(2);
   cmd->callback([args] { render(*args); });
 }

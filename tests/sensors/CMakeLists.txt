@@ -3,6 +3,7 @@ cellwatch_test(cellwatch_sensors_tests
     calibration_test.cpp
     cell_scenario_test.cpp
     config_node_test.cpp
+    depth_picture_test.cpp
     frame_set_test.cpp
     image_io_test.cpp
     noise_model_test.cpp

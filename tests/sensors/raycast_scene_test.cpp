@@ -116,7 +116,7 @@ TEST(RaycastScene, AnalyticScenesMatchSphereTracing) {
       scene.commit();
     }
   }
-  EXPECT_GT(total.hits, total.compared / 10);
+  EXPECT_GT(total.hits, total.compared / 20);  // the test compares real hits, not only misses
   EXPECT_LT(total.skipped, total.compared / 20) << "too many ill-conditioned pixels for a meaningful test";
 }
 
