@@ -18,7 +18,8 @@
 //
 // Threading: add_*, set_pose, set_enabled and commit must not run concurrently with anything else;
 // after commit(), render() may be called concurrently from several threads (for different output
-// images).
+// images). Allocation: render() and set_pose() allocate nothing once warmed up; commit() makes one
+// small allocation inside Embree per call (measured; Embree's scene build).
 #pragma once
 
 #include <array>
