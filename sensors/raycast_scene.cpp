@@ -24,106 +24,63 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // ---- exact ray intervals of the analytic primitives (double precision, part frame) ----
 
-// The ray o + t d meets a convex primitive in [t0, t1] (normals n0 at entry, n1 at exit).
+// The ray o + t d meets a convex primitive in [t0, t1] (empty when t0 > t1). Only the range is
+// needed for depth, so no surface normals are computed.
 struct Interval {
   double t0 = kInf, t1 = -kInf;
-  Vec3 n0, n1;
   bool empty() const { return !(t0 <= t1); }
   void intersect(const Interval& o) {
-    if (o.t0 > t0) {
-      t0 = o.t0;
-      n0 = o.n0;
-    }
-    if (o.t1 < t1) {
-      t1 = o.t1;
-      n1 = o.n1;
-    }
+    t0 = std::max(t0, o.t0);
+    t1 = std::min(t1, o.t1);
   }
-  void unite(const Interval& o) {  // valid when the union of the two intervals is an interval
+  // Valid when the union of the two intervals is an interval (parts of one convex solid).
+  void unite(const Interval& o) {
     if (o.empty()) return;
     if (empty()) {
       *this = o;
       return;
     }
-    if (o.t0 < t0) {
-      t0 = o.t0;
-      n0 = o.n0;
-    }
-    if (o.t1 > t1) {
-      t1 = o.t1;
-      n1 = o.n1;
-    }
-  }
-  static Interval all() {
-    Interval i;
-    i.t0 = -kInf;
-    i.t1 = kInf;
-    return i;
+    t0 = std::min(t0, o.t0);
+    t1 = std::max(t1, o.t1);
   }
 };
 
+constexpr Interval kAll{-kInf, kInf};
+
 // Sphere of radius r at c. Closest-approach form: no cancellation for distant small spheres.
 Interval sphere_interval(const Vec3& o, const Vec3& d, const Vec3& c, double r) {
-  Interval in;
   const double a = dot(d, d);
   const Vec3 oc = o - c;
   const double tc = -dot(oc, d) / a;
   const Vec3 q = oc + tc * d;
   const double h2 = dot(q, q);
-  if (h2 > r * r) return in;
+  if (h2 > r * r) return {};
   const double half = std::sqrt((r * r - h2) / a);
-  in.t0 = tc - half;
-  in.t1 = tc + half;
-  in.n0 = (oc + in.t0 * d) / r;
-  in.n1 = (oc + in.t1 * d) / r;
-  return in;
+  return {tc - half, tc + half};
 }
 
-// Slab |x_axis| <= h along one axis.
-Interval slab_interval(double o, double d, double h, int axis) {
-  Interval in;
-  if (d == 0) {
-    if (std::fabs(o) <= h) return Interval::all();
-    return in;
-  }
-  double ta = (-h - o) / d, tb = (h - o) / d;
-  Vec3 na, nb;
-  na[axis] = -1;
-  nb[axis] = 1;
-  if (ta > tb) {
-    std::swap(ta, tb);
-    std::swap(na, nb);
-  }
-  in.t0 = ta;
-  in.n0 = na;
-  in.t1 = tb;
-  in.n1 = nb;
-  return in;
+// Slab |x| <= h along one axis (o, d: that coordinate of the ray).
+Interval slab_interval(double o, double d, double h) {
+  if (d == 0) return std::fabs(o) <= h ? kAll : Interval{};
+  const double ta = (-h - o) / d, tb = (h - o) / d;
+  return {std::min(ta, tb), std::max(ta, tb)};
 }
 
 // Infinite cylinder x^2 + y^2 <= r^2 around z.
 Interval lateral_interval(const Vec3& o, const Vec3& d, double r) {
   const double a = d.x * d.x + d.y * d.y;
-  if (a == 0) {
-    if (o.x * o.x + o.y * o.y <= r * r) return Interval::all();
-    return {};
-  }
-  Interval in;
+  if (a == 0) return o.x * o.x + o.y * o.y <= r * r ? kAll : Interval{};
   const double tc = -(o.x * d.x + o.y * d.y) / a;
   const double qx = o.x + tc * d.x, qy = o.y + tc * d.y;
   const double h2 = qx * qx + qy * qy;
-  if (h2 > r * r) return in;
+  if (h2 > r * r) return {};
   const double half = std::sqrt((r * r - h2) / a);
-  in.t0 = tc - half;
-  in.t1 = tc + half;
-  in.n0 = Vec3{o.x + in.t0 * d.x, o.y + in.t0 * d.y, 0} / r;
-  in.n1 = Vec3{o.x + in.t1 * d.x, o.y + in.t1 * d.y, 0} / r;
-  return in;
+  return {tc - half, tc + half};
 }
 
 Interval cylinder_interval(const Vec3& o, const Vec3& d, double r, double half_height) {
   Interval in = lateral_interval(o, d, r);
-  in.intersect(slab_interval(o.z, d.z, half_height, 2));
+  in.intersect(slab_interval(o.z, d.z, half_height));
   return in;
 }
 
@@ -138,9 +95,9 @@ struct Primitive {
   Interval interval(const Vec3& o, const Vec3& d) const {
     switch (kind) {
       case PrimitiveKind::box: {
-        Interval in = slab_interval(o.x, d.x, half.x, 0);
-        in.intersect(slab_interval(o.y, d.y, half.y, 1));
-        in.intersect(slab_interval(o.z, d.z, half.z, 2));
+        Interval in = slab_interval(o.x, d.x, half.x);
+        in.intersect(slab_interval(o.y, d.y, half.y));
+        in.intersect(slab_interval(o.z, d.z, half.z));
         return in;
       }
       case PrimitiveKind::sphere:
@@ -201,20 +158,18 @@ void primitive_intersect(const RTCIntersectFunctionNArguments* args) {
     const Interval in = prim->interval(o, d);
     if (in.empty()) continue;
     double t;
-    Vec3 normal;
     if (in.t0 >= tnear && in.t0 <= tfar) {
       t = in.t0;
-      normal = in.n0;
     } else if (in.t0 < tnear && in.t1 >= tnear && in.t1 <= tfar) {  // ray starts inside
       t = in.t1;
-      normal = in.n1;
     } else {
       continue;
     }
     RTCRayN_tfar(ray, n, i) = static_cast<float>(t);
-    RTCHitN_Ng_x(hit, n, i) = static_cast<float>(normal.x);
-    RTCHitN_Ng_y(hit, n, i) = static_cast<float>(normal.y);
-    RTCHitN_Ng_z(hit, n, i) = static_cast<float>(normal.z);
+    // Normals are not computed (depth needs none): report the reversed ray direction.
+    RTCHitN_Ng_x(hit, n, i) = static_cast<float>(-d.x);
+    RTCHitN_Ng_y(hit, n, i) = static_cast<float>(-d.y);
+    RTCHitN_Ng_z(hit, n, i) = static_cast<float>(-d.z);
     RTCHitN_u(hit, n, i) = 0;
     RTCHitN_v(hit, n, i) = 0;
     RTCHitN_primID(hit, n, i) = args->primID;
