@@ -7,9 +7,12 @@ namespace cellwatch {
 
 void turbo(double t, uint8_t rgb[3]) {
   const double x = std::clamp(t, 0.0, 1.0);
-  const double r = 0.13572138 + x * (4.61539260 + x * (-42.66032258 + x * (132.13108234 + x * (-152.94239396 + x * 59.28637943))));
-  const double g = 0.09140261 + x * (2.19418839 + x * (4.84296658 + x * (-14.18503333 + x * (4.27729857 + x * 2.82956604))));
-  const double b = 0.10667330 + x * (12.64194608 + x * (-60.58204836 + x * (110.36276771 + x * (-89.90310912 + x * 27.34824973))));
+  const double r =
+      0.13572138 + x * (4.61539260 + x * (-42.66032258 + x * (132.13108234 + x * (-152.94239396 + x * 59.28637943))));
+  const double g =
+      0.09140261 + x * (2.19418839 + x * (4.84296658 + x * (-14.18503333 + x * (4.27729857 + x * 2.82956604))));
+  const double b =
+      0.10667330 + x * (12.64194608 + x * (-60.58204836 + x * (110.36276771 + x * (-89.90310912 + x * 27.34824973))));
   const double c[3] = {r, g, b};
   for (int i = 0; i < 3; ++i) rgb[i] = static_cast<uint8_t>(std::lround(255 * std::clamp(c[i], 0.0, 1.0)));
 }
@@ -38,7 +41,7 @@ void depth_picture(const DepthImage& depth, const IdImage* ids, const PictureOpt
     for (int u = 0; u < depth.width; ++u) {
       uint8_t c[3] = {0, 0, 0};
       const float d = depth.at(u, v);
-      if (!std::isnan(d)) turbo((d - o.near) / (o.far - o.near), c);
+      if (!std::isnan(d)) turbo(0.05 + 0.9 * std::clamp((d - o.near) / (o.far - o.near), 0.0, 1.0), c);
       // Boundaries to the right and lower neighbour, drawn on the pixel's last output column / row:
       // one thin line per boundary at any scale.
       bool right = false, down = false;
