@@ -5,6 +5,7 @@ add_library(cellwatch_engine
   shadow_hull_builder.cpp
   report_json.cpp
   sensor_stage.cpp
+  engine.cpp
 )
 cellwatch_defaults(cellwatch_engine)
-target_link_libraries(cellwatch_engine PUBLIC cellwatch_sensors PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
+target_link_libraries(cellwatch_engine PUBLIC cellwatch_robot PRIVATE TBB::tbb nlohmann_json::nlohmann_json)

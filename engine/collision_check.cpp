@@ -40,7 +40,7 @@ bool CollisionCheck::distance_outside(const ConvexPolytope& zone, const ConvexPo
 }
 
 const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolytope> zones,
-                                                    std::span<const SafetyZoneRef> refs,
+                                                    std::span<const ZoneSource> sources,
                                                     std::span<const FusedObject> objects,
                                                     std::span<const FusedObject> known) {
   Result& r = result_;
@@ -67,7 +67,7 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
         const int m = overlaps ? containing_known(overlap_, known) : -1;
         if (m < 0) {
           r.collision = true;
-          r.collision_config = refs[n].config;
+          r.collision_config = sources[n].config;
           r.collision_zone = n;
           r.collision_object = j;
           r.min_distance = 0;

@@ -16,13 +16,9 @@
 #include "engine/fused_object.h"
 #include "kernels/distance.h"
 #include "kernels/intersect.h"
+#include "robot/safety_zones.h"
 
 namespace cellwatch {
-
-struct SafetyZoneRef {
-  int config = 0;  // lookahead configuration index
-  int link = 0;    // robot link index
-};
 
 class CollisionCheck {
  public:
@@ -47,8 +43,8 @@ class CollisionCheck {
 
   explicit CollisionCheck(const Config& config) : config_(config) {}
 
-  // zones[n] belongs to refs[n]; zones must be ordered by ascending configuration.
-  const Result& check(std::span<const ConvexPolytope> zones, std::span<const SafetyZoneRef> refs,
+  // zones[n] is sources[n]; zones must be ordered by ascending configuration.
+  const Result& check(std::span<const ConvexPolytope> zones, std::span<const ZoneSource> sources,
                       std::span<const FusedObject> objects, std::span<const FusedObject> known);
 
  private:

@@ -1,4 +1,5 @@
 add_library(cellwatch_robot
+  simulated_robot.cpp
   link_geometry.cpp
   robot_model.cpp
   dh_model.cpp

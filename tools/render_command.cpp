@@ -1,6 +1,7 @@
 // cellwatch render SCENARIO --frame N --out DIR [--no-noise]: the simulated sensors' view of one
-// frame (objects and the robot at its trajectory's configuration), as files a program reads (16-bit depth PNG in millimetres, id PNG, calibration) and a
-// picture a person reads (false-colour depth with object outlines).
+// frame (objects and the robot at its trajectory's configuration), as files a program reads (16-bit
+// depth PNG in millimetres, id PNG, calibration) and a picture a person reads (false-colour depth
+// with object outlines).
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -11,7 +12,7 @@
 #include <vector>
 
 #include "robot/robot_config.h"
-#include "robot/robot_scene.h"
+#include "robot/simulated_robot.h"
 #include "sensors/calibration.h"
 #include "sensors/cell_scenario.h"
 #include "sensors/cell_simulation.h"
@@ -42,16 +43,10 @@ void render(const RenderArgs& a) {
   CellSimulation sim(scenario);
   // The robot's links join the world with ids after the objects', posed at q(t) of its trajectory.
   std::optional<RobotConfig> robot;
-  std::optional<RobotParts> robot_parts;
-  std::vector<double> q;
+  std::optional<SimulatedRobot> simulated_robot;
   if (scenario.robot.exists()) {
     robot.emplace(load_robot_config(scenario.robot));
-    robot_parts.emplace(*robot->model, sim.world().scene(), sim.world().first_free_id());
-    q.resize(robot->model->dof());
-    sim.world().add_updater([&](double time, RaycastScene& scene) {
-      robot->trajectory.sample(time, q);
-      robot_parts->set_configuration(scene, q, robot->X_WB);
-    });
+    simulated_robot.emplace(sim, *robot);
   }
   std::vector<DepthImage> depth;
   std::vector<IdImage> ids;
@@ -95,7 +90,7 @@ void render(const RenderArgs& a) {
                 pic.far, s.name().c_str());
     std::string seen;
     for (const auto& [id, count] : per_id) {
-      const int link = robot_parts ? robot_parts->link_of_id(id) : -1;
+      const int link = simulated_robot ? simulated_robot->parts().link_of_id(id) : -1;
       const std::string name = id < static_cast<int>(scenario.objects.size()) ? scenario.objects[static_cast<size_t>(id)].name()
                                : link >= 0 ? "robot " + robot->model->link(link).name
                                            : "part " + std::to_string(id);

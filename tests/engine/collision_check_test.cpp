@@ -18,7 +18,7 @@ FusedObject object(const Vec3& lo, const Vec3& hi) {
 
 TEST(CollisionCheck, DistanceBetweenSeparatedBoxesIsExact) {
   const std::vector<ConvexPolytope> zones = {box({0, 0, 0}, {1, 1, 1})};
-  const std::vector<SafetyZoneRef> refs = {{0, 0}};
+  const std::vector<ZoneSource> refs = {{0, 0}};
   const std::vector<FusedObject> objects = {object({4, 0, 0}, {5, 1, 1}), object({1, 1, 3}, {2, 2, 4})};
   CollisionCheck check({});
   const auto& r = check.check(zones, refs, objects, {});
@@ -32,7 +32,7 @@ TEST(CollisionCheck, FirstCollidingConfigurationIsReported) {
   // Config 0 clear (distance 1), config 1 and 2 collide.
   const std::vector<ConvexPolytope> zones = {box({0, 0, 0}, {1, 1, 1}), box({1.5, 0, 0}, {2.5, 1, 1}),
                                              box({2.5, 0, 0}, {3.5, 1, 1})};
-  const std::vector<SafetyZoneRef> refs = {{0, 4}, {1, 4}, {2, 4}};
+  const std::vector<ZoneSource> refs = {{0, 4}, {1, 4}, {2, 4}};
   const std::vector<FusedObject> objects = {object({2, 0, 0}, {3, 1, 1})};
   CollisionCheck check({});
   const auto& r = check.check(zones, refs, objects, {});
@@ -45,7 +45,7 @@ TEST(CollisionCheck, FirstCollidingConfigurationIsReported) {
 
 TEST(CollisionCheck, ObjectsInsideKnownVolumesAreTheRobot) {
   const std::vector<ConvexPolytope> zones = {box({0, 0, 0}, {1, 1, 1})};
-  const std::vector<SafetyZoneRef> refs = {{0, 0}};
+  const std::vector<ZoneSource> refs = {{0, 0}};
   const std::vector<FusedObject> objects = {object({0.2, 0.2, 0.2}, {0.8, 0.8, 0.8})};
   const std::vector<FusedObject> known = {object({0.1, 0.1, 0.1}, {0.9, 0.9, 0.9})};
   CollisionCheck check({});
@@ -61,7 +61,7 @@ TEST(CollisionCheck, ExplainedOverlapStillMeasuresTheUnexplainedRest) {
   // The object straddles the known volume; the zone overlaps it only inside the known volume.
   // The rest of the object (x > 2) is 1 m from the zone (x <= 1).
   const std::vector<ConvexPolytope> zones = {box({0, 0, 0}, {1, 1, 1})};
-  const std::vector<SafetyZoneRef> refs = {{0, 0}};
+  const std::vector<ZoneSource> refs = {{0, 0}};
   const std::vector<FusedObject> objects = {object({0.5, 0, 0}, {3, 1, 1})};
   const std::vector<FusedObject> known = {object({0, -1, -1}, {2, 2, 2})};
   CollisionCheck check({});
@@ -81,7 +81,7 @@ TEST(CollisionCheck, MatchesBruteForceWithoutKnownVolumes) {
   std::uniform_int_distribution<int> nz(1, 6), no(0, 6);
   for (int iter = 0; iter < testing::property_cases(500); ++iter) {
     std::vector<ConvexPolytope> zones;
-    std::vector<SafetyZoneRef> refs;
+    std::vector<ZoneSource> refs;
     const int z = nz(rng);
     for (int n = 0; n < z; ++n) {
       const Vec3 lo{c(rng), c(rng), c(rng)};

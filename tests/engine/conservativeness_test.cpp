@@ -117,7 +117,7 @@ TEST(Conservativeness, ReportedDistanceNeverExceedsTheTrueDistance) {
     fuse_cell(cell, config, fused);
     // Random box zones inside S's bounds; the true distance to every object that lies in S.
     std::vector<ConvexPolytope> zones;
-    std::vector<SafetyZoneRef> sources;
+    std::vector<ZoneSource> sources;
     const Aabb b = fused.space.bounds();
     for (int z = 0; z < 4; ++z) {
       const Vec3 c{b.min.x + u(rng) * (b.max.x - b.min.x), b.min.y + u(rng) * (b.max.y - b.min.y),

@@ -7,6 +7,8 @@
 
 #include <unistd.h>
 
+#include "robot/robot_config.h"
+#include "robot/simulated_robot.h"
 #include "sensors/cell_scenario.h"
 #include "sensors/cell_simulation.h"
 #include "sensors/image_io.h"
@@ -28,6 +30,8 @@ TEST(RenderCommand, PaperCellDepthPngsMatchTheSceneGeometry) {
   const std::string out = run(scenario + " --frame 330 --no-noise");
   const CellScenario sc = load_cell_scenario(scenario);
   CellSimulation sim(sc);
+  const RobotConfig robot = load_robot_config(sc.robot);
+  const SimulatedRobot simulated_robot(sim, robot);
   std::vector<DepthImage> exact;
   std::vector<IdImage> ids;
   sim.render_frame(330, exact, ids, false);
@@ -40,7 +44,7 @@ TEST(RenderCommand, PaperCellDepthPngsMatchTheSceneGeometry) {
     IdImage png_ids;
     read_id_png(base + "_ids.png", png_ids);
     EXPECT_EQ(png_ids.pixels, ids[i].pixels);
-    int valid = 0;
+    int valid = 0, robot_pixels = 0;
     for (int v = 0; v < 120; ++v)
       for (int u = 0; u < 160; ++u) {
         const float d = png.at(u, v);
@@ -51,12 +55,18 @@ TEST(RenderCommand, PaperCellDepthPngsMatchTheSceneGeometry) {
         ++valid;
         ASSERT_FALSE(std::isnan(d));
         EXPECT_NEAR(d, exact[i].at(u, v), 0.0005 + 1e-6);  // millimetre quantisation
-        // The pixel's 3D point lies on the surface of the object it shows.
+        // The pixel's 3D point lies on the surface of the object it shows (or shows the robot).
         const Vec3 p = sc.sensors[i].point_W(u, v, d);
         const int id = ids[i].at(u, v);
+        if (simulated_robot.parts().link_of_id(id) >= 0) {
+          ++robot_pixels;
+          continue;
+        }
+        ASSERT_LT(id, static_cast<int>(sc.objects.size()));
         EXPECT_LT(std::fabs(sc.objects[static_cast<size_t>(id)].signed_distance(p, sc.run.frame_time(330))), 0.0006);
       }
     EXPECT_GT(valid, 19000);
+    EXPECT_GT(robot_pixels, 100);  // the robot is in view
     EXPECT_TRUE(std::filesystem::exists(base + "_color.png"));
     EXPECT_TRUE(std::filesystem::exists(base + ".yaml"));
   }

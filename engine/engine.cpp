@@ -1,0 +1,291 @@
+#include "engine/engine.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "robot/robot_model.h"
+#include "robot/robot_scene.h"
+#include "robot/safety_zones.h"
+#include "robot/trajectory.h"
+#include "sensors/config_error.h"
+#include "sensors/image.h"
+#include "sensors/surveilled_space.h"
+
+namespace cellwatch {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+bool all_finite(std::span<const double> v) {
+  for (const double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+std::vector<Sensor> make_sensors(const std::vector<Sensor::Config>& configs) {
+  if (configs.empty()) throw ConfigError("engine: no sensors configured");
+  std::vector<Sensor> sensors;
+  sensors.reserve(configs.size());
+  for (const auto& c : configs) sensors.emplace_back(c);
+  return sensors;
+}
+
+}  // namespace
+
+struct Engine::Impl {
+  EngineConfig config;
+  std::vector<Sensor> sensors;
+  SurveilledSpace space;
+  std::vector<std::unique_ptr<SensorStage>> stages;
+  std::vector<SensorStage::Output> outputs;
+  std::vector<SensorStage::Status> status;
+  std::vector<double> real_ms, known_ms;
+
+  std::unique_ptr<RobotScene> robot_scene;
+  std::unique_ptr<SafetyZoneGenerator> zone_generator;
+  std::vector<DepthImage> virtual_depth;
+  std::vector<IdImage> virtual_links;
+  JointConfigurations configurations;
+  SafetyZones zones;
+
+  Fusion fusion, known_fusion;
+  CollisionCheck collision;
+  VelocityLimit velocity;
+  ReusableList<FusedObject> fused, known;
+  std::vector<std::span<const ShadowHull>> hull_views, known_views;
+  tbb::task_arena arena;
+
+  CycleReport report;
+  long frame = 0;
+  double last_time = std::numeric_limits<double>::quiet_NaN();
+
+  explicit Impl(EngineConfig c)
+      : config(std::move(c)),
+        sensors(make_sensors(config.sensors)),
+        space(sensors, config.clip_box),
+        fusion(config.fusion),
+        known_fusion(config.fusion),
+        collision(config.collision),
+        velocity(config.velocity),
+        arena(config.threads > 0 ? config.threads : tbb::task_arena::automatic) {
+    const int n = static_cast<int>(sensors.size());
+    if (config.sensor_stages.size() != 1 && static_cast<int>(config.sensor_stages.size()) != n)
+      throw ConfigError("engine: " + std::to_string(config.sensor_stages.size()) + " sensor stage settings for " +
+                        std::to_string(n) + " sensors (give one for all, or one per sensor)");
+    for (int i = 0; i < n; ++i) {
+      const SensorStage::Config& sc = config.sensor_stages.size() == 1 ? config.sensor_stages[0] : config.sensor_stages[i];
+      if (!(sc.noise_margin >= 0))
+        throw ConfigError("engine: sensor " + sensors[i].name() + ": noise margin must be >= 0, got " +
+                          std::to_string(sc.noise_margin));
+      if (config.robot && !(config.known_margin > sc.noise_margin))
+        throw ConfigError("engine: known_margin " + std::to_string(config.known_margin) +
+                          " must exceed sensor " + sensors[i].name() + "'s noise margin " +
+                          std::to_string(sc.noise_margin) +
+                          ": the robot's own pixels would not be recognised as the robot");
+      stages.push_back(std::make_unique<SensorStage>(sensors[i], i, space.bounds(), sc));
+    }
+    outputs.resize(n);
+    status.resize(n);
+    real_ms.resize(n);
+    known_ms.resize(n);
+    hull_views.resize(n);
+    known_views.resize(n);
+    if (!(config.max_frame_age > 0))
+      throw ConfigError("engine: max_frame_age must be > 0, got " + std::to_string(config.max_frame_age));
+    if (config.robot) {
+      if (!(config.known_margin >= 0) || !(config.safety_margin > config.known_margin))
+        throw ConfigError("engine: safety_margin " + std::to_string(config.safety_margin) +
+                          " must exceed known_margin " + std::to_string(config.known_margin) +
+                          " (the zones must reach beyond what the known volumes may hide)");
+      robot_scene = std::make_unique<RobotScene>(*config.robot, config.X_WB);
+      zone_generator = std::make_unique<SafetyZoneGenerator>(*config.robot, SafetyZoneOptions{.margin = config.safety_margin});
+      virtual_depth.resize(n);
+      virtual_links.resize(n);
+    }
+    report.segments.reserve(n);
+    report.reason_text.reserve(256);
+  }
+
+  const CycleReport& unsafe(UnsafeReason why, int sensor, const std::string& text) {
+    report.safe = false;
+    report.reason = why;
+    report.reason_sensor = sensor;
+    report.reason_text = text;
+    const auto limit = velocity.update(report.min_distance, 0, false);
+    report.velocity_scale = limit.scale;
+    report.log_scale = limit.log_scale;
+    report.ssm_speed_mps = limit.ssm_speed_mps;
+    return report;
+  }
+
+  const CycleReport& process(const CycleInput& in);
+};
+
+const CycleReport& Engine::Impl::process(const CycleInput& in) {
+  const auto t_start = Clock::now();
+  CycleReport& r = report;
+  const int n = static_cast<int>(sensors.size());
+  r.frame = frame++;
+  r.time = in.time;
+  r.safe = false;
+  r.reason = UnsafeReason::none;
+  r.reason_text.clear();
+  r.reason_sensor = -1;
+  r.min_distance = 0;
+  r.closest_zone = r.closest_object = -1;
+  r.collision = false;
+  r.collision_config = r.collision_zone = r.collision_object = -1;
+  r.segments.assign(n, 0);
+  r.fused = r.robot_pieces = r.known = r.zones = 0;
+  r.stage_ms = {};
+  r.fused_objects = {};
+  r.known_volumes = {};
+  r.safety_zones = {};
+  const double dt = std::isfinite(last_time) ? in.time - last_time : 0.0;
+  last_time = in.time;
+
+  // Input validation: anything wrong makes the cycle unsafe, with the reason.
+  if (config.robot) {
+    const size_t dof = static_cast<size_t>(config.robot->dof());
+    if (in.q_now.size() != dof || !all_finite(in.q_now))
+      return unsafe(UnsafeReason::joint_state, -1,
+                    "joint state: expected " + std::to_string(dof) + " finite values, got " +
+                        std::to_string(in.q_now.size()));
+    if (in.lookahead.size() % dof != 0 || !all_finite(in.lookahead))
+      return unsafe(UnsafeReason::joint_state, -1,
+                    "lookahead: expected a multiple of " + std::to_string(dof) + " finite values, got " +
+                        std::to_string(in.lookahead.size()));
+  }
+  if (static_cast<int>(in.frames.size()) != n)
+    return unsafe(UnsafeReason::frame_missing, -1,
+                  "expected " + std::to_string(n) + " frames, got " + std::to_string(in.frames.size()));
+  for (int i = 0; i < n; ++i) {
+    const SensorFrame& f = in.frames[i];
+    const std::string& name = sensors[i].name();
+    if (f.depth.empty()) return unsafe(UnsafeReason::frame_missing, i, "sensor " + name + ": no frame");
+    if (static_cast<int>(f.depth.size()) != sensors[i].pixel_count())
+      return unsafe(UnsafeReason::frame_size, i,
+                    "sensor " + name + ": frame has " + std::to_string(f.depth.size()) + " pixels, expected " +
+                        std::to_string(sensors[i].pixel_count()));
+    if (!std::isfinite(f.timestamp) || std::fabs(f.timestamp - in.time) > config.max_frame_age)
+      return unsafe(UnsafeReason::frame_stale, i,
+                    "sensor " + name + ": frame time " + std::to_string(f.timestamp) + " s is more than " +
+                        std::to_string(config.max_frame_age) + " s from the cycle time " + std::to_string(in.time));
+  }
+
+  // Safety zones at q_now (configuration 0) and every lookahead configuration.
+  if (config.robot) {
+    const int dof = config.robot->dof();
+    const int k = 1 + static_cast<int>(in.lookahead.size()) / dof;
+    configurations.resize(k, dof);
+    std::copy(in.q_now.begin(), in.q_now.end(), configurations[0].begin());
+    for (int c = 1; c < k; ++c)
+      std::copy_n(in.lookahead.begin() + static_cast<std::ptrdiff_t>(c - 1) * dof, dof, configurations[c].begin());
+    zone_generator->generate(configurations, config.X_WB, zones);
+    r.zones = zones.size();
+    robot_scene->set_configuration(in.q_now);
+  }
+
+  // A and B per sensor, in parallel: virtual image of the robot, then both passes of the stage.
+  const double pull = config.known_margin;
+  arena.execute([&] {
+    tbb::parallel_for(0, n, [&](int i) {
+      const auto t0 = Clock::now();
+      SensorStage::Input input{in.frames[i].depth, {}, {}};
+      if (robot_scene) {
+        robot_scene->render(sensors[i], virtual_depth[i], virtual_links[i], pull);
+        input.virtual_depth = virtual_depth[i].pixels;
+        input.virtual_links = virtual_links[i].pixels;
+      }
+      known_ms[i] = ms_since(t0);
+      const auto t1 = Clock::now();
+      status[i] = stages[i]->run(input, outputs[i]);
+      real_ms[i] = ms_since(t1);
+    });
+  });
+  for (int i = 0; i < n; ++i) {
+    r.stage_ms.sensors = std::max(r.stage_ms.sensors, real_ms[i]);
+    r.stage_ms.known = std::max(r.stage_ms.known, known_ms[i]);
+    r.segments[i] = static_cast<int>(outputs[i].hulls.size());
+    if (status[i] == SensorStage::Status::frame_size)
+      return unsafe(UnsafeReason::frame_size, i, "sensor " + sensors[i].name() + ": image size mismatch");
+    if (status[i] == SensorStage::Status::hull_failed)
+      return unsafe(UnsafeReason::hull_failed, i, "sensor " + sensors[i].name() + ": a shadow hull failed");
+    hull_views[i] = outputs[i].hulls.items();
+    known_views[i] = outputs[i].known_hulls.items();
+  }
+
+  // A4: fusion of the real hulls; B: fusion of the virtual ones.
+  auto t = Clock::now();
+  if (fusion.fuse(hull_views, space.polytope(), fused) != Fusion::Status::ok)
+    return unsafe(UnsafeReason::fusion_overflow, -1,
+                  "more than " + std::to_string(config.fusion.max_objects) + " fused objects");
+  r.stage_ms.fusion = ms_since(t);
+  r.fused = static_cast<int>(fused.size());
+  r.fused_objects = fused.items();
+  t = Clock::now();
+  if (config.robot && known_fusion.fuse(known_views, space.polytope(), known) != Fusion::Status::ok)
+    return unsafe(UnsafeReason::fusion_overflow, -1,
+                  "more than " + std::to_string(config.fusion.max_objects) + " known volumes");
+  r.stage_ms.known += ms_since(t);
+  r.known = static_cast<int>(known.size());
+  r.known_volumes = known.items();
+  r.safety_zones = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
+
+  // C: distance and collision.
+  t = Clock::now();
+  const auto zone_polytopes = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
+  const auto& c = collision.check(zone_polytopes, zones.sources, fused.items(), known.items());
+  r.stage_ms.distance = ms_since(t);
+  r.min_distance = c.min_distance;
+  r.closest_zone = c.closest_zone;
+  r.closest_object = c.closest_object;
+  r.closest_point_zone = c.closest_point_zone;
+  r.closest_point_object = c.closest_point_object;
+  r.robot_pieces = c.skipped_known;
+  if (!c.ok) {
+    char text[160];
+    std::snprintf(text, sizeof text, "distance computation failed for zone %d and object %d", c.failed_zone,
+                  c.failed_object);
+    r.stage_ms.total = ms_since(t_start);
+    return unsafe(UnsafeReason::distance_failed, -1, text);
+  }
+  if (c.collision) {
+    r.collision = true;
+    r.collision_config = c.collision_config;
+    r.collision_zone = c.collision_zone;
+    r.collision_object = c.collision_object;
+    char text[160];
+    std::snprintf(text, sizeof text, "collision at configuration %d: zone %d (link %d) meets object %d",
+                  c.collision_config, c.collision_zone, zones.sources[c.collision_zone].link, c.collision_object);
+    r.stage_ms.total = ms_since(t_start);
+    return unsafe(UnsafeReason::collision, -1, text);
+  }
+
+  r.safe = true;
+  const auto limit = velocity.update(r.min_distance, dt, true);
+  r.velocity_scale = limit.scale;
+  r.log_scale = limit.log_scale;
+  r.ssm_speed_mps = limit.ssm_speed_mps;
+  r.stage_ms.total = ms_since(t_start);
+  return r;
+}
+
+Engine::Engine(EngineConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
+Engine::~Engine() = default;
+const CycleReport& Engine::process(const CycleInput& input) { return impl_->process(input); }
+const EngineConfig& Engine::config() const { return impl_->config; }
+std::span<const Sensor> Engine::sensors() const { return impl_->sensors; }
+const ConvexPolytope& Engine::surveilled_space() const { return impl_->space.polytope(); }
+const Aabb& Engine::surveilled_bounds() const { return impl_->space.bounds(); }
+std::span<const std::int32_t> Engine::labels(int sensor) const { return impl_->stages[sensor]->labels(); }
+
+}  // namespace cellwatch
