@@ -30,6 +30,20 @@ bool all_finite(std::span<const double> v) {
   return true;
 }
 
+std::string margin_text(double m, double per_m) {
+  return std::to_string(m) + " m + " + std::to_string(per_m) + " x range";
+}
+
+// The largest range at which the sensor can see a point of `box`.
+double farthest_range(const Sensor& s, const Aabb& box) {
+  double far = 0;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 corner{(c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y, (c & 4) ? box.max.z : box.min.z};
+    far = std::max(far, norm(corner - s.origin_W()));
+  }
+  return far;
+}
+
 std::vector<Sensor> make_sensors(const std::vector<Sensor::Config>& configs) {
   if (configs.empty()) throw ConfigError("engine: no sensors configured");
   std::vector<Sensor> sensors;
@@ -82,14 +96,22 @@ struct Engine::Impl {
                         std::to_string(n) + " sensors (give one for all, or one per sensor)");
     for (int i = 0; i < n; ++i) {
       const SensorStage::Config& sc = config.sensor_stages.size() == 1 ? config.sensor_stages[0] : config.sensor_stages[i];
-      if (!(sc.noise_margin >= 0))
-        throw ConfigError("engine: sensor " + sensors[i].name() + ": noise margin must be >= 0, got " +
-                          std::to_string(sc.noise_margin));
-      if (config.robot && !(config.known_margin > sc.noise_margin))
-        throw ConfigError("engine: known_margin " + std::to_string(config.known_margin) +
-                          " must exceed sensor " + sensors[i].name() + "'s noise margin " +
-                          std::to_string(sc.noise_margin) +
-                          ": the robot's own pixels would not be recognised as the robot");
+      if (!(sc.noise_margin >= 0) || !(sc.noise_margin_per_m >= 0 && sc.noise_margin_per_m < 1))
+        throw ConfigError("engine: sensor " + sensors[i].name() + ": noise margin must be >= 0 (per metre in [0, 1)), got " +
+                          std::to_string(sc.noise_margin) + " + " + std::to_string(sc.noise_margin_per_m) + "/m");
+      if (config.robot) {
+        const std::string& name = sensors[i].name();
+        if (!(sc.known_margin > sc.noise_margin) || !(sc.known_margin_per_m >= sc.noise_margin_per_m))
+          throw ConfigError("engine: sensor " + name + ": known margin " + margin_text(sc.known_margin, sc.known_margin_per_m) +
+                            " must exceed the noise margin " + margin_text(sc.noise_margin, sc.noise_margin_per_m) +
+                            " at every range, or the robot's own pixels are not recognised as the robot");
+        const double far = farthest_range(sensors[i], space.bounds());
+        const double known_far = sc.known_margin + sc.known_margin_per_m * far;
+        if (!(config.safety_margin > known_far))
+          throw ConfigError("engine: safety_margin " + std::to_string(config.safety_margin) + " m must exceed sensor " +
+                            name + "'s known margin, " + std::to_string(known_far) + " m at " + std::to_string(far) +
+                            " m (the zones must reach beyond what the known volumes may hide)");
+      }
       stages.push_back(std::make_unique<SensorStage>(sensors[i], i, space.bounds(), sc));
     }
     outputs.resize(n);
@@ -101,10 +123,6 @@ struct Engine::Impl {
     if (!(config.max_frame_age > 0))
       throw ConfigError("engine: max_frame_age must be > 0, got " + std::to_string(config.max_frame_age));
     if (config.robot) {
-      if (!(config.known_margin >= 0) || !(config.safety_margin > config.known_margin))
-        throw ConfigError("engine: safety_margin " + std::to_string(config.safety_margin) +
-                          " must exceed known_margin " + std::to_string(config.known_margin) +
-                          " (the zones must reach beyond what the known volumes may hide)");
       robot_scene = std::make_unique<RobotScene>(*config.robot, config.X_WB);
       zone_generator = std::make_unique<SafetyZoneGenerator>(*config.robot, SafetyZoneOptions{.margin = config.safety_margin});
       virtual_depth.resize(n);
@@ -195,13 +213,12 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   }
 
   // A and B per sensor, in parallel: virtual image of the robot, then both passes of the stage.
-  const double pull = config.known_margin;
   arena.execute([&] {
     tbb::parallel_for(0, n, [&](int i) {
       const auto t0 = Clock::now();
       SensorStage::Input input{in.frames[i].depth, {}, {}};
       if (robot_scene) {
-        robot_scene->render(sensors[i], virtual_depth[i], virtual_links[i], pull);
+        robot_scene->render(sensors[i], virtual_depth[i], virtual_links[i]);
         input.virtual_depth = virtual_depth[i].pixels;
         input.virtual_links = virtual_links[i].pixels;
       }

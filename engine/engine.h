@@ -32,13 +32,11 @@ struct EngineConfig {
   Aabb clip_box;  // metres, world frame; S = clip box ∩ every sensor's frustum
 
   // The robot (optional: without one there are no known volumes and no safety zones).
+  // The known margins (per sensor, SensorStage::Config) must stay below safety_margin over the
+  // clip box, so that nothing can approach the robot inside a known volume unseen.
   std::shared_ptr<const RobotModel> robot;
   Pose X_WB;                   // robot base in the world
   double safety_margin = 0.1;  // m added around every link for the safety zones
-  // m the robot's virtual depth is pulled towards each sensor: must cover sensor noise plus
-  // calibration error so the real robot's measurements fall inside the known volumes, and must be
-  // below safety_margin so that nothing can approach the robot inside a known volume unseen.
-  double known_margin = 0.08;
 
   double max_frame_age = 0.1;  // s: frames older (or newer) than the cycle time by more are stale
   int threads = 0;             // worker threads for the per-sensor stage; 0: all cores

@@ -4,7 +4,6 @@
 #include <limits>
 
 #include "kernels/footprint_dilation.h"
-#include "kernels/mask_morphology.h"
 
 namespace cellwatch {
 
@@ -25,17 +24,20 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
       shape_{sensor.width(), sensor.height()},
       builder_(sensor, clip_box, config.hull),
       labeller_(config.segmentation),
-      focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)) {
+      focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)),
+      speck_labeller_(config.segmentation) {
   const RayGrid& rays = sensor.center_rays();
   const PixelRays pixel_rays{rays.x_W, rays.y_W, rays.z_W, rays.range_factor};
   clip_rays_to_box(pixel_rays, sensor.origin_W(), clip_box, clip_);
   real_shadow_ = ShadowConfig{.noise_margin = config.noise_margin,
+                              .noise_margin_per_m = config.noise_margin_per_m,
                               .min_range = static_cast<float>(sensor.min_range()),
                               .max_range = static_cast<float>(sensor.max_range()),
                               .invalid_is_empty = config.invalid_is_empty};
-  // Virtual images: no noise, nothing hidden where the robot is absent, and a pulled depth may
-  // fall below the sensor's minimum range without becoming invalid.
-  virtual_shadow_ = ShadowConfig{.noise_margin = 0,
+  // Virtual images: pulled by the known margin, nothing hidden where the robot is absent, and any
+  // depth is valid (a robot nearer than min_range still blocks the view).
+  virtual_shadow_ = ShadowConfig{.noise_margin = config.known_margin,
+                                 .noise_margin_per_m = config.known_margin_per_m,
                                  .min_range = 0,
                                  .max_range = std::numeric_limits<float>::infinity(),
                                  .invalid_is_empty = true};
@@ -65,20 +67,24 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   // Known objects: the virtual image, one segment (or more) per link.
   if (with_robot) {
     shadow_intervals(clip_, sensor_.center_rays().range_factor, in.virtual_depth, virtual_shadow_, virtual_);
-    near_depths(virtual_, near_);
+    near_depths(virtual_, virtual_near0_);
+    virtual_links0_.assign(in.virtual_links.begin(), in.virtual_links.end());
     for (size_t p = 0; p < n; ++p)
-      if (in.virtual_links[p] < 0) near_[p] = kInf;
+      if (virtual_links0_[p] < 0 || virtual_near0_[p] == kInf) {
+        virtual_near0_[p] = kInf;
+        virtual_links0_[p] = -1;
+      }
     if (config_.dilate_footprints) {
-      dilate_footprints(near_, in.virtual_links, shape_, virtual_near_, virtual_links_);
+      dilate_footprints(virtual_near0_, virtual_links0_, shape_, virtual_near_, virtual_links_);
     } else {
-      virtual_near_ = near_;
-      virtual_links_.assign(in.virtual_links.begin(), in.virtual_links.end());
+      virtual_near_ = virtual_near0_;
+      virtual_links_ = virtual_links0_;
     }
     const Status s = segment_and_hull(virtual_near_, virtual_links_, out.known_hulls);
     if (s != Status::ok) return s;
   }
 
-  // The real image: filters, the shadow interval of every ray, footprint dilation.
+  // The real image: filters, the shadow interval of every ray.
   std::span<const float> depth = in.depth;
   if (config_.reject_flying_pixels) {
     reject_flying_pixels(depth, shape_, config_.flying_pixels, filtered_a_);
@@ -90,12 +96,53 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   }
   shadow_intervals(clip_, sensor_.center_rays().range_factor, depth, real_shadow_, real_);
   near_depths(real_, near_);
-  if (config_.open_mask) {
-    mask_.resize(n);
-    for (size_t p = 0; p < n; ++p) mask_[p] = near_[p] < kInf;
-    morphology_3x3(Morphology::kOpen, mask_, shape_, opened_, classes_);
-    for (size_t p = 0; p < n; ++p)
-      if (!classes_[p]) near_[p] = kInf;
+
+  // Speck removal on the pixels that are not the robot's (before dilation, at pixel level).
+  auto robot_at = [&](size_t p) {
+    return with_robot && virtual_links0_[p] >= 0 && near_[p] < kInf && near_[p] >= virtual_near0_[p];
+  };
+  if (config_.speck_pixels > 0) {
+    // Components of the whole image: valid pixels by depth continuity, invalid ones among
+    // themselves (their class is hidden: it joins regardless of depth; the key keeps them apart).
+    mask_.assign(n, 1);
+    classes_.resize(n);
+    key_.resize(n);
+    filtered_c_.resize(n);
+    const float lo = static_cast<float>(sensor_.min_range()), hi = static_cast<float>(sensor_.max_range());
+    for (size_t p = 0; p < n; ++p) {
+      const float d = depth[p];
+      const bool valid = d > 0 && d >= lo && d <= hi && d < kInf;
+      classes_[p] = valid ? kSurface : kHidden;
+      key_[p] = valid ? 0 : 1;
+      filtered_c_[p] = valid ? d : 0.0f;
+    }
+    speck_labeller_.label({shape_, mask_, filtered_c_, classes_, key_}, speck_labels_);
+    // An island lies in front of everything around it: every 4-neighbour outside it is a valid
+    // measurement farther away (for a dropout component: any valid measurement). Only small
+    // islands are specks; a fragment next to something nearer (an occluder) is not, and its
+    // footprints are covered by the dilation from that nearer neighbour anyway.
+    const auto components = speck_labeller_.segments();
+    island_.assign(components.size(), 1);
+    const int w = shape_.width, h = shape_.height;
+    auto check = [&](size_t p, size_t q) {
+      const std::int32_t a = speck_labels_[p] - 1, b = speck_labels_[q] - 1;
+      if (a == b) return;
+      const bool vp = key_[p] == 0, vq = key_[q] == 0;
+      if (vp && !(vq && depth[q] > depth[p])) island_[a] = 0;
+      if (vq && !(vp && depth[p] > depth[q])) island_[b] = 0;
+    };
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        const size_t p = static_cast<size_t>(v) * w + u;
+        if (u + 1 < w) check(p, p + 1);
+        if (v + 1 < h) check(p, p + w);
+      }
+    for (size_t p = 0; p < n; ++p) {
+      const std::int32_t c = speck_labels_[p] - 1;
+      if (near_[p] == kInf || robot_at(p) || !island_[c] || components[c].pixels >= config_.speck_pixels) continue;
+      ++out.speck_pixels;
+      near_[p] = with_robot && virtual_links0_[p] >= 0 ? std::max(near_[p], virtual_near0_[p]) : kInf;
+    }
   }
   if (config_.dilate_footprints) {
     dilate_footprints(near_, shape_, real_near_);
@@ -109,7 +156,7 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
     std::int32_t key = d == 0 ? kHiddenKey : kUnknownKey;
     // The pixel's shadow lies inside link L's virtual shadow when the virtual image shows L there
     // and the real occupied interval starts no nearer than the virtual one.
-    if (with_robot && d < kInf && virtual_links_[p] >= 0 && virtual_near_[p] < kInf && d >= virtual_near_[p]) {
+    if (with_robot && d < kInf && virtual_links_[p] >= 0 && d >= virtual_near_[p]) {
       key = virtual_links_[p];
       ++out.robot_pixels;
     }

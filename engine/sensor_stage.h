@@ -1,7 +1,7 @@
 // Steps A1–A3 (and their twin for the known objects, step B) for one sensor: depth image → shadow
 // hulls. Two passes share the sensor's precomputed geometry (ray/box clip, corner rays):
-//  - the virtual pass turns the robot's virtual depth image (already pulled towards the sensor by
-//    known_margin) into one segment per link and its hulls: the per-sensor pieces of the known
+//  - the virtual pass pulls the robot's virtual depth image towards the sensor by the known margin
+//    and turns it into one segment per link and its hulls: the per-sensor pieces of the known
 //    volumes;
 //  - the real pass filters the measured image, classifies every pixel's ray inside the clip box
 //    (kernels/shadow_interval.h), splits off the robot: a real pixel takes link L as its segment key
@@ -28,14 +28,34 @@ namespace cellwatch {
 class SensorStage {
  public:
   struct Config {
-    float noise_margin = 0.03f;  // metres the measured range is pulled towards the sensor
+    // The measured range r is pulled towards the sensor by noise_margin + noise_margin_per_m * r
+    // (sensor noise grows with distance).
+    float noise_margin = 0.03f;
+    float noise_margin_per_m = 0.0f;
+    // The robot's virtual range r is pulled towards the sensor by known_margin +
+    // known_margin_per_m * r: sensor noise plus calibration error, so that the real robot's pixels
+    // (pulled by the noise margin) start no nearer than the virtual ones and are recognised as the
+    // robot. Must exceed the noise margin at every range: known_margin > noise_margin and
+    // known_margin_per_m >= noise_margin_per_m. The margin between the two is the measurement error
+    // up to which a robot pixel is still recognised.
+    float known_margin = 0.08f;
+    float known_margin_per_m = 0.0f;
     bool reject_flying_pixels = false;
     FlyingPixelConfig flying_pixels;
     bool mean_filter = false;
     DepthMeanConfig mean;
-    // Morphological 3x3 open of the real mask (the paper's choice against speckle). It removes
-    // structures thinner than 3 pixels — including real thin objects — so it is off by default.
-    bool open_mask = false;
+    // Speck removal (the role of the paper's 3x3 open): the whole image is split into
+    // depth-continuous components (4-adjacent valid pixels within the segmentation's depth jump;
+    // invalid pixels with invalid ones). A component of fewer than speck_pixels pixels that lies
+    // in front of everything around it (every neighbour a farther valid measurement) is a speck —
+    // an outlier in free space, an isolated dropout — which would otherwise be an obstacle (a
+    // dropout's whole ray is occupied). Fragments next to something nearer, flying pixels beside
+    // a foreground edge and objects crossing the clip box (judged on the whole image) are kept.
+    // Applied to pixels that are not the robot's; a speck inside the robot's silhouette reverts
+    // to the robot (near depth clamped to the virtual one), elsewhere it is removed. An object
+    // whose whole view in a sensor is smaller than speck_pixels is removed too: with the default 4
+    // this is below the 3-footprint detection capability. 0 turns it off.
+    int speck_pixels = 4;
     // Footprint dilation (kernels/footprint_dilation.h): each pixel's occupied interval starts no
     // farther than its 3x3 neighbours' — objects reaching into a footprint past its centre ray are
     // covered. Switching it off trades that guarantee for one pixel of tightness.
@@ -55,7 +75,7 @@ class SensorStage {
 
   struct Input {
     std::span<const float> depth;             // real image, the sensor's resolution
-    std::span<const float> virtual_depth;     // robot's virtual image; empty: no known objects
+    std::span<const float> virtual_depth;     // robot's virtual image (not pulled); empty: none
     std::span<const std::int32_t> virtual_links;  // link per virtual pixel (-1: none)
   };
   struct Output {
@@ -63,6 +83,7 @@ class SensorStage {
     ReusableList<ShadowHull> known_hulls;    // from the virtual image, one or more per link
     int hidden_pixels = 0;                   // real pixels whose whole in-box ray is occupied
     int robot_pixels = 0;                    // real pixels attributed to a robot link
+    int speck_pixels = 0;                    // real pixels removed (or given to the robot) as specks
   };
 
   SensorStage(const Sensor& sensor, int sensor_index, const Aabb& clip_box, const Config& config);
@@ -91,11 +112,14 @@ class SensorStage {
   ShadowHullBuilder builder_;
   Labeller labeller_;
   double focal_;  // pixels per unit of depth across a footprint (the smaller focal length)
+  Labeller speck_labeller_;
+  std::vector<std::int32_t> speck_labels_;
+  std::vector<unsigned char> island_;  // per speck component
 
-  std::vector<float> filtered_a_, filtered_b_;
+  std::vector<float> filtered_a_, filtered_b_, filtered_c_;
   ShadowIntervals real_, virtual_;
-  std::vector<float> near_, virtual_near_, real_near_;  // before / after dilation
-  std::vector<std::int32_t> virtual_links_;              // after dilation
+  std::vector<float> near_, virtual_near0_, virtual_near_, real_near_;  // before / after dilation
+  std::vector<std::int32_t> virtual_links0_, virtual_links_;            // before / after dilation
   std::vector<std::uint8_t> mask_, opened_, classes_;
   std::vector<std::int32_t> key_, labels_;
 };

@@ -84,7 +84,9 @@ HWY_INLINE void Classify(DF d, const ShadowConfig& config, VF t_in, VF t_out, co
   const auto valid = hn::And(
       hn::And(hn::Gt(dv, hn::Zero(d)), hn::Lt(dv, inf)),
       hn::And(hn::Ge(dv, hn::Set(d, config.min_range)), hn::Le(dv, hn::Set(d, config.max_range))));
-  const auto s = hn::Sub(hn::Mul(dv, hn::LoadU(d, range_factor)), hn::Set(d, config.noise_margin));
+  const auto r = hn::Mul(dv, hn::LoadU(d, range_factor));
+  const auto margin = hn::Add(hn::Set(d, config.noise_margin), hn::Mul(hn::Set(d, config.noise_margin_per_m), r));
+  const auto s = hn::Sub(r, margin);
   const auto hit = hn::Le(t_in, t_out);
   const auto unknown = config.invalid_is_empty ? hn::Lt(inf, inf) : hn::Not(valid);
   const auto hidden = hn::And(hit, hn::Or(unknown, hn::And(valid, hn::Le(s, t_in))));

@@ -4,7 +4,8 @@
 // The slab method clips it to the clip box: [t_in, t_out], t_in >= 0 (a ray starting inside the box
 // has t_in = 0); touching the box counts as a hit. The measured range is r = depth * range_factor
 // (1 for radial sensors, 1/cos of the angle to the optical axis for planar ones), pulled towards
-// the sensor by the noise margin: s = r - noise_margin. Then, for a ray that hits the box:
+// the sensor by the noise margin, which grows with range like sensor noise does:
+// s = r - (noise_margin + noise_margin_per_m * r). Then, for a ray that hits the box:
 //   depth invalid (NaN, <= 0, inf, outside [min_range, max_range]) -> kHidden, [t_in, t_out]
 //       (unknown: the whole in-box ray is occupied; invalid_is_empty makes it kEmpty, UNSAFE)
 //   s <= t_in   (surface in front of the box, or at its entry) -> kHidden, [t_in, t_out]
@@ -50,7 +51,8 @@ struct RayBoxClip {
 };
 
 struct ShadowConfig {
-  float noise_margin = 0;  // metres, >= 0
+  float noise_margin = 0;        // metres, >= 0
+  float noise_margin_per_m = 0;  // metres per metre of range, in [0, 1)
   float min_range = 0;     // valid depth values, metres
   float max_range = std::numeric_limits<float>::infinity();
   // UNSAFE: invalid pixels become kEmpty instead of occupying their whole in-box ray. Only for

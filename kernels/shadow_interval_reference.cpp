@@ -62,7 +62,9 @@ bool shadow_intervals(const PixelRays& rays, const Vec3& origin_W, const Aabb& b
     const Clip c = clip_ray(slab, rays.dx[i], rays.dy[i], rays.dz[i]);
     const float d = depth[i];
     const bool valid = std::isfinite(d) && d > 0 && d >= config.min_range && d <= config.max_range;
-    const float s = d * rays.range_factor[i] - config.noise_margin;
+    const float r = d * rays.range_factor[i];
+    const float margin = config.noise_margin + config.noise_margin_per_m * r;
+    const float s = r - margin;
     PixelClass cls = PixelClass::kEmpty;
     if (!c.hit()) {
       cls = PixelClass::kEmpty;

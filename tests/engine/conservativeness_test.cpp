@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "engine/collision_check.h"
@@ -16,7 +17,8 @@
 namespace cellwatch {
 namespace {
 
-// Objects are guaranteed to be seen when at least this many pixel footprints wide in every sensor.
+// Objects are guaranteed to be seen when at least this many pixel footprints wide in every sensor
+// (centre-ray sampling with footprint dilation and the slope margin).
 constexpr double kDetectionCapability = 3.0;
 
 struct Fused {
@@ -60,17 +62,26 @@ std::string explain_miss(const testing::RandomCell& cell, const Fused& f, const 
                     f.stages[i]->near_depth()[k], f.stages[i]->intervals().cls[k], f.stages[i]->labels()[k]);
     }
     why += line;
+    if (std::getenv("CELLWATCH_DEBUG_PATCH") && cell.depth[i].contains(pu, pv)) {
+      for (int y = pv - 3; y <= pv + 3; ++y) {
+        why += "\n    ";
+        for (int x = pu - 3; x <= pu + 3; ++x) {
+          if (!cell.depth[i].contains(x, y)) continue;
+          std::snprintf(line, sizeof line, "%7.3f/%-6.3g", cell.depth[i].at(x, y),
+                        f.stages[i]->near_depth()[cell.depth[i].index(x, y)]);
+          why += line;
+        }
+      }
+    }
   }
   return why.empty() ? "\n  every sensor covers it: the fusion lost it" : why;
 }
 
-TEST(Conservativeness, EveryTruePointInsideSIsInsideSomeFusedObject) {
+void expect_every_true_point_covered(const SensorStage::Config& config, double capability, int cases) {
   auto rng = testing::test_rng();
-  SensorStage::Config config;
-  config.noise_margin = 0;  // noise-free images
   long checked = 0;
   int scenes = 0, too_small = 0;
-  for (int iter = 0; iter < testing::property_cases(1000); ++iter) {
+  for (int iter = 0; iter < cases; ++iter) {
     testing::RandomCell cell = testing::random_cell(rng);
     Fused fused{SurveilledSpace(cell.sensors, cell.clip_box), {}, {}, {}};
     if (fused.space.polytope().empty()) continue;
@@ -79,7 +90,7 @@ TEST(Conservativeness, EveryTruePointInsideSIsInsideSomeFusedObject) {
     std::vector<Vec3> samples;
     for (size_t k = 0; k < cell.objects.size(); ++k) {
       // Objects narrower than the detection capability can slip between pixel-centre rays.
-      if (testing::width_in_footprints(cell, cell.objects[k]) < kDetectionCapability) {
+      if (testing::width_in_footprints(cell, cell.objects[k]) < capability) {
         ++too_small;
         continue;
       }
@@ -98,10 +109,23 @@ TEST(Conservativeness, EveryTruePointInsideSIsInsideSomeFusedObject) {
       }
     }
   }
-  EXPECT_GT(scenes, testing::property_cases(1000) / 2);
-  EXPECT_GT(checked, 1000);
+  EXPECT_GT(scenes, cases / 2);
+  EXPECT_GT(checked, 100 * cases);
   std::printf("%d scenes, %ld true points in S checked, %d objects below the detection capability\n", scenes,
               checked, too_small);
+}
+
+TEST(Conservativeness, EveryTruePointInsideSIsInsideSomeFusedObject) {
+  SensorStage::Config config;  // defaults: footprint dilation, slope margin, speck removal
+  config.noise_margin = 0;     // noise-free images
+  expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(1000));
+}
+
+TEST(Conservativeness, WithoutSpeckRemovalToo) {
+  SensorStage::Config config;
+  config.noise_margin = 0;
+  config.speck_pixels = 0;
+  expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(300));
 }
 
 TEST(Conservativeness, ReportedDistanceNeverExceedsTheTrueDistance) {

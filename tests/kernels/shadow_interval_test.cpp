@@ -192,6 +192,7 @@ TEST_P(ShadowInterval, MatchesDoubleOracleAndReferenceOnRandomScenes) {
     }
     ShadowConfig config;
     config.noise_margin = static_cast<float>(u(rng) * 0.1);
+    config.noise_margin_per_m = static_cast<float>(u(rng) < 0.5 ? 0.0 : u(rng) * 0.05);
     config.min_range = static_cast<float>(u(rng) * 0.5);
     config.max_range = u(rng) < 0.2 ? kInf : static_cast<float>(4 + u(rng) * 6);
     config.invalid_is_empty = u(rng) < 0.2;
@@ -218,7 +219,8 @@ TEST_P(ShadowInterval, MatchesDoubleOracleAndReferenceOnRandomScenes) {
       const double tol = 1e-5 * (1 + std::fabs(c.t_in) + std::fabs(c.t_out));
       const bool valid = std::isfinite(depth[i]) && depth[i] > 0 && depth[i] >= config.min_range &&
                          depth[i] <= config.max_range;
-      const double s = double(depth[i]) * rays.factor[i] - config.noise_margin;
+      const double r = double(depth[i]) * rays.factor[i];
+      const double s = r - (config.noise_margin + config.noise_margin_per_m * r);
       // Skip pixels whose class hinges on a near-tie that float rounding may decide either way.
       if (std::fabs(c.t_out - c.t_in) < tol || (valid && (std::fabs(s - c.t_in) < tol || std::fabs(s - c.t_out) < tol)))
         continue;
