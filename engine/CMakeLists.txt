@@ -6,6 +6,8 @@ add_library(cellwatch_engine
   report_json.cpp
   sensor_stage.cpp
   engine.cpp
+  scenario.cpp
+  ground_truth.cpp
 )
 cellwatch_defaults(cellwatch_engine)
 target_link_libraries(cellwatch_engine PUBLIC cellwatch_robot PRIVATE TBB::tbb nlohmann_json::nlohmann_json)

@@ -46,6 +46,8 @@ class CollisionCheck {
   // zones[n] is sources[n]; zones must be ordered by ascending configuration.
   const Result& check(std::span<const ConvexPolytope> zones, std::span<const ZoneSource> sources,
                       std::span<const FusedObject> objects, std::span<const FusedObject> known);
+  // Per object of the last check: 1 when it lies wholly inside a known volume (the robot itself).
+  std::span<const unsigned char> inside_known() const { return known_object_; }
 
  private:
   // Index of a known volume containing every vertex of p (within tolerance), or -1.

@@ -57,6 +57,7 @@ struct CycleReport {
   StageTimes stage_ms;
 
   std::span<const FusedObject> fused_objects;
+  std::span<const unsigned char> robot_piece;  // per fused object: wholly inside a known volume
   std::span<const FusedObject> known_volumes;
   std::span<const ConvexPolytope> safety_zones;
 };

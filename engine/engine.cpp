@@ -14,6 +14,7 @@
 #include "robot/safety_zones.h"
 #include "robot/trajectory.h"
 #include "sensors/config_error.h"
+#include "sensors/number_text.h"
 #include "sensors/image.h"
 #include "sensors/surveilled_space.h"
 
@@ -31,16 +32,34 @@ bool all_finite(std::span<const double> v) {
 }
 
 std::string margin_text(double m, double per_m) {
-  return std::to_string(m) + " m + " + std::to_string(per_m) + " x range";
+  return number_text(m) + " m + " + number_text(per_m) + " x range";
 }
 
-// The largest range at which the sensor can see a point of `box`.
-double farthest_range(const Sensor& s, const Aabb& box) {
+// A bound on how far any point of the robot can be from its base origin: chained joint offsets
+// (plus prismatic strokes) and each link's hull radius.
+double robot_reach(const RobotModel& m) {
+  std::vector<double> link_reach(m.link_count(), 0.0);
+  double reach = 0;
+  for (int l = 0; l < m.link_count(); ++l) {
+    const Link& link = m.link(l);
+    if (link.parent_joint >= 0) {
+      const Joint& j = m.joint(link.parent_joint);
+      const double stroke = j.type == JointType::prismatic ? std::max(std::fabs(j.lower), std::fabs(j.upper)) : 0.0;
+      link_reach[l] = link_reach[j.parent_link] + norm(j.origin.t) + stroke + norm(j.child_offset.t);
+    }
+    reach = std::max(reach, link_reach[l] + link.hull_radius);
+  }
+  return reach;
+}
+
+// The largest range at which the sensor can see a point of the robot (or of `box` without one).
+double farthest_range(const Sensor& s, const Aabb& box, const RobotModel* robot, const Pose& X_WB) {
   double far = 0;
   for (int c = 0; c < 8; ++c) {
     const Vec3 corner{(c & 1) ? box.max.x : box.min.x, (c & 2) ? box.max.y : box.min.y, (c & 4) ? box.max.z : box.min.z};
     far = std::max(far, norm(corner - s.origin_W()));
   }
+  if (robot) far = std::min(far, norm(X_WB.t - s.origin_W()) + robot_reach(*robot));
   return far;
 }
 
@@ -64,6 +83,9 @@ struct Engine::Impl {
   std::vector<double> real_ms, known_ms;
 
   std::unique_ptr<RobotScene> robot_scene;
+  // Virtual images of the static known objects, rendered once (ids after the robot's links).
+  std::vector<DepthImage> static_depth;
+  std::vector<IdImage> static_ids;
   std::unique_ptr<SafetyZoneGenerator> zone_generator;
   std::vector<DepthImage> virtual_depth;
   std::vector<IdImage> virtual_links;
@@ -92,25 +114,26 @@ struct Engine::Impl {
         arena(config.threads > 0 ? config.threads : tbb::task_arena::automatic) {
     const int n = static_cast<int>(sensors.size());
     if (config.sensor_stages.size() != 1 && static_cast<int>(config.sensor_stages.size()) != n)
-      throw ConfigError("engine: " + std::to_string(config.sensor_stages.size()) + " sensor stage settings for " +
-                        std::to_string(n) + " sensors (give one for all, or one per sensor)");
+      throw ConfigError("engine: " + number_text(config.sensor_stages.size()) + " sensor stage settings for " +
+                        number_text(n) + " sensors (give one for all, or one per sensor)");
     for (int i = 0; i < n; ++i) {
       const SensorStage::Config& sc = config.sensor_stages.size() == 1 ? config.sensor_stages[0] : config.sensor_stages[i];
       if (!(sc.noise_margin >= 0) || !(sc.noise_margin_per_m >= 0 && sc.noise_margin_per_m < 1))
         throw ConfigError("engine: sensor " + sensors[i].name() + ": noise margin must be >= 0 (per metre in [0, 1)), got " +
-                          std::to_string(sc.noise_margin) + " + " + std::to_string(sc.noise_margin_per_m) + "/m");
+                          number_text(sc.noise_margin) + " + " + number_text(sc.noise_margin_per_m) + "/m");
       if (config.robot) {
         const std::string& name = sensors[i].name();
         if (!(sc.known_margin > sc.noise_margin) || !(sc.known_margin_per_m >= sc.noise_margin_per_m))
           throw ConfigError("engine: sensor " + name + ": known margin " + margin_text(sc.known_margin, sc.known_margin_per_m) +
                             " must exceed the noise margin " + margin_text(sc.noise_margin, sc.noise_margin_per_m) +
                             " at every range, or the robot's own pixels are not recognised as the robot");
-        const double far = farthest_range(sensors[i], space.bounds());
+        const double far = farthest_range(sensors[i], space.bounds(), config.robot.get(), config.X_WB);
         const double known_far = sc.known_margin + sc.known_margin_per_m * far;
         if (!(config.safety_margin > known_far))
-          throw ConfigError("engine: safety_margin " + std::to_string(config.safety_margin) + " m must exceed sensor " +
-                            name + "'s known margin, " + std::to_string(known_far) + " m at " + std::to_string(far) +
-                            " m (the zones must reach beyond what the known volumes may hide)");
+          throw ConfigError("engine: safety_margin " + number_text(config.safety_margin) + " m must exceed sensor " +
+                            name + "'s known margin, " + number_text(known_far, 3) + " m at " + number_text(far, 3) +
+                            " m, the farthest the robot can be (the zones must reach beyond what the known volumes "
+                            "may hide)");
       }
       stages.push_back(std::make_unique<SensorStage>(sensors[i], i, space.bounds(), sc));
     }
@@ -121,13 +144,27 @@ struct Engine::Impl {
     hull_views.resize(n);
     known_views.resize(n);
     if (!(config.max_frame_age > 0))
-      throw ConfigError("engine: max_frame_age must be > 0, got " + std::to_string(config.max_frame_age));
+      throw ConfigError("engine: max_frame_age must be > 0, got " + number_text(config.max_frame_age));
     if (config.robot) {
       robot_scene = std::make_unique<RobotScene>(*config.robot, config.X_WB);
-      zone_generator = std::make_unique<SafetyZoneGenerator>(*config.robot, SafetyZoneOptions{.margin = config.safety_margin});
-      virtual_depth.resize(n);
-      virtual_links.resize(n);
+      zone_generator = std::make_unique<SafetyZoneGenerator>(
+          *config.robot, SafetyZoneOptions{.margin = config.safety_margin, .static_links = config.static_link_zones});
     }
+    if (!config.known_objects.empty()) {
+      RaycastScene scene;
+      const int first_id = config.robot ? config.robot->link_count() : 0;
+      for (size_t k = 0; k < config.known_objects.size(); ++k) {
+        const KnownObject& o = config.known_objects[k];
+        if (!scene.set_pose(o.shape.add_to(scene, first_id + static_cast<int>(k)), o.X_WO))
+          throw ConfigError("engine: known object " + o.name + ": the pose is not a rigid transform");
+      }
+      scene.commit();
+      static_depth.resize(n);
+      static_ids.resize(n);
+      for (int i = 0; i < n; ++i) scene.render(sensors[i], static_depth[i], static_ids[i]);
+    }
+    virtual_depth.resize(n);
+    virtual_links.resize(n);
     report.segments.reserve(n);
     report.reason_text.reserve(256);
   }
@@ -145,6 +182,28 @@ struct Engine::Impl {
   }
 
   const CycleReport& process(const CycleInput& in);
+
+  // Sensor i's virtual image of everything known: the robot now, and the static known objects
+  // (the nearer surface wins per pixel).
+  void render_known(int i) {
+    if (!robot_scene) {
+      virtual_depth[i] = static_depth[i];  // copy-assignment reuses the capacity
+      virtual_links[i] = static_ids[i];
+      return;
+    }
+    robot_scene->render(sensors[i], virtual_depth[i], virtual_links[i]);
+    if (static_depth.empty()) return;
+    auto& d = virtual_depth[i].pixels;
+    auto& id = virtual_links[i].pixels;
+    const auto& sd = static_depth[i].pixels;
+    const auto& sid = static_ids[i].pixels;
+    for (size_t p = 0; p < d.size(); ++p) {
+      if (!std::isnan(sd[p]) && !(d[p] <= sd[p])) {
+        d[p] = sd[p];
+        id[p] = sid[p];
+      }
+    }
+  }
 };
 
 const CycleReport& Engine::Impl::process(const CycleInput& in) {
@@ -165,6 +224,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.fused = r.robot_pieces = r.known = r.zones = 0;
   r.stage_ms = {};
   r.fused_objects = {};
+  r.robot_piece = {};
   r.known_volumes = {};
   r.safety_zones = {};
   const double dt = std::isfinite(last_time) ? in.time - last_time : 0.0;
@@ -175,28 +235,28 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
     const size_t dof = static_cast<size_t>(config.robot->dof());
     if (in.q_now.size() != dof || !all_finite(in.q_now))
       return unsafe(UnsafeReason::joint_state, -1,
-                    "joint state: expected " + std::to_string(dof) + " finite values, got " +
-                        std::to_string(in.q_now.size()));
+                    "joint state: expected " + number_text(dof) + " finite values, got " +
+                        number_text(in.q_now.size()));
     if (in.lookahead.size() % dof != 0 || !all_finite(in.lookahead))
       return unsafe(UnsafeReason::joint_state, -1,
-                    "lookahead: expected a multiple of " + std::to_string(dof) + " finite values, got " +
-                        std::to_string(in.lookahead.size()));
+                    "lookahead: expected a multiple of " + number_text(dof) + " finite values, got " +
+                        number_text(in.lookahead.size()));
   }
   if (static_cast<int>(in.frames.size()) != n)
     return unsafe(UnsafeReason::frame_missing, -1,
-                  "expected " + std::to_string(n) + " frames, got " + std::to_string(in.frames.size()));
+                  "expected " + number_text(n) + " frames, got " + number_text(in.frames.size()));
   for (int i = 0; i < n; ++i) {
     const SensorFrame& f = in.frames[i];
     const std::string& name = sensors[i].name();
     if (f.depth.empty()) return unsafe(UnsafeReason::frame_missing, i, "sensor " + name + ": no frame");
     if (static_cast<int>(f.depth.size()) != sensors[i].pixel_count())
       return unsafe(UnsafeReason::frame_size, i,
-                    "sensor " + name + ": frame has " + std::to_string(f.depth.size()) + " pixels, expected " +
-                        std::to_string(sensors[i].pixel_count()));
+                    "sensor " + name + ": frame has " + number_text(f.depth.size()) + " pixels, expected " +
+                        number_text(sensors[i].pixel_count()));
     if (!std::isfinite(f.timestamp) || std::fabs(f.timestamp - in.time) > config.max_frame_age)
       return unsafe(UnsafeReason::frame_stale, i,
-                    "sensor " + name + ": frame time " + std::to_string(f.timestamp) + " s is more than " +
-                        std::to_string(config.max_frame_age) + " s from the cycle time " + std::to_string(in.time));
+                    "sensor " + name + ": frame time " + number_text(f.timestamp) + " s is more than " +
+                        number_text(config.max_frame_age) + " s from the cycle time " + number_text(in.time));
   }
 
   // Safety zones at q_now (configuration 0) and every lookahead configuration.
@@ -217,8 +277,8 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
     tbb::parallel_for(0, n, [&](int i) {
       const auto t0 = Clock::now();
       SensorStage::Input input{in.frames[i].depth, {}, {}};
-      if (robot_scene) {
-        robot_scene->render(sensors[i], virtual_depth[i], virtual_links[i]);
+      if (robot_scene || !static_depth.empty()) {
+        render_known(i);
         input.virtual_depth = virtual_depth[i].pixels;
         input.virtual_links = virtual_links[i].pixels;
       }
@@ -244,14 +304,14 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   auto t = Clock::now();
   if (fusion.fuse(hull_views, space.polytope(), fused) != Fusion::Status::ok)
     return unsafe(UnsafeReason::fusion_overflow, -1,
-                  "more than " + std::to_string(config.fusion.max_objects) + " fused objects");
+                  "more than " + number_text(config.fusion.max_objects) + " fused objects");
   r.stage_ms.fusion = ms_since(t);
   r.fused = static_cast<int>(fused.size());
   r.fused_objects = fused.items();
   t = Clock::now();
   if (config.robot && known_fusion.fuse(known_views, space.polytope(), known) != Fusion::Status::ok)
     return unsafe(UnsafeReason::fusion_overflow, -1,
-                  "more than " + std::to_string(config.fusion.max_objects) + " known volumes");
+                  "more than " + number_text(config.fusion.max_objects) + " known volumes");
   r.stage_ms.known += ms_since(t);
   r.known = static_cast<int>(known.size());
   r.known_volumes = known.items();
@@ -268,6 +328,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.closest_point_zone = c.closest_point_zone;
   r.closest_point_object = c.closest_point_object;
   r.robot_pieces = c.skipped_known;
+  r.robot_piece = collision.inside_known();
   if (!c.ok) {
     char text[160];
     std::snprintf(text, sizeof text, "distance computation failed for zone %d and object %d", c.failed_zone,

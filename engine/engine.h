@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "engine/collision_check.h"
@@ -20,10 +21,21 @@
 #include "kernels/aabb.h"
 #include "kernels/pose.h"
 #include "sensors/sensor.h"
+#include "sensors/shape.h"
 
 namespace cellwatch {
 
 class RobotModel;
+
+// A static object of the cell whose geometry is known (a conveyor, a table, a fence): like the
+// robot, it is rendered into the virtual depth images and suppressed as a known volume, so it and
+// the space it hides from the sensors are not obstacles (paper, step B). It is not checked for
+// collisions with the robot.
+struct KnownObject {
+  std::string name;
+  Shape shape;
+  Pose X_WO;  // world pose of the shape's frame (its centre)
+};
 
 struct EngineConfig {
   std::vector<Sensor::Config> sensors;
@@ -37,6 +49,8 @@ struct EngineConfig {
   std::shared_ptr<const RobotModel> robot;
   Pose X_WB;                   // robot base in the world
   double safety_margin = 0.1;  // m added around every link for the safety zones
+  bool static_link_zones = false;  // zones also for links no joint moves (SafetyZoneOptions)
+  std::vector<KnownObject> known_objects;
 
   double max_frame_age = 0.1;  // s: frames older (or newer) than the cycle time by more are stale
   int threads = 0;             // worker threads for the per-sensor stage; 0: all cores

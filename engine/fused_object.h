@@ -11,7 +11,7 @@ namespace cellwatch {
 struct FusedObject {
   ConvexPolytope polytope;  // world frame, clipped to the surveilled space
   std::vector<int> tuple;   // provenance: tuple[i] = index, in sensor i's hull list, of the hull that made it
-  bool all_robot = false;   // every hull of the tuple came from robot-labelled pixels
+  bool all_known = false;   // every hull of the tuple came from known-object pixels (robot links, known objects)
 };
 
 }  // namespace cellwatch

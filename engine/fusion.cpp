@@ -39,8 +39,8 @@ bool Fusion::descend(int level, ReusableList<FusedObject>& out) {
     FusedObject& o = out.push();
     o.polytope = here;  // copy-assign reuses o's buffers
     o.tuple.assign(chosen_.begin(), chosen_.end());
-    o.all_robot = true;
-    for (int s = 0; s < n; ++s) o.all_robot = o.all_robot && hulls_[s][chosen_[s]].link >= 0;
+    o.all_known = true;
+    for (int s = 0; s < n; ++s) o.all_known = o.all_known && hulls_[s][chosen_[s]].link >= 0;
   }
   return true;
 }

@@ -36,7 +36,7 @@ const char* to_string(UnsafeReason r) {
   return "unknown";
 }
 
-std::string to_json_line(const CycleReport& r, bool dump) {
+std::string to_json_line(const CycleReport& r, bool dump, std::span<const ReportExtra> extra) {
   json j;
   j["frame"] = r.frame;
   j["time"] = r.time;
@@ -55,11 +55,14 @@ std::string to_json_line(const CycleReport& r, bool dump) {
                  {"known", r.known},       {"zones", r.zones}};
   j["stage_ms"] = {{"sensors", r.stage_ms.sensors}, {"fusion", r.stage_ms.fusion}, {"known", r.stage_ms.known},
                    {"distance", r.stage_ms.distance}, {"total", r.stage_ms.total}};
+  for (const ReportExtra& e : extra) j[e.key] = number_or_null(e.value);
   if (dump) {
     json fused = json::array(), known = json::array(), zones = json::array();
     for (const FusedObject& o : r.fused_objects) {
       json m = mesh(o.polytope);
       m["tuple"] = o.tuple;
+      const size_t k = fused.size();
+      m["robot_piece"] = k < r.robot_piece.size() && r.robot_piece[k];
       fused.push_back(std::move(m));
     }
     for (const FusedObject& k : r.known_volumes) known.push_back(mesh(k.polytope));

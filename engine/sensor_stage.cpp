@@ -66,7 +66,14 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
 
   // Known objects: the virtual image, one segment (or more) per link.
   if (with_robot) {
-    shadow_intervals(clip_, sensor_.center_rays().range_factor, in.virtual_depth, virtual_shadow_, virtual_);
+    // The virtual image goes through the same depth filter as the real one, so that the two stay
+    // comparable pixel by pixel (a mean blends neighbouring links alike in both).
+    std::span<const float> vdepth = in.virtual_depth;
+    if (config_.mean_filter) {
+      depth_mean_3x3(vdepth, shape_, config_.mean, filtered_b_);
+      vdepth = filtered_b_;
+    }
+    shadow_intervals(clip_, sensor_.center_rays().range_factor, vdepth, virtual_shadow_, virtual_);
     near_depths(virtual_, virtual_near0_);
     virtual_links0_.assign(in.virtual_links.begin(), in.virtual_links.end());
     for (size_t p = 0; p < n; ++p)

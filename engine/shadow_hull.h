@@ -11,7 +11,8 @@ struct ShadowHull {
   ConvexPolytope polytope;  // world frame
   int sensor = -1;          // index of the sensor in the engine's configuration
   int segment = -1;         // index of this hull in its sensor's list
-  int link = -1;            // robot link whose pixels these are (known-object split), -1 unknown
+  int link = -1;            // known part whose pixels these are (robot link, or known object after the
+                            // links), -1: unknown
   int pixels = 0;           // pixels in the segment
 };
 

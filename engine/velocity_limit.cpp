@@ -5,12 +5,13 @@
 #include <string>
 
 #include "sensors/config_error.h"
+#include "sensors/number_text.h"
 
 namespace cellwatch {
 
 namespace {
 void require(bool ok, const char* key, double value, const char* what) {
-  if (!ok) throw ConfigError(std::string("velocity: ") + key + ": " + what + ", got " + std::to_string(value));
+  if (!ok) throw ConfigError(std::string("velocity: ") + key + ": " + what + ", got " + number_text(value));
 }
 }  // namespace
 

@@ -22,6 +22,15 @@ SafetyZoneGenerator::SafetyZoneGenerator(const RobotModel& model, const SafetyZo
     throw ConfigError("simplify tolerance must be finite and >= 0, got " + std::to_string(options.simplify_tolerance));
   inflated_.resize(model.link_count());
   inflated_sweep_.resize(model.link_count());
+  for (const int l : model.geometry_links()) {
+    bool moves = false;  // some movable joint on the chain from the root
+    for (int link = l; model.link(link).parent_joint >= 0 && !moves;) {
+      const Joint& j = model.joint(model.link(link).parent_joint);
+      moves = j.movable();
+      link = j.parent_link;
+    }
+    if (moves || options.static_links) zone_links_.push_back(l);
+  }
   const double cover = unit_ball_cover(kInflationSubdivisions).circumradius;
   excess_bound_ = inflation_excess_bound(options.margin);
   for (const int l : model.geometry_links()) {
@@ -49,7 +58,7 @@ SafetyZoneGenerator::SafetyZoneGenerator(const RobotModel& model, const SafetyZo
 
 void SafetyZoneGenerator::generate(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out,
                                    bool transform_polytopes) {
-  const auto links = model_->geometry_links();
+  const std::span<const int> links = zone_links_;
   const int n = configs.count() * static_cast<int>(links.size());
   out.zones.resize(transform_polytopes ? n : 0);
   out.sources.resize(n);

@@ -40,6 +40,9 @@ struct SafetyZoneOptions {
   // margin + its deviation: still a superset of hull ⊕ B(margin), up to simplify_tolerance larger,
   // with 2-4x fewer vertices for mesh links at 1-2 cm (cheaper copies and GJK supports).
   double simplify_tolerance = 0;
+  // Zones also for links that no joint moves (the base): they cannot hit anyone by moving, and a
+  // base standing on the floor sits in every sensor's floor shadows, so by default they have none.
+  bool static_links = false;
 };
 
 struct SweptZoneResult {
@@ -62,8 +65,11 @@ class SafetyZoneGenerator {
   // Every point of a zone is within margin + this of the link's hull (see inflate(), simplify_hull()).
   double excess_bound() const { return excess_bound_; }
 
-  // One zone per geometry link per configuration, configuration-major (configuration k's zones are
-  // contiguous, links in model().geometry_links() order). Never throws; allocation-free once `out`
+  // The links that get zones: geometry links, without the static ones unless options.static_links.
+  std::span<const int> zone_links() const { return zone_links_; }
+
+  // One zone per zone link per configuration, configuration-major (configuration k's zones are
+  // contiguous, links in zone_links() order). Never throws; allocation-free once `out`
   // has held this many zones. Zones for configurations with non-finite joint values are empty
   // polytopes (callers must treat an empty zone as unsafe, not as free space) with a NaN pose.
   // With transform_polytopes false only sources and X_WL are written (zones is left empty): the
@@ -92,6 +98,7 @@ class SafetyZoneGenerator {
   const RobotModel* model_;
   SafetyZoneOptions options_;
   double excess_bound_ = 0;
+  std::vector<int> zone_links_;
   std::vector<ConvexPolytope> inflated_;        // per link, margin
   std::vector<ConvexPolytope> inflated_sweep_;  // per link, margin + sweep_tolerance
   std::vector<Pose> X_WL_;                      // scratch

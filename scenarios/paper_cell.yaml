@@ -42,7 +42,8 @@ robot:
     - {t: 10.0, q: [2.17, 0.595, 0.845, 0.0, 1.70, 0.0]}
   loop: true
   lookahead: {count: 10, dt: 0.05}
-  safety_margin: 0.05
+  # Must exceed the known margin (below) wherever the robot can be: with this noise, 0.13 m.
+  safety_margin: 0.15
 
 objects:
   # The cell's floor and fence: outside the clip box, they give every pixel a return within range.
@@ -68,5 +69,15 @@ objects:
   # conveyor's east end into the robot's working region, turns back and leaves to the west.
   - name: worker
     person: {path: [[4.6, 1.4], [3.1, 1.4], [3.0, 2.25], [2.4, 1.45], [-0.6, 1.4]], speed: 1.0, height: 1.78, start: 20}
+
+# How the engine reads these sensors (README "Scenario files", engine section). The paper's best
+# filters: a 3x3 mean on depth (edge-preserving: neighbours beyond the noise band do not mix) and
+# speck removal in place of its 3x3 open. Margins follow from each sensor's noise: 3 sigma (halved
+# by the mean) plus, for the known volumes, another 3 sigma and 1 cm calibration error.
+# The conveyor and the table are known: they, and the space they hide, are not obstacles (the
+# paper's known objects besides the robot). The boxes on the table, the parcel and the worker are not.
+engine:
+  filters: {mean: true, speck_pixels: 4}
+  known_objects: [conveyor, table_top, table_leg_1, table_leg_2, table_leg_3, table_leg_4]
 
 run: {frames: 1500, rate_hz: 15, seed: 1}

@@ -1,6 +1,7 @@
 add_executable(cellwatch
   main.cpp
   commands.cpp
+  run_command.cpp
   render_command.cpp
   version_command.cpp
   robot_command.cpp
@@ -8,4 +9,4 @@ add_executable(cellwatch
 cellwatch_defaults(cellwatch)
 target_include_directories(cellwatch SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_compile_definitions(cellwatch PRIVATE CELLWATCH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(cellwatch PRIVATE cellwatch_sensors cellwatch_robot nlohmann_json::nlohmann_json)
+target_link_libraries(cellwatch PRIVATE cellwatch_engine nlohmann_json::nlohmann_json)

@@ -84,9 +84,9 @@ TEST(Fusion, MatchesBruteForceOverAllTuples) {
       ASSERT_TRUE(expected.count(o.tuple)) << "unexpected tuple";
       EXPECT_NEAR(o.polytope.volume(), expected.at(o.tuple), 1e-7);
       EXPECT_EQ(o.polytope.validate(1e-7), "");
-      bool all_robot = true;
-      for (int i = 0; i < n; ++i) all_robot = all_robot && per[i][o.tuple[i]].link >= 0;
-      EXPECT_EQ(o.all_robot, all_robot);
+      bool all_known = true;
+      for (int i = 0; i < n; ++i) all_known = all_known && per[i][o.tuple[i]].link >= 0;
+      EXPECT_EQ(o.all_known, all_known);
     }
   }
 }

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "kernels/distance.h"
+#include "engine/ground_truth.h"
 #include "sensors/look_at.h"
 #include "sensors/raycast_scene.h"
 
@@ -80,26 +80,8 @@ double width_in_footprints(const RandomCell& cell, const TrueObject& o) {
   return worst;
 }
 
-namespace {
-// A polytope standing in for a point or segment (thickened by 1e-9 m, far below the tolerances).
-ConvexPolytope thin_box(const Pose& X, const Vec3& size) {
-  return ConvexPolytope::box(X, cwise_max(size, Vec3{2e-9, 2e-9, 2e-9}));
-}
-}  // namespace
-
 double true_distance(const ConvexPolytope& zone, const TrueObject& o) {
-  const Shape& s = o.shape;
-  ConvexPolytope core;
-  double radius = 0;
-  switch (s.type) {
-    case ShapeType::box: core = ConvexPolytope::box(o.X_WO, s.size); break;
-    case ShapeType::sphere: core = thin_box(o.X_WO, {}); radius = s.radius; break;
-    case ShapeType::capsule: core = thin_box(o.X_WO, {0, 0, s.length}); radius = s.radius; break;
-    default: return -1;  // not generated here
-  }
-  const DistanceResult d = distance(zone, core);
-  if (d.status == DistanceStatus::failed) return -1;
-  return std::max(0.0, d.distance - radius - 2e-9);
+  return distance_lower_bound(zone, PlacedShape{o.shape, o.X_WO});
 }
 
 }  // namespace cellwatch::testing

@@ -42,12 +42,12 @@ TEST_P(SafetyZonesBySimplification, OneInflatedHullPerLinkAndConfiguration) {
   }
   SafetyZones zones;
   gen.generate(configs, X_WB, zones);
-  const int links = static_cast<int>(m.geometry_links().size());
+  const int links = static_cast<int>(gen.zone_links().size());
   ASSERT_EQ(zones.size(), 5 * links);
   for (int z = 0; z < zones.size(); ++z) {
     const ZoneSource src = zones.sources[z];
     EXPECT_EQ(src.config, z / links);
-    EXPECT_EQ(src.link, m.geometry_links()[z % links]);
+    EXPECT_EQ(src.link, gen.zone_links()[z % links]);
     const auto X = m.link_poses(configs[src.config], X_WB);
     for (int i = 0; i < testing::property_cases(300); ++i) {
       const Vec3 p = near_link_point(m, src.link, X[src.link], 0.05, rng);
@@ -81,10 +81,20 @@ TEST(SafetyZones, NonFiniteConfigurationsGiveEmptyZones) {
   configs[1][3] = std::nan("");
   SafetyZones zones;
   gen.generate(configs, Pose::identity(), zones);
-  ASSERT_EQ(zones.size(), 14);
+  ASSERT_EQ(zones.size(), 12);  // 6 moving links (the base has no zone) x 2 configurations
   EXPECT_FALSE(zones.zones[0].empty());
-  EXPECT_TRUE(zones.zones[7].empty());
-  EXPECT_TRUE(std::isnan(zones.X_WL[7].t.x));
+  EXPECT_TRUE(zones.zones[6].empty());
+  EXPECT_TRUE(std::isnan(zones.X_WL[6].t.x));
+}
+
+TEST(SafetyZones, StaticLinksGetZonesOnlyOnRequest) {
+  const RobotModel m = load_builtin_robot("rx130");
+  const SafetyZoneGenerator moving(m, {});
+  const SafetyZoneGenerator all(m, {.static_links = true});
+  EXPECT_EQ(all.zone_links().size(), m.geometry_links().size());
+  ASSERT_EQ(moving.zone_links().size() + 1, m.geometry_links().size());
+  EXPECT_EQ(m.link(m.geometry_links()[0]).parent_joint, -1);  // the root: no joint moves it
+  EXPECT_EQ(moving.zone_links()[0], m.geometry_links()[1]);
 }
 
 TEST(SafetyZones, SweptZoneContainsTheLinkAllAlongTheMotion) {

@@ -1,0 +1,152 @@
+#include "engine/scenario.h"
+
+#include <algorithm>
+
+#include "sensors/config_error.h"
+
+namespace cellwatch {
+
+namespace {
+
+// A margin "m" or "[m, m_per_m]".
+bool read_margin(const ConfigNode& node, float& m, float& per_m) {
+  if (!node.exists()) return false;
+  if (node.is_sequence()) {
+    const auto v = node.as_doubles(2);
+    if (v[0] < 0 || v[1] < 0 || v[1] >= 1) node.fail("expected [metres >= 0, per metre in [0, 1)], got " + node.text());
+    m = static_cast<float>(v[0]);
+    per_m = static_cast<float>(v[1]);
+  } else {
+    m = static_cast<float>(node.as_non_negative());
+    per_m = 0;
+  }
+  return true;
+}
+
+VelocityLimit::Config read_velocity(const ConfigNode& v) {
+  VelocityLimit::Config c;
+  if (!v.exists()) return c;
+  v.check_keys({"stop_distance", "full_speed_distance", "max_scale_rate", "max_speed", "human_speed",
+                "reaction_time", "stopping_time", "braking_deceleration", "intrusion_distance",
+                "human_uncertainty", "robot_uncertainty"});
+  c.stop_distance = v.get("stop_distance", c.stop_distance);
+  c.full_speed_distance = v.get("full_speed_distance", c.full_speed_distance);
+  c.max_scale_rate = v.get("max_scale_rate", c.max_scale_rate);
+  c.max_speed = v.get("max_speed", c.max_speed);
+  c.human_speed = v.get("human_speed", c.human_speed);
+  c.reaction_time = v.get("reaction_time", c.reaction_time);
+  c.stopping_time = v.get("stopping_time", c.stopping_time);
+  c.braking_deceleration = v.get("braking_deceleration", c.braking_deceleration);
+  c.intrusion_distance = v.get("intrusion_distance", c.intrusion_distance);
+  c.human_uncertainty = v.get("human_uncertainty", c.human_uncertainty);
+  c.robot_uncertainty = v.get("robot_uncertainty", c.robot_uncertainty);
+  try {
+    VelocityLimit check(c);
+  } catch (const ConfigError& e) {
+    v.fail(e.what());
+  }
+  return c;
+}
+
+}  // namespace
+
+EngineConfig make_engine_config(const CellScenario& cell, const std::optional<RobotConfig>& robot) {
+  const ConfigNode e = cell.engine;
+  e.check_keys({"noise_sigmas", "noise_margin", "match_sigmas", "calibration_error", "known_margin", "filters",
+                "segmentation", "footprint", "reduce_points", "invalid_pixels", "max_frame_age", "max_objects",
+                "threads", "known_tolerance", "velocity", "known_objects", "static_link_zones"});
+  EngineConfig c;
+  for (const Sensor& s : cell.sensors) c.sensors.push_back(s.config());
+  c.clip_box = cell.clip_box;
+  if (robot) {
+    c.robot = robot->model;
+    c.X_WB = robot->X_WB;
+    c.safety_margin = robot->safety_margin;
+  }
+
+  SensorStage::Config base;
+  const ConfigNode filters = e["filters"];
+  filters.check_keys({"mean", "flying_pixels", "speck_pixels"});
+  base.mean_filter = filters.get("mean", false);
+  base.reject_flying_pixels = filters.get("flying_pixels", false);
+  base.speck_pixels = filters.get("speck_pixels", base.speck_pixels);
+  if (base.speck_pixels < 0) filters["speck_pixels"].fail("expected an integer >= 0");
+  const ConfigNode seg = e["segmentation"];
+  seg.check_keys({"depth_jump", "depth_jump_per_m"});
+  base.segmentation.jump_abs = static_cast<float>(seg.has("depth_jump") ? seg["depth_jump"].as_non_negative() : 0.1);
+  base.segmentation.jump_rel =
+      static_cast<float>(seg.has("depth_jump_per_m") ? seg["depth_jump_per_m"].as_non_negative() : 0.02);
+  const ConfigNode fp = e["footprint"];
+  fp.check_keys({"dilate", "slope"});
+  base.dilate_footprints = fp.get("dilate", true);
+  base.footprint_slope = fp.has("slope") ? fp["slope"].as_non_negative() : 1.0;
+  base.hull.reduce_points = e.get("reduce_points", true);
+  const std::string invalid = e.get("invalid_pixels", "occupied");
+  if (invalid != "occupied" && invalid != "empty")
+    e["invalid_pixels"].fail("expected occupied or empty, got " + invalid);
+  base.invalid_is_empty = invalid == "empty";
+
+  const double noise_sigmas = e.has("noise_sigmas") ? e["noise_sigmas"].as_non_negative() : 3.0;
+  const double match_sigmas = e.has("match_sigmas") ? e["match_sigmas"].as_non_negative() : 3.0;
+  const double calibration = e.has("calibration_error") ? e["calibration_error"].as_non_negative() : 0.01;
+  float nm = 0, nm_per_m = 0, km = 0, km_per_m = 0;
+  const bool explicit_noise = read_margin(e["noise_margin"], nm, nm_per_m);
+  const bool explicit_known = read_margin(e["known_margin"], km, km_per_m);
+  c.sensor_stages.clear();
+  for (size_t i = 0; i < cell.sensors.size(); ++i) {
+    SensorStage::Config s = base;
+    // A mean over at least 4 valid pixels halves the standard deviation.
+    const double filter = base.mean_filter ? 0.5 : 1.0;
+    const double sigma = filter * cell.noise[i].sigma, sigma_per_m = filter * cell.noise[i].sigma_per_m;
+    s.noise_margin = explicit_noise ? nm : static_cast<float>(noise_sigmas * sigma);
+    s.noise_margin_per_m = explicit_noise ? nm_per_m : static_cast<float>(noise_sigmas * sigma_per_m);
+    s.known_margin = explicit_known ? km : static_cast<float>(s.noise_margin + match_sigmas * sigma + calibration);
+    s.known_margin_per_m = explicit_known ? km_per_m : static_cast<float>(s.noise_margin_per_m + match_sigmas * sigma_per_m);
+    if (base.mean_filter) {
+      // Edge-preserving: neighbours beyond the noise band do not mix into a pixel.
+      s.mean.gate_abs = static_cast<float>(3 * cell.noise[i].sigma + 0.01);
+      s.mean.gate_rel = static_cast<float>(3 * cell.noise[i].sigma_per_m);
+    }
+    c.sensor_stages.push_back(s);
+  }
+  if (c.sensor_stages.empty()) c.sensor_stages.push_back(base);
+
+  c.max_frame_age = e.has("max_frame_age") ? e["max_frame_age"].as_positive() : c.max_frame_age;
+  c.fusion.max_objects = e.get("max_objects", c.fusion.max_objects);
+  if (c.fusion.max_objects < 1) e["max_objects"].fail("expected an integer >= 1");
+  c.threads = e.get("threads", 0);
+  if (c.threads < 0) e["threads"].fail("expected an integer >= 0");
+  c.collision.known_tolerance = e.has("known_tolerance") ? e["known_tolerance"].as_non_negative() : 1e-6;
+  c.velocity = read_velocity(e["velocity"]);
+  c.static_link_zones = e.get("static_link_zones", false);
+
+  // Known static objects, by name from the objects section.
+  const ConfigNode known = e["known_objects"];
+  if (known.exists() && !known.is_sequence()) known.fail("expected a list of object names, got " + known.text());
+  for (size_t k = 0; k < known.size(); ++k) {
+    const std::string name = known[k].as_string();
+    const SceneObject* object = nullptr;
+    for (const SceneObject& o : cell.objects)
+      if (o.name() == name) object = &o;
+    if (!object) known[k].fail("no object named '" + name + "' in the objects section");
+    const auto& positions = object->centre_motion().positions();
+    const bool moves = std::any_of(positions.begin(), positions.end(), [&](const Vec3& p) { return !(p == positions[0]); });
+    if (object->is_person() || moves)
+      known[k].fail("object '" + name + "' moves: known objects must be static");
+    std::vector<Pose> poses;
+    object->part_poses(0, poses);
+    for (int part = 0; part < object->part_count(); ++part)
+      c.known_objects.push_back({name, object->part_shape(part), poses[static_cast<size_t>(part)]});
+  }
+  return c;
+}
+
+Scenario load_scenario(const std::string& path) {
+  CellScenario cell = load_cell_scenario(path);
+  std::optional<RobotConfig> robot;
+  if (cell.robot.exists()) robot.emplace(load_robot_config(cell.robot));
+  EngineConfig engine = make_engine_config(cell, robot);
+  return {std::move(cell), std::move(robot), std::move(engine)};
+}
+
+}  // namespace cellwatch
