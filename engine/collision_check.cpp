@@ -23,13 +23,17 @@ int CollisionCheck::containing_known(const ConvexPolytope& p, std::span<const Fu
 }
 
 bool CollisionCheck::distance_outside(const ConvexPolytope& zone, const ConvexPolytope& object,
-                                      const ConvexPolytope& known, DistanceResult& best) {
+                                      const ConvexPolytope& known, std::span<const FusedObject> all_known,
+                                      DistanceResult& best) {
   best = {DistanceStatus::separated, std::numeric_limits<double>::infinity(), {}, {}};
   for (const Plane& f : known.planes()) {
     piece_ = object;
-    // The closed outside of face f, grown by the known tolerance's worth of doubt.
-    const Plane outside{-f.normal, -f.offset + config_.known_tolerance};
-    if (!clipper_.clip(piece_, outside)) continue;
+    // Beyond face f by more than the tolerance that counts as inside (clip with tolerance 0 so
+    // the shared boundary of object and known volume does not come back).
+    const Plane outside{-f.normal, -f.offset - config_.known_tolerance};
+    if (!clipper_.clip(piece_, outside, 0)) continue;
+    // A piece that another known volume explains is no obstacle either.
+    if (containing_known(piece_, all_known) >= 0) continue;
     if (zone.bounds().distance(piece_.bounds()) >= best.distance) continue;
     const DistanceResult d = distance(zone, piece_);
     if (d.status == DistanceStatus::failed) return false;
@@ -77,7 +81,7 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
           return r;
         }
         ++r.explained_overlaps;
-        if (!distance_outside(zone, object, known[m].polytope, d)) d.status = DistanceStatus::failed;
+        if (!distance_outside(zone, object, known[m].polytope, known, d)) d.status = DistanceStatus::failed;
       }
       if (d.status == DistanceStatus::failed) {
         r.ok = false;

@@ -52,10 +52,10 @@ class CollisionCheck {
  private:
   // Index of a known volume containing every vertex of p (within tolerance), or -1.
   int containing_known(const ConvexPolytope& p, std::span<const FusedObject> known) const;
-  // Distance from `zone` to the closure of `object` minus `known` (min over the convex pieces
-  // object ∩ {outside face f}); false when a GJK call fails.
+  // Distance from `zone` to `object` minus `known` (min over the convex pieces object ∩ {beyond
+  // face f}, skipping pieces another known volume explains); false when a GJK call fails.
   bool distance_outside(const ConvexPolytope& zone, const ConvexPolytope& object, const ConvexPolytope& known,
-                        DistanceResult& best);
+                        std::span<const FusedObject> all_known, DistanceResult& best);
 
   Config config_;
   Result result_;

@@ -3,12 +3,15 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
 
+#include "kernels/convex_hull.h"
 #include "robot/robot_model.h"
 #include "robot/robot_scene.h"
 #include "robot/safety_zones.h"
@@ -29,6 +32,14 @@ bool all_finite(std::span<const double> v) {
   for (const double x : v)
     if (!std::isfinite(x)) return false;
   return true;
+}
+
+// The corners of `box`, moved by X.
+std::array<Vec3, 8> box_corners(const Aabb& box, const Pose& X) {
+  std::array<Vec3, 8> c;
+  for (int i = 0; i < 8; ++i)
+    c[i] = X * Vec3{(i & 1) ? box.max.x : box.min.x, (i & 2) ? box.max.y : box.min.y, (i & 4) ? box.max.z : box.min.z};
+  return c;
 }
 
 std::string margin_text(double m, double per_m) {
@@ -95,7 +106,17 @@ struct Engine::Impl {
   Fusion fusion, known_fusion;
   CollisionCheck collision;
   VelocityLimit velocity;
-  ReusableList<FusedObject> fused, known;
+  ReusableList<FusedObject> fused, known_raw, known;
+  // Known bodies as boxes grown by known_extent, to bound the known volumes: per robot link, the
+  // box around its hull in the link frame (posed at q_now each cycle); per static known object, its
+  // box in the world. 8 corners each.
+  std::vector<std::array<Vec3, 8>> link_box_L;  // empty array entries for links without geometry
+  std::vector<std::array<Vec3, 8>> object_box_W;
+  std::vector<Pose> X_WL;
+  std::vector<int> piece_ids;
+  std::vector<Vec3> bound_points;
+  ConvexPolytope bound;
+  PolytopeClipper clipper;
   std::vector<std::span<const ShadowHull>> hull_views, known_views;
   tbb::task_arena arena;
 
@@ -163,6 +184,23 @@ struct Engine::Impl {
       static_ids.resize(n);
       for (int i = 0; i < n; ++i) scene.render(sensors[i], static_depth[i], static_ids[i]);
     }
+    if (!(config.known_extent > 0))
+      throw ConfigError("engine: known_extent must be > 0, got " + number_text(config.known_extent));
+    if (std::isfinite(config.known_extent)) {
+      if (config.robot && !(config.known_extent > config.safety_margin))
+        throw ConfigError("engine: known_extent " + number_text(config.known_extent) + " m must exceed safety_margin " +
+                          number_text(config.safety_margin) +
+                          " m, or the robot's own unexplained shadow touches its zones");
+      if (config.robot) {
+        const RobotModel& m = *config.robot;
+        link_box_L.resize(m.link_count());
+        X_WL.resize(m.link_count());
+        for (int l = 0; l < m.link_count(); ++l)
+          if (m.link(l).has_geometry()) link_box_L[l] = box_corners(m.link(l).hull.bounds().inflated(config.known_extent), {});
+      }
+      for (const KnownObject& o : config.known_objects)
+        object_box_W.push_back(box_corners(o.shape.bounds().inflated(config.known_extent), o.X_WO));
+    }
     virtual_depth.resize(n);
     virtual_links.resize(n);
     report.segments.reserve(n);
@@ -182,6 +220,40 @@ struct Engine::Impl {
   }
 
   const CycleReport& process(const CycleInput& in);
+
+  // known = known_raw cut to the convex hull of its bodies' grown boxes (robot links at q_now,
+  // known objects): one convex polytope per known volume, so containment stays a vertex test.
+  void bound_known() {
+    known.clear();
+    const bool bounded = std::isfinite(config.known_extent);
+    const int links = config.robot ? config.robot->link_count() : 0;
+    for (const FusedObject& k : known_raw) {
+      FusedObject& o = known.push();
+      if (!bounded) {
+        o = k;
+        continue;
+      }
+      bound_points.clear();
+      piece_ids.clear();
+      for (size_t s = 0; s < k.tuple.size(); ++s) {
+        const int id = known_views[s][k.tuple[s]].link;
+        if (std::find(piece_ids.begin(), piece_ids.end(), id) != piece_ids.end()) continue;
+        piece_ids.push_back(id);
+        if (id < links) {
+          for (const Vec3& c : link_box_L[id]) bound_points.push_back(X_WL[id] * c);
+        } else {
+          for (const Vec3& c : object_box_W[id - links]) bound_points.push_back(c);
+        }
+      }
+      // Without a bound nothing is explained (conservative).
+      if (convex_hull(bound_points, bound) == HullStatus::failed || !clipper.intersect(k.polytope, bound, o.polytope)) {
+        known.pop();
+        continue;
+      }
+      o.tuple = k.tuple;
+      o.all_known = true;
+    }
+  }
 
   // Sensor i's virtual image of everything known: the robot now, and the static known objects
   // (the nearer surface wins per pixel).
@@ -270,6 +342,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
     zone_generator->generate(configurations, config.X_WB, zones);
     r.zones = zones.size();
     robot_scene->set_configuration(in.q_now);
+    if (!link_box_L.empty()) config.robot->link_poses(in.q_now, config.X_WB, X_WL);
   }
 
   // A and B per sensor, in parallel: virtual image of the robot, then both passes of the stage.
@@ -309,9 +382,11 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.fused = static_cast<int>(fused.size());
   r.fused_objects = fused.items();
   t = Clock::now();
-  if (config.robot && known_fusion.fuse(known_views, space.polytope(), known) != Fusion::Status::ok)
+  if ((robot_scene || !static_depth.empty()) &&
+      known_fusion.fuse(known_views, space.polytope(), known_raw) != Fusion::Status::ok)
     return unsafe(UnsafeReason::fusion_overflow, -1,
                   "more than " + number_text(config.fusion.max_objects) + " known volumes");
+  bound_known();
   r.stage_ms.known += ms_since(t);
   r.known = static_cast<int>(known.size());
   r.known_volumes = known.items();

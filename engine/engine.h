@@ -50,6 +50,13 @@ struct EngineConfig {
   Pose X_WB;                   // robot base in the world
   double safety_margin = 0.1;  // m added around every link for the safety zones
   bool static_link_zones = false;  // zones also for links no joint moves (SafetyZoneOptions)
+  // A known volume (the intersection of a known body's shadows over the sensors) also holds the
+  // space hidden behind that body from every sensor — where an unknown object could stand unseen.
+  // Each known volume is therefore cut to within known_extent of the bodies it comes from (robot
+  // links at q_now, known objects): hidden space farther away stays an obstacle. +inf gives the
+  // paper's unbounded known volumes. Must exceed safety_margin, or the robot's own unexplained
+  // shadow would touch its zones.
+  double known_extent = 0.4;
   std::vector<KnownObject> known_objects;
 
   double max_frame_age = 0.1;  // s: frames older (or newer) than the cycle time by more are stale

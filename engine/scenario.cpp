@@ -1,6 +1,7 @@
 #include "engine/scenario.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "sensors/config_error.h"
 
@@ -54,7 +55,7 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   const ConfigNode e = cell.engine;
   e.check_keys({"noise_sigmas", "noise_margin", "match_sigmas", "calibration_error", "known_margin", "filters",
                 "segmentation", "footprint", "reduce_points", "invalid_pixels", "max_frame_age", "max_objects",
-                "threads", "known_tolerance", "velocity", "known_objects", "static_link_zones"});
+                "threads", "known_tolerance", "velocity", "known_objects", "static_link_zones", "known_extent"});
   EngineConfig c;
   for (const Sensor& s : cell.sensors) c.sensors.push_back(s.config());
   c.clip_box = cell.clip_box;
@@ -119,6 +120,10 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   c.collision.known_tolerance = e.has("known_tolerance") ? e["known_tolerance"].as_non_negative() : 1e-6;
   c.velocity = read_velocity(e["velocity"]);
   c.static_link_zones = e.get("static_link_zones", false);
+  if (e.has("known_extent")) {
+    const ConfigNode k = e["known_extent"];
+    c.known_extent = k.is_scalar() && (k.as_string() == "inf" || k.as_string() == ".inf") ? INFINITY : k.as_positive();
+  }
 
   // Known static objects, by name from the objects section.
   const ConfigNode known = e["known_objects"];

@@ -18,6 +18,7 @@
 //   known_tolerance: 1.0e-6        # m
 //   known_objects: [conveyor]      # static objects (by name) suppressed like the robot: not obstacles
 //   static_link_zones: false       # zones also for robot links no joint moves (the base)
+//   known_extent: 0.4              # m: known volumes are cut to within this of their bodies (inf: not)
 //   velocity: {stop_distance: 0.05, full_speed_distance: 1.5, max_scale_rate: 2.0, max_speed: 2.0,
 //              human_speed: 1.6, reaction_time: 0.1, stopping_time: 0.3, braking_deceleration: 2.5,
 //              intrusion_distance: 0.1, human_uncertainty: 0.0, robot_uncertainty: 0.02}

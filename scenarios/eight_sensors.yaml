@@ -73,13 +73,14 @@ robot:
   model: builtin:rx130
   base: {position: [2.0, 2.0, 0.0], rpy: [0, 0, 0]}
   # A loop between both ends of the conveyor (behind the robot, +y): down over the west end, up
-  # and over, down over the east end, back lower. Radians; the tool points down at both ends.
+  # and over, down over the east end, back lower. Radians; the tool points down, 1.2-1.4 m high (its
+  # zone stays clear of parcels riding the conveyor).
   trajectory:
-    - {t: 0.0, q: [2.17, 0.595, 0.845, 0.0, 1.70, 0.0]}
-    - {t: 2.5, q: [1.57, 0.30, 0.90, 0.0, 1.50, 0.0]}
-    - {t: 5.0, q: [0.97, 0.595, 0.845, 0.0, 1.70, 0.0]}
-    - {t: 7.5, q: [1.57, 0.45, 1.00, 0.0, 1.60, 0.0]}
-    - {t: 10.0, q: [2.17, 0.595, 0.845, 0.0, 1.70, 0.0]}
+    - {t: 0.0, q: [2.17, 0.25, 0.95, 0.0, 1.94, 0.0]}
+    - {t: 2.5, q: [1.57, 0.10, 0.95, 0.0, 2.09, 0.0]}
+    - {t: 5.0, q: [0.97, 0.25, 0.95, 0.0, 1.94, 0.0]}
+    - {t: 7.5, q: [1.57, 0.25, 1.05, 0.0, 1.84, 0.0]}
+    - {t: 10.0, q: [2.17, 0.25, 0.95, 0.0, 1.94, 0.0]}
   loop: true
   lookahead: {count: 10, dt: 0.05}
   # Must exceed the known margin (below) wherever the robot can be: with this noise, 0.13 m.

@@ -1,7 +1,7 @@
 # The paper's prototype cell (Fischer & Henrich): a Staubli RX130 in a ~4 x 4 x 3 m workcell,
 # watched by two PMD Vision 19k time-of-flight cameras (160 x 120 pixels, 40 degree aperture,
-# radial depth) in two adjacent upper corners. A conveyor runs behind the robot, a table with boxes
-# stands beside it; a person enters, steps into the robot's working region and leaves.
+# radial depth) in two opposite upper corners. A conveyor runs behind the robot, a table with boxes
+# stands in the south-east corner; a person enters, steps into the robot's working region and leaves.
 # World frame: origin in a floor corner of the cell, z up, metres; the robot base at the centre.
 
 cell:
@@ -26,20 +26,21 @@ sensors:
     fov_deg: [40, 30.5]
     depth: radial
     range: [0.2, 7.5]
-    pose: {position: [3.85, 0.15, 2.9], look_at: [2.0, 2.2, 0.9]}
+    pose: {position: [3.85, 3.85, 2.9], look_at: [2.0, 1.8, 0.9]}
     noise: {sigma: 0.01, sigma_per_m: 0.005, dropout: 0.002, outliers: 0.0005, flying_pixels: true}
 
 robot:
   model: builtin:rx130
   base: {position: [2.0, 2.0, 0.0], rpy: [0, 0, 0]}
   # A loop between both ends of the conveyor (behind the robot, +y): down over the west end, up
-  # and over, down over the east end, back lower. Radians; the tool points down at both ends.
+  # and over, down over the east end, back lower. Radians; the tool points down, 1.2-1.4 m high (its
+  # zone stays clear of parcels riding the conveyor).
   trajectory:
-    - {t: 0.0, q: [2.17, 0.595, 0.845, 0.0, 1.70, 0.0]}
-    - {t: 2.5, q: [1.57, 0.30, 0.90, 0.0, 1.50, 0.0]}
-    - {t: 5.0, q: [0.97, 0.595, 0.845, 0.0, 1.70, 0.0]}
-    - {t: 7.5, q: [1.57, 0.45, 1.00, 0.0, 1.60, 0.0]}
-    - {t: 10.0, q: [2.17, 0.595, 0.845, 0.0, 1.70, 0.0]}
+    - {t: 0.0, q: [2.17, 0.25, 0.95, 0.0, 1.94, 0.0]}
+    - {t: 2.5, q: [1.57, 0.10, 0.95, 0.0, 2.09, 0.0]}
+    - {t: 5.0, q: [0.97, 0.25, 0.95, 0.0, 1.94, 0.0]}
+    - {t: 7.5, q: [1.57, 0.25, 1.05, 0.0, 1.84, 0.0]}
+    - {t: 10.0, q: [2.17, 0.25, 0.95, 0.0, 1.94, 0.0]}
   loop: true
   lookahead: {count: 10, dt: 0.05}
   # Must exceed the known margin (below) wherever the robot can be: with this noise, 0.13 m.
@@ -52,14 +53,15 @@ objects:
   - {name: fence_east, box: {center: [4.3, 2.0, 1.5], size: [0.05, 5.0, 3.0]}}
   - {name: fence_west, box: {center: [-0.3, 2.0, 1.5], size: [0.05, 5.0, 3.0]}}
   - {name: fence_south, box: {center: [2.0, -0.3, 1.5], size: [5.0, 0.05, 3.0]}}
-  # Table beside the robot (west), a top on four legs, with two boxes on it.
-  - {name: table_top, box: {center: [1.15, 2.1, 0.73], size: [0.6, 0.8, 0.04]}}
-  - {name: table_leg_1, cylinder: {center: [0.9, 1.75, 0.355], radius: 0.025, height: 0.71}}
-  - {name: table_leg_2, cylinder: {center: [1.4, 1.75, 0.355], radius: 0.025, height: 0.71}}
-  - {name: table_leg_3, cylinder: {center: [0.9, 2.45, 0.355], radius: 0.025, height: 0.71}}
-  - {name: table_leg_4, cylinder: {center: [1.4, 2.45, 0.355], radius: 0.025, height: 0.71}}
-  - {name: box_a, box: {center: [1.1, 1.95, 0.85], size: [0.3, 0.25, 0.2], rpy: [0, 0, 0.3]}}
-  - {name: box_b, box: {center: [1.2, 2.35, 0.8], size: [0.2, 0.2, 0.1]}}
+  # Table in the south-east, a top on four legs, with two boxes on it (placed so that their
+  # shadows fall away from the robot in both cameras).
+  - {name: table_top, box: {center: [3.1, 0.8, 0.73], size: [0.6, 0.8, 0.04]}}
+  - {name: table_leg_1, cylinder: {center: [2.85, 0.45, 0.355], radius: 0.025, height: 0.71}}
+  - {name: table_leg_2, cylinder: {center: [3.35, 0.45, 0.355], radius: 0.025, height: 0.71}}
+  - {name: table_leg_3, cylinder: {center: [2.85, 1.15, 0.355], radius: 0.025, height: 0.71}}
+  - {name: table_leg_4, cylinder: {center: [3.35, 1.15, 0.355], radius: 0.025, height: 0.71}}
+  - {name: box_a, box: {center: [3.05, 0.65, 0.85], size: [0.3, 0.25, 0.2], rpy: [0, 0, 0.3]}}
+  - {name: box_b, box: {center: [3.15, 1.05, 0.8], size: [0.2, 0.2, 0.1]}}
   # Conveyor behind the robot: a long low box, with a parcel riding along it.
   - {name: conveyor, box: {center: [2.0, 2.85, 0.4], size: [3.0, 0.5, 0.8]}}
   - name: parcel
