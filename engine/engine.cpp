@@ -440,5 +440,10 @@ std::span<const Sensor> Engine::sensors() const { return impl_->sensors; }
 const ConvexPolytope& Engine::surveilled_space() const { return impl_->space.polytope(); }
 const Aabb& Engine::surveilled_bounds() const { return impl_->space.bounds(); }
 std::span<const std::int32_t> Engine::labels(int sensor) const { return impl_->stages[sensor]->labels(); }
+std::span<const ShadowHull> Engine::hulls(int sensor) const { return impl_->outputs[sensor].hulls.items(); }
+std::span<const ShadowHull> Engine::known_hulls(int sensor) const {
+  return impl_->outputs[sensor].known_hulls.items();
+}
+std::span<const float> Engine::near_depth(int sensor) const { return impl_->stages[sensor]->near_depth(); }
 
 }  // namespace cellwatch

@@ -95,8 +95,12 @@ class Engine {
   std::span<const Sensor> sensors() const;
   const ConvexPolytope& surveilled_space() const;
   const Aabb& surveilled_bounds() const;
-  // The last cycle's per-sensor intermediate images (for pictures): the real pass's labels.
+  // The last cycle's per-sensor intermediate results (for pictures and analysis): the real pass's
+  // segment labels (label l is hull l - 1), its shadow hulls, and the known (virtual) hulls.
   std::span<const std::int32_t> labels(int sensor) const;
+  std::span<const ShadowHull> hulls(int sensor) const;
+  std::span<const ShadowHull> known_hulls(int sensor) const;
+  std::span<const float> near_depth(int sensor) const;
 
  private:
   struct Impl;

@@ -54,6 +54,26 @@ void SensorStage::near_depths(const ShadowIntervals& iv, std::vector<float>& nea
     near[p] = iv.cls[p] == kSurface ? keep * (iv.t_near[p] / factor[p]) : (iv.cls[p] == kHidden ? 0.0f : kInf);
 }
 
+void SensorStage::resolve_flying_pixels(std::span<const float> depth, std::vector<float>& rejected) const {
+  // A mixed pixel's footprint holds the foreground and the background. Footprint dilation already
+  // starts it at the foreground neighbour's depth, so the pixel itself takes the background's
+  // (its farthest valid neighbour): its in-between depth never spreads to the neighbours. Marking
+  // it invalid instead would occupy its whole ray.
+  const int w = shape_.width, h = shape_.height;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const size_t p = static_cast<size_t>(v) * w + u;
+      if (!(is_positive_finite(depth[p]) && !is_positive_finite(rejected[p]))) continue;
+      float far = depth[p];
+      for (int y = std::max(0, v - 1); y <= std::min(h - 1, v + 1); ++y)
+        for (int x = std::max(0, u - 1); x <= std::min(w - 1, u + 1); ++x) {
+          const float d = depth[static_cast<size_t>(y) * w + x];
+          if (is_positive_finite(d) && d > far) far = d;
+        }
+      rejected[p] = far;
+    }
+}
+
 SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   out.hulls.clear();
   out.known_hulls.clear();
@@ -81,20 +101,24 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
         virtual_near0_[p] = kInf;
         virtual_links0_[p] = -1;
       }
-    if (config_.dilate_footprints) {
-      dilate_footprints(virtual_near0_, virtual_links0_, shape_, virtual_near_, virtual_links_);
-    } else {
-      virtual_near_ = virtual_near0_;
-      virtual_links_ = virtual_links0_;
+    virtual_near_ = virtual_near0_;
+    virtual_links_ = virtual_links0_;
+    const int passes = (config_.dilate_footprints ? 1 : 0) + config_.extra_known_dilations;
+    for (int k = 0; k < passes; ++k) {
+      dilate_footprints(virtual_near_, virtual_links_, shape_, dilation_depth_, dilation_links_);
+      virtual_near_.swap(dilation_depth_);
+      virtual_links_.swap(dilation_links_);
     }
-    const Status s = segment_and_hull(virtual_near_, virtual_links_, out.known_hulls);
+    const Status s = segment_and_hull(virtual_near_, virtual_links_, nullptr, out.known_hulls);
     if (s != Status::ok) return s;
+    virtual_labels_.assign(labels_.begin(), labels_.end());
   }
 
   // The real image: filters, the shadow interval of every ray.
   std::span<const float> depth = in.depth;
   if (config_.reject_flying_pixels) {
     reject_flying_pixels(depth, shape_, config_.flying_pixels, filtered_a_);
+    resolve_flying_pixels(depth, filtered_a_);
     depth = filtered_a_;
   }
   if (config_.mean_filter) {
@@ -151,6 +175,7 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
       near_[p] = with_robot && virtual_links0_[p] >= 0 ? std::max(near_[p], virtual_near0_[p]) : kInf;
     }
   }
+  if (with_robot && config_.speck_pixels > 0) fill_known_holes(out);
   if (config_.dilate_footprints) {
     dilate_footprints(near_, shape_, real_near_);
   } else {
@@ -161,19 +186,60 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   for (size_t p = 0; p < n; ++p) {
     const float d = real_near_[p];
     std::int32_t key = d == 0 ? kHiddenKey : kUnknownKey;
-    // The pixel's shadow lies inside link L's virtual shadow when the virtual image shows L there
-    // and the real occupied interval starts no nearer than the virtual one.
-    if (with_robot && d < kInf && virtual_links_[p] >= 0 && d >= virtual_near_[p]) {
-      key = virtual_links_[p];
-      ++out.robot_pixels;
-    }
+    // The pixel's shadow lies inside the shadow of the virtual segment there when the real occupied
+    // interval starts no nearer than the virtual one. Keyed by that virtual segment (not just its
+    // link), every real known segment lies within one virtual segment, so its hull lies within
+    // that segment's hull.
+    if (with_robot && d < kInf && virtual_labels_[p] > 0 && d >= virtual_near_[p]) key = virtual_labels_[p];
     key_[p] = key;
-    if (d == 0) ++out.hidden_pixels;
   }
-  return segment_and_hull(real_near_, key_, out.hulls);
+  for (size_t p = 0; p < n; ++p) {
+    out.robot_pixels += key_[p] >= 0;
+    out.hidden_pixels += real_near_[p] == 0;
+  }
+  return segment_and_hull(real_near_, key_, with_robot ? &out.known_hulls : nullptr, out.hulls);
+}
+
+void SensorStage::fill_known_holes(Output& out) {
+  // Before dilation: small unknown components that touch known pixels and nothing else occupied —
+  // a robot pixel measured nearer than the match tolerance allows (noise), not an object: anything
+  // that small is below the detection capability. They start where the known part starts (or, off
+  // its virtual silhouette, are left to the footprint dilation of their known neighbours).
+  const size_t n = near_.size();
+  auto known_at = [&](size_t p) { return virtual_links0_[p] >= 0 && near_[p] < kInf && near_[p] >= virtual_near0_[p]; };
+  mask_.resize(n);
+  for (size_t p = 0; p < n; ++p) mask_[p] = near_[p] < kInf && !known_at(p);
+  speck_labeller_.label({shape_, mask_, {}, {}, {}}, speck_labels_);
+  const auto holes = speck_labeller_.segments();
+  island_.assign(holes.size(), 1);     // touches only known or empty pixels
+  hole_key_.assign(holes.size(), -1);  // some known neighbour seen
+  const int w = shape_.width, h = shape_.height;
+  auto check = [&](size_t p, size_t q) {
+    if (speck_labels_[q] == speck_labels_[p]) return;
+    const std::int32_t c = speck_labels_[p] - 1;
+    if (known_at(q)) hole_key_[c] = 1;
+    else if (near_[q] < kInf) island_[c] = 0;
+  };
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const size_t p = static_cast<size_t>(v) * w + u;
+      if (!mask_[p]) continue;
+      if (u > 0) check(p, p - 1);
+      if (u + 1 < w) check(p, p + 1);
+      if (v > 0) check(p, p - w);
+      if (v + 1 < h) check(p, p + w);
+    }
+  for (size_t p = 0; p < n; ++p) {
+    if (!mask_[p]) continue;
+    const std::int32_t c = speck_labels_[p] - 1;
+    if (!island_[c] || hole_key_[c] < 0 || holes[c].pixels >= config_.speck_pixels) continue;
+    near_[p] = virtual_links0_[p] >= 0 ? std::max(near_[p], virtual_near0_[p]) : kInf;
+    ++out.speck_pixels;
+  }
 }
 
 SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, std::span<const std::int32_t> key,
+                                                  const ReusableList<ShadowHull>* key_hulls,
                                                   ReusableList<ShadowHull>& hulls) {
   const size_t n = near.size();
   mask_.resize(n);
@@ -190,7 +256,7 @@ SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, s
     ShadowHull& h = hulls.push();
     h.sensor = index_;
     h.segment = static_cast<int>(hulls.size()) - 1;
-    h.link = seg.key >= 0 ? seg.key : -1;
+    h.link = seg.key < 0 ? -1 : (key_hulls ? (*key_hulls)[static_cast<size_t>(seg.key) - 1].link : seg.key);
     h.pixels = seg.pixels;
     const HullStatus hs = builder_.build(labels_.data(), near.data(), static_cast<std::int32_t>(s + 1),
                                          PixelBox{seg.x_min, seg.y_min, seg.x_max, seg.y_max}, h.polytope);

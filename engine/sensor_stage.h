@@ -40,6 +40,9 @@ class SensorStage {
     // up to which a robot pixel is still recognised.
     float known_margin = 0.08f;
     float known_margin_per_m = 0.0f;
+    // Flying (mixed) pixels of time-of-flight sensors lie between a foreground edge and the
+    // background. Found by kernels/depth_filters.h's rule, they take their background neighbour's
+    // depth; the footprint dilation covers the foreground part of their footprint.
     bool reject_flying_pixels = false;
     FlyingPixelConfig flying_pixels;
     bool mean_filter = false;
@@ -52,14 +55,21 @@ class SensorStage {
     // dropout's whole ray is occupied). Fragments next to something nearer, flying pixels beside
     // a foreground edge and objects crossing the clip box (judged on the whole image) are kept.
     // Applied to pixels that are not the robot's; a speck inside the robot's silhouette reverts
-    // to the robot (near depth clamped to the virtual one), elsewhere it is removed. An object
-    // whose whole view in a sensor is smaller than speck_pixels is removed too: with the default 4
-    // this is below the 3-footprint detection capability. 0 turns it off.
+    // to the robot (near depth clamped to the virtual one), elsewhere it is removed. Likewise a
+    // component of fewer unknown pixels wholly surrounded by known pixels (a robot pixel measured
+    // too near) joins the known part around it. An object whose whole view in a sensor is smaller
+    // than speck_pixels is removed too: with the default 4 this is below the 3-footprint
+    // detection capability. 0 turns both off.
     int speck_pixels = 4;
     // Footprint dilation (kernels/footprint_dilation.h): each pixel's occupied interval starts no
     // farther than its 3x3 neighbours' — objects reaching into a footprint past its centre ray are
     // covered. Switching it off trades that guarantee for one pixel of tightness.
     bool dilate_footprints = true;
+    // Extra 3x3 dilations of the virtual (known) image beyond the real image's: sensors blur
+    // silhouettes (time-of-flight pixels mix foreground and background across an edge), so the
+    // robot's real silhouette can be a pixel larger than its virtual one. One extra pass lets the
+    // known volumes absorb that; it lets them reach one more footprint around known bodies.
+    int extra_known_dilations = 1;
     // Surfaces may come nearer inside a footprint than at any of the 3x3 centre samples (a convex
     // peak such as a box corner or a sphere's apex between rays). Every near depth is pulled
     // towards the sensor by this many footprint widths at its depth (depth / focal length): a
@@ -97,11 +107,16 @@ class SensorStage {
   std::span<const std::int32_t> labels() const { return labels_; }
 
  private:
+  // Small unknown components inside the known pixels join them (see speck_pixels).
+  void fill_known_holes(Output& out);
+  // Gives every pixel the flying-pixel filter rejected the depth of its farthest valid neighbour.
+  void resolve_flying_pixels(std::span<const float> depth, std::vector<float>& rejected) const;
   // Near depth values (sensor convention; 0 = from the optical centre, +inf = empty) of a pass.
   void near_depths(const ShadowIntervals& iv, std::vector<float>& near) const;
-  // Segments the occupied pixels of `near` split by `key` and builds one hull per segment.
+  // Segments the occupied pixels of `near` split by `key` and builds one hull per segment. A hull's
+  // link is its key (>= 0), or with key_hulls the link of key_hulls[key - 1].
   Status segment_and_hull(std::span<const float> near, std::span<const std::int32_t> key,
-                          ReusableList<ShadowHull>& hulls);
+                          const ReusableList<ShadowHull>* key_hulls, ReusableList<ShadowHull>& hulls);
 
   const Sensor& sensor_;
   int index_;
@@ -115,13 +130,16 @@ class SensorStage {
   Labeller speck_labeller_;
   std::vector<std::int32_t> speck_labels_;
   std::vector<unsigned char> island_;  // per speck component
+  std::vector<std::int32_t> hole_key_;  // per hole: 1 when it touches a known pixel
 
   std::vector<float> filtered_a_, filtered_b_, filtered_c_;
   ShadowIntervals real_, virtual_;
   std::vector<float> near_, virtual_near0_, virtual_near_, real_near_;  // before / after dilation
   std::vector<std::int32_t> virtual_links0_, virtual_links_;            // before / after dilation
+  std::vector<float> dilation_depth_;
+  std::vector<std::int32_t> dilation_links_;
   std::vector<std::uint8_t> mask_, opened_, classes_;
-  std::vector<std::int32_t> key_, labels_;
+  std::vector<std::int32_t> key_, labels_, virtual_labels_;
 };
 
 }  // namespace cellwatch

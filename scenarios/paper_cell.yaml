@@ -74,12 +74,12 @@ objects:
 
 # How the engine reads these sensors (README "Scenario files", engine section). The paper's best
 # filters: a 3x3 mean on depth (edge-preserving: neighbours beyond the noise band do not mix) and
-# speck removal in place of its 3x3 open. Margins follow from each sensor's noise: 3 sigma (halved
+# speck removal in place of its 3x3 open; flying pixels resolved to their background. Margins follow from each sensor's noise: 3 sigma (halved
 # by the mean) plus, for the known volumes, another 3 sigma and 1 cm calibration error.
 # The conveyor and the table are known: they, and the space they hide, are not obstacles (the
 # paper's known objects besides the robot). The boxes on the table, the parcel and the worker are not.
 engine:
-  filters: {mean: true, speck_pixels: 4}
+  filters: {mean: true, flying_pixels: true, speck_pixels: 4}
   known_objects: [conveyor, table_top, table_leg_1, table_leg_2, table_leg_3, table_leg_4]
 
 run: {frames: 1500, rate_hz: 15, seed: 1}
