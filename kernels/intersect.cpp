@@ -2,17 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 namespace cellwatch {
 
 namespace {
 
-constexpr signed char kInside = -1, kOn = 0, kOutside = 1;
+constexpr signed char kInside = -1, kOn = 0, kOutside = 1, kDead = 2;
 
 bool finite_plane(const Plane& pl) {
   return is_finite(pl.normal) && std::isfinite(pl.offset) && squared_norm(pl.normal) > 0;
 }
+
+double sanitized(double tolerance) { return std::isfinite(tolerance) ? std::max(tolerance, 0.0) : 0.0; }
 
 // True when every vertex of p lies within `tolerance` inside every plane of q. The bounding boxes
 // rule most pairs out at once.
@@ -29,113 +30,267 @@ bool inside_all(const ConvexPolytope& p, const ConvexPolytope& q, double toleran
 
 }  // namespace
 
-int PolytopeClipper::cut_vertex(const ConvexPolytope& p, int inside, int outside) {
+void PolytopeClipper::load(const ConvexPolytope& p) {
+  const auto v = p.vertices();
+  const int n = static_cast<int>(v.size());
+  x_.resize(n), y_.resize(n), z_.resize(n);
+  for (int i = 0; i < n; ++i) x_[i] = v[i].x, y_[i] = v[i].y, z_[i] = v[i].z;
+  side_.assign(n, kInside);
+  distance_.resize(n);
+  first_cut_.assign(n, -1);
+  cap_next_.assign(n, -1);
+  face_.clear();
+  pool_.clear();
+  for (int f = 0; f < p.face_count(); ++f) {
+    const auto idx = p.face(f);
+    face_.push_back({static_cast<int>(pool_.size()), static_cast<int>(idx.size()), p.plane(f), true});
+    pool_.insert(pool_.end(), idx.begin(), idx.end());
+  }
+  face_mark_.assign(face_.size(), -1);
+  rebuild_incidence();
+  bounds_ = p.bounds();
+  live_vertices_ = n;
+  live_faces_ = p.face_count();
+  live_indices_ = static_cast<long>(pool_.size());
+}
+
+void PolytopeClipper::rebuild_incidence() {
+  incident_.assign(x_.size(), -1);
+  incidence_.clear();
+  for (size_t f = 0; f < face_.size(); ++f) {
+    if (!face_[f].alive) continue;
+    for (int k = 0; k < face_[f].size; ++k) {
+      const int v = pool_[face_[f].begin + k];
+      incidence_.push_back({static_cast<int>(f), incident_[v]});
+      incident_[v] = static_cast<int>(incidence_.size()) - 1;
+    }
+  }
+}
+
+int PolytopeClipper::add_vertex(const Vec3& p) {
+  x_.push_back(p.x), y_.push_back(p.y), z_.push_back(p.z);
+  side_.push_back(kInside);
+  distance_.push_back(0);
+  first_cut_.push_back(-1);
+  cap_next_.push_back(-1);
+  incident_.push_back(-1);
+  return static_cast<int>(x_.size()) - 1;
+}
+
+void PolytopeClipper::store(ConvexPolytope& out) {
+  out.clear();
+  out.reserve(live_vertices_, live_faces_, static_cast<int>(live_indices_));
+  remap_.resize(x_.size());
+  for (size_t i = 0; i < x_.size(); ++i) remap_[i] = side_[i] == kDead ? -1 : out.add_vertex(vertex(static_cast<int>(i)));
+  for (const Face& f : face_) {
+    if (!f.alive) continue;
+    polygon_.clear();
+    for (int k = 0; k < f.size; ++k) polygon_.push_back(remap_[pool_[f.begin + k]]);
+    out.add_face(polygon_, f.plane);
+  }
+}
+
+void PolytopeClipper::compact() {
+  // Renumber live vertices and rewrite live faces contiguously; the per-cut scratch is all -1
+  // between cuts, so it only needs resizing.
+  remap_.resize(x_.size());
+  bounds_ = Aabb{};
+  int n = 0;
+  for (size_t i = 0; i < x_.size(); ++i) {
+    if (side_[i] == kDead) {
+      remap_[i] = -1;
+      continue;
+    }
+    remap_[i] = n;
+    x_[n] = x_[i], y_[n] = y_[i], z_[n] = z_[i];
+    side_[n] = side_[i];
+    bounds_.extend(vertex(n));
+    ++n;
+  }
+  x_.resize(n), y_.resize(n), z_.resize(n);
+  side_.resize(n);
+  distance_.resize(n);
+  first_cut_.resize(n);
+  cap_next_.resize(n);
+  // Rewritten faces sit at the pool's end in any order: copy into the spare pool, then swap.
+  spare_pool_.clear();
+  int faces = 0;
+  for (const Face& f : face_) {
+    if (!f.alive) continue;
+    Face g = f;
+    g.begin = static_cast<int>(spare_pool_.size());
+    for (int k = 0; k < f.size; ++k) spare_pool_.push_back(remap_[pool_[f.begin + k]]);
+    face_[faces++] = g;
+  }
+  face_.resize(faces);
+  pool_.swap(spare_pool_);
+  face_mark_.assign(face_.size(), -1);
+  rebuild_incidence();
+}
+
+int PolytopeClipper::cut_vertex(int inside, int outside) {
   for (int c = first_cut_[inside]; c >= 0; c = cuts_[c].next) {
     if (cuts_[c].outside == outside) return cuts_[c].vertex;
   }
   // Both faces of an edge get this one vertex, computed once from the inside end.
   const double si = distance_[inside], so = distance_[outside];
-  const Vec3& a = p.vertices()[inside];
-  const Vec3& b = p.vertices()[outside];
-  const int id = work_.add_vertex(a + (si / (si - so)) * (b - a));
-  cap_next_.push_back(-1);
+  const Vec3 a = vertex(inside), b = vertex(outside);
+  const int id = add_vertex(a + (si / (si - so)) * (b - a));
+  if (first_cut_[inside] < 0) cut_from_.push_back(inside);
   cuts_.push_back({outside, id, first_cut_[inside]});
   first_cut_[inside] = static_cast<int>(cuts_.size()) - 1;
   return id;
 }
 
-PolytopeClipper::Result PolytopeClipper::clip_once(ConvexPolytope& p, const Plane& plane, double tolerance,
-                                                   bool on_class) {
-  const auto v = p.vertices();
-  const int n = static_cast<int>(v.size());
-  if (n == 0) return Result::empty;
+// The cap's boundary as directed edges; a vertex with two successors means the cut is pinched
+// (input not convex within the tolerance): the cut fails and is retried or skipped.
+bool PolytopeClipper::add_cap_edge(int from, int to) {
+  if (from == to || cap_next_[from] != -1) return false;
+  cap_next_[from] = to;
+  cap_start_.push_back(from);
+  return true;
+}
+
+void PolytopeClipper::end_cut() {
+  for (int v : cut_from_) first_cut_[v] = -1;
+  for (int v : cap_start_) cap_next_[v] = -1;
+  cut_from_.clear();
+  cuts_.clear();
+  cap_start_.clear();
+}
+
+PolytopeClipper::Result PolytopeClipper::cut(const Plane& plane, double tolerance, bool on_class) {
+  if (live_vertices_ == 0) return Result::empty;
   const Vec3& normal = plane.normal;
   const double level = plane.offset + tolerance;
   const double band = on_class ? 0.5 * tolerance : 0.0;
 
   // Bounding box first: most planes of a fusion partner miss the polytope entirely.
-  const Aabb& box = p.bounds();
-  const Vec3 half = 0.5 * box.size();
+  const Vec3 half = 0.5 * bounds_.size();
   const double reach = std::fabs(normal.x) * half.x + std::fabs(normal.y) * half.y + std::fabs(normal.z) * half.z;
-  const double centre = dot(normal, box.center()) - level;
+  const double centre = dot(normal, bounds_.center()) - level;
   if (centre + reach < -band) return Result::unchanged;
   if (centre - reach > band) return Result::empty;
 
-  distance_.resize(n);
-  side_.resize(n);
-  int inside = 0, outside = 0;
+  // Distances of all vertices in one vectorisable pass (dead ones repeat a live vertex); most
+  // planes that reach the box still leave every vertex inside.
+  const int n = static_cast<int>(x_.size());
+  const double nx = normal.x, ny = normal.y, nz = normal.z;
+  double* d = distance_.data();
+  const double *x = x_.data(), *y = y_.data(), *z = z_.data();
+  for (int i = 0; i < n; ++i) d[i] = nx * x[i] + ny * y[i] + nz * z[i] - level;
+  int any_outside = 0;
+  for (int i = 0; i < n; ++i) any_outside |= d[i] > band;
+  if (!any_outside) return Result::unchanged;
+
+  // A vertex's class follows from its distance (consistently for every face it is in):
+  // outside s > band, inside s < -band (s <= 0 without the on class), on in between.
+  auto side = [&](int v) -> signed char {
+    const double sv = distance_[v];  // not d: cut vertices grow distance_
+    return on_class ? (sv < -band ? kInside : (sv > band ? kOutside : kOn)) : (sv > 0 ? kOutside : kInside);
+  };
+  bool any_inside = false;
+  int anchor = -1;
   double kept_max = 0;  // how far kept vertices reach beyond the pushed plane (on vertices)
+  outside_.clear();
   for (int i = 0; i < n; ++i) {
-    const double s = dot(normal, v[i]) - level;
-    distance_[i] = s;
-    const signed char c = on_class ? (s < -band ? kInside : (s > band ? kOutside : kOn)) : (s > 0 ? kOutside : kInside);
-    side_[i] = c;
-    inside += c == kInside;
-    outside += c == kOutside;
-    if (c != kOutside) kept_max = std::max(kept_max, s);
+    if (d[i] < -band) {
+      if (!any_inside && side_[i] != kDead) any_inside = true, anchor = i;
+      continue;
+    }
+    if (side_[i] == kDead) continue;
+    if (side(i) == kOutside) {
+      outside_.push_back(i);
+    } else {
+      any_inside |= side(i) == kInside;  // without the on class, s = 0 is inside
+      if (anchor < 0 && side(i) == kInside) anchor = i;
+      kept_max = std::max(kept_max, d[i]);
+    }
   }
-  if (outside == 0) return Result::unchanged;
+  if (outside_.empty()) return Result::unchanged;
   // No inside vertex: every vertex is beyond plane.offset + tolerance / 2, so the exact
   // intersection is empty.
-  if (inside == 0) return Result::empty;
+  if (!any_inside) return Result::empty;
 
-  work_.clear();
-  remap_.resize(n);
-  first_cut_.assign(n, -1);
-  cuts_.clear();
-  for (int i = 0; i < n; ++i) remap_[i] = side_[i] != kOutside ? work_.add_vertex(v[i]) : -1;
-  cap_next_.assign(work_.vertices().size(), -1);
-  cap_start_.clear();
-  // The cap's boundary, as directed edges u -> w; a vertex with two successors means the cut is
-  // pinched (non-convex input within the tolerance): give up and let the caller retry.
-  auto add_cap_edge = [&](int u, int w) {
-    if (u == w || cap_next_[u] != -1) return false;
-    cap_next_[u] = w;
-    cap_start_.push_back(u);
-    return true;
+  ++cut_count_;
+  const size_t pool_mark = pool_.size(), face_mark = face_.size();
+  const long indices_before = live_indices_;
+  const int faces_before = live_faces_;
+  undo_.clear();
+  pending_.clear();
+  auto fail = [&] {
+    // Undo: scratch reset (it may name new vertices), faces as they were, appended vertices,
+    // indices and faces dropped.
+    end_cut();
+    for (const auto& [f, old] : undo_) face_[f] = old;
+    x_.resize(n), y_.resize(n), z_.resize(n);
+    side_.resize(n);
+    distance_.resize(n);
+    first_cut_.resize(n);
+    cap_next_.resize(n);
+    incident_.resize(n);
+    pool_.resize(pool_mark);
+    face_.resize(face_mark);
+    face_mark_.resize(face_mark);
+    live_indices_ = indices_before;
+    live_faces_ = faces_before;
+    return Result::failed;
   };
 
-  long indices = 0;
-  for (int f = 0; f < p.face_count(); ++f) {
-    const auto idx = p.face(f);
-    const int m = static_cast<int>(idx.size());
-    bool has_in = false, has_out = false;
-    for (int a : idx) {
-      has_in |= side_[a] == kInside;
-      has_out |= side_[a] == kOutside;
-    }
-    polygon_.clear();
-    if (!has_out) {
-      for (int a : idx) polygon_.push_back(remap_[a]);
-    } else if (!has_in) {
-      // Removed face: where it ran along the plane (on-on edges), the cap takes its place.
-      for (int k = 0; k < m; ++k) {
-        const int a = idx[k], b = idx[(k + 1) % m];
-        if (side_[a] == kOn && side_[b] == kOn && !add_cap_edge(remap_[a], remap_[b])) return Result::failed;
+  // Only faces around outside vertices change.
+  for (int out : outside_) {
+    for (int e = incident_[out]; e >= 0; e = incidence_[e].next) {
+      const int f = incidence_[e].face;
+      if (!face_[f].alive || face_mark_[f] == cut_count_) continue;
+      face_mark_[f] = cut_count_;
+      const Face face = face_[f];
+      undo_.push_back({f, face});
+      const int m = face.size, begin = face.begin;
+      bool has_in = false;
+      for (int k = 0; k < m; ++k) has_in |= side(pool_[begin + k]) == kInside;
+      if (!has_in) {
+        // Removed face: where it ran along the plane (on-on edges), the cap takes its place.
+        for (int k = 0; k < m; ++k) {
+          const int a = pool_[begin + k], b = pool_[begin + (k + 1 == m ? 0 : k + 1)];
+          if (side(a) == kOn && side(b) == kOn && !add_cap_edge(a, b)) return fail();
+        }
+        face_[f].alive = false;
+        --live_faces_;
+        live_indices_ -= m;
+        continue;
       }
-      continue;
-    } else {
       // Clipped face, walked from an inside vertex so that every run of outside vertices lies
       // between an exit and an entry; the cap gets the reverse of each exit -> entry edge.
       int k0 = 0;
-      while (side_[idx[k0]] != kInside) ++k0;
+      while (side(pool_[begin + k0]) != kInside) ++k0;
+      polygon_.clear();
       int exit = -1;
-      for (int j = 0; j < m; ++j) {
-        const int a = idx[(k0 + j) % m], b = idx[(k0 + j + 1) % m];
-        const signed char sa = side_[a], sb = side_[b];
-        if (sa != kOutside) polygon_.push_back(remap_[a]);
+      for (int j = 0, k = k0; j < m; ++j) {
+        const int a = pool_[begin + k];
+        k = k + 1 == m ? 0 : k + 1;
+        const int b = pool_[begin + k];
+        const signed char sa = side(a), sb = side(b);
+        if (sa != kOutside) polygon_.push_back(a);
         if (sa != kOutside && sb == kOutside) {
-          exit = sa == kInside ? cut_vertex(p, a, b) : remap_[a];
-          if (sa == kInside) polygon_.push_back(exit);
+          exit = sa == kInside ? cut_vertex(a, b) : a;
+          if (sa == kInside) {
+            polygon_.push_back(exit);
+            pending_.push_back({exit, f});
+          }
         } else if (sa == kOutside && sb != kOutside) {
-          const int entry = sb == kInside ? cut_vertex(p, b, a) : remap_[b];
-          if (sb == kInside) polygon_.push_back(entry);
-          if (!add_cap_edge(entry, exit)) return Result::failed;
+          const int entry = sb == kInside ? cut_vertex(b, a) : b;
+          if (sb == kInside) {
+            polygon_.push_back(entry);
+            pending_.push_back({entry, f});
+          }
+          if (!add_cap_edge(entry, exit)) return fail();
         }
       }
+      face_[f].begin = static_cast<int>(pool_.size());
+      face_[f].size = static_cast<int>(polygon_.size());
+      pool_.insert(pool_.end(), polygon_.begin(), polygon_.end());
+      live_indices_ += face_[f].size - m;
     }
-    work_.add_face(polygon_, p.plane(f));
-    indices += static_cast<long>(polygon_.size());
   }
 
   // Close every cap cycle with a face on the pushed plane (further out if an on vertex reaches
@@ -143,42 +298,73 @@ PolytopeClipper::Result PolytopeClipper::clip_once(ConvexPolytope& p, const Plan
   const Plane cap{normal, level + kept_max};
   for (int start : cap_start_) {
     if (cap_next_[start] == -2) continue;  // already in a closed cycle
-    polygon_.clear();
+    const int begin = static_cast<int>(pool_.size());
+    const int f = static_cast<int>(face_.size());
     int cur = start;
     do {
       const int next = cap_next_[cur];
-      if (next < 0) return Result::failed;  // open chain or a vertex entered twice
-      polygon_.push_back(cur);
+      if (next < 0) return fail();  // open chain or a vertex entered twice
+      pool_.push_back(cur);
+      pending_.push_back({cur, f});
       cap_next_[cur] = -2;
       cur = next;
     } while (cur != start);
-    if (polygon_.size() < 3) return Result::failed;
-    work_.add_face(polygon_, cap);
-    indices += static_cast<long>(polygon_.size());
+    const int size = static_cast<int>(pool_.size()) - begin;
+    if (size < 3) return fail();
+    face_.push_back({begin, size, cap, true});
+    face_mark_.push_back(cut_count_);
+    ++live_faces_;
+    live_indices_ += size;
   }
   // A closed surface of genus 0 with every vertex used; anything else means the input was not
   // convex within the tolerance.
-  const long euler = static_cast<long>(work_.vertices().size()) - indices / 2 + work_.face_count();
-  if (indices % 2 != 0 || euler != 2) return Result::failed;
-  std::swap(p, work_);
+  const long vertices = live_vertices_ - static_cast<long>(outside_.size()) + static_cast<long>(x_.size() - n);
+  if (live_indices_ % 2 != 0 || vertices - live_indices_ / 2 + live_faces_ != 2) return fail();
+
+  // Commit: outside vertices die (repeating the anchor's coordinates for the distance pass), the
+  // new incidences are recorded.
+  for (int out : outside_) {
+    side_[out] = kDead;
+    x_[out] = x_[anchor], y_[out] = y_[anchor], z_[out] = z_[anchor];
+  }
+  for (const auto& [v, f] : pending_) {
+    incidence_.push_back({f, incident_[v]});
+    incident_[v] = static_cast<int>(incidence_.size()) - 1;
+  }
+  live_vertices_ = static_cast<int>(vertices);
+  end_cut();
+  // Garbage (dead vertices, stale indices and incidences) beyond the live size: compact. Until
+  // then bounds_ stays as it was: a superset, since new vertices lie on old edges.
+  if (x_.size() > 2 * static_cast<size_t>(live_vertices_) + 64 || pool_.size() > 3 * static_cast<size_t>(live_indices_) + 256 ||
+      incidence_.size() > 4 * static_cast<size_t>(live_indices_) + 256) {
+    compact();
+  }
   return Result::clipped;
+}
+
+PolytopeClipper::Result PolytopeClipper::cut_or_keep(const Plane& plane, double tolerance) {
+  if (!finite_plane(plane)) return Result::unchanged;
+  Result r = cut(plane, tolerance, true);
+  if (r == Result::failed) r = cut(plane, tolerance, false);
+  // Failed twice: unchanged is a superset of the result, so still conservative.
+  return r == Result::failed ? Result::unchanged : r;
 }
 
 bool PolytopeClipper::clip(ConvexPolytope& p, const Plane& plane, double tolerance) {
   if (p.empty()) return false;
-  if (!finite_plane(plane)) return true;
-  tolerance = std::isfinite(tolerance) ? std::max(tolerance, 0.0) : 0.0;
-  Result r = clip_once(p, plane, tolerance, true);
-  if (r == Result::failed) r = clip_once(p, plane, tolerance, false);
+  load(p);
+  const Result r = cut_or_keep(plane, sanitized(tolerance));
   if (r == Result::empty) {
     p.clear();
     return false;
   }
-  return true;  // clipped, unchanged, or failed twice: p unchanged is a superset of the result
+  if (r == Result::clipped) store(p);
+  return true;
 }
 
 bool PolytopeClipper::intersect(const ConvexPolytope& a, const ConvexPolytope& b, ConvexPolytope& out,
                                 double tolerance) {
+  tolerance = sanitized(tolerance);
   out.clear();
   if (a.empty() || b.empty()) return false;
   if (!a.bounds().intersects(b.bounds().inflated(tolerance))) return false;
@@ -194,10 +380,11 @@ bool PolytopeClipper::intersect(const ConvexPolytope& a, const ConvexPolytope& b
     out = other;
     return true;
   }
-  out = subject;
+  load(subject);
   for (const Plane& pl : other.planes()) {
-    if (!clip(out, pl, tolerance)) return false;
+    if (cut_or_keep(pl, tolerance) == Result::empty) return false;
   }
+  store(out);
   return true;
 }
 

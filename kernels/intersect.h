@@ -43,24 +43,60 @@ class PolytopeClipper {
                  double tolerance = kClipTolerance);
 
  private:
+  // The polytope being clipped, kept between the planes of one intersect() so that a cut only
+  // touches the faces around its outside vertices (found through per-vertex incidence lists):
+  // removed vertices and faces become tombstones, rewritten faces go to the end of the index pool,
+  // and compaction happens when garbage piles up or on store(). Coordinates are stored as arrays
+  // per axis so that the distance pass over all vertices vectorises.
+  struct Face {
+    int begin, size;  // indices in pool_
+    Plane plane;
+    bool alive;
+  };
+  struct Incidence {
+    int face, next;  // next entry of the same vertex, -1 at the end
+  };
   enum class Result { unchanged, clipped, empty, failed };
-  Result clip_once(ConvexPolytope& p, const Plane& plane, double tolerance, bool on_class);
-  int cut_vertex(const ConvexPolytope& p, int inside, int outside);
+  void load(const ConvexPolytope& p);
+  void store(ConvexPolytope& out);
+  void compact();
+  void rebuild_incidence();
+  int add_vertex(const Vec3& p);
+  Vec3 vertex(int i) const { return {x_[i], y_[i], z_[i]}; }
+  Result cut(const Plane& plane, double tolerance, bool on_class);
+  Result cut_or_keep(const Plane& plane, double tolerance);
+  int cut_vertex(int inside, int outside);
+  bool add_cap_edge(int from, int to);
+  void end_cut();
 
+  std::vector<double> x_, y_, z_;  // vertex coordinates; a dead vertex repeats a live one's
+  std::vector<signed char> side_;  // per vertex: dead, or its class for the current cut
+  std::vector<double> distance_;   // per vertex: signed distance to the pushed clip plane
+  std::vector<int> incident_;      // per vertex: first entry in incidence_, -1 if none
+  std::vector<Incidence> incidence_;
+  std::vector<Face> face_;
+  std::vector<int> face_mark_;     // per face: the cut that last visited it
+  std::vector<int> pool_, spare_pool_;
+  Aabb bounds_;  // holds every live vertex (possibly loosely)
+  int live_vertices_ = 0, live_faces_ = 0, cut_count_ = 0;
+  long live_indices_ = 0;
+
+  // Per-cut scratch, reset through the lists of what was touched.
   struct Cut {
-    int outside;  // the edge's outside vertex (old index)
-    int vertex;   // new vertex on the edge (index in work_)
+    int outside;  // the edge's outside vertex
+    int vertex;   // the new vertex on the edge
     int next;     // next cut from the same inside vertex, -1 at the end
   };
-  std::vector<double> distance_;   // per-vertex signed distance to the pushed clip plane
-  std::vector<signed char> side_;  // per-vertex class: -1 inside, 0 on, +1 outside
-  std::vector<int> remap_;         // old vertex -> vertex of work_, -1 when removed
-  std::vector<int> first_cut_;     // old inside vertex -> first entry in cuts_, -1 if none
+  std::vector<int> outside_;    // the current cut's outside vertices
+  std::vector<int> first_cut_;  // per vertex: first entry in cuts_ from this inside vertex, or -1
+  std::vector<int> cut_from_;   // inside vertices with cuts
   std::vector<Cut> cuts_;
-  std::vector<int> polygon_;       // the face being rebuilt
-  std::vector<int> cap_next_;      // cap boundary: vertex of work_ -> next one, -1 if none
-  std::vector<int> cap_start_;     // sources of cap edges, in insertion order
-  ConvexPolytope work_;
+  std::vector<int> cap_next_;   // per vertex: next vertex along the cap's boundary, or -1
+  std::vector<int> cap_start_;  // sources of cap edges
+  std::vector<std::pair<int, Face>> undo_;     // faces changed by the current cut, as they were
+  std::vector<std::pair<int, int>> pending_;   // (vertex, face) incidences the cut adds
+  std::vector<int> polygon_;
+  std::vector<int> remap_;
 };
 
 // Convenience wrapper with its own clipper (allocates; not for the per-cycle path).

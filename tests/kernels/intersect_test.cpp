@@ -271,9 +271,17 @@ TEST(Clip, InputNotConvexWithinTheToleranceIsLeftUnchanged) {
   ASSERT_EQ(p.validate(1e-8), "");
   const double before = p.volume();
   PolytopeClipper clipper;
-  EXPECT_TRUE(clipper.clip(p, Plane{{0, 0, 1}, 1 - 2e-9}));
-  EXPECT_EQ(p.vertices().size(), 9u);
-  EXPECT_EQ(p.volume(), before);
+  ConvexPolytope q = p;
+  EXPECT_TRUE(clipper.clip(q, Plane{{0, 0, 1}, 1 - 2e-9}));
+  EXPECT_EQ(q.vertices().size(), 9u);
+  EXPECT_EQ(q.volume(), before);
+  // Within an intersection, the failed cut is rolled back and the other planes still cut.
+  const auto box = ConvexPolytope::box(Aabb::from_min_max({0.25, -1, -1}, {0.75, 2, 1 - 2e-9 - kTol}));
+  ConvexPolytope out;
+  ASSERT_TRUE(clipper.intersect(p, box, out));
+  EXPECT_EQ(out.validate(1e-8), "");
+  EXPECT_NEAR(out.volume(), 0.5, 1e-8);  // x cut to [0.25, 0.75]; the top kept (the dent)
+  for (const Vec3& v : out.vertices()) EXPECT_TRUE(v.x >= 0.25 - kTol && v.x <= 0.75 + kTol);
 }
 
 // --- random property suites ---
