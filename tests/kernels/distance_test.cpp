@@ -182,7 +182,8 @@ void check_distance(const ConvexPolytope& a, const ConvexPolytope& b, Rng& rng, 
 TEST(Distance, RandomPairsAgainstExactOracle) {
   auto rng = testing::test_rng();
   Tally tally;
-  for (int i = 0; i < testing::property_cases(1000); ++i) {
+  const int cases = testing::property_cases(1000);
+  for (int i = 0; i < cases; ++i) {
     const auto a = testing::random_polytope(rng, {}, uniform(rng, 0.2, 2));
     const auto b = testing::random_polytope(rng, testing::uniform_in_box(rng, Aabb::from_center_size({}, {2, 2, 2})), uniform(rng, 0.2, 2));
     check_distance(a, b, rng, tally);
@@ -190,8 +191,8 @@ TEST(Distance, RandomPairsAgainstExactOracle) {
   }
   std::printf("  %d separated, %d overlapping, lower bound reported %d times\n", tally.separated, tally.overlapping,
               tally.lower_bound_used);
-  EXPECT_GT(tally.separated, 100);
-  EXPECT_GT(tally.overlapping, 100);
+  EXPECT_GT(tally.separated, cases / 5);
+  EXPECT_GT(tally.overlapping, cases / 10);
 }
 
 TEST(Distance, NearTouchingAndParallelFacesAgainstExactOracle) {
@@ -247,7 +248,8 @@ TEST(Distance, OverlapAgreesWithIntersectionVolume) {
 TEST(Penetration, RandomOverlapsSeparateAlongTheReportedDirection) {
   auto rng = testing::test_rng();
   int checked = 0;
-  for (int i = 0; i < testing::property_cases(1000); ++i) {
+  const int cases = testing::property_cases(1000);
+  for (int i = 0; i < cases; ++i) {
     const auto a = testing::random_polytope(rng, {}, 1);
     const auto b = testing::random_polytope(rng, testing::uniform_in_box(rng, Aabb::from_center_size({}, {1, 1, 1})), 1);
     const Penetration p = penetration(a, b);
@@ -267,7 +269,7 @@ TEST(Penetration, RandomOverlapsSeparateAlongTheReportedDirection) {
     }
     if (::testing::Test::HasFailure()) break;
   }
-  EXPECT_GT(checked, 100);
+  EXPECT_GT(checked, cases / 10);
 }
 
 TEST(Distance, NoAllocation) {

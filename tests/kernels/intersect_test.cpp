@@ -290,7 +290,8 @@ TEST(Clip, RandomPlanesAgainstQhull) {
   auto rng = testing::test_rng();
   PolytopeClipper clipper;
   int cut = 0;
-  for (int i = 0; i < testing::property_cases(1000); ++i) {
+  const int cases = testing::property_cases(1000);
+  for (int i = 0; i < cases; ++i) {
     const ConvexPolytope p = testing::random_polytope(rng, testing::uniform_in_box(rng, Aabb::from_center_size({}, {4, 4, 4})), 1.5);
     const Vec3 n = testing::uniform_on_sphere(rng);
     // Through a random point of the box, or exactly through a vertex (the hard case).
@@ -330,7 +331,7 @@ TEST(Clip, RandomPlanesAgainstQhull) {
     EXPECT_GE(q.volume(), exact * (1 - 1e-10));
     EXPECT_LE(q.volume(), exact * (1 + 1e-10) + 1.5 * kTol * testing::surface_area(q) * 1.01);
   }
-  EXPECT_GT(cut, testing::property_cases(1000) / 3);
+  EXPECT_GT(cut, cases / 3);
 }
 
 TEST(Intersect, RandomPairsAgainstOracles) {
