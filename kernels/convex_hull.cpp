@@ -289,9 +289,9 @@ HullStatus convex_hull(std::span<const Vec3> points, ConvexPolytope& out, const 
     return HullStatus::empty_input;
   }
   for (const Vec3& p : points) {
-    if (!is_finite(p)) {
+    if (!(std::fabs(p.x) <= kMaxCoordinate && std::fabs(p.y) <= kMaxCoordinate && std::fabs(p.z) <= kMaxCoordinate)) {
       out.clear();
-      return HullStatus::invalid_input;
+      return HullStatus::invalid_input;  // NaN, infinite, or so large that products overflow
     }
   }
   const double thickness = std::max(options.thickness, 0.0);

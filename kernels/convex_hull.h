@@ -16,11 +16,14 @@ enum class HullStatus {
                   // Also when qhull cannot resolve a nearly flat input: then `out` is the prism
                   // over the points' planar hull across their thinnest extent, plus thickness.
   empty_input,    // no points: `out` is empty
-  invalid_input,  // a coordinate is NaN or infinite: `out` is empty
+  invalid_input,  // a coordinate is NaN, infinite or beyond kMaxCoordinate: `out` is empty
   failed,         // qhull failed: `out` is empty; callers treat this as unsafe
 };
 
 const char* to_string(HullStatus status);
+
+// Largest coordinate magnitude accepted (metres); beyond it qhull's and our products overflow.
+inline constexpr double kMaxCoordinate = 1e9;
 
 struct HullOptions {
   // Metres added around degenerate inputs (see HullStatus::thickened).

@@ -167,8 +167,8 @@ TEST(ConvexHull, EmptyInput) {
   EXPECT_EQ(hull.face_count(), 0);
 }
 
-TEST(ConvexHull, NonFiniteInput) {
-  for (double bad : {kNaN, kInf, -kInf}) {
+TEST(ConvexHull, NonFiniteOrHugeInput) {
+  for (double bad : {kNaN, kInf, -kInf, 1.01 * kMaxCoordinate, -1e200}) {
     std::vector<Vec3> pts{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     pts[2].y = bad;
     ConvexPolytope hull = ConvexPolytope::box(Aabb::from_min_max({0, 0, 0}, {1, 1, 1}));
@@ -268,6 +268,32 @@ TEST(ConvexHull, NearlyFlatAboveThicknessIsNeverAFailure) {
     expect_contains_all(hull, pts);
     if (::testing::Test::HasFailure()) break;
   }
+}
+
+TEST(ConvexHull, LargestCoordinatesStillWork) {
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 8; ++i) pts.push_back({kMaxCoordinate * (i & 1), kMaxCoordinate * ((i >> 1) & 1), -kMaxCoordinate * ((i >> 2) & 1)});
+  ConvexPolytope hull;
+  ASSERT_EQ(convex_hull(pts, hull), HullStatus::ok);
+  EXPECT_EQ(hull.validate(1e-12 * kMaxCoordinate), "");
+  EXPECT_NEAR(hull.volume(), 1e27, 1e15);
+  expect_contains_all(hull, pts);
+}
+
+TEST(ConvexHull, QhullErrorsAreCaughtQuietly) {
+  // Exactly coplanar points with no thickening reach qhull, which raises "initial simplex is
+  // flat": caught, nothing on stderr, and the nearly-flat fallback gives the prism.
+  std::vector<Vec3> pts;
+  const Mat3 R = Mat3::from_rpy(0.2, 0.4, -0.3);
+  for (int i = 0; i < 30; ++i) pts.push_back(R * Vec3{std::cos(0.3 * i), std::sin(0.7 * i), 0});
+  for (Vec3& p : pts) p = R.transposed() * p;  // back to exactly z = 0
+  ConvexPolytope hull;
+  ::testing::internal::CaptureStderr();
+  const HullStatus s = convex_hull(pts, hull, HullOptions{0});
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  ASSERT_EQ(s, HullStatus::thickened);
+  expect_contains_all(hull, pts);
+  for (const Vec3& v : hull.vertices()) EXPECT_LE(std::fabs(v.z), 1e-12);
 }
 
 TEST(ConvexHull, StatusNames) {
