@@ -22,9 +22,6 @@ enum class HullStatus {
 
 const char* to_string(HullStatus status);
 
-// Largest coordinate magnitude accepted (metres); beyond it qhull's and our products overflow.
-inline constexpr double kMaxCoordinate = 1e9;
-
 struct HullOptions {
   // Metres added around degenerate inputs (see HullStatus::thickened).
   double thickness = 1e-6;

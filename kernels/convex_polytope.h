@@ -16,6 +16,10 @@
 
 namespace cellwatch {
 
+// The geometry kernels' domain: coordinates up to this magnitude (metres). Beyond it, products in
+// hull, clipping and distance computations overflow; hull and distance reject such input.
+inline constexpr double kMaxCoordinate = 1e9;
+
 struct Plane {
   Vec3 normal;    // unit, pointing out of the polytope
   double offset;  // inside: dot(normal, p) <= offset

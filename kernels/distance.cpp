@@ -149,7 +149,7 @@ double polished_gap(const Shape& a, const Shape& b, const Vec3& u, double slack)
 bool usable(const ConvexPolytope& p) {
   if (p.empty()) return false;
   for (const Vec3& v : p.vertices()) {
-    if (!is_finite(v)) return false;
+    if (!(std::fabs(v.x) <= kMaxCoordinate && std::fabs(v.y) <= kMaxCoordinate && std::fabs(v.z) <= kMaxCoordinate)) return false;
   }
   return true;
 }

@@ -24,7 +24,8 @@ namespace cellwatch {
 enum class DistanceStatus {
   separated,    // distance > kDistanceTolerance, certified; witnesses are the closest points
   overlapping,  // the polytopes touch or overlap (or nearly: see above); distance is 0
-  failed,       // GJK did not converge or an input was empty or non-finite: unsafe
+  failed,       // GJK did not converge, or an input was empty or had a coordinate that is not
+                // finite or beyond kMaxCoordinate: unsafe
 };
 
 const char* to_string(DistanceStatus status);
@@ -44,7 +45,7 @@ DistanceResult distance(const ConvexPolytope& a, const ConvexPolytope& b);
 enum class OverlapStatus {
   disjoint,     // certified separated (as DistanceStatus::separated)
   overlapping,  // touching, overlapping or nearly (as DistanceStatus::overlapping)
-  failed,       // no decision (GJK did not converge) or an input was empty or non-finite: unsafe
+  failed,       // no decision (GJK did not converge) or an unusable input (as above): unsafe
 };
 const char* to_string(OverlapStatus status);
 

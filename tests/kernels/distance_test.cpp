@@ -90,7 +90,8 @@ TEST(Distance, EmptyOrNonFiniteInputFails) {
   bad_storage.transform(Pose::translation({std::numeric_limits<double>::quiet_NaN(), 0, 0}));
   const ConvexPolytope& bad = bad_storage;
   const ConvexPolytope empty;
-  for (const ConvexPolytope* other_ptr : {&bad, &empty}) {
+  const ConvexPolytope huge = aabb({0, 0, 0}, {2 * kMaxCoordinate, 1, 1});
+  for (const ConvexPolytope* other_ptr : {&bad, &empty, &huge}) {
     const ConvexPolytope& other = *other_ptr;
     EXPECT_EQ(distance(a, other).status, DistanceStatus::failed);
     EXPECT_EQ(distance(other, a).status, DistanceStatus::failed);
