@@ -1,0 +1,103 @@
+// Steps A1–A3 (and their twin for the known objects, step B) for one sensor: depth image → shadow
+// hulls. Two passes share the sensor's precomputed geometry (ray/box clip, corner rays):
+//  - the virtual pass turns the robot's virtual depth image (already pulled towards the sensor by
+//    known_margin) into one segment per link and its hulls: the per-sensor pieces of the known
+//    volumes;
+//  - the real pass filters the measured image, classifies every pixel's ray inside the clip box
+//    (kernels/shadow_interval.h), splits off the robot: a real pixel takes link L as its segment key
+//    when the virtual image shows L there and the real occupied interval starts no nearer than the
+//    virtual one, so its shadow lies inside L's virtual shadow (the robot's own fused pieces then
+//    fall inside the known volumes). Hidden rays (invalid pixels, occluders in front of the box)
+//    form segments of their own. Segments → one shadow hull each.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/shadow_hull.h"
+#include "engine/shadow_hull_builder.h"
+#include "kernels/depth_filters.h"
+#include "kernels/reusable_list.h"
+#include "kernels/segment_labels.h"
+#include "kernels/shadow_interval.h"
+#include "sensors/sensor.h"
+
+namespace cellwatch {
+
+class SensorStage {
+ public:
+  struct Config {
+    float noise_margin = 0.03f;  // metres the measured range is pulled towards the sensor
+    bool reject_flying_pixels = false;
+    FlyingPixelConfig flying_pixels;
+    bool mean_filter = false;
+    DepthMeanConfig mean;
+    // Morphological 3x3 open of the real mask (the paper's choice against speckle). It removes
+    // structures thinner than 3 pixels — including real thin objects — so it is off by default.
+    bool open_mask = false;
+    // Footprint dilation (kernels/footprint_dilation.h): each pixel's occupied interval starts no
+    // farther than its 3x3 neighbours' — objects reaching into a footprint past its centre ray are
+    // covered. Switching it off trades that guarantee for one pixel of tightness.
+    bool dilate_footprints = true;
+    // Surfaces may come nearer inside a footprint than at any of the 3x3 centre samples (a convex
+    // peak such as a box corner or a sphere's apex between rays). Every near depth is pulled
+    // towards the sensor by this many footprint widths at its depth (depth / focal length): a
+    // surface whose depth changes by at most footprint_slope per footprint width is covered
+    // (1: faces up to 45 degrees from facing the sensor). Applied alike to real and virtual images.
+    double footprint_slope = 1.0;
+    Labeller::Config segmentation{.jump_abs = 0.1f, .jump_rel = 0.02f};
+    bool invalid_is_empty = false;  // UNSAFE: see ShadowConfig
+    ShadowHullBuilder::Config hull;
+  };
+
+  enum class Status { ok, frame_size, hull_failed };
+
+  struct Input {
+    std::span<const float> depth;             // real image, the sensor's resolution
+    std::span<const float> virtual_depth;     // robot's virtual image; empty: no known objects
+    std::span<const std::int32_t> virtual_links;  // link per virtual pixel (-1: none)
+  };
+  struct Output {
+    ReusableList<ShadowHull> hulls;          // from the real image
+    ReusableList<ShadowHull> known_hulls;    // from the virtual image, one or more per link
+    int hidden_pixels = 0;                   // real pixels whose whole in-box ray is occupied
+    int robot_pixels = 0;                    // real pixels attributed to a robot link
+  };
+
+  SensorStage(const Sensor& sensor, int sensor_index, const Aabb& clip_box, const Config& config);
+
+  Status run(const Input& input, Output& out);
+
+  const Sensor& sensor() const { return sensor_; }
+  // The last real pass's intermediate images (for pictures and tests).
+  const ShadowIntervals& intervals() const { return real_; }
+  std::span<const float> near_depth() const { return real_near_; }  // after dilation
+  std::span<const std::int32_t> labels() const { return labels_; }
+
+ private:
+  // Near depth values (sensor convention; 0 = from the optical centre, +inf = empty) of a pass.
+  void near_depths(const ShadowIntervals& iv, std::vector<float>& near) const;
+  // Segments the occupied pixels of `near` split by `key` and builds one hull per segment.
+  Status segment_and_hull(std::span<const float> near, std::span<const std::int32_t> key,
+                          ReusableList<ShadowHull>& hulls);
+
+  const Sensor& sensor_;
+  int index_;
+  Config config_;
+  ImageShape shape_;
+  RayBoxClip clip_;  // the rays' [t_in, t_out] in the box: fixed for a static sensor
+  ShadowConfig real_shadow_, virtual_shadow_;
+  ShadowHullBuilder builder_;
+  Labeller labeller_;
+  double focal_;  // pixels per unit of depth across a footprint (the smaller focal length)
+
+  std::vector<float> filtered_a_, filtered_b_;
+  ShadowIntervals real_, virtual_;
+  std::vector<float> near_, virtual_near_, real_near_;  // before / after dilation
+  std::vector<std::int32_t> virtual_links_;              // after dilation
+  std::vector<std::uint8_t> mask_, opened_, classes_;
+  std::vector<std::int32_t> key_, labels_;
+};
+
+}  // namespace cellwatch
