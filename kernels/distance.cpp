@@ -154,6 +154,99 @@ bool usable(const ConvexPolytope& p) {
   return true;
 }
 
+// --- cellwatch's own GJK: the fallback when FCL's stops early ---
+// FCL's GJK distance ends when a new support point is as far from the origin as the current
+// closest point, which symmetric configurations (aligned boxes) satisfy long before convergence.
+// This one uses Gilbert's test (the gap between |v| and the support plane along v) and finds the
+// closest point of each simplex by trying every sub-simplex, which is robust for these sizes.
+
+struct SimplexVertex {
+  Vec3 w, a, b;  // w = a - b, a vertex of the Minkowski difference and the vertices it comes from
+};
+
+// Barycentric coordinates of the point of aff(s[idx[0..k)]) closest to the origin, if that point
+// lies strictly inside their hull (all coordinates positive) and the points are independent.
+bool affine_nearest(const SimplexVertex* s, const int* idx, int k, double* lambda) {
+  if (k == 1) {
+    lambda[0] = 1;
+    return true;
+  }
+  const Vec3& p0 = s[idx[0]].w;
+  Vec3 e[3];
+  for (int i = 1; i < k; ++i) e[i - 1] = s[idx[i]].w - p0;
+  // Normal equations G mu = r for p0 + sum mu_i e_i closest to the origin.
+  const int m = k - 1;
+  double g[3][3], r[3];
+  for (int i = 0; i < m; ++i) {
+    r[i] = -dot(e[i], p0);
+    for (int j = 0; j < m; ++j) g[i][j] = dot(e[i], e[j]);
+  }
+  double mu[3];
+  if (m == 1) {
+    if (!(g[0][0] > 0)) return false;
+    mu[0] = r[0] / g[0][0];
+  } else {
+    const Mat3 G = m == 2 ? Mat3::from_columns({g[0][0], g[1][0], 0}, {g[0][1], g[1][1], 0}, {0, 0, 1})
+                          : Mat3::from_columns({g[0][0], g[1][0], g[2][0]}, {g[0][1], g[1][1], g[2][1]},
+                                               {g[0][2], g[1][2], g[2][2]});
+    const double det = G.determinant();
+    double scale = 1;
+    for (int i = 0; i < m; ++i) scale *= g[i][i];
+    if (!(std::fabs(det) > 1e-12 * scale)) return false;  // (nearly) dependent points
+    // Cramer's rule.
+    const Vec3 rhs{r[0], r[1], m == 3 ? r[2] : 0};
+    for (int c = 0; c < m; ++c) {
+      Mat3 Gc = G;
+      for (int row = 0; row < 3; ++row) Gc.m[row][c] = rhs[row];
+      mu[c] = Gc.determinant() / det;
+    }
+  }
+  double sum = 0;
+  for (int i = 0; i < m; ++i) {
+    lambda[i + 1] = mu[i];
+    sum += mu[i];
+  }
+  lambda[0] = 1 - sum;
+  for (int i = 0; i < k; ++i) {
+    if (!(lambda[i] > 0)) return false;
+  }
+  return true;
+}
+
+// Replaces the simplex by the smallest sub-simplex whose hull holds its point nearest to the
+// origin; that point and its witnesses are returned. False if no sub-simplex qualifies.
+bool reduce_simplex(SimplexVertex* s, int& n, Vec3& v, Vec3& pa, Vec3& pb) {
+  double best = Aabb::kInf, best_lambda[4] = {};
+  int best_idx[4] = {}, best_k = 0;
+  for (int mask = 1; mask < (1 << n); ++mask) {
+    int idx[4] = {}, k = 0;
+    for (int i = 0; i < n; ++i) {
+      if (mask >> i & 1) idx[k++] = i;
+    }
+    double lambda[4];
+    if (!affine_nearest(s, idx, k, lambda)) continue;
+    Vec3 p;
+    for (int i = 0; i < k; ++i) p += lambda[i] * s[idx[i]].w;
+    if (squared_norm(p) < best) {
+      best = squared_norm(p);
+      best_k = k;
+      for (int i = 0; i < k; ++i) best_idx[i] = idx[i], best_lambda[i] = lambda[i];
+    }
+  }
+  if (best_k == 0) return false;
+  SimplexVertex kept[4];
+  v = pa = pb = Vec3{};
+  for (int i = 0; i < best_k; ++i) {
+    kept[i] = s[best_idx[i]];
+    v += best_lambda[i] * kept[i].w;
+    pa += best_lambda[i] * kept[i].a;
+    pb += best_lambda[i] * kept[i].b;
+  }
+  n = best_k;
+  for (int i = 0; i < n; ++i) s[i] = kept[i];
+  return true;
+}
+
 // FCL's libccd-based GJK distance. `upper` is |point_b - point_a| (both points lie on their
 // polytopes, so this bounds the distance from above); `lower` is the gap along their direction,
 // polished when it falls short.
@@ -163,7 +256,43 @@ struct GjkDistance {
   Vec3 point_a, point_b;
 };
 
-GjkDistance gjk_distance(const Shape& a, const Shape& b) {
+// The own GJK from the direction `v` (a guess of a - b at the closest points).
+GjkDistance own_gjk(const Shape& a, const Shape& b, Vec3 v) {
+  GjkDistance r;
+  if (!(squared_norm(v) > 0)) v = a.centre - b.centre;
+  if (!(squared_norm(v) > 0)) v = {1, 0, 0};
+  SimplexVertex s[4];
+  int n = 0;
+  Vec3 pa, pb;
+  double lower = -Aabb::kInf;
+  for (unsigned iteration = 0; iteration < kMaxIterations; ++iteration) {
+    const double len = norm(v);
+    if (!(len > 0)) return r;  // the origin is in the simplex: in contact
+    const Vec3 u = -v / len;   // from a towards b
+    const SimplexVertex w{Vec3{}, a.v[support_index(a, u)], b.v[support_index(b, -u)]};
+    // Gilbert's bound: the support planes along u, certified exactly by gap_along.
+    lower = std::max(lower, gap_along(a, b, u));
+    if (n > 0 && len - lower <= 0.5 * kDistanceTolerance) break;
+    bool repeated = false;
+    for (int i = 0; i < n; ++i) repeated |= s[i].a == w.a && s[i].b == w.b;
+    if (repeated) break;  // no progress possible: the bounds are what they are
+    s[n] = w;
+    s[n].w = w.a - w.b;
+    ++n;
+    if (!reduce_simplex(s, n, v, pa, pb)) break;
+    if (n == 4) return r;  // origin inside a tetrahedron: overlapping
+  }
+  if (n == 0) return r;
+  r.converged = true;
+  r.point_a = pa;
+  r.point_b = pb;
+  r.upper = norm(pb - pa);
+  r.lower = lower;
+  return r;
+}
+
+// FCL's run alone: witnesses and their separation, no certificate.
+GjkDistance run_fcl(const Shape& a, const Shape& b) {
   GjkDistance r;
   double dist = -1;
   Eigen::Vector3d pa, pb;
@@ -174,10 +303,28 @@ GjkDistance gjk_distance(const Shape& a, const Shape& b) {
   r.point_a = {pa.x(), pa.y(), pa.z()};
   r.point_b = {pb.x(), pb.y(), pb.z()};
   r.upper = norm(r.point_b - r.point_a);
+  return r;
+}
+
+GjkDistance gjk_distance(const Shape& a, const Shape& b) {
+  GjkDistance r = run_fcl(a, b);
+  if (!r.converged) return r;
   if (r.upper > 0) {
     const Vec3 u = (r.point_b - r.point_a) / r.upper;
     r.lower = gap_along(a, b, u);
     if (r.upper - r.lower > kDistanceTolerance) r.lower = std::max(r.lower, polished_gap(a, b, u, 2 * (r.upper - r.lower)));
+  }
+  if (r.upper - r.lower > kDistanceTolerance) {
+    // FCL stopped early: continue with the own GJK from its closest points.
+    const GjkDistance own = own_gjk(a, b, r.point_a - r.point_b);
+    if (own.converged) {
+      r.lower = std::max(r.lower, own.lower);
+      if (own.upper < r.upper) {
+        r.upper = own.upper;
+        r.point_a = own.point_a;
+        r.point_b = own.point_b;
+      }
+    }
   }
   return r;
 }
@@ -258,6 +405,34 @@ DistanceResult distance(const ConvexPolytope& a, const ConvexPolytope& b) {
   r.distance = upper - lower <= kDistanceTolerance ? upper : lower;
   return r;
 }
+
+namespace detail {
+
+namespace {
+DistanceResult as_result(const GjkDistance& g) {
+  DistanceResult r;
+  if (!g.converged) return r;
+  r.status = DistanceStatus::separated;
+  r.distance = g.upper;
+  r.point_a = g.point_a;
+  r.point_b = g.point_b;
+  return r;
+}
+}  // namespace
+
+DistanceResult fcl_gjk(const ConvexPolytope& a, const ConvexPolytope& b) {
+  if (!usable(a) || !usable(b)) return {};
+  const Shape sa(a), sb(b);
+  return as_result(run_fcl(sa, sb));
+}
+
+DistanceResult own_gjk(const ConvexPolytope& a, const ConvexPolytope& b) {
+  if (!usable(a) || !usable(b)) return {};
+  const Shape sa(a), sb(b);
+  return as_result(cellwatch::own_gjk(sa, sb, sa.centre - sb.centre));
+}
+
+}  // namespace detail
 
 OverlapStatus overlap(const ConvexPolytope& a, const ConvexPolytope& b) {
   if (!usable(a) || !usable(b)) return OverlapStatus::failed;

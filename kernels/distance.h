@@ -11,9 +11,10 @@
 // DBL_EPSILON, i.e. within about 1.5e-8 m / l of the origin, l being the length of a Minkowski-
 // difference edge (about the polytopes' size in metres), unless its last search direction
 // separates them by more than kDistanceTolerance. The reported distance is GJK's
-// |point_b - point_a| when it is within kDistanceTolerance of the certified lower bound; otherwise
-// (GJK stalled) the lower bound itself. So distance <= true distance + kDistanceTolerance always,
-// and distance > kDistanceTolerance whenever separated.
+// |point_b - point_a| when it is within kDistanceTolerance of the certified lower bound (FCL's GJK,
+// refined by cellwatch's own where FCL stops early); otherwise (GJK stalled) the lower bound
+// itself. So distance <= true distance + kDistanceTolerance always, and distance >
+// kDistanceTolerance whenever separated.
 #pragma once
 
 #include "kernels/convex_polytope.h"
@@ -59,6 +60,16 @@ struct Penetration {
   Vec3 direction;    // unit
   Vec3 position;     // a point in the overlap
 };
+namespace detail {
+// The two GJK distance runs distance() builds on, for validation tests: FCL's libccd-based GJK,
+// and cellwatch's own (Gilbert's termination test, exhaustive sub-simplex search), which
+// distance() runs only when FCL's result is not certified (FCL stops early in symmetric
+// configurations such as aligned boxes). Status separated with `distance` = |point_b - point_a|
+// when the run finished; failed otherwise (contact, no convergence, unusable input).
+DistanceResult fcl_gjk(const ConvexPolytope& a, const ConvexPolytope& b);
+DistanceResult own_gjk(const ConvexPolytope& a, const ConvexPolytope& b);
+}  // namespace detail
+
 // MPR penetration (libccd's ccdMPRPenetration) when overlap() says overlapping: MPR's estimate of
 // the depth along its portal normal, not necessarily the minimum translation. Touching contact
 // without depth gives depth 0.

@@ -38,6 +38,9 @@ TEST(Distance, SeparatedBoxesAreExact) {
       {aabb({2, 3, 1}, {3, 4, 2}), std::sqrt(1.0 + 4.0)},               // edge-edge
       {aabb({2, 3, 4}, {3, 4, 5}), std::sqrt(1.0 + 4.0 + 9.0)},         // vertex-vertex
       {aabb({0.2, 0.3, -0.75}, {0.4, 0.5, -0.1}), 0.1},                 // below
+      {aabb({1, 1, 3}, {2, 2, 4}), 2.0},                                // faces meeting at a corner (FCL stops at sqrt 5)
+      {aabb({1, 0, 3}, {2, 1, 4}), 2.0},                                // ... at an edge
+      {aabb({0, 1, 2}, {1, 2, 3}), 1.0},
   };
   for (const auto& [b, expected] : cases) {
     for (int order = 0; order < 2; ++order) {
@@ -164,9 +167,9 @@ void check_distance(const ConvexPolytope& a, const ConvexPolytope& b, Rng& rng, 
   EXPECT_LE(ab.distance, exact + kTol);
   EXPECT_LE(ba.distance, exact + kTol);
   EXPECT_NEAR(ab.distance, ba.distance, 2 * kTol);
-  // ... and tight: GJK's closest points (the lower bound only where it stalled).
+  // ... and tight: GJK's closest points, certified (the lower bound only where GJK stalled).
   if (norm(ab.point_b - ab.point_a) > ab.distance + 1e-15) ++tally.lower_bound_used;
-  EXPECT_NEAR(ab.distance, exact, 1e-6 * (1 + exact)) << "lower bound far below the distance";
+  EXPECT_NEAR(ab.distance, exact, kTol + 1e-12 * (1 + exact));
   EXPECT_TRUE(a.contains(ab.point_a, 1e-9));
   EXPECT_TRUE(b.contains(ab.point_b, 1e-9));
   EXPECT_GE(norm(ab.point_b - ab.point_a), ab.distance - 1e-12);
@@ -225,6 +228,68 @@ TEST(Distance, NearTouchingAndParallelFacesAgainstExactOracle) {
   }
   std::printf("  %d separated, %d overlapping, lower bound reported %d times\n", tally.separated, tally.overlapping,
               tally.lower_bound_used);
+}
+
+// Axis-aligned boxes on a half-unit grid: exact ties everywhere (parallel faces, coinciding
+// edge lines, faces meeting at corners), where FCL's GJK stops early.
+ConvexPolytope grid_box(Rng& rng) {
+  auto q = [&](double lo, double hi) { return 0.5 * std::floor(uniform(rng, 2 * lo, 2 * hi)); };
+  const Vec3 lo{q(-2, 2), q(-2, 2), q(-2, 2)};
+  return aabb(lo, lo + Vec3{q(1, 4.99), q(1, 4.99), q(1, 4.99)});
+}
+
+TEST(Distance, AlignedGridBoxesAgainstExactOracle) {
+  auto rng = testing::test_rng();
+  Tally tally;
+  const int cases = testing::property_cases(1000);
+  for (int i = 0; i < cases; ++i) {
+    ConvexPolytope a = grid_box(rng), b = grid_box(rng);
+    if (i % 2) {
+      const Pose X{testing::random_rotation(rng), testing::uniform_in_box(rng, Aabb::from_center_size({}, {9, 9, 9}))};
+      a.transform(X);  // the same rigid motion keeps every tie
+      b.transform(X);
+    }
+    check_distance(a, b, rng, tally);
+    if (::testing::Test::HasFailure()) break;
+  }
+  std::printf("  %d separated, %d overlapping, lower bound reported %d times\n", tally.separated, tally.overlapping,
+              tally.lower_bound_used);
+  EXPECT_EQ(tally.lower_bound_used, 0);
+  EXPECT_GT(tally.separated, cases / 5);
+}
+
+TEST(Distance, OwnGjkAgreesWithFclAndTheExactDistance) {
+  // The fallback GJK is validated against FCL's wherever FCL is right, and against the exact
+  // distance everywhere (including where FCL stops early).
+  auto rng = testing::test_rng();
+  int compared = 0, fcl_early = 0;
+  for (int i = 0; i < testing::property_cases(2000); ++i) {
+    ConvexPolytope a, b;
+    if (i % 2) {
+      a = grid_box(rng), b = grid_box(rng);
+    } else {
+      a = testing::random_polytope(rng, {}, 1);
+      b = testing::random_polytope(rng, testing::uniform_in_box(rng, Aabb::from_center_size({}, {3, 3, 3})), 1);
+    }
+    const double exact = testing::exact_distance(a, b);
+    if (exact < 1e-6) continue;
+    const DistanceResult own = detail::own_gjk(a, b), fcl = detail::fcl_gjk(a, b);
+    ASSERT_EQ(own.status, DistanceStatus::separated);
+    ASSERT_EQ(fcl.status, DistanceStatus::separated);
+    ++compared;
+    EXPECT_NEAR(own.distance, exact, kTol + 1e-12 * exact);
+    EXPECT_NEAR(norm(own.point_b - own.point_a), own.distance, 1e-15);
+    EXPECT_TRUE(a.contains(own.point_a, 1e-9) && b.contains(own.point_b, 1e-9));
+    EXPECT_GE(fcl.distance, exact - 1e-12);
+    if (fcl.distance > exact + kTol) {
+      ++fcl_early;
+    } else {
+      EXPECT_NEAR(own.distance, fcl.distance, 2 * kTol);
+    }
+    if (::testing::Test::HasFailure()) break;
+  }
+  std::printf("  %d separated pairs, FCL's GJK stopped early on %d\n", compared, fcl_early);
+  EXPECT_GT(compared, 100);
 }
 
 TEST(Distance, OverlapAgreesWithIntersectionVolume) {
