@@ -230,20 +230,13 @@ TEST(Distance, NearTouchingAndParallelFacesAgainstExactOracle) {
               tally.lower_bound_used);
 }
 
-// Axis-aligned boxes on a half-unit grid: exact ties everywhere (parallel faces, coinciding
-// edge lines, faces meeting at corners), where FCL's GJK stops early.
-ConvexPolytope grid_box(Rng& rng) {
-  auto q = [&](double lo, double hi) { return 0.5 * std::floor(uniform(rng, 2 * lo, 2 * hi)); };
-  const Vec3 lo{q(-2, 2), q(-2, 2), q(-2, 2)};
-  return aabb(lo, lo + Vec3{q(1, 4.99), q(1, 4.99), q(1, 4.99)});
-}
-
+// Aligned grid boxes: FCL's GJK stops early on some of them.
 TEST(Distance, AlignedGridBoxesAgainstExactOracle) {
   auto rng = testing::test_rng();
   Tally tally;
   const int cases = testing::property_cases(1000);
   for (int i = 0; i < cases; ++i) {
-    ConvexPolytope a = grid_box(rng), b = grid_box(rng);
+    ConvexPolytope a = testing::grid_box(rng), b = testing::grid_box(rng);
     if (i % 2) {
       const Pose X{testing::random_rotation(rng), testing::uniform_in_box(rng, Aabb::from_center_size({}, {9, 9, 9}))};
       a.transform(X);  // the same rigid motion keeps every tie
@@ -266,7 +259,7 @@ TEST(Distance, OwnGjkAgreesWithFclAndTheExactDistance) {
   for (int i = 0; i < testing::property_cases(2000); ++i) {
     ConvexPolytope a, b;
     if (i % 2) {
-      a = grid_box(rng), b = grid_box(rng);
+      a = testing::grid_box(rng), b = testing::grid_box(rng);
     } else {
       a = testing::random_polytope(rng, {}, 1);
       b = testing::random_polytope(rng, testing::uniform_in_box(rng, Aabb::from_center_size({}, {3, 3, 3})), 1);

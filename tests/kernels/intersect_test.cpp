@@ -349,6 +349,23 @@ TEST(Intersect, RandomPairsAgainstOracles) {
   EXPECT_GT(tally.volume_compared, tally.cases / 2);
 }
 
+TEST(Intersect, AlignedGridBoxesAgainstOracles) {
+  // Exact ties: shared and parallel face planes, edges on edges, corners on faces.
+  auto rng = testing::test_rng();
+  Tally tally;
+  for (int i = 0; i < testing::property_cases(1000); ++i) {
+    ConvexPolytope a = testing::grid_box(rng), b = testing::grid_box(rng);
+    if (i % 2) {
+      const Pose X{testing::random_rotation(rng), testing::uniform_in_box(rng, Aabb::from_center_size({}, {9, 9, 9}))};
+      a.transform(X);
+      b.transform(X);
+    }
+    check_intersection(a, b, rng, tally);
+    if (::testing::Test::HasFailure()) break;
+  }
+  report(tally);
+}
+
 TEST(Intersect, RandomHundredVertexPolytopesAgainstOracles) {
   auto rng = testing::test_rng();
   Tally tally;

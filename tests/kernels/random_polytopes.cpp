@@ -80,6 +80,12 @@ ConvexPolytope random_polytope(Rng& rng, const Vec3& centre, double size) {
   return random_polytope(rng, centre, size, static_cast<Shape>(std::uniform_int_distribution<int>(0, 3)(rng)));
 }
 
+ConvexPolytope grid_box(Rng& rng) {
+  auto q = [&](double lo, double hi) { return 0.5 * std::floor(uniform(rng, 2 * lo, 2 * hi)); };
+  const Vec3 lo{q(-2, 2), q(-2, 2), q(-2, 2)};
+  return ConvexPolytope::box(Aabb::from_min_max(lo, lo + Vec3{q(1, 4.99), q(1, 4.99), q(1, 4.99)}));
+}
+
 double surface_area(const ConvexPolytope& p) {
   double area = 0;
   const auto v = p.vertices();

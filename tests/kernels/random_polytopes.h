@@ -31,6 +31,10 @@ ConvexPolytope random_polytope(Rng& rng, const Vec3& centre, double size, Shape 
 ConvexPolytope random_polytope(Rng& rng, const Vec3& centre, double size);
 ConvexPolytope hull_of(const std::vector<Vec3>& points);
 
+// An axis-aligned box with corners on a half-unit grid in [-2, 4.5]^3: exact ties everywhere
+// (coplanar and parallel faces, coinciding edge lines, faces meeting at corners).
+ConvexPolytope grid_box(Rng& rng);
+
 // Area-weighted uniform samples on the surface, plus every vertex.
 std::vector<Vec3> surface_samples(Rng& rng, const ConvexPolytope& p, int n);
 double surface_area(const ConvexPolytope& p);
