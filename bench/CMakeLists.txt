@@ -1,5 +1,6 @@
 cellwatch_bench(cellwatch_image_kernels_bench SOURCES image_kernels_bench.cpp LIBS cellwatch_kernels)
 cellwatch_bench(cellwatch_sensors_bench SOURCES sensors_bench.cpp LIBS cellwatch_sensors)
+cellwatch_bench(cellwatch_robot_bench SOURCES robot_bench.cpp LIBS cellwatch_robot)
 # The geometry bench shares the tests' random shapes (one source file, no test framework needed).
 cellwatch_bench(cellwatch_kernels_bench
   SOURCES kernels_bench.cpp ${PROJECT_SOURCE_DIR}/tests/kernels/random_polytopes.cpp

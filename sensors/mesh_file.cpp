@@ -1,5 +1,6 @@
 #include "sensors/mesh_file.h"
 
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -11,6 +12,9 @@ namespace cellwatch {
 
 std::shared_ptr<TriangleMesh> load_mesh_file(const std::string& path, const Vec3& scale) {
   Assimp::Importer importer;
+  // Coordinates as written (the ROS/URDF convention, Z-up worlds): assimp would otherwise rotate
+  // COLLADA files whose <up_axis> is Z_UP into Y-up. Their <unit> scale is still applied.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_PreTransformVertices);
   if (!scene) throw ConfigError(path + ": cannot read mesh: " + importer.GetErrorString());

@@ -1,4 +1,6 @@
-// Triangle meshes from files (STL, OBJ, and whatever else assimp reads), for simulated objects.
+// Triangle meshes from files (STL, OBJ, COLLADA and whatever else assimp reads), for simulated objects
+// and robot links. COLLADA: the file's <unit> scale is applied, its <up_axis> is not (coordinates
+// stay as written, as ROS tools read them).
 #pragma once
 
 #include <memory>

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sensors/config_error.h"
+#include "sensors/number_text.h"
 #include "sensors/shape.h"
 
 namespace cellwatch {
@@ -23,84 +24,63 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // ---- exact ray intervals of the analytic primitives (double precision, part frame) ----
 
-// The ray o + t d meets a convex primitive in [t0, t1] (normals n0 at entry, n1 at exit).
+// The ray o + t d meets a convex primitive in [t0, t1] (empty when t0 > t1). Only the range is
+// needed for depth, so no surface normals are computed.
 struct Interval {
   double t0 = kInf, t1 = -kInf;
-  Vec3 n0, n1;
   bool empty() const { return !(t0 <= t1); }
   void intersect(const Interval& o) {
-    if (o.t0 > t0) { t0 = o.t0; n0 = o.n0; }
-    if (o.t1 < t1) { t1 = o.t1; n1 = o.n1; }
+    t0 = std::max(t0, o.t0);
+    t1 = std::min(t1, o.t1);
   }
-  void unite(const Interval& o) {  // valid when the union of the two intervals is an interval
+  // Valid when the union of the two intervals is an interval (parts of one convex solid).
+  void unite(const Interval& o) {
     if (o.empty()) return;
     if (empty()) {
       *this = o;
       return;
     }
-    if (o.t0 < t0) { t0 = o.t0; n0 = o.n0; }
-    if (o.t1 > t1) { t1 = o.t1; n1 = o.n1; }
+    t0 = std::min(t0, o.t0);
+    t1 = std::max(t1, o.t1);
   }
-  static Interval all() { Interval i; i.t0 = -kInf; i.t1 = kInf; return i; }
 };
+
+constexpr Interval kAll{-kInf, kInf};
 
 // Sphere of radius r at c. Closest-approach form: no cancellation for distant small spheres.
 Interval sphere_interval(const Vec3& o, const Vec3& d, const Vec3& c, double r) {
-  Interval in;
   const double a = dot(d, d);
   const Vec3 oc = o - c;
   const double tc = -dot(oc, d) / a;
   const Vec3 q = oc + tc * d;
   const double h2 = dot(q, q);
-  if (h2 > r * r) return in;
+  if (h2 > r * r) return {};
   const double half = std::sqrt((r * r - h2) / a);
-  in.t0 = tc - half;
-  in.t1 = tc + half;
-  in.n0 = (oc + in.t0 * d) / r;
-  in.n1 = (oc + in.t1 * d) / r;
-  return in;
+  return {tc - half, tc + half};
 }
 
-// Slab |x_axis| <= h along one axis.
-Interval slab_interval(double o, double d, double h, int axis) {
-  Interval in;
-  if (d == 0) {
-    if (std::fabs(o) <= h) return Interval::all();
-    return in;
-  }
-  double ta = (-h - o) / d, tb = (h - o) / d;
-  Vec3 na, nb;
-  na[axis] = -1;
-  nb[axis] = 1;
-  if (ta > tb) { std::swap(ta, tb); std::swap(na, nb); }
-  in.t0 = ta; in.n0 = na;
-  in.t1 = tb; in.n1 = nb;
-  return in;
+// Slab |x| <= h along one axis (o, d: that coordinate of the ray).
+Interval slab_interval(double o, double d, double h) {
+  if (d == 0) return std::fabs(o) <= h ? kAll : Interval{};
+  const double ta = (-h - o) / d, tb = (h - o) / d;
+  return {std::min(ta, tb), std::max(ta, tb)};
 }
 
 // Infinite cylinder x^2 + y^2 <= r^2 around z.
 Interval lateral_interval(const Vec3& o, const Vec3& d, double r) {
   const double a = d.x * d.x + d.y * d.y;
-  if (a == 0) {
-    if (o.x * o.x + o.y * o.y <= r * r) return Interval::all();
-    return {};
-  }
-  Interval in;
+  if (a == 0) return o.x * o.x + o.y * o.y <= r * r ? kAll : Interval{};
   const double tc = -(o.x * d.x + o.y * d.y) / a;
   const double qx = o.x + tc * d.x, qy = o.y + tc * d.y;
   const double h2 = qx * qx + qy * qy;
-  if (h2 > r * r) return in;
+  if (h2 > r * r) return {};
   const double half = std::sqrt((r * r - h2) / a);
-  in.t0 = tc - half;
-  in.t1 = tc + half;
-  in.n0 = Vec3{o.x + in.t0 * d.x, o.y + in.t0 * d.y, 0} / r;
-  in.n1 = Vec3{o.x + in.t1 * d.x, o.y + in.t1 * d.y, 0} / r;
-  return in;
+  return {tc - half, tc + half};
 }
 
 Interval cylinder_interval(const Vec3& o, const Vec3& d, double r, double half_height) {
   Interval in = lateral_interval(o, d, r);
-  in.intersect(slab_interval(o.z, d.z, half_height, 2));
+  in.intersect(slab_interval(o.z, d.z, half_height));
   return in;
 }
 
@@ -115,13 +95,15 @@ struct Primitive {
   Interval interval(const Vec3& o, const Vec3& d) const {
     switch (kind) {
       case PrimitiveKind::box: {
-        Interval in = slab_interval(o.x, d.x, half.x, 0);
-        in.intersect(slab_interval(o.y, d.y, half.y, 1));
-        in.intersect(slab_interval(o.z, d.z, half.z, 2));
+        Interval in = slab_interval(o.x, d.x, half.x);
+        in.intersect(slab_interval(o.y, d.y, half.y));
+        in.intersect(slab_interval(o.z, d.z, half.z));
         return in;
       }
-      case PrimitiveKind::sphere: return sphere_interval(o, d, {}, radius);
-      case PrimitiveKind::cylinder: return cylinder_interval(o, d, radius, half_length);
+      case PrimitiveKind::sphere:
+        return sphere_interval(o, d, {}, radius);
+      case PrimitiveKind::cylinder:
+        return cylinder_interval(o, d, radius, half_length);
       case PrimitiveKind::capsule: {
         // A convex union of a capped cylinder and two spheres: entry = earliest entry, exit =
         // latest exit.
@@ -136,9 +118,12 @@ struct Primitive {
 
   Aabb bounds() const {
     switch (kind) {
-      case PrimitiveKind::box: return {-half, half};
-      case PrimitiveKind::sphere: return {-Vec3{radius, radius, radius}, Vec3{radius, radius, radius}};
-      case PrimitiveKind::cylinder: return {-Vec3{radius, radius, half_length}, Vec3{radius, radius, half_length}};
+      case PrimitiveKind::box:
+        return {-half, half};
+      case PrimitiveKind::sphere:
+        return {-Vec3{radius, radius, radius}, Vec3{radius, radius, radius}};
+      case PrimitiveKind::cylinder:
+        return {-Vec3{radius, radius, half_length}, Vec3{radius, radius, half_length}};
       case PrimitiveKind::capsule: {
         const double hz = half_length + radius;
         return {-Vec3{radius, radius, hz}, Vec3{radius, radius, hz}};
@@ -173,20 +158,18 @@ void primitive_intersect(const RTCIntersectFunctionNArguments* args) {
     const Interval in = prim->interval(o, d);
     if (in.empty()) continue;
     double t;
-    Vec3 normal;
     if (in.t0 >= tnear && in.t0 <= tfar) {
       t = in.t0;
-      normal = in.n0;
     } else if (in.t0 < tnear && in.t1 >= tnear && in.t1 <= tfar) {  // ray starts inside
       t = in.t1;
-      normal = in.n1;
     } else {
       continue;
     }
     RTCRayN_tfar(ray, n, i) = static_cast<float>(t);
-    RTCHitN_Ng_x(hit, n, i) = static_cast<float>(normal.x);
-    RTCHitN_Ng_y(hit, n, i) = static_cast<float>(normal.y);
-    RTCHitN_Ng_z(hit, n, i) = static_cast<float>(normal.z);
+    // Normals are not computed (depth needs none): report the reversed ray direction.
+    RTCHitN_Ng_x(hit, n, i) = static_cast<float>(-d.x);
+    RTCHitN_Ng_y(hit, n, i) = static_cast<float>(-d.y);
+    RTCHitN_Ng_z(hit, n, i) = static_cast<float>(-d.z);
     RTCHitN_u(hit, n, i) = 0;
     RTCHitN_v(hit, n, i) = 0;
     RTCHitN_primID(hit, n, i) = args->primID;
@@ -195,16 +178,9 @@ void primitive_intersect(const RTCIntersectFunctionNArguments* args) {
   }
 }
 
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
-
 void require_positive(double x, const char* what) {
   if (!(std::isfinite(x) && x > 0))
-    throw ConfigError(std::string("RaycastScene: ") + what + " must be positive, got " + number(x));
+    throw ConfigError(std::string("RaycastScene: ") + what + " must be positive, got " + number_text(x));
 }
 
 // Flush-to-zero and denormals-are-zero while tracing (Embree's advice), restoring the caller's mode.
@@ -280,10 +256,9 @@ struct RaycastScene::Impl {
 
   static void write_transform(Part& p) {
     const Mat3& R = p.X_WP.R;
-    const float xfm[12] = {float(R.m[0][0]), float(R.m[1][0]), float(R.m[2][0]),
-                           float(R.m[0][1]), float(R.m[1][1]), float(R.m[2][1]),
-                           float(R.m[0][2]), float(R.m[1][2]), float(R.m[2][2]),
-                           float(p.X_WP.t.x), float(p.X_WP.t.y), float(p.X_WP.t.z)};
+    const float xfm[12] = {float(R.m[0][0]), float(R.m[1][0]),  float(R.m[2][0]),  float(R.m[0][1]),
+                           float(R.m[1][1]), float(R.m[2][1]),  float(R.m[0][2]),  float(R.m[1][2]),
+                           float(R.m[2][2]), float(p.X_WP.t.x), float(p.X_WP.t.y), float(p.X_WP.t.z)};
     rtcSetGeometryTransform(p.instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
     rtcCommitGeometry(p.instance);
   }
@@ -327,15 +302,15 @@ int RaycastScene::add_mesh(std::span<const Vec3> vertices_P, std::span<const std
                           std::to_string(nv) + ")");
   Impl::Part& p = impl_->new_part(id, bounds);
   RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                        3 * sizeof(float), vertices_P.size()));
+  auto* v = static_cast<float*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertices_P.size()));
   for (size_t i = 0; i < vertices_P.size(); ++i) {
     v[3 * i] = static_cast<float>(vertices_P[i].x);
     v[3 * i + 1] = static_cast<float>(vertices_P[i].y);
     v[3 * i + 2] = static_cast<float>(vertices_P[i].z);
   }
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                             3 * sizeof(unsigned), triangles.size()));
+  auto* idx = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles.size()));
   for (size_t i = 0; i < triangles.size(); ++i)
     for (int k = 0; k < 3; ++k) idx[3 * i + k] = static_cast<unsigned>(triangles[i][k]);
   rtcCommitGeometry(g);
@@ -375,7 +350,7 @@ int RaycastScene::add_cylinder(double radius, double height, int id) {
 int RaycastScene::add_capsule(double radius, double length, int id) {
   require_positive(radius, "capsule radius");
   if (!(std::isfinite(length) && length >= 0))
-    throw ConfigError("RaycastScene: capsule length must be non-negative, got " + number(length));
+    throw ConfigError("RaycastScene: capsule length must be non-negative, got " + number_text(length));
   Primitive p;
   p.kind = PrimitiveKind::capsule;
   p.radius = radius;
@@ -385,8 +360,7 @@ int RaycastScene::add_capsule(double radius, double length, int id) {
 
 bool RaycastScene::set_pose(int part, const Pose& X_WP) {
   const Impl::Part* found = impl_->find(part);
-  if (!found || !is_finite(X_WP.t) || !(X_WP.R.orthonormality_error() <= Sensor::kMaxOrthonormalityError))
-    return false;
+  if (!found || !is_finite(X_WP.t) || !(X_WP.R.orthonormality_error() <= Sensor::kMaxOrthonormalityError)) return false;
   Impl::Part& p = *impl_->parts[static_cast<size_t>(part)];
   p.X_WP = X_WP;
   Impl::write_transform(p);
@@ -399,8 +373,10 @@ bool RaycastScene::set_enabled(int part, bool enabled) {
   Impl::Part& p = *impl_->parts[static_cast<size_t>(part)];
   if (p.enabled == enabled) return true;
   p.enabled = enabled;
-  if (enabled) rtcEnableGeometry(p.instance);
-  else rtcDisableGeometry(p.instance);
+  if (enabled)
+    rtcEnableGeometry(p.instance);
+  else
+    rtcDisableGeometry(p.instance);
   impl_->dirty = true;
   return true;
 }

@@ -1,15 +1,18 @@
 // cellwatch render SCENARIO --frame N --out DIR [--no-noise]: the simulated sensors' view of one
-// frame, as files a program reads (16-bit depth PNG in millimetres, id PNG, calibration) and a
-// picture a person reads (false-colour depth with object outlines).
+// frame (objects and the robot at its trajectory's configuration), as files a program reads (16-bit
+// depth PNG in millimetres, id PNG, calibration) and a picture a person reads (false-colour depth
+// with object outlines).
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "robot/robot_config.h"
+#include "robot/simulated_robot.h"
 #include "sensors/calibration.h"
 #include "sensors/cell_scenario.h"
 #include "sensors/cell_simulation.h"
@@ -38,7 +41,13 @@ void render(const RenderArgs& a) {
   if (!a.colour_range.empty() && !(a.colour_range[1] > a.colour_range[0]))
     throw ConfigError("--colour-range: expected NEAR < FAR");
   CellSimulation sim(scenario);
-  // Other RaycastScene parts (the robot's links) attach here with one call on sim.world().
+  // The robot's links join the world with ids after the objects', posed at q(t) of its trajectory.
+  std::optional<RobotConfig> robot;
+  std::optional<SimulatedRobot> simulated_robot;
+  if (scenario.robot.exists()) {
+    robot.emplace(load_robot_config(scenario.robot));
+    simulated_robot.emplace(sim, *robot);
+  }
   std::vector<DepthImage> depth;
   std::vector<IdImage> ids;
   sim.render_frame(a.frame, depth, ids, !a.no_noise);
@@ -76,13 +85,15 @@ void render(const RenderArgs& a) {
       valid += std::isnan(depth[i].pixels[k]) ? 0 : 1;
       if (ids[i].pixels[k] != kNoId) ++per_id[ids[i].pixels[k]];
     }
-    std::printf("  %s: %dx%d %s, %d/%zu valid, colours %.2f m (blue) .. %.2f m (red); %s_{depth,ids,color}.png\n",
+    std::printf("  %s: %dx%d %s, %d/%zu valid, colours %.2f m (indigo) .. %.2f m (dark red); %s_{depth,ids,color}.png\n",
                 s.name().c_str(), s.width(), s.height(), to_string(s.depth_kind()), valid, depth[i].size(), pic.near,
                 pic.far, s.name().c_str());
     std::string seen;
     for (const auto& [id, count] : per_id) {
+      const int link = simulated_robot ? simulated_robot->parts().link_of_id(id) : -1;
       const std::string name = id < static_cast<int>(scenario.objects.size()) ? scenario.objects[static_cast<size_t>(id)].name()
-                                                                               : "part " + std::to_string(id);
+                               : link >= 0 ? "robot " + robot->model->link(link).name
+                                           : "part " + std::to_string(id);
       seen += (seen.empty() ? "" : ", ") + name + " " + std::to_string(count);
     }
     std::printf("    pixels per object: %s\n", seen.empty() ? "(none)" : seen.c_str());
@@ -97,7 +108,7 @@ void add_render_command(CLI::App& app) {
       "render",
       "Render one frame of a scenario's simulated sensors. Writes per sensor: NAME_depth.png (16-bit, "
       "millimetres, 0 = invalid), NAME_ids.png (16-bit, object id + 1, 0 = nothing), NAME_color.png "
-      "(false colour: blue near, red far, black invalid, white object outlines) and NAME.yaml (calibration).");
+      "(false colour: indigo near, dark red far, black invalid, white object outlines) and NAME.yaml (calibration).");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")->capture_default_str();
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
@@ -105,7 +116,7 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--scale", args->scale, "Upscaling of the colour picture (default: to >= 480 pixels wide)")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--colour-range", args->colour_range,
-                  "NEAR FAR: metres mapped to blue and red (default: 1st..99th percentile of the valid depths)")
+                  "NEAR FAR: metres mapped to the colour map's ends (default: 1st..99th percentile of the valid depths)")
       ->expected(2);
   cmd->callback([args] { render(*args); });
 }
