@@ -46,14 +46,16 @@ class CollisionCheck {
   // zones[n] is sources[n]; zones must be ordered by ascending configuration.
   const Result& check(std::span<const ConvexPolytope> zones, std::span<const ZoneSource> sources,
                       std::span<const FusedObject> objects, std::span<const FusedObject> known);
+  // Per object of the last check: 1 when it lies wholly inside a known volume (the robot itself).
+  std::span<const unsigned char> inside_known() const { return known_object_; }
 
  private:
   // Index of a known volume containing every vertex of p (within tolerance), or -1.
   int containing_known(const ConvexPolytope& p, std::span<const FusedObject> known) const;
-  // Distance from `zone` to the closure of `object` minus `known` (min over the convex pieces
-  // object ∩ {outside face f}); false when a GJK call fails.
+  // Distance from `zone` to `object` minus `known` (min over the convex pieces object ∩ {beyond
+  // face f}, skipping pieces another known volume explains); false when a GJK call fails.
   bool distance_outside(const ConvexPolytope& zone, const ConvexPolytope& object, const ConvexPolytope& known,
-                        DistanceResult& best);
+                        std::span<const FusedObject> all_known, DistanceResult& best);
 
   Config config_;
   Result result_;

@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "engine/collision_check.h"
@@ -20,10 +21,21 @@
 #include "kernels/aabb.h"
 #include "kernels/pose.h"
 #include "sensors/sensor.h"
+#include "sensors/shape.h"
 
 namespace cellwatch {
 
 class RobotModel;
+
+// A static object of the cell whose geometry is known (a conveyor, a table, a fence): like the
+// robot, it is rendered into the virtual depth images and suppressed as a known volume, so it and
+// the space it hides from the sensors are not obstacles (paper, step B). It is not checked for
+// collisions with the robot.
+struct KnownObject {
+  std::string name;
+  Shape shape;
+  Pose X_WO;  // world pose of the shape's frame (its centre)
+};
 
 struct EngineConfig {
   std::vector<Sensor::Config> sensors;
@@ -37,6 +49,15 @@ struct EngineConfig {
   std::shared_ptr<const RobotModel> robot;
   Pose X_WB;                   // robot base in the world
   double safety_margin = 0.1;  // m added around every link for the safety zones
+  bool static_link_zones = false;  // zones also for links no joint moves (SafetyZoneOptions)
+  // A known volume (the intersection of a known body's shadows over the sensors) also holds the
+  // space hidden behind that body from every sensor — where an unknown object could stand unseen.
+  // Each known volume is therefore cut to within known_extent of the bodies it comes from (robot
+  // links at q_now, known objects): hidden space farther away stays an obstacle. +inf gives the
+  // paper's unbounded known volumes. Must exceed safety_margin, or the robot's own unexplained
+  // shadow would touch its zones.
+  double known_extent = 0.4;
+  std::vector<KnownObject> known_objects;
 
   double max_frame_age = 0.1;  // s: frames older (or newer) than the cycle time by more are stale
   int threads = 0;             // worker threads for the per-sensor stage; 0: all cores

@@ -73,16 +73,18 @@ robot:
   model: builtin:rx130
   base: {position: [2.0, 2.0, 0.0], rpy: [0, 0, 0]}
   # A loop between both ends of the conveyor (behind the robot, +y): down over the west end, up
-  # and over, down over the east end, back lower. Radians; the tool points down at both ends.
+  # and over, down over the east end, back lower. Radians; the tool points down, 1.2-1.4 m high (its
+  # zone stays clear of parcels riding the conveyor).
   trajectory:
-    - {t: 0.0, q: [2.17, 0.595, 0.845, 0.0, 1.70, 0.0]}
-    - {t: 2.5, q: [1.57, 0.30, 0.90, 0.0, 1.50, 0.0]}
-    - {t: 5.0, q: [0.97, 0.595, 0.845, 0.0, 1.70, 0.0]}
-    - {t: 7.5, q: [1.57, 0.45, 1.00, 0.0, 1.60, 0.0]}
-    - {t: 10.0, q: [2.17, 0.595, 0.845, 0.0, 1.70, 0.0]}
+    - {t: 0.0, q: [2.17, 0.25, 0.95, 0.0, 1.94, 0.0]}
+    - {t: 2.5, q: [1.57, 0.10, 0.95, 0.0, 2.09, 0.0]}
+    - {t: 5.0, q: [0.97, 0.25, 0.95, 0.0, 1.94, 0.0]}
+    - {t: 7.5, q: [1.57, 0.25, 1.05, 0.0, 1.84, 0.0]}
+    - {t: 10.0, q: [2.17, 0.25, 0.95, 0.0, 1.94, 0.0]}
   loop: true
   lookahead: {count: 10, dt: 0.05}
-  safety_margin: 0.05
+  # Must exceed the known margin (below) wherever the robot can be: with this noise, 0.13 m.
+  safety_margin: 0.15
 
 objects:
   # The cell's floor and fence: outside the clip box, they give every pixel a return within range.
@@ -108,5 +110,15 @@ objects:
   # conveyor's east end into the robot's working region, turns back and leaves to the west.
   - name: worker
     person: {path: [[4.6, 1.4], [3.1, 1.4], [3.0, 2.25], [2.4, 1.45], [-0.6, 1.4]], speed: 1.0, height: 1.78, start: 20}
+
+# How the engine reads these sensors (README "Scenario files", engine section). The paper's best
+# filters: a 3x3 mean on depth (edge-preserving: neighbours beyond the noise band do not mix) and
+# speck removal in place of its 3x3 open. Margins follow from each sensor's noise: 3 sigma (halved
+# by the mean) plus, for the known volumes, another 3 sigma and 1 cm calibration error.
+# The conveyor and the table are known: they, and the space they hide, are not obstacles (the
+# paper's known objects besides the robot). The boxes on the table, the parcel and the worker are not.
+engine:
+  filters: {mean: true, speck_pixels: 4}
+  known_objects: [conveyor, table_top, table_leg_1, table_leg_2, table_leg_3, table_leg_4]
 
 run: {frames: 1500, rate_hz: 15, seed: 1}
