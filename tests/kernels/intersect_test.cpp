@@ -271,9 +271,17 @@ TEST(Clip, InputNotConvexWithinTheToleranceIsLeftUnchanged) {
   ASSERT_EQ(p.validate(1e-8), "");
   const double before = p.volume();
   PolytopeClipper clipper;
-  EXPECT_TRUE(clipper.clip(p, Plane{{0, 0, 1}, 1 - 2e-9}));
-  EXPECT_EQ(p.vertices().size(), 9u);
-  EXPECT_EQ(p.volume(), before);
+  ConvexPolytope q = p;
+  EXPECT_TRUE(clipper.clip(q, Plane{{0, 0, 1}, 1 - 2e-9}));
+  EXPECT_EQ(q.vertices().size(), 9u);
+  EXPECT_EQ(q.volume(), before);
+  // Within an intersection, the failed cut is rolled back and the other planes still cut.
+  const auto box = ConvexPolytope::box(Aabb::from_min_max({0.25, -1, -1}, {0.75, 2, 1 - 2e-9 - kTol}));
+  ConvexPolytope out;
+  ASSERT_TRUE(clipper.intersect(p, box, out));
+  EXPECT_EQ(out.validate(1e-8), "");
+  EXPECT_NEAR(out.volume(), 0.5, 1e-8);  // x cut to [0.25, 0.75]; the top kept (the dent)
+  for (const Vec3& v : out.vertices()) EXPECT_TRUE(v.x >= 0.25 - kTol && v.x <= 0.75 + kTol);
 }
 
 // --- random property suites ---
@@ -282,7 +290,8 @@ TEST(Clip, RandomPlanesAgainstQhull) {
   auto rng = testing::test_rng();
   PolytopeClipper clipper;
   int cut = 0;
-  for (int i = 0; i < testing::property_cases(1000); ++i) {
+  const int cases = testing::property_cases(1000);
+  for (int i = 0; i < cases; ++i) {
     const ConvexPolytope p = testing::random_polytope(rng, testing::uniform_in_box(rng, Aabb::from_center_size({}, {4, 4, 4})), 1.5);
     const Vec3 n = testing::uniform_on_sphere(rng);
     // Through a random point of the box, or exactly through a vertex (the hard case).
@@ -322,7 +331,7 @@ TEST(Clip, RandomPlanesAgainstQhull) {
     EXPECT_GE(q.volume(), exact * (1 - 1e-10));
     EXPECT_LE(q.volume(), exact * (1 + 1e-10) + 1.5 * kTol * testing::surface_area(q) * 1.01);
   }
-  EXPECT_GT(cut, testing::property_cases(1000) / 3);
+  EXPECT_GT(cut, cases / 3);
 }
 
 TEST(Intersect, RandomPairsAgainstOracles) {
@@ -338,6 +347,23 @@ TEST(Intersect, RandomPairsAgainstOracles) {
   report(tally);
   EXPECT_LT(tally.thin, tally.cases / 10);
   EXPECT_GT(tally.volume_compared, tally.cases / 2);
+}
+
+TEST(Intersect, AlignedGridBoxesAgainstOracles) {
+  // Exact ties: shared and parallel face planes, edges on edges, corners on faces.
+  auto rng = testing::test_rng();
+  Tally tally;
+  for (int i = 0; i < testing::property_cases(1000); ++i) {
+    ConvexPolytope a = testing::grid_box(rng), b = testing::grid_box(rng);
+    if (i % 2) {
+      const Pose X{testing::random_rotation(rng), testing::uniform_in_box(rng, Aabb::from_center_size({}, {9, 9, 9}))};
+      a.transform(X);
+      b.transform(X);
+    }
+    check_intersection(a, b, rng, tally);
+    if (::testing::Test::HasFailure()) break;
+  }
+  report(tally);
 }
 
 TEST(Intersect, RandomHundredVertexPolytopesAgainstOracles) {
