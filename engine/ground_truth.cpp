@@ -19,37 +19,41 @@ ConvexPolytope thin_box(const Pose& X, const Vec3& size) {
 
 }  // namespace
 
-double distance_lower_bound(const ConvexPolytope& p, const PlacedShape& s) {
-  ConvexPolytope core;
-  double radius = 0;
+TruePart make_true_part(const PlacedShape& s) {
+  TruePart part;
   switch (s.shape.type) {
     case ShapeType::box:
-      core = ConvexPolytope::box(s.X_WP, s.shape.size);
+      part.core = ConvexPolytope::box(s.X_WP, s.shape.size);
       break;
     case ShapeType::sphere:
-      core = thin_box(s.X_WP, {});
-      radius = s.shape.radius;
+      part.core = thin_box(s.X_WP, {});
+      part.radius = s.shape.radius;
       break;
     case ShapeType::capsule:
-      core = thin_box(s.X_WP, {0, 0, s.shape.length});
-      radius = s.shape.radius;
+      part.core = thin_box(s.X_WP, {0, 0, s.shape.length});
+      part.radius = s.shape.radius;
       break;
     case ShapeType::cylinder:
     case ShapeType::mesh: {
       std::vector<Vec3> points;
       append_conservative_points(s.shape, s.X_WP, points);
-      if (convex_hull(points, core) == HullStatus::failed) return -1;
+      if (convex_hull(points, part.core) == HullStatus::failed) part.core.clear();
       break;
     }
   }
-  if (!p.bounds().inflated(radius).intersects(core.bounds())) {
-    // Far apart: the box distance is a valid lower bound and saves a GJK call.
-    const double gap = p.bounds().distance(core.bounds()) - radius;
-    if (gap > 0) return gap;
-  }
-  const DistanceResult d = distance(p, core);
+  part.bounds = part.core.bounds().inflated(part.radius);
+  return part;
+}
+
+double distance_lower_bound(const ConvexPolytope& p, const TruePart& part) {
+  if (part.core.empty()) return -1;
+  const DistanceResult d = distance(p, part.core);
   if (d.status == DistanceStatus::failed) return -1;
-  return std::max(0.0, d.distance - radius - 2e-9);
+  return std::max(0.0, d.distance - part.radius - 2e-9);
+}
+
+double distance_lower_bound(const ConvexPolytope& p, const PlacedShape& s) {
+  return distance_lower_bound(p, make_true_part(s));
 }
 
 GroundTruth::GroundTruth(const CellScenario& cell, const RobotConfig* robot, std::span<const KnownObject> known,
@@ -65,7 +69,7 @@ void GroundTruth::set_time(double t, std::span<const double> q) {
   for (const SceneObject& o : cell_.objects) {
     const bool known = std::find(known_.begin(), known_.end(), o.name()) != known_.end();
     for (const PlacedShape& s : o.primitives(t)) {
-      objects_.push_back(s);
+      objects_.push_back(make_true_part(s));
       points.clear();
       append_conservative_points(s.shape, s.X_WP, points);
       bool inside = !known;
@@ -79,22 +83,23 @@ void GroundTruth::set_time(double t, std::span<const double> q) {
   X_WL_.resize(m.link_count());
   m.link_poses(q, robot_->X_WB, X_WL_);
   for (int l = 0; l < m.link_count(); ++l)
-    for (const CollisionShape& c : m.link(l).shapes) robot_parts_.push_back({c.shape, X_WL_[l] * c.X_LS});
+    for (const CollisionShape& c : m.link(l).shapes) robot_parts_.push_back(make_true_part({c.shape, X_WL_[l] * c.X_LS}));
 }
 
 void GroundTruth::classify(std::span<const FusedObject> objects, std::vector<Kind>& out) const {
   out.assign(objects.size(), Kind::pseudo);
   for (size_t j = 0; j < objects.size(); ++j) {
     const ConvexPolytope& p = objects[j].polytope;
-    for (const PlacedShape& s : objects_) {
-      if (distance_lower_bound(p, s) == 0) {
+    auto touches = [&](const TruePart& s) { return p.bounds().intersects(s.bounds) && distance_lower_bound(p, s) == 0; };
+    for (const TruePart& s : objects_) {
+      if (touches(s)) {
         out[j] = Kind::object;
         break;
       }
     }
     if (out[j] != Kind::pseudo) continue;
-    for (const PlacedShape& s : robot_parts_) {
-      if (distance_lower_bound(p, s) == 0) {
+    for (const TruePart& s : robot_parts_) {
+      if (touches(s)) {
         out[j] = Kind::robot;
         break;
       }

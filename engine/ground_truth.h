@@ -16,9 +16,20 @@
 
 namespace cellwatch {
 
-// Distance between a convex polytope and a placed shape: exact (within 1e-8 m) for boxes,
-// spheres and capsules; a lower bound for cylinders and meshes (measured to their circumscribed
-// polytope / convex hull). 0 when they overlap; negative when the computation fails.
+// A true shape as a convex core and a radius (shape = core ⊕ ball): exact for boxes (radius 0),
+// spheres (a point) and capsules (a segment); cylinders and meshes are their circumscribed
+// polytope / convex hull, a superset.
+struct TruePart {
+  ConvexPolytope core;  // empty when the hull failed
+  double radius = 0;
+  Aabb bounds;
+};
+TruePart make_true_part(const PlacedShape& shape);
+
+// Distance between a convex polytope and a true shape: exact (within 1e-8 m) for boxes, spheres
+// and capsules; a lower bound for cylinders and meshes. 0 when they overlap; negative when the
+// computation fails.
+double distance_lower_bound(const ConvexPolytope& polytope, const TruePart& part);
 double distance_lower_bound(const ConvexPolytope& polytope, const PlacedShape& shape);
 
 class GroundTruth {
@@ -42,7 +53,7 @@ class GroundTruth {
   const RobotConfig* robot_;
   std::vector<std::string> known_;
   const ConvexPolytope& space_;
-  std::vector<PlacedShape> objects_, robot_parts_;
+  std::vector<TruePart> objects_, robot_parts_;
   std::vector<unsigned char> counts_;  // per entry of objects_: unknown and wholly inside S
   std::vector<Pose> X_WL_;
 };

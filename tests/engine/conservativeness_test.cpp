@@ -154,7 +154,8 @@ TEST(Conservativeness, ReportedDistanceNeverExceedsTheTrueDistance) {
     ASSERT_TRUE(r.ok);
     double truth = INFINITY;
     for (const auto& o : cell.objects) {
-      // Only objects wholly inside S are guaranteed to be seen whole.
+      // Only objects wholly inside S and within the detection capability are guaranteed to be seen.
+      if (testing::width_in_footprints(cell, o) < kDetectionCapability) continue;
       std::vector<Vec3> s;
       o.shape.sample_interior(rng, 100, s);
       bool inside = true;

@@ -17,10 +17,6 @@ using testing::error_of;
 
 // Joint centres of the RX130 along the scenarios' trajectory (shoulder, elbow, wrist, flange at
 // the four distinct waypoints; forward kinematics of the builtin DH model, computed offline).
-const Vec3 kRobotPoints[] = {{2.0, 2.0, 0.55},   {1.80, 2.29, 1.07}, {1.45, 2.80, 1.15}, {1.45, 2.80, 1.04},
-                             {2.00, 2.18, 1.15}, {2.00, 2.77, 1.37}, {2.00, 2.81, 1.27}, {2.20, 2.29, 1.07},
-                             {2.55, 2.80, 1.15}, {2.55, 2.80, 1.04}, {2.00, 2.27, 1.11}, {2.00, 2.89, 1.19}};
-
 TEST(CellScenario, PaperCellLoads) {
   const CellScenario sc = load_cell_scenario(testing::source_path("scenarios/paper_cell.yaml"));
   ASSERT_EQ(sc.sensors.size(), 2u);
@@ -40,7 +36,7 @@ TEST(CellScenario, PaperCellLoads) {
   EXPECT_EQ(sc.run.seed, 1u);
   EXPECT_TRUE(sc.robot.exists());
   EXPECT_EQ(sc.robot["model"].as_string(), "builtin:rx130");
-  EXPECT_FALSE(sc.engine.exists());
+  EXPECT_TRUE(sc.engine.exists());  // parsed by engine/scenario.h
   int persons = 0;
   for (size_t i = 0; i < sc.objects.size(); ++i) {
     EXPECT_EQ(sc.objects[i].id(), static_cast<int>(i));
@@ -49,13 +45,11 @@ TEST(CellScenario, PaperCellLoads) {
   EXPECT_EQ(persons, 1);
 }
 
-// Both scenarios keep the robot's working region well inside S, and every ray of every sensor
-// returns within range (the floor and fence close the cell), so no pixel is unknown without noise.
-TEST(CellScenario, RobotWorkspaceInsideSurveilledSpaceAndEveryPixelReturns) {
+// Every ray of every sensor returns within range (the floor and fence close the cell), so no pixel
+// is unknown without noise. (That the robot stays inside S is checked in tests/engine.)
+TEST(CellScenario, EveryPixelReturns) {
   for (const char* file : {"scenarios/paper_cell.yaml", "scenarios/eight_sensors.yaml"}) {
     const CellScenario sc = load_cell_scenario(testing::source_path(file));
-    const SurveilledSpace space(sc.sensors, sc.clip_box);
-    for (const Vec3& p : kRobotPoints) EXPECT_LT(space.polytope().max_plane_distance(p), -0.15) << file;
     CellSimulation sim(sc);
     std::vector<DepthImage> depth;
     std::vector<IdImage> ids;
