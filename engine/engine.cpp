@@ -34,14 +34,6 @@ bool all_finite(std::span<const double> v) {
   return true;
 }
 
-// The corners of `box`, moved by X.
-std::array<Vec3, 8> box_corners(const Aabb& box, const Pose& X) {
-  std::array<Vec3, 8> c;
-  for (int i = 0; i < 8; ++i)
-    c[i] = X * Vec3{(i & 1) ? box.max.x : box.min.x, (i & 2) ? box.max.y : box.min.y, (i & 4) ? box.max.z : box.min.z};
-  return c;
-}
-
 std::string margin_text(double m, double per_m) {
   return number_text(m) + " m + " + number_text(per_m) + " x range";
 }
@@ -106,17 +98,14 @@ struct Engine::Impl {
   Fusion fusion, known_fusion;
   CollisionCheck collision;
   VelocityLimit velocity;
-  ReusableList<FusedObject> fused, known_raw, known;
-  // Known bodies as boxes grown by known_extent, to bound the known volumes: per robot link, the
-  // box around its hull in the link frame (posed at q_now each cycle); per static known object, its
-  // box in the world. 8 corners each.
-  std::vector<std::array<Vec3, 8>> link_box_L;  // empty array entries for links without geometry
-  std::vector<std::array<Vec3, 8>> object_box_W;
+  ReusableList<FusedObject> fused, known;
+  // The known bodies as boxes grown by known_extent (CollisionCheck: hidden space farther from
+  // every body stays an obstacle): robot links in their frames (posed at q_now each cycle), then
+  // the static known objects (world frame). Empty with an infinite known_extent.
+  std::vector<int> body_links;
+  std::vector<ConvexPolytope> link_bodies_L;  // per entry of body_links
+  std::vector<ConvexPolytope> bodies;         // world frame: links, then known objects
   std::vector<Pose> X_WL;
-  std::vector<int> piece_ids;
-  std::vector<Vec3> bound_points;
-  ConvexPolytope bound;
-  PolytopeClipper clipper;
   std::vector<std::span<const ShadowHull>> hull_views, known_views;
   tbb::task_arena arena;
 
@@ -193,13 +182,18 @@ struct Engine::Impl {
                           " m, or the robot's own unexplained shadow touches its zones");
       if (config.robot) {
         const RobotModel& m = *config.robot;
-        link_box_L.resize(m.link_count());
         X_WL.resize(m.link_count());
-        for (int l = 0; l < m.link_count(); ++l)
-          if (m.link(l).has_geometry()) link_box_L[l] = box_corners(m.link(l).hull.bounds().inflated(config.known_extent), {});
+        for (int l = 0; l < m.link_count(); ++l) {
+          if (!m.link(l).has_geometry()) continue;
+          body_links.push_back(l);
+          link_bodies_L.push_back(ConvexPolytope::box(m.link(l).hull.bounds().inflated(config.known_extent)));
+        }
       }
-      for (const KnownObject& o : config.known_objects)
-        object_box_W.push_back(box_corners(o.shape.bounds().inflated(config.known_extent), o.X_WO));
+      bodies = link_bodies_L;
+      for (const KnownObject& o : config.known_objects) {
+        const Aabb b = o.shape.bounds().inflated(config.known_extent);
+        bodies.push_back(ConvexPolytope::box(o.X_WO * Pose::translation(b.center()), b.size()));
+      }
     }
     virtual_depth.resize(n);
     virtual_links.resize(n);
@@ -220,40 +214,6 @@ struct Engine::Impl {
   }
 
   const CycleReport& process(const CycleInput& in);
-
-  // known = known_raw cut to the convex hull of its bodies' grown boxes (robot links at q_now,
-  // known objects): one convex polytope per known volume, so containment stays a vertex test.
-  void bound_known() {
-    known.clear();
-    const bool bounded = std::isfinite(config.known_extent);
-    const int links = config.robot ? config.robot->link_count() : 0;
-    for (const FusedObject& k : known_raw) {
-      FusedObject& o = known.push();
-      if (!bounded) {
-        o = k;
-        continue;
-      }
-      bound_points.clear();
-      piece_ids.clear();
-      for (size_t s = 0; s < k.tuple.size(); ++s) {
-        const int id = known_views[s][k.tuple[s]].link;
-        if (std::find(piece_ids.begin(), piece_ids.end(), id) != piece_ids.end()) continue;
-        piece_ids.push_back(id);
-        if (id < links) {
-          for (const Vec3& c : link_box_L[id]) bound_points.push_back(X_WL[id] * c);
-        } else {
-          for (const Vec3& c : object_box_W[id - links]) bound_points.push_back(c);
-        }
-      }
-      // Without a bound nothing is explained (conservative).
-      if (convex_hull(bound_points, bound) == HullStatus::failed || !clipper.intersect(k.polytope, bound, o.polytope)) {
-        known.pop();
-        continue;
-      }
-      o.tuple = k.tuple;
-      o.all_known = true;
-    }
-  }
 
   // Sensor i's virtual image of everything known: the robot now, and the static known objects
   // (the nearer surface wins per pixel).
@@ -342,7 +302,13 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
     zone_generator->generate(configurations, config.X_WB, zones);
     r.zones = zones.size();
     robot_scene->set_configuration(in.q_now);
-    if (!link_box_L.empty()) config.robot->link_poses(in.q_now, config.X_WB, X_WL);
+    if (!body_links.empty()) {
+      config.robot->link_poses(in.q_now, config.X_WB, X_WL);
+      for (size_t b = 0; b < body_links.size(); ++b) {
+        bodies[b] = link_bodies_L[b];  // copy-assignment reuses the capacity
+        bodies[b].transform(X_WL[body_links[b]]);
+      }
+    }
   }
 
   // A and B per sensor, in parallel: virtual image of the robot, then both passes of the stage.
@@ -383,10 +349,9 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.fused_objects = fused.items();
   t = Clock::now();
   if ((robot_scene || !static_depth.empty()) &&
-      known_fusion.fuse(known_views, space.polytope(), known_raw) != Fusion::Status::ok)
+      known_fusion.fuse(known_views, space.polytope(), known) != Fusion::Status::ok)
     return unsafe(UnsafeReason::fusion_overflow, -1,
                   "more than " + number_text(config.fusion.max_objects) + " known volumes");
-  bound_known();
   r.stage_ms.known += ms_since(t);
   r.known = static_cast<int>(known.size());
   r.known_volumes = known.items();
@@ -395,7 +360,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   // C: distance and collision.
   t = Clock::now();
   const auto zone_polytopes = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
-  const auto& c = collision.check(zone_polytopes, zones.sources, fused.items(), known.items());
+  const auto& c = collision.check(zone_polytopes, zones.sources, fused.items(), known.items(), bodies);
   r.stage_ms.distance = ms_since(t);
   r.min_distance = c.min_distance;
   r.closest_zone = c.closest_zone;

@@ -52,11 +52,11 @@ struct EngineConfig {
   bool static_link_zones = false;  // zones also for links no joint moves (SafetyZoneOptions)
   // A known volume (the intersection of a known body's shadows over the sensors) also holds the
   // space hidden behind that body from every sensor — where an unknown object could stand unseen.
-  // Each known volume is therefore cut to within known_extent of the bodies it comes from (robot
-  // links at q_now, known objects): hidden space farther away stays an obstacle. +inf gives the
-  // paper's unbounded known volumes. Must exceed safety_margin, or the robot's own unexplained
-  // shadow would touch its zones.
-  double known_extent = 0.4;
+  // Known volumes therefore explain only space within known_extent of a known body (the box
+  // around a robot link at q_now or a known object, grown by known_extent): hidden space farther
+  // away stays an obstacle. +inf gives the paper's unbounded known volumes. Must exceed
+  // safety_margin, or the robot's own unexplained shadow would touch its zones.
+  double known_extent = 0.3;
   std::vector<KnownObject> known_objects;
 
   double max_frame_age = 0.1;  // s: frames older (or newer) than the cycle time by more are stale

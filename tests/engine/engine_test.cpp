@@ -1,0 +1,286 @@
+// The cycle end to end (Engine, scenarios, simulation): invalid input, the robot alone, the paper's
+// experiments and Fig. 2, against the simulation's ground truth.
+#include "engine/engine.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <optional>
+#include <random>
+
+#include "engine/ground_truth.h"
+#include "engine/scenario.h"
+#include "robot/model_library.h"
+#include "robot/safety_zones.h"
+#include "robot/simulated_robot.h"
+#include "sensors/cell_simulation.h"
+#include "sensors/look_at.h"
+#include "sensors/raycast_scene.h"
+#include "sensors/surveilled_space.h"
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+// A scenario in simulation with its engine: one call per frame.
+struct Rig {
+  Scenario sc;
+  Engine engine;
+  CellSimulation sim;
+  std::optional<SimulatedRobot> robot;
+  std::vector<DepthImage> depth;
+  std::vector<IdImage> ids;
+  std::vector<SensorFrame> frames;
+  JointConfigurations lookahead;
+
+  explicit Rig(const std::string& file) : sc(load_scenario(testing::source_path(file))), engine(sc.engine), sim(sc.cell) {
+    if (sc.robot) robot.emplace(sim, *sc.robot);
+  }
+  CycleInput input(int frame, bool noise) {
+    const double t = sc.cell.run.frame_time(frame);
+    sim.render_frame(frame, depth, ids, noise);
+    frames.clear();
+    for (const DepthImage& d : depth) frames.push_back({d.pixels, t});
+    CycleInput in{t, frames, {}, {}};
+    if (sc.robot) {
+      in.q_now = robot->q();
+      sc.robot->trajectory.lookahead(t, sc.robot->lookahead, lookahead);
+      in.lookahead = {lookahead[0].data(), static_cast<size_t>(lookahead.count() * lookahead.dof())};
+    }
+    return in;
+  }
+  const CycleReport& cycle(int frame, bool noise) { return engine.process(input(frame, noise)); }
+};
+
+TEST(Engine, InvalidInputMakesTheCycleUnsafeWithItsReason) {
+  Rig rig("scenarios/paper_cell.yaml");
+  ASSERT_TRUE(rig.cycle(0, false).safe);
+  struct Case {
+    const char* what;
+    UnsafeReason reason;
+    const char* names;  // what the reason text must mention
+  };
+  auto expect_unsafe = [&](const CycleInput& in, UnsafeReason why, const std::string& names) {
+    const CycleReport& r = rig.engine.process(in);
+    EXPECT_FALSE(r.safe);
+    EXPECT_EQ(r.reason, why) << r.reason_text;
+    EXPECT_NE(r.reason_text.find(names), std::string::npos) << r.reason_text;
+    EXPECT_EQ(r.velocity_scale, 0);
+    EXPECT_EQ(r.ssm_speed_mps, 0);
+  };
+  CycleInput in = rig.input(1, false);
+  const std::vector<SensorFrame> good(in.frames.begin(), in.frames.end());
+
+  std::vector<SensorFrame> frames = good;
+  in.frames = std::span<const SensorFrame>(frames.data(), 1);
+  expect_unsafe(in, UnsafeReason::frame_missing, "expected 2 frames, got 1");
+  in.frames = frames;
+  frames[1].depth = {};
+  expect_unsafe(in, UnsafeReason::frame_missing, "sensor cam1: no frame");
+  frames = good;
+  frames[0].depth = frames[0].depth.first(100);
+  expect_unsafe(in, UnsafeReason::frame_size, "sensor cam0: frame has 100 pixels, expected 19200");
+  frames = good;
+  frames[1].timestamp -= 0.5;
+  expect_unsafe(in, UnsafeReason::frame_stale, "sensor cam1");
+  frames[1].timestamp = std::numeric_limits<double>::quiet_NaN();
+  expect_unsafe(in, UnsafeReason::frame_stale, "sensor cam1");
+  frames = good;
+  const std::vector<double> q(in.q_now.begin(), in.q_now.end());
+  std::vector<double> bad_q = q;
+  bad_q[2] = std::numeric_limits<double>::infinity();
+  in.q_now = bad_q;
+  expect_unsafe(in, UnsafeReason::joint_state, "joint state");
+  in.q_now = std::span<const double>(q.data(), 5);
+  expect_unsafe(in, UnsafeReason::joint_state, "expected 6 finite values, got 5");
+  in.q_now = q;
+  const auto lookahead = in.lookahead;
+  in.lookahead = lookahead.first(lookahead.size() - 1);
+  expect_unsafe(in, UnsafeReason::joint_state, "lookahead");
+  // An all-invalid frame is not an error but a sensor that sees nothing: everything it could hide
+  // is occupied, so the robot's zones collide.
+  in.lookahead = lookahead;
+  std::vector<float> blind(good[0].depth.size(), std::numeric_limits<float>::quiet_NaN());
+  frames[0].depth = blind;
+  const CycleReport& r = rig.engine.process(in);
+  EXPECT_FALSE(r.safe);
+  EXPECT_EQ(r.reason, UnsafeReason::collision);
+  // And the engine recovers with good input.
+  frames = good;
+  EXPECT_TRUE(rig.engine.process(in).safe);
+}
+
+TEST(Engine, TheRobotAloneIsNeverAnObstacle) {
+  // Random configurations of a robot alone in a cell (floor and walls far away), 2 to 4 sensors
+  // around it, noise-free: no collision, and no obstacle within known_extent of the robot.
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const char* name : {"rx130", "ur10e"}) {
+    auto model = std::make_shared<const RobotModel>(load_builtin_robot(name));
+    for (int iter = 0; iter < testing::property_cases(60); ++iter) {
+      EngineConfig c;
+      c.clip_box = Aabb::from_min_max({-1.8, -1.8, 0.05}, {1.8, 1.8, 2.4});
+      const int n = 2 + static_cast<int>(u(rng) * 3);
+      for (int i = 0; i < n; ++i) {
+        Sensor::Config s;
+        s.name = "cam" + std::to_string(i);
+        s.width = 128;
+        s.height = 96;
+        s.intrinsics = Intrinsics::from_fov(128, 96, 75, 60);
+        s.depth_kind = i % 2 ? DepthKind::planar : DepthKind::radial;
+        s.min_range = 0.2;
+        s.max_range = 40;
+        const double az = 6.283 * (i + 0.3 * u(rng)) / n;
+        s.X_WS = look_at({3.6 * std::cos(az), 3.6 * std::sin(az), 2.8 + 0.4 * u(rng)}, {0, 0, 0.9});
+        c.sensors.push_back(s);
+      }
+      SensorStage::Config stage;
+      stage.noise_margin = 0.01f;
+      stage.known_margin = 0.03f;
+      c.sensor_stages = {stage};
+      c.robot = model;
+      c.safety_margin = 0.1;
+      c.known_extent = 0.3;
+      Engine engine(c);
+      // The real scene: the robot in a room whose floor lies far below (random configurations never
+      // meet it) and whose walls close it, so every other ray returns.
+      RaycastScene scene;
+      RobotParts parts(*model, scene, 0);
+      const struct {
+        Vec3 centre, size;
+      } room[] = {{{0, 0, -4}, {24, 24, 0.1}}, {{0, 0, 8}, {24, 24, 0.1}},  {{-12, 0, 2}, {0.1, 24, 12}},
+                  {{12, 0, 2}, {0.1, 24, 12}}, {{0, -12, 2}, {24, 0.1, 12}}, {{0, 12, 2}, {24, 0.1, 12}}};
+      for (const auto& wall : room) scene.set_pose(scene.add_box(wall.size, 1000), Pose::translation(wall.centre));
+      std::vector<double> q(model->dof());
+      for (int j = 0; j < model->dof(); ++j) {
+        const Joint& joint = model->movable_joint(j);
+        const double lo = std::max(joint.lower, -3.0), hi = std::min(joint.upper, 3.0);
+        q[j] = lo + u(rng) * (hi - lo);
+      }
+      parts.set_configuration(scene, q, Pose::identity());
+      scene.commit();
+      std::vector<DepthImage> depth(n);
+      std::vector<SensorFrame> frames(n);
+      IdImage ids;
+      for (int i = 0; i < n; ++i) {
+        scene.render(engine.sensors()[i], depth[i], ids);
+        frames[i] = {depth[i].pixels, 0.0};
+      }
+      const CycleReport& r = engine.process({0.0, frames, q, {}});
+      EXPECT_FALSE(r.collision) << name << " iteration " << iter << ": " << r.reason_text;
+      if (r.collision && std::getenv("DBG")) {
+        const FusedObject& o = r.fused_objects[r.collision_object];
+        std::printf("all_known %d; zone link %d\n", o.all_known, 0);
+        for (size_t s = 0; s < o.tuple.size(); ++s) {
+          const ShadowHull& h = engine.hulls(static_cast<int>(s))[o.tuple[s]];
+          std::printf("  sensor %zu hull %d link %d pixels %d\n", s, o.tuple[s], h.link, h.pixels);
+        }
+        const Aabb b = o.polytope.bounds();
+        std::printf("  object bounds %.2f %.2f %.2f - %.2f %.2f %.2f; known %d\n", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z, r.known);
+      }
+      EXPECT_TRUE(r.safe) << r.reason_text;
+      EXPECT_GE(r.min_distance, c.known_extent - c.safety_margin - 1e-3) << name << " iteration " << iter;
+      EXPECT_GT(r.robot_pieces, 0);
+    }
+  }
+}
+
+TEST(Engine, StaticBoxesGiveASteadyDistance) {
+  // The paper's static experiment with sensor noise: the distance holds within a few centimetres,
+  // never above the true one.
+  Rig rig("tests/engine/data/static_boxes.yaml");
+  GroundTruth truth(rig.sc.cell, &*rig.sc.robot, rig.sc.engine.known_objects, rig.engine.surveilled_space());
+  std::vector<double> d;
+  for (int k = 0; k < rig.sc.cell.run.frames; ++k) {
+    const CycleReport& r = rig.cycle(k, true);
+    ASSERT_TRUE(r.safe) << "frame " << k << ": " << r.reason_text;
+    truth.set_time(r.time, rig.robot->q());
+    const double true_distance = truth.object_distance(r.safety_zones);
+    ASSERT_TRUE(std::isfinite(r.min_distance));
+    EXPECT_LE(r.min_distance, true_distance + 1e-6) << "frame " << k;
+    d.push_back(r.min_distance);
+  }
+  const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
+  EXPECT_LT(*hi - *lo, 0.05) << "from " << *lo << " to " << *hi;
+  EXPECT_GT(*lo, 0.05);
+}
+
+TEST(Engine, APersonCrossingGivesAFallingDistanceAndACollision) {
+  // The paper's dynamic experiment: a person walks past the (still) robot, with sensor noise. The
+  // distance falls as the person approaches, then a zone meets the person.
+  Rig rig("tests/engine/data/person_crossing.yaml");
+  GroundTruth truth(rig.sc.cell, &*rig.sc.robot, rig.sc.engine.known_objects, rig.engine.surveilled_space());
+  std::vector<double> t, d;
+  int first_collision = -1;
+  for (int k = 0; k < rig.sc.cell.run.frames && first_collision < 0; ++k) {
+    const CycleReport& r = rig.cycle(k, true);
+    if (r.collision) {
+      first_collision = k;
+      // The person is in the colliding object: the collision is real.
+      truth.set_time(r.time, rig.robot->q());
+      std::vector<GroundTruth::Kind> kinds;
+      truth.classify(r.fused_objects, kinds);
+      EXPECT_EQ(kinds[r.collision_object], GroundTruth::Kind::object);
+      EXPECT_LT(truth.object_distance(r.safety_zones), 0.3);
+    } else if (r.safe && std::isfinite(r.min_distance)) {
+      t.push_back(r.time);
+      d.push_back(r.min_distance);
+    }
+  }
+  ASSERT_GE(first_collision, 0) << "no collision as the person walks by";
+  ASSERT_GE(d.size(), 10u);
+  // Falling: least-squares slope over the approach is negative, and the last distance is far
+  // below the first.
+  double mt = 0, md = 0, num = 0, den = 0;
+  const double n = static_cast<double>(d.size());
+  for (size_t i = 0; i < d.size(); ++i) mt += t[i] / n, md += d[i] / n;
+  for (size_t i = 0; i < d.size(); ++i) num += (t[i] - mt) * (d[i] - md), den += (t[i] - mt) * (t[i] - mt);
+  EXPECT_LT(num / den, -0.3) << "m/s";
+  EXPECT_LT(d.back(), 0.5 * d.front());
+}
+
+TEST(Engine, TwoObjectsSeenByTwoSensorsGiveAPseudoObject) {
+  // Fig. 2 of the paper.
+  Rig rig("tests/engine/data/pseudo_object.yaml");
+  const CycleReport& r = rig.cycle(0, false);
+  ASSERT_TRUE(r.safe);
+  GroundTruth truth(rig.sc.cell, nullptr, {}, rig.engine.surveilled_space());
+  truth.set_time(0, {});
+  std::vector<GroundTruth::Kind> kinds;
+  truth.classify(r.fused_objects, kinds);
+  int pseudo = 0, real = 0;
+  for (const auto k : kinds) (k == GroundTruth::Kind::pseudo ? pseudo : real) += 1;
+  EXPECT_EQ(real, 2);    // one per box
+  EXPECT_GE(pseudo, 1);  // the crossing shadows
+  // One of them lies where the shadows cross, around (1.3, 3.0) near the floor; the others are
+  // slivers a margin above the box tops (the footprint margin at work).
+  bool crossing = false;
+  for (size_t j = 0; j < kinds.size(); ++j)
+    crossing = crossing || (kinds[j] == GroundTruth::Kind::pseudo && r.fused_objects[j].polytope.contains({1.3, 3.0, 0.3}));
+  EXPECT_TRUE(crossing);
+}
+
+TEST(Engine, TheRobotStaysInsideTheSurveilledSpaceInBothScenarios) {
+  for (const char* file : {"scenarios/paper_cell.yaml", "scenarios/eight_sensors.yaml"}) {
+    const Scenario sc = load_scenario(testing::source_path(file));
+    const SurveilledSpace space(sc.cell.sensors, sc.cell.clip_box);
+    SafetyZoneGenerator hulls(*sc.robot->model, {.margin = 0});
+    JointConfigurations q;
+    q.resize(1, sc.robot->model->dof());
+    SafetyZones z;
+    double worst = -INFINITY;
+    for (double t = 0; t < sc.robot->trajectory.end_time(); t += 0.05) {
+      sc.robot->trajectory.sample(t, q[0]);
+      hulls.generate(q, sc.robot->X_WB, z);
+      for (int i = 0; i < z.size(); ++i)
+        for (const Vec3& v : z.zones[i].vertices()) worst = std::max(worst, space.polytope().max_plane_distance(v));
+    }
+    EXPECT_LT(worst, -0.05) << file << ": a moving link comes within 5 cm of leaving S";
+  }
+}
+
+}  // namespace
+}  // namespace cellwatch
