@@ -5,3 +5,4 @@ cellwatch_bench(cellwatch_robot_bench SOURCES robot_bench.cpp LIBS cellwatch_rob
 cellwatch_bench(cellwatch_kernels_bench
   SOURCES kernels_bench.cpp ${PROJECT_SOURCE_DIR}/tests/kernels/random_polytopes.cpp
   LIBS cellwatch_kernels)
+cellwatch_bench(cellwatch_cycle_bench SOURCES cycle_bench.cpp LIBS cellwatch_engine)

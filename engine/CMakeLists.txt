@@ -2,6 +2,7 @@ add_library(cellwatch_engine
   velocity_limit.cpp
   fusion.cpp
   collision_check.cpp
+  known_space.cpp
   shadow_hull_builder.cpp
   report_json.cpp
   sensor_stage.cpp

@@ -96,9 +96,11 @@ struct Engine::Impl {
   SafetyZones zones;
 
   Fusion fusion, known_fusion;
+  KnownSpace known_space;
   CollisionCheck collision;
   VelocityLimit velocity;
-  ReusableList<FusedObject> fused, known;
+  ReusableList<FusedObject> fused, known, known_one;  // known: per-body known volumes, for the report
+  std::vector<int> known_ids;
   // The known bodies as boxes grown by known_extent (CollisionCheck: hidden space farther from
   // every body stays an obstacle): robot links in their frames (posed at q_now each cycle), then
   // the static known objects (world frame). Empty with an infinite known_extent.
@@ -119,7 +121,8 @@ struct Engine::Impl {
         space(sensors, config.clip_box),
         fusion(config.fusion),
         known_fusion(config.fusion),
-        collision(config.collision),
+        known_space({.tolerance = config.known_tolerance}),
+        collision(),
         velocity(config.velocity),
         arena(config.threads > 0 ? config.threads : tbb::task_arena::automatic) {
     const int n = static_cast<int>(sensors.size());
@@ -214,6 +217,19 @@ struct Engine::Impl {
   }
 
   const CycleReport& process(const CycleInput& in);
+
+  // For the report: per known body, the intersection over sensors of its virtual hulls.
+  void report_known_volumes() {
+    known.clear();
+    known_ids.clear();
+    for (const auto& view : known_views)
+      for (const ShadowHull& h : view)
+        if (std::find(known_ids.begin(), known_ids.end(), h.link) == known_ids.end()) known_ids.push_back(h.link);
+    for (const int id : known_ids) {
+      known_fusion.fuse(known_views, space.polytope(), known_one, nullptr, id);
+      for (const FusedObject& k : known_one) known.push() = k;
+    }
+  }
 
   // Sensor i's virtual image of everything known: the robot now, and the static known objects
   // (the nearer surface wins per pixel).
@@ -339,35 +355,37 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
     known_views[i] = outputs[i].known_hulls.items();
   }
 
-  // A4: fusion of the real hulls; B: fusion of the virtual ones.
+  // B: the space the known bodies explain; A4: fusion of the real hulls (explained known-body
+  // tuples dropped on the way).
   auto t = Clock::now();
-  if (fusion.fuse(hull_views, space.polytope(), fused) != Fusion::Status::ok)
+  const bool with_known = robot_scene || !static_depth.empty();
+  known_space.set(with_known ? std::span<const std::span<const ShadowHull>>(known_views)
+                             : std::span<const std::span<const ShadowHull>>(),
+                  bodies);
+  if (with_known && config.report_known_volumes) report_known_volumes();
+  r.known = static_cast<int>(known.size());
+  r.known_volumes = known.items();
+  r.stage_ms.known += ms_since(t);
+  t = Clock::now();
+  if (fusion.fuse(hull_views, space.polytope(), fused, with_known ? &known_space : nullptr) != Fusion::Status::ok)
     return unsafe(UnsafeReason::fusion_overflow, -1,
                   "more than " + number_text(config.fusion.max_objects) + " fused objects");
   r.stage_ms.fusion = ms_since(t);
   r.fused = static_cast<int>(fused.size());
   r.fused_objects = fused.items();
-  t = Clock::now();
-  if ((robot_scene || !static_depth.empty()) &&
-      known_fusion.fuse(known_views, space.polytope(), known) != Fusion::Status::ok)
-    return unsafe(UnsafeReason::fusion_overflow, -1,
-                  "more than " + number_text(config.fusion.max_objects) + " known volumes");
-  r.stage_ms.known += ms_since(t);
-  r.known = static_cast<int>(known.size());
-  r.known_volumes = known.items();
   r.safety_zones = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
 
   // C: distance and collision.
   t = Clock::now();
   const auto zone_polytopes = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
-  const auto& c = collision.check(zone_polytopes, zones.sources, fused.items(), known.items(), bodies);
+  const auto& c = collision.check(zone_polytopes, zones.sources, fused.items(), known_space);
   r.stage_ms.distance = ms_since(t);
   r.min_distance = c.min_distance;
   r.closest_zone = c.closest_zone;
   r.closest_object = c.closest_object;
   r.closest_point_zone = c.closest_point_zone;
   r.closest_point_object = c.closest_point_object;
-  r.robot_pieces = c.skipped_known;
+  r.robot_pieces = c.skipped_known + fusion.pruned();
   r.robot_piece = collision.inside_known();
   if (!c.ok) {
     char text[160];

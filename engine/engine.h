@@ -63,8 +63,13 @@ struct EngineConfig {
   int threads = 0;             // worker threads for the per-sensor stage; 0: all cores
 
   Fusion::Config fusion;
-  CollisionCheck::Config collision;
   VelocityLimit::Config velocity;
+  // Metres by which a point may lie outside the known space and still count as explained: known
+  // volumes and the robot's own fused pieces share faces, so exact containment fails by rounding.
+  double known_tolerance = 1e-6;
+  // Fill CycleReport::known_volumes (per known body, the intersection of its virtual hulls over
+  // the sensors) for pictures and dumps; the cycle itself never enumerates them.
+  bool report_known_volumes = false;
 };
 
 // One sensor's frame: depth in the sensor's convention (metres, NaN or 0 invalid), row-major,

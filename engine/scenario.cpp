@@ -117,7 +117,7 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   if (c.fusion.max_objects < 1) e["max_objects"].fail("expected an integer >= 1");
   c.threads = e.get("threads", 0);
   if (c.threads < 0) e["threads"].fail("expected an integer >= 0");
-  c.collision.known_tolerance = e.has("known_tolerance") ? e["known_tolerance"].as_non_negative() : 1e-6;
+  c.known_tolerance = e.has("known_tolerance") ? e["known_tolerance"].as_non_negative() : 1e-6;
   c.velocity = read_velocity(e["velocity"]);
   c.static_link_zones = e.get("static_link_zones", false);
   if (e.has("known_extent")) {

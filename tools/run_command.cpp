@@ -64,6 +64,7 @@ struct Bucket {
 void run(const RunArgs& a) {
   Scenario sc = load_scenario(a.scenario);
   if (a.threads >= 0) sc.engine.threads = a.threads;
+  sc.engine.report_known_volumes = a.dump;
   std::unique_ptr<Engine> engine;
   try {
     engine = std::make_unique<Engine>(sc.engine);

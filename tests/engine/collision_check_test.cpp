@@ -16,12 +16,30 @@ FusedObject object(const Vec3& lo, const Vec3& hi) {
   return o;
 }
 
+// A known space of one sensor whose virtual hulls are the given boxes (no body bound).
+struct Known {
+  std::vector<ShadowHull> hulls;
+  std::vector<std::span<const ShadowHull>> views;
+  KnownSpace space{{}};
+  explicit Known(const std::vector<FusedObject>& boxes) {
+    for (const FusedObject& b : boxes) {
+      ShadowHull h;
+      h.polytope = b.polytope;
+      h.link = 0;
+      hulls.push_back(h);
+    }
+    views.push_back(hulls);
+    space.set(boxes.empty() ? std::span<const std::span<const ShadowHull>>() : views, {});
+  }
+};
+
 TEST(CollisionCheck, DistanceBetweenSeparatedBoxesIsExact) {
   const std::vector<ConvexPolytope> zones = {box({0, 0, 0}, {1, 1, 1})};
   const std::vector<ZoneSource> refs = {{0, 0}};
   const std::vector<FusedObject> objects = {object({4, 0, 0}, {5, 1, 1}), object({1, 1, 3}, {2, 2, 4})};
-  CollisionCheck check({});
-  const auto& r = check.check(zones, refs, objects, {});
+  CollisionCheck check;
+  Known none({});
+  const auto& r = check.check(zones, refs, objects, none.space);
   ASSERT_TRUE(r.ok);
   EXPECT_FALSE(r.collision);
   EXPECT_NEAR(r.min_distance, 2.0, 1e-9);
@@ -34,8 +52,9 @@ TEST(CollisionCheck, FirstCollidingConfigurationIsReported) {
                                              box({2.5, 0, 0}, {3.5, 1, 1})};
   const std::vector<ZoneSource> refs = {{0, 4}, {1, 4}, {2, 4}};
   const std::vector<FusedObject> objects = {object({2, 0, 0}, {3, 1, 1})};
-  CollisionCheck check({});
-  const auto& r = check.check(zones, refs, objects, {});
+  CollisionCheck check;
+  Known none({});
+  const auto& r = check.check(zones, refs, objects, none.space);
   ASSERT_TRUE(r.ok);
   EXPECT_TRUE(r.collision);
   EXPECT_EQ(r.collision_config, 1);
@@ -47,14 +66,15 @@ TEST(CollisionCheck, ObjectsInsideKnownVolumesAreTheRobot) {
   const std::vector<ConvexPolytope> zones = {box({0, 0, 0}, {1, 1, 1})};
   const std::vector<ZoneSource> refs = {{0, 0}};
   const std::vector<FusedObject> objects = {object({0.2, 0.2, 0.2}, {0.8, 0.8, 0.8})};
-  const std::vector<FusedObject> known = {object({0.1, 0.1, 0.1}, {0.9, 0.9, 0.9})};
-  CollisionCheck check({});
-  const auto& r = check.check(zones, refs, objects, known);
+  Known known({object({0.1, 0.1, 0.1}, {0.9, 0.9, 0.9})});
+  CollisionCheck check;
+  const auto& r = check.check(zones, refs, objects, known.space);
   EXPECT_FALSE(r.collision);
   EXPECT_EQ(r.skipped_known, 1);
   EXPECT_TRUE(std::isinf(r.min_distance));
   // Without the known volume it is a collision.
-  EXPECT_TRUE(check.check(zones, refs, objects, {}).collision);
+  Known none({});
+  EXPECT_TRUE(check.check(zones, refs, objects, none.space).collision);
 }
 
 TEST(CollisionCheck, ExplainedOverlapStillMeasuresTheUnexplainedRest) {
@@ -63,16 +83,21 @@ TEST(CollisionCheck, ExplainedOverlapStillMeasuresTheUnexplainedRest) {
   const std::vector<ConvexPolytope> zones = {box({0, 0, 0}, {1, 1, 1})};
   const std::vector<ZoneSource> refs = {{0, 0}};
   const std::vector<FusedObject> objects = {object({0.5, 0, 0}, {3, 1, 1})};
-  const std::vector<FusedObject> known = {object({0, -1, -1}, {2, 2, 2})};
-  CollisionCheck check({});
-  const auto& r = check.check(zones, refs, objects, known);
+  Known known({object({0, -1, -1}, {2, 2, 2})});
+  CollisionCheck check;
+  const auto& r = check.check(zones, refs, objects, known.space);
   ASSERT_TRUE(r.ok);
   EXPECT_FALSE(r.collision);
   EXPECT_EQ(r.explained_overlaps, 1);
   EXPECT_NEAR(r.min_distance, 1.0, 1e-5);
   // An overlap partly outside the known volume is a collision.
-  const std::vector<FusedObject> small_known = {object({0, -1, -1}, {0.8, 2, 2})};
-  EXPECT_TRUE(check.check(zones, refs, objects, small_known).collision);
+  Known small({object({0, -1, -1}, {0.8, 2, 2})});
+  EXPECT_TRUE(check.check(zones, refs, objects, small.space).collision);
+  // Two known volumes that together hold the overlap and the object's rest explain both.
+  Known two({object({0, -1, -1}, {1.2, 2, 2}), object({1.1, -1, -1}, {4, 2, 2})});
+  const auto& both = check.check(zones, refs, objects, two.space);
+  EXPECT_FALSE(both.collision);
+  EXPECT_EQ(both.skipped_known, 1);
 }
 
 TEST(CollisionCheck, MatchesBruteForceWithoutKnownVolumes) {
@@ -93,8 +118,9 @@ TEST(CollisionCheck, MatchesBruteForceWithoutKnownVolumes) {
       const Vec3 lo{c(rng), c(rng), c(rng)};
       o.polytope = box(lo, lo + Vec3{s(rng), s(rng), s(rng)});
     }
-    CollisionCheck check({});
-    const auto& r = check.check(zones, refs, objects, {});
+    CollisionCheck check;
+    Known none({});
+    const auto& r = check.check(zones, refs, objects, none.space);
     ASSERT_TRUE(r.ok);
     double best = INFINITY;
     int first_collision_config = -1;

@@ -149,8 +149,9 @@ TEST(Conservativeness, ReportedDistanceNeverExceedsTheTrueDistance) {
       zones.push_back(ConvexPolytope::box(Pose::from_rpy(c, {u(rng), u(rng), u(rng)}), {0.2, 0.3, 0.4}));
       sources.push_back({0, z});
     }
-    CollisionCheck check({});
-    const auto& r = check.check(zones, sources, fused.objects.items(), {});
+    CollisionCheck check;
+    KnownSpace nothing({});
+    const auto& r = check.check(zones, sources, fused.objects.items(), nothing);
     ASSERT_TRUE(r.ok);
     double truth = INFINITY;
     for (const auto& o : cell.objects) {

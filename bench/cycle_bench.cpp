@@ -1,0 +1,181 @@
+// The surveillance cycle, timed: the paper's configuration (2 sensors 160x120) with 0 to 6 unknown
+// objects, 1 to 8 sensors (the shape of the paper's Fig. 3), and a modern one (4 sensors
+// 640x480). Frames are simulated (with noise) before timing; only Engine::process is timed. Each
+// benchmark reports the mean stage times and the heap allocations per cycle after warm-up
+// (counted by interposing malloc and friends in this binary).
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/engine.h"
+#include "engine/scenario.h"
+#include "robot/simulated_robot.h"
+#include "sensors/cell_simulation.h"
+
+// --- heap allocation counter (glibc) ---
+extern "C" {
+void* __libc_malloc(size_t);
+void* __libc_calloc(size_t, size_t);
+void* __libc_realloc(void*, size_t);
+void* __libc_memalign(size_t, size_t);
+void __libc_free(void*);
+}
+namespace {
+std::atomic<long> g_allocations{0};
+}
+extern "C" {
+void* malloc(size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
+}
+void* calloc(size_t a, size_t b) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(a, b);
+}
+void* realloc(void* p, size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, n);
+}
+void* memalign(size_t a, size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(a, n);
+}
+void* aligned_alloc(size_t a, size_t n) { return memalign(a, n); }
+int posix_memalign(void** out, size_t a, size_t n) {
+  *out = memalign(a, n);
+  return *out ? 0 : 12;
+}
+void free(void* p) { __libc_free(p); }
+}
+
+namespace cellwatch {
+namespace {
+
+// A 4 x 4 x 2.7 m cell with the RX130 on its trajectory, `sensors` cameras around it (upper
+// corners first, then wall middles, then lower corners) and `objects` unknown objects near it.
+std::string cell_yaml(int sensors, int objects, int width, int height) {
+  const double pos[8][3] = {{0.15, 0.15, 2.9}, {3.85, 3.85, 2.9}, {3.85, 0.15, 2.9}, {0.15, 3.85, 2.9},
+                            {2.0, 0.15, 2.9},  {2.0, 3.85, 2.9},  {0.15, 2.0, 2.9},  {3.85, 2.0, 2.9}};
+  const char* things[6] = {
+      "{name: box_1, box: {center: [1.0, 1.2, 0.4], size: [0.4, 0.4, 0.8]}}",
+      "{name: box_2, box: {center: [3.1, 1.1, 0.3], size: [0.5, 0.3, 0.6]}}",
+      "{name: pole, cylinder: {center: [0.9, 3.0, 0.8], radius: 0.1, height: 1.6}}",
+      "{name: ball, sphere: {center: [3.0, 2.9, 0.5], radius: 0.25}}",
+      "{name: crate, box: {center: [2.0, 0.8, 0.35], size: [0.6, 0.4, 0.7]}}",
+      "{name: worker, person: {path: [[3.2, 0.9], [0.8, 0.9]], speed: 0.3, height: 1.78}}"};
+  std::ostringstream y;
+  y << "cell: {clip_box: {min: [0.0, 0.0, 0.1], max: [4.0, 4.0, 2.7]}}\nsensors:\n";
+  for (int i = 0; i < sensors; ++i) {
+    const double fov = width >= 640 ? 70 : 40;
+    y << "  - {name: cam" << i << ", resolution: [" << width << ", " << height << "], fov_deg: " << fov
+      << ", depth: radial, range: [0.2, 9.0], pose: {position: [" << pos[i][0] << ", " << pos[i][1] << ", "
+      << pos[i][2] << "], look_at: [2.0, 2.0, 0.9]}, noise: {sigma: 0.01, sigma_per_m: 0.005, dropout: 0.002, "
+      << "outliers: 0.0005, flying_pixels: true}}\n";
+  }
+  y << "robot:\n  model: builtin:rx130\n  base: {position: [2.0, 2.0, 0.0]}\n  trajectory:\n"
+       "    - {t: 0.0, q: [2.17, 0.25, 0.95, 0.0, 1.94, 0.0]}\n"
+       "    - {t: 2.5, q: [1.57, 0.10, 0.95, 0.0, 2.09, 0.0]}\n"
+       "    - {t: 5.0, q: [0.97, 0.25, 0.95, 0.0, 1.94, 0.0]}\n"
+       "  lookahead: {count: 10, dt: 0.05}\n  safety_margin: 0.25\n";
+  y << "objects:\n  - {name: floor, box: {center: [2.0, 2.0, -0.05], size: [8.0, 8.0, 0.1]}}\n"
+       "  - {name: fence_n, box: {center: [2.0, 4.3, 1.5], size: [5.0, 0.05, 3.0]}}\n"
+       "  - {name: fence_e, box: {center: [4.3, 2.0, 1.5], size: [0.05, 5.0, 3.0]}}\n"
+       "  - {name: fence_w, box: {center: [-0.3, 2.0, 1.5], size: [0.05, 5.0, 3.0]}}\n"
+       "  - {name: fence_s, box: {center: [2.0, -0.3, 1.5], size: [5.0, 0.05, 3.0]}}\n";
+  for (int k = 0; k < objects; ++k) y << "  - " << things[k] << "\n";
+  y << "engine: {filters: {mean: true, flying_pixels: true}}\nrun: {frames: 20, rate_hz: 15, seed: 1}\n";
+  return y.str();
+}
+
+struct Setup {
+  Scenario sc;
+  std::unique_ptr<Engine> engine;
+  std::vector<std::vector<DepthImage>> frames;  // [frame][sensor]
+  std::vector<std::vector<double>> q, lookahead;
+};
+
+Scenario scenario_from_text(const std::string& text) {
+  const ConfigNode root = ConfigNode::parse(text, "cycle_bench");
+  Scenario sc{parse_cell_scenario(root), std::nullopt, {}};
+  sc.robot.emplace(load_robot_config(sc.cell.robot));
+  sc.engine = make_engine_config(sc.cell, sc.robot);
+  return sc;
+}
+
+std::unique_ptr<Setup> make_setup(int sensors, int objects, int width, int height, int threads) {
+  auto s = std::make_unique<Setup>(Setup{scenario_from_text(cell_yaml(sensors, objects, width, height)), {}, {}, {}, {}});
+  s->sc.engine.threads = threads;
+  s->engine = std::make_unique<Engine>(s->sc.engine);
+  CellSimulation sim(s->sc.cell);
+  SimulatedRobot robot(sim, *s->sc.robot);
+  std::vector<IdImage> ids;
+  JointConfigurations la;
+  for (int k = 0; k < s->sc.cell.run.frames; ++k) {
+    s->frames.emplace_back();
+    sim.render_frame(k, s->frames.back(), ids, true);
+    s->q.emplace_back(robot.q().begin(), robot.q().end());
+    s->sc.robot->trajectory.lookahead(s->sc.cell.run.frame_time(k), s->sc.robot->lookahead, la);
+    s->lookahead.emplace_back(la[0].data(), la[0].data() + la.count() * la.dof());
+  }
+  return s;
+}
+
+void run_cycles(benchmark::State& state, int sensors, int objects, int width, int height, int threads) {
+  auto setup = make_setup(sensors, objects, width, height, threads);
+  Setup& s = *setup;
+  const int n = static_cast<int>(s.frames.size());
+  std::vector<SensorFrame> inputs(sensors);
+  auto cycle = [&](long k) -> const CycleReport& {
+    const int f = static_cast<int>(k % n);
+    const double t = s.sc.cell.run.frame_time(static_cast<int>(k));  // time runs on; frames repeat
+    for (int i = 0; i < sensors; ++i) inputs[i] = {s.frames[f][i].pixels, t};
+    return s.engine->process({t, inputs, s.q[f], s.lookahead[f]});
+  };
+  long k = 0;
+  for (; k < 2 * n; ++k) cycle(k);  // warm-up: every buffer at its working size
+  double sensors_ms = 0, known_ms = 0, fusion_ms = 0, distance_ms = 0, total_ms = 0, fused = 0, safe = 0;
+  long cycles = 0;
+  const long allocations0 = g_allocations.load();
+  for (auto _ : state) {
+    const CycleReport& r = cycle(k++);
+    sensors_ms += r.stage_ms.sensors;
+    known_ms += r.stage_ms.known;
+    fusion_ms += r.stage_ms.fusion;
+    distance_ms += r.stage_ms.distance;
+    total_ms += r.stage_ms.total;
+    fused += r.fused;
+    safe += r.safe;
+    ++cycles;
+  }
+  const double c = static_cast<double>(std::max(cycles, 1L));
+  state.counters["sensors_ms"] = sensors_ms / c;
+  state.counters["known_ms"] = known_ms / c;
+  state.counters["fusion_ms"] = fusion_ms / c;
+  state.counters["distance_ms"] = distance_ms / c;
+  state.counters["total_ms"] = total_ms / c;
+  state.counters["fused"] = fused / c;
+  state.counters["safe"] = safe / c;
+  state.counters["allocs_per_cycle"] = static_cast<double>(g_allocations.load() - allocations0) / c;
+}
+
+// The paper's Fig. 3, left: 2 sensors 160x120, 0..6 unknown objects.
+void BM_PaperObjects(benchmark::State& state) { run_cycles(state, 2, static_cast<int>(state.range(0)), 160, 120, 0); }
+BENCHMARK(BM_PaperObjects)->DenseRange(0, 6)->Unit(benchmark::kMillisecond);
+// Fig. 3, right: 1..8 sensors 160x120, 3 unknown objects.
+void BM_PaperSensors(benchmark::State& state) { run_cycles(state, static_cast<int>(state.range(0)), 3, 160, 120, 0); }
+BENCHMARK(BM_PaperSensors)->DenseRange(1, 8)->Unit(benchmark::kMillisecond);
+// A modern cell: 4 sensors 640x480, 3 unknown objects, on 1 and on all (2) cores.
+void BM_Modern(benchmark::State& state) { run_cycles(state, 4, 3, 640, 480, static_cast<int>(state.range(0))); }
+BENCHMARK(BM_Modern)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace cellwatch
+
+BENCHMARK_MAIN();

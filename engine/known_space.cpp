@@ -1,0 +1,144 @@
+#include "engine/known_space.h"
+
+#include <algorithm>
+
+namespace cellwatch {
+
+void KnownSpace::set(std::span<const std::span<const ShadowHull>> virtual_hulls, std::span<const ConvexPolytope> bodies) {
+  sensors_.resize(virtual_hulls.size());
+  empty_ = virtual_hulls.empty();
+  size_t largest = bodies.size();
+  for (size_t i = 0; i < virtual_hulls.size(); ++i) {
+    sensors_[i].clear();
+    for (const ShadowHull& h : virtual_hulls[i]) sensors_[i].push_back(&h.polytope);
+    empty_ = empty_ || sensors_[i].empty();
+    largest = std::max(largest, sensors_[i].size());
+  }
+  bodies_.clear();
+  for (const ConvexPolytope& b : bodies) bodies_.push_back(&b);
+  if (pieces_.size() < largest + 1) pieces_.resize(largest + 1);
+  used_.reserve(largest);
+}
+
+bool KnownSpace::inside(const ConvexPolytope& p, const ConvexPolytope& c) const {
+  if (p.empty()) return true;
+  const Aabb box = c.bounds().inflated(config_.tolerance);
+  if (!box.contains(p.bounds().min) || !box.contains(p.bounds().max)) return false;
+  for (const Vec3& v : p.vertices())
+    if (!c.contains(v, config_.tolerance)) return false;
+  return true;
+}
+
+void KnownSpace::difference(const ConvexPolytope& p, const ConvexPolytope& c, ReusableList<ConvexPolytope>& out) {
+  out.clear();
+  const auto planes = c.planes();
+  for (size_t i = 0; i < planes.size(); ++i) {
+    ConvexPolytope& piece = out.push();
+    piece = p;
+    // Beyond face i by more than the tolerance that counts as inside (clipped with tolerance 0,
+    // so a boundary shared with c does not come back) ...
+    bool nonempty = clipper_.clip(piece, Plane{-planes[i].normal, -planes[i].offset - config_.tolerance}, 0);
+    // ... and inside the faces before it, so the pieces do not repeat each other.
+    for (size_t j = 0; j < i && nonempty; ++j) nonempty = clipper_.clip(piece, planes[j]);
+    if (!nonempty) out.pop();
+  }
+}
+
+int KnownSpace::best_member(const ConvexPolytope& p, const Members& members, bool& inside_one, bool& every_vertex) {
+  // The unused member holding most of p's vertices (recursing on it first keeps the pieces few),
+  // whether one holds p, and whether every vertex lies in some member (necessary for coverage).
+  inside_one = false;
+  every_vertex = true;
+  int best = -1, best_count = 0;
+  const auto vertices = p.vertices();
+  vertex_hit_.assign(vertices.size(), 0);
+  for (int m = 0; m < static_cast<int>(members.size()); ++m) {
+    if (used_[m]) continue;
+    const ConvexPolytope& c = *members[m];
+    if (!c.bounds().inflated(config_.tolerance).intersects(p.bounds())) continue;
+    int count = 0;
+    for (size_t v = 0; v < vertices.size(); ++v) {
+      if (!c.contains(vertices[v], config_.tolerance)) continue;
+      ++count;
+      vertex_hit_[v] = 1;
+    }
+    if (count == static_cast<int>(vertices.size())) {
+      inside_one = true;
+      return m;
+    }
+    if (count > best_count || best < 0) {
+      best = m;
+      best_count = count;
+    }
+  }
+  for (const unsigned char hit : vertex_hit_) every_vertex = every_vertex && hit;
+  return best;
+}
+
+bool KnownSpace::covered(const ConvexPolytope& p, const Members& members, int depth) {
+  if (p.empty()) return true;
+  bool inside_one, every_vertex;
+  const int next = best_member(p, members, inside_one, every_vertex);
+  if (inside_one) return true;
+  if (next < 0 || !every_vertex) return false;
+  used_[next] = 1;
+  ReusableList<ConvexPolytope>& pieces = pieces_[depth];
+  difference(p, *members[next], pieces);
+  bool all = true;
+  for (size_t k = 0; k < pieces.size() && all; ++k) all = covered(pieces[k], members, depth + 1);
+  used_[next] = 0;
+  return all;
+}
+
+void KnownSpace::uncovered(const ConvexPolytope& p, const Members& members, int depth,
+                           ReusableList<ConvexPolytope>& out) {
+  if (p.empty()) return;
+  bool inside_one, every_vertex;
+  const int next = best_member(p, members, inside_one, every_vertex);
+  if (inside_one) return;
+  if (next < 0) {
+    out.push() = p;
+    return;
+  }
+  used_[next] = 1;
+  ReusableList<ConvexPolytope>& pieces = pieces_[depth];
+  difference(p, *members[next], pieces);
+  for (size_t k = 0; k < pieces.size(); ++k) uncovered(pieces[k], members, depth + 1, out);
+  used_[next] = 0;
+}
+
+bool KnownSpace::explains(const ConvexPolytope& p) {
+  if (empty_) return false;
+  if (!bodies_.empty()) {
+    used_.assign(bodies_.size(), 0);
+    if (!covered(p, bodies_, 0)) return false;
+  }
+  for (const Members& s : sensors_) {
+    used_.assign(s.size(), 0);
+    if (!covered(p, s, 0)) return false;
+  }
+  return true;
+}
+
+bool KnownSpace::near_bodies(const ConvexPolytope& p) {
+  if (bodies_.empty()) return true;
+  used_.assign(bodies_.size(), 0);
+  return covered(p, bodies_, 0);
+}
+
+void KnownSpace::unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out) {
+  if (empty_) {
+    out.push() = p;
+    return;
+  }
+  if (!bodies_.empty()) {
+    used_.assign(bodies_.size(), 0);
+    uncovered(p, bodies_, 0, out);
+  }
+  for (const Members& s : sensors_) {
+    used_.assign(s.size(), 0);
+    uncovered(p, s, 0, out);
+  }
+}
+
+}  // namespace cellwatch

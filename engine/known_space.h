@@ -1,0 +1,62 @@
+// The space the known bodies explain (paper step B): K ∩ N, where
+//  - K = ∩ over sensors i of ∪ over sensor i's virtual hulls (the known bodies' shadows): the
+//    points every sensor's view of a known body hides or shows — the intersection of the virtual
+//    shadows over sensors, without enumerating its tuples;
+//  - N = ∪ of the known bodies' boxes grown by known_extent (hidden space farther from every
+//    known body stays an obstacle); no bodies: N is everything (the paper's unbounded K).
+// Containment in a union of convex sets is decided exactly, by decomposing the polytope minus one
+// member into convex pieces and recursing on the rest. Tolerance: a vertex within `tolerance`
+// of a member counts as inside (known volumes and the robot's own fused pieces share faces).
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "engine/shadow_hull.h"
+#include "kernels/convex_polytope.h"
+#include "kernels/intersect.h"
+#include "kernels/reusable_list.h"
+
+namespace cellwatch {
+
+class KnownSpace {
+ public:
+  struct Config {
+    double tolerance = 1e-6;  // metres; the only slack that removes space
+  };
+  explicit KnownSpace(const Config& config) : config_(config) {}
+
+  // This cycle's virtual hulls per sensor and grown body boxes (both must outlive the calls).
+  void set(std::span<const std::span<const ShadowHull>> virtual_hulls, std::span<const ConvexPolytope> bodies);
+  // No known body is seen at all (nothing is explained).
+  bool empty() const { return empty_; }
+
+  // p ⊆ K ∩ N.
+  bool explains(const ConvexPolytope& p);
+  // p ⊆ N (cheap: N is a union of boxes). A fused object made only of known-body hulls lies in K
+  // by construction (each real known hull lies within its virtual segment's hull), so for such
+  // objects this alone decides.
+  bool near_bodies(const ConvexPolytope& p);
+  // Appends convex pieces whose union covers p \ (K ∩ N) (pieces may overlap).
+  void unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out);
+
+ private:
+  using Members = std::vector<const ConvexPolytope*>;
+  bool inside(const ConvexPolytope& p, const ConvexPolytope& c) const;
+  int best_member(const ConvexPolytope& p, const Members& members, bool& inside_one, bool& every_vertex);
+  bool covered(const ConvexPolytope& p, const Members& members, int depth);
+  void uncovered(const ConvexPolytope& p, const Members& members, int depth, ReusableList<ConvexPolytope>& out);
+  // Convex pieces covering p \ c: p ∩ {beyond face i of c} ∩ {inside faces before i}.
+  void difference(const ConvexPolytope& p, const ConvexPolytope& c, ReusableList<ConvexPolytope>& out);
+
+  Config config_;
+  std::vector<Members> sensors_;  // per sensor: its virtual hulls
+  Members bodies_;
+  bool empty_ = true;
+  std::vector<unsigned char> used_;                   // per member of the set being tested
+  std::vector<unsigned char> vertex_hit_;
+  std::vector<ReusableList<ConvexPolytope>> pieces_;  // per recursion depth
+  PolytopeClipper clipper_;
+};
+
+}  // namespace cellwatch
