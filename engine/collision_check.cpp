@@ -1,5 +1,6 @@
 #include "engine/collision_check.h"
 
+#include <algorithm>
 #include <limits>
 
 namespace cellwatch {
@@ -40,10 +41,13 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
           return r;
         }
         ++r.explained_overlaps;
-        // The distance to what of the object the known space does not explain.
+        // The distance to what of the object the known space does not explain, looked for only
+        // where it could matter: within the best distance so far (at most the horizon).
+        const double reach = std::min(r.min_distance, config_.horizon);
         rest_.clear();
-        known.unexplained(object, rest_);
-        d = {DistanceStatus::separated, std::numeric_limits<double>::infinity(), {}, {}};
+        d = {DistanceStatus::separated, reach, {}, {}};
+        if (clipper_.intersect(object, ConvexPolytope::box(zone.bounds().inflated(reach)), near_))
+          known.unexplained(near_, rest_);
         for (const ConvexPolytope& piece : rest_) {
           if (zone.bounds().distance(piece.bounds()) >= d.distance) continue;
           const DistanceResult e = distance(zone, piece);

@@ -23,7 +23,11 @@ namespace cellwatch {
 
 class CollisionCheck {
  public:
-  struct Config {};
+  struct Config {
+    // Metres: distances to the unexplained rest of an object whose zone overlap is explained are
+    // resolved up to this far; farther rests count as this far (an underestimate: safe).
+    double horizon = 2.0;
+  };
 
   struct Result {
     bool ok = true;  // false: a distance computation failed (unsafe)
@@ -37,7 +41,8 @@ class CollisionCheck {
     int failed_zone = -1, failed_object = -1;
   };
 
-  explicit CollisionCheck(const Config& config = {}) : config_(config) {}
+  CollisionCheck() : CollisionCheck(Config{}) {}
+  explicit CollisionCheck(const Config& config) : config_(config) {}
 
   // zones[n] is sources[n]; zones must be ordered by ascending configuration.
   const Result& check(std::span<const ConvexPolytope> zones, std::span<const ZoneSource> sources,
@@ -49,7 +54,7 @@ class CollisionCheck {
   Config config_;
   Result result_;
   PolytopeClipper clipper_;
-  ConvexPolytope overlap_;
+  ConvexPolytope overlap_, near_;
   ReusableList<ConvexPolytope> rest_;
   std::vector<unsigned char> known_object_;
 };

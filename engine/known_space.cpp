@@ -80,7 +80,7 @@ bool KnownSpace::covered(const ConvexPolytope& p, const Members& members, int de
   bool inside_one, every_vertex;
   const int next = best_member(p, members, inside_one, every_vertex);
   if (inside_one) return true;
-  if (next < 0 || !every_vertex) return false;
+  if (next < 0 || !every_vertex || --budget_ < 0) return false;
   used_[next] = 1;
   ReusableList<ConvexPolytope>& pieces = pieces_[depth];
   difference(p, *members[next], pieces);
@@ -96,7 +96,7 @@ void KnownSpace::uncovered(const ConvexPolytope& p, const Members& members, int 
   bool inside_one, every_vertex;
   const int next = best_member(p, members, inside_one, every_vertex);
   if (inside_one) return;
-  if (next < 0) {
+  if (next < 0 || --budget_ < 0) {
     out.push() = p;
     return;
   }
@@ -109,6 +109,7 @@ void KnownSpace::uncovered(const ConvexPolytope& p, const Members& members, int 
 
 bool KnownSpace::explains(const ConvexPolytope& p) {
   if (empty_) return false;
+  budget_ = config_.max_differences;
   if (!bodies_.empty()) {
     used_.assign(bodies_.size(), 0);
     if (!covered(p, bodies_, 0)) return false;
@@ -122,11 +123,13 @@ bool KnownSpace::explains(const ConvexPolytope& p) {
 
 bool KnownSpace::near_bodies(const ConvexPolytope& p) {
   if (bodies_.empty()) return true;
+  budget_ = config_.max_differences;
   used_.assign(bodies_.size(), 0);
   return covered(p, bodies_, 0);
 }
 
 void KnownSpace::unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out) {
+  budget_ = config_.max_differences;
   if (empty_) {
     out.push() = p;
     return;

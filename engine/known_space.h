@@ -23,7 +23,11 @@ class KnownSpace {
  public:
   struct Config {
     double tolerance = 1e-6;  // metres; the only slack that removes space
+    // Bounded latency: at most this many convex differences per query. When the budget runs out
+    // the answer errs safe: "not explained", and remaining pieces count as unexplained whole.
+    int max_differences = 256;
   };
+  KnownSpace() : KnownSpace(Config{}) {}
   explicit KnownSpace(const Config& config) : config_(config) {}
 
   // This cycle's virtual hulls per sensor and grown body boxes (both must outlive the calls).
@@ -55,6 +59,7 @@ class KnownSpace {
   bool empty_ = true;
   std::vector<unsigned char> used_;                   // per member of the set being tested
   std::vector<unsigned char> vertex_hit_;
+  int budget_ = 0;  // differences left in the current query
   std::vector<ReusableList<ConvexPolytope>> pieces_;  // per recursion depth
   PolytopeClipper clipper_;
 };

@@ -198,7 +198,8 @@ void run(const RunArgs& a) {
     std::printf("min distance safe cycles: min %.3f m, 10%% %.3f m, median %.3f m, max %.3f m\n",
                 quantile(distances, 0.0), quantile(distances, 0.1), quantile(distances, 0.5), quantile(distances, 1.0));
   std::printf("speed        mean velocity scale %.2f\n", scale_sum / std::max(frames, 1));
-  std::printf("obstacles    per cycle: %.1f fused objects, %.1f of them robot pieces (inside known volumes)\n",
+  std::printf("obstacles    per cycle: %.1f fused objects (obstacles, pseudo-objects included), after %.1f robot pieces "
+              "explained by the known volumes were dropped\n",
               mean(fused_counts), mean(robot_piece_counts));
   if (ground_truth) {
     std::printf("pseudo       %.2f pseudo-objects per cycle (no true object inside), in %d of %d cycles (%.1f %%)\n",

@@ -20,7 +20,7 @@ FusedObject object(const Vec3& lo, const Vec3& hi) {
 struct Known {
   std::vector<ShadowHull> hulls;
   std::vector<std::span<const ShadowHull>> views;
-  KnownSpace space{{}};
+  KnownSpace space;
   explicit Known(const std::vector<FusedObject>& boxes) {
     for (const FusedObject& b : boxes) {
       ShadowHull h;

@@ -150,7 +150,7 @@ TEST(Conservativeness, ReportedDistanceNeverExceedsTheTrueDistance) {
       sources.push_back({0, z});
     }
     CollisionCheck check;
-    KnownSpace nothing({});
+    KnownSpace nothing;
     const auto& r = check.check(zones, sources, fused.objects.items(), nothing);
     ASSERT_TRUE(r.ok);
     double truth = INFINITY;
