@@ -15,6 +15,7 @@
 #include "robot/link_geometry.h"
 #include "robot/robot_model.h"
 #include "sensors/config_error.h"
+#include "tests/support/errors.h"
 
 namespace cellwatch::testing {
 
@@ -78,15 +79,6 @@ inline std::vector<double> random_q(const RobotModel& m, std::mt19937_64& rng) {
   return q;
 }
 
-// The message of the ConfigError f throws, or "(no error)".
-inline std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 // Largest entry-wise difference of rotation plus translation distance.
 inline double pose_error(const Pose& a, const Pose& b) {

@@ -94,7 +94,7 @@ TEST(Trajectory, ConstructionErrorsNameWaypointAndValue) {
 TEST(Trajectory, ValidationNamesWaypointJointAndValue) {
   const RobotModel m = load_builtin_robot("rx160");
   const Trajectory ok({{0, {0, 0, 0, 0, 0, 0}}, {1, {2.7, -2.3, 2.5, 4.7, 2.0, -4.7}}});
-  EXPECT_EQ(testing::error_of([&] { ok.validate(m, "tr"); }), "(no error)");
+  EXPECT_EQ(testing::error_of([&] { ok.validate(m, "tr"); }), "");
   const Trajectory high({{0, {0, 0, 0, 0, 0, 0}}, {1, {0, 0, 0, 0, 2.5, 0}}});
   EXPECT_EQ(testing::error_of([&] { high.validate(m, "s.yaml: robot.trajectory"); }),
             "s.yaml: robot.trajectory[1].q[4]: joint 'joint_5' = 2.5 is outside its limits [-1.832596, 2.094395]");

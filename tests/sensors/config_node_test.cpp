@@ -3,20 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "sensors/config_error.h"
+#include "tests/support/errors.h"
 
 namespace cellwatch {
 namespace {
 
-// The message of the ConfigError that `f` throws ("" if it does not throw).
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::error_of;
 
 const char* kText = R"(
 cell: {clip_box: {min: [0, 0, 0], max: [2, 3, 2.5]}}

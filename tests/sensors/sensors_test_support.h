@@ -16,19 +16,9 @@
 #include "sensors/look_at.h"
 #include "sensors/sensor.h"
 #include "sensors/shape.h"
+#include "tests/support/errors.h"
 
 namespace cellwatch::testing {
-
-// The message of the ConfigError that `f` throws ("" if it does not throw).
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 inline double uniform(std::mt19937_64& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
