@@ -1,3 +1,6 @@
 cellwatch_test(cellwatch_render_command_tests SOURCES render_command_test.cpp LIBS cellwatch_robot)
 target_compile_definitions(cellwatch_render_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>")
 add_dependencies(cellwatch_render_command_tests cellwatch)
+cellwatch_test(cellwatch_run_command_tests SOURCES run_command_test.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(cellwatch_run_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>")
+add_dependencies(cellwatch_run_command_tests cellwatch)

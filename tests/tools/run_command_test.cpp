@@ -1,0 +1,98 @@
+// `cellwatch run` end to end: the report follows DESIGN.md's format (one JSON object per cycle
+// with its keys; with --dump the geometry), and the summary is printed.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+std::string run(const std::string& args, int& status) {
+  const std::string cmd = std::string(CELLWATCH_BINARY) + " run " + args + " 2>&1";
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  while (p && fgets(buf, sizeof buf, p)) out += buf;
+  status = p ? pclose(p) : -1;
+  return out;
+}
+
+void expect_mesh(const nlohmann::json& m) {
+  ASSERT_TRUE(m.contains("vertices"));
+  ASSERT_TRUE(m.contains("faces"));
+  ASSERT_GE(m["vertices"].size(), 4u);
+  for (const auto& v : m["vertices"]) ASSERT_EQ(v.size(), 3u);
+  for (const auto& f : m["faces"]) {
+    ASSERT_EQ(f.size(), 3u);
+    for (const auto& i : f) ASSERT_LT(i.get<size_t>(), m["vertices"].size());
+  }
+}
+
+TEST(RunCommand, ReportAndDumpFollowTheDesign) {
+  const auto report = std::filesystem::temp_directory_path() / ("cellwatch_run_" + std::to_string(::getpid()) + ".jsonl");
+  int status = 0;
+  const std::string out =
+      run(testing::source_path("scenarios/paper_cell.yaml") + " --frames 4 --dump --report " + report.string(), status);
+  ASSERT_EQ(status, 0) << out;
+  for (const char* line : {"cycles ", "stages ", "safe ", "collisions ", "min distance", "pseudo ", "soundness "})
+    EXPECT_NE(out.find(line), std::string::npos) << "summary line '" << line << "' missing:\n" << out;
+  std::ifstream in(report);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["frame"], n);
+    EXPECT_NEAR(j["time"].get<double>(), n / 15.0, 1e-12);
+    for (const char* key : {"safe", "reason", "min_distance", "closest", "collision", "velocity_scale", "ssm_speed_mps",
+                            "counts", "stage_ms"})
+      EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["safe"].get<bool>(), j["reason"].is_null());
+    for (const char* key : {"segments", "fused", "known", "zones"}) EXPECT_TRUE(j["counts"].contains(key)) << key;
+    EXPECT_EQ(j["counts"]["segments"].size(), 2u);
+    for (const char* key : {"sensors", "fusion", "known", "distance", "total"})
+      EXPECT_TRUE(j["stage_ms"].contains(key)) << key;
+    EXPECT_EQ(j["counts"]["zones"].get<int>(), 66);  // 6 moving links x (q_now + 10 lookahead)
+    ASSERT_EQ(j["safety_zones"].size(), 66u);
+    for (const auto& z : j["safety_zones"]) expect_mesh(z);
+    EXPECT_GT(j["known_volumes"].size(), 0u);
+    for (const auto& k : j["known_volumes"]) expect_mesh(k);
+    for (const auto& o : j["fused_objects"]) {
+      expect_mesh(o);
+      EXPECT_EQ(o["tuple"].size(), 2u);
+    }
+    if (!j["collision"].is_null()) {
+      for (const char* key : {"config", "zone", "object"}) EXPECT_TRUE(j["collision"].contains(key));
+    }
+    ++n;
+  }
+  EXPECT_EQ(n, 4);
+  std::filesystem::remove(report);
+}
+
+TEST(RunCommand, ConfigurationErrorsNameTheFileAndExitNonZero) {
+  const auto bad = std::filesystem::temp_directory_path() / ("cellwatch_bad_" + std::to_string(::getpid()) + ".yaml");
+  std::ifstream src(testing::source_path("scenarios/paper_cell.yaml"));
+  std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
+  const std::string from = "safety_margin: 0.15", to = "safety_margin: 0.05";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), to);
+  std::ofstream(bad) << text;
+  int status = 0;
+  const std::string out = run(bad.string() + " --frames 1", status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find(bad.string()), std::string::npos) << out;
+  EXPECT_NE(out.find("safety_margin 0.05 m must exceed sensor cam0's known margin"), std::string::npos) << out;
+  std::filesystem::remove(bad);
+}
+
+}  // namespace
+}  // namespace cellwatch
