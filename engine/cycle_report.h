@@ -50,6 +50,9 @@ struct CycleReport {
   double ssm_speed_mps = 0;   // ISO/TS 15066 speed and separation monitoring
 
   std::vector<int> segments;  // per sensor: shadow hulls built from the real image
+  std::vector<int> hidden_pixels;  // per sensor: pixels whose whole in-box ray is occupied (unknown)
+  std::vector<int> robot_pixels;   // per sensor: real pixels recognised as known bodies
+  std::vector<int> speck_pixels;   // per sensor: pixels removed as specks or joined to known bodies
   int fused = 0;              // fused objects (pseudo-objects included)
   int robot_pieces = 0;       // fused objects wholly inside a known volume (the robot itself)
   int known = 0;              // known volumes

@@ -200,7 +200,7 @@ struct Engine::Impl {
     }
     virtual_depth.resize(n);
     virtual_links.resize(n);
-    report.segments.reserve(n);
+    for (auto* v : {&report.segments, &report.hidden_pixels, &report.robot_pixels, &report.speck_pixels}) v->reserve(n);
     report.reason_text.reserve(256);
   }
 
@@ -269,6 +269,9 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.collision = false;
   r.collision_config = r.collision_zone = r.collision_object = -1;
   r.segments.assign(n, 0);
+  r.hidden_pixels.assign(n, 0);
+  r.robot_pixels.assign(n, 0);
+  r.speck_pixels.assign(n, 0);
   r.fused = r.robot_pieces = r.known = r.zones = 0;
   r.stage_ms = {};
   r.fused_objects = {};
@@ -347,6 +350,9 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
     r.stage_ms.sensors = std::max(r.stage_ms.sensors, real_ms[i]);
     r.stage_ms.known = std::max(r.stage_ms.known, known_ms[i]);
     r.segments[i] = static_cast<int>(outputs[i].hulls.size());
+    r.hidden_pixels[i] = outputs[i].hidden_pixels;
+    r.robot_pixels[i] = outputs[i].robot_pixels;
+    r.speck_pixels[i] = outputs[i].speck_pixels;
     if (status[i] == SensorStage::Status::frame_size)
       return unsafe(UnsafeReason::frame_size, i, "sensor " + sensors[i].name() + ": image size mismatch");
     if (status[i] == SensorStage::Status::hull_failed)

@@ -51,8 +51,10 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
   j["velocity_scale"] = r.velocity_scale;
   j["log_scale"] = r.log_scale;
   j["ssm_speed_mps"] = r.ssm_speed_mps;
-  j["counts"] = {{"segments", r.segments}, {"fused", r.fused}, {"robot_pieces", r.robot_pieces},
-                 {"known", r.known},       {"zones", r.zones}};
+  j["counts"] = {{"segments", r.segments},         {"fused", r.fused},
+                 {"robot_pieces", r.robot_pieces},  {"known", r.known},
+                 {"zones", r.zones},                {"hidden_pixels", r.hidden_pixels},
+                 {"robot_pixels", r.robot_pixels},  {"speck_pixels", r.speck_pixels}};
   j["stage_ms"] = {{"sensors", r.stage_ms.sensors}, {"fusion", r.stage_ms.fusion}, {"known", r.stage_ms.known},
                    {"distance", r.stage_ms.distance}, {"total", r.stage_ms.total}};
   for (const ReportExtra& e : extra) j[e.key] = number_or_null(e.value);

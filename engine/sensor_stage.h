@@ -138,7 +138,7 @@ class SensorStage {
   std::vector<std::int32_t> virtual_links0_, virtual_links_;            // before / after dilation
   std::vector<float> dilation_depth_;
   std::vector<std::int32_t> dilation_links_;
-  std::vector<std::uint8_t> mask_, opened_, classes_;
+  std::vector<std::uint8_t> mask_, classes_;
   std::vector<std::int32_t> key_, labels_, virtual_labels_;
 };
 
