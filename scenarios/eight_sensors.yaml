@@ -93,14 +93,15 @@ objects:
   - {name: fence_east, box: {center: [4.3, 2.0, 1.5], size: [0.05, 5.0, 3.0]}}
   - {name: fence_west, box: {center: [-0.3, 2.0, 1.5], size: [0.05, 5.0, 3.0]}}
   - {name: fence_south, box: {center: [2.0, -0.3, 1.5], size: [5.0, 0.05, 3.0]}}
-  # Table beside the robot (west), a top on four legs, with two boxes on it.
-  - {name: table_top, box: {center: [1.15, 2.1, 0.73], size: [0.6, 0.8, 0.04]}}
-  - {name: table_leg_1, cylinder: {center: [0.9, 1.75, 0.355], radius: 0.025, height: 0.71}}
-  - {name: table_leg_2, cylinder: {center: [1.4, 1.75, 0.355], radius: 0.025, height: 0.71}}
-  - {name: table_leg_3, cylinder: {center: [0.9, 2.45, 0.355], radius: 0.025, height: 0.71}}
-  - {name: table_leg_4, cylinder: {center: [1.4, 2.45, 0.355], radius: 0.025, height: 0.71}}
-  - {name: box_a, box: {center: [1.1, 1.95, 0.85], size: [0.3, 0.25, 0.2], rpy: [0, 0, 0.3]}}
-  - {name: box_b, box: {center: [1.2, 2.35, 0.8], size: [0.2, 0.2, 0.1]}}
+  # Table in the south-east, a top on four legs, with two boxes on it (placed so that their
+  # shadows fall away from the robot in both cameras).
+  - {name: table_top, box: {center: [3.1, 0.8, 0.73], size: [0.6, 0.8, 0.04]}}
+  - {name: table_leg_1, cylinder: {center: [2.85, 0.45, 0.355], radius: 0.025, height: 0.71}}
+  - {name: table_leg_2, cylinder: {center: [3.35, 0.45, 0.355], radius: 0.025, height: 0.71}}
+  - {name: table_leg_3, cylinder: {center: [2.85, 1.15, 0.355], radius: 0.025, height: 0.71}}
+  - {name: table_leg_4, cylinder: {center: [3.35, 1.15, 0.355], radius: 0.025, height: 0.71}}
+  - {name: box_a, box: {center: [3.05, 0.65, 0.85], size: [0.3, 0.25, 0.2], rpy: [0, 0, 0.3]}}
+  - {name: box_b, box: {center: [3.15, 1.05, 0.8], size: [0.2, 0.2, 0.1]}}
   # Conveyor behind the robot: a long low box, with a parcel riding along it.
   - {name: conveyor, box: {center: [2.0, 2.85, 0.4], size: [3.0, 0.5, 0.8]}}
   - name: parcel
