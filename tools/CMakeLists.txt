@@ -2,6 +2,7 @@ add_executable(cellwatch
   main.cpp
   commands.cpp
   run_command.cpp
+  picture_command.cpp
   render_command.cpp
   version_command.cpp
   robot_command.cpp

@@ -4,12 +4,14 @@ namespace cellwatch::tools {
 
 // Add a verb: declare its add_<verb>_command here and list it in kCommands.
 void add_run_command(CLI::App& app);
+void add_picture_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_version_command(CLI::App& app);
 void add_robot_command(CLI::App& app);
 
 const AddCommand kCommands[] = {
     add_run_command,
+    add_picture_command,
     add_render_command,
     add_version_command,
     add_robot_command,

@@ -1,0 +1,46 @@
+// `cellwatch picture`: a top view of one cycle of the paper's Fig. 2 scene, with its pseudo-object.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+unsigned be32(const unsigned char* p) { return (p[0] << 24) | (p[1] << 16) | (p[2] << 8) | p[3]; }
+
+TEST(PictureCommand, DrawsTheCycleFromAbove) {
+  const auto png = std::filesystem::temp_directory_path() / ("cellwatch_picture_" + std::to_string(::getpid()) + ".png");
+  const std::string cmd = std::string(CELLWATCH_BINARY) + " picture " +
+                          testing::source_path("tests/engine/data/pseudo_object.yaml") + " --out " + png.string() +
+                          " --size 400 2>&1";
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[1024];
+  while (p && fgets(buf, sizeof buf, p)) out += buf;
+  ASSERT_EQ(p ? pclose(p) : -1, 0) << out;
+  // The summary: two real fused objects and at least one pseudo-object (Fig. 2).
+  int fused = -1, pseudo = -1;
+  const auto at = out.find("safe; ");
+  ASSERT_NE(at, std::string::npos) << out;
+  ASSERT_EQ(std::sscanf(out.c_str() + at, "safe; %d fused objects (%d pseudo)", &fused, &pseudo), 2) << out;
+  EXPECT_GE(pseudo, 1);
+  EXPECT_GE(fused - pseudo, 2);  // the two boxes
+  // A PNG whose longer side is the requested size.
+  std::ifstream in(png, std::ios::binary);
+  unsigned char header[24];
+  ASSERT_TRUE(in.read(reinterpret_cast<char*>(header), 24));
+  EXPECT_EQ(std::string(reinterpret_cast<char*>(header + 1), 3), "PNG");
+  const unsigned w = be32(header + 16), h = be32(header + 20);
+  EXPECT_EQ(std::max(w, h), 401u);
+  std::filesystem::remove(png);
+}
+
+}  // namespace
+}  // namespace cellwatch
