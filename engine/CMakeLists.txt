@@ -9,6 +9,7 @@ add_library(cellwatch_engine
   engine.cpp
   scenario.cpp
   ground_truth.cpp
+  occupancy_map.cpp
 )
 cellwatch_defaults(cellwatch_engine)
-target_link_libraries(cellwatch_engine PUBLIC cellwatch_robot PRIVATE TBB::tbb nlohmann_json::nlohmann_json)
+target_link_libraries(cellwatch_engine PUBLIC cellwatch_robot PRIVATE TBB::tbb nlohmann_json::nlohmann_json octomap octomath)

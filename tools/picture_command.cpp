@@ -14,6 +14,7 @@
 
 #include "engine/engine.h"
 #include "engine/ground_truth.h"
+#include "engine/occupancy_map.h"
 #include "engine/scenario.h"
 #include "robot/simulated_robot.h"
 #include "sensors/cell_simulation.h"
@@ -29,6 +30,8 @@ struct PictureArgs {
   int frame = 0;
   int size = 900;
   bool no_noise = false;
+  std::string octomap;
+  double resolution = 0.05;
 };
 
 using Rgb = std::array<double, 3>;
@@ -194,6 +197,12 @@ void picture(const PictureArgs& a) {
               a.out.c_str());
   std::printf("  top view: pale blue S (clip box grey), green true objects, red fused obstacles, violet "
               "pseudo-objects, orange known volumes, blue safety zones (darker: now), black sensors\n");
+  if (!a.octomap.empty()) {
+    const OccupancyMapStats m =
+        write_occupancy_map(sc.cell.sensors, depth, engine->surveilled_bounds(), a.resolution, a.octomap);
+    std::printf("  occupancy map (diagnostic): %ld occupied, %ld free leaves at %.3g m -> %s\n", m.occupied_leaves,
+                m.free_leaves, a.resolution, a.octomap.c_str());
+  }
 }
 
 }  // namespace
@@ -210,6 +219,9 @@ void add_picture_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "Output PNG file")->required();
   cmd->add_option("--size", args->size, "Picture size in pixels (the longer side)")->capture_default_str();
   cmd->add_flag("--no-noise", args->no_noise, "Noise-free sensors");
+  cmd->add_option("--octomap", args->octomap,
+                  "Also write the frame's rays as an OctoMap occupancy tree (.bt) over S's bounds (diagnostic)");
+  cmd->add_option("--resolution", args->resolution, "Octomap voxel size, metres")->capture_default_str();
   cmd->callback([args] { picture(*args); });
 }
 

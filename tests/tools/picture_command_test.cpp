@@ -8,6 +8,8 @@
 
 #include <unistd.h>
 
+#include <octomap/OcTree.h>
+
 #include "tests/support/property.h"
 
 namespace cellwatch {
@@ -17,9 +19,10 @@ unsigned be32(const unsigned char* p) { return (p[0] << 24) | (p[1] << 16) | (p[
 
 TEST(PictureCommand, DrawsTheCycleFromAbove) {
   const auto png = std::filesystem::temp_directory_path() / ("cellwatch_picture_" + std::to_string(::getpid()) + ".png");
+  const auto bt = std::filesystem::temp_directory_path() / ("cellwatch_picture_" + std::to_string(::getpid()) + ".bt");
   const std::string cmd = std::string(CELLWATCH_BINARY) + " picture " +
                           testing::source_path("tests/engine/data/pseudo_object.yaml") + " --out " + png.string() +
-                          " --size 400 2>&1";
+                          " --size 400 --octomap " + bt.string() + " --resolution 0.05 2>&1";
   std::string out;
   FILE* p = popen(cmd.c_str(), "r");
   char buf[1024];
@@ -40,6 +43,17 @@ TEST(PictureCommand, DrawsTheCycleFromAbove) {
   const unsigned w = be32(header + 16), h = be32(header + 20);
   EXPECT_EQ(std::max(w, h), 401u);
   std::filesystem::remove(png);
+  // The diagnostic occupancy map: box_a's near face is occupied, the air in front of it free, and
+  // the pseudo-object's place — behind both boxes from both sensors — unknown (never observed).
+  octomap::OcTree tree(bt.string());
+  const auto* surface = tree.search(1.4, 0.99, 0.5);  // box_a spans y 1.0..1.4; cam0 looks along +y
+  ASSERT_NE(surface, nullptr);
+  EXPECT_TRUE(tree.isNodeOccupied(surface));
+  const auto* air = tree.search(1.4, 0.5, 0.5);
+  ASSERT_NE(air, nullptr);
+  EXPECT_FALSE(tree.isNodeOccupied(air));
+  EXPECT_EQ(tree.search(1.3, 3.0, 0.3), nullptr);
+  std::filesystem::remove(bt);
 }
 
 }  // namespace
