@@ -41,19 +41,11 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
           return r;
         }
         ++r.explained_overlaps;
-        // The distance to what of the object the known space does not explain, looked for only
-        // where it could matter: within the best distance so far (at most the horizon).
-        const double reach = std::min(r.min_distance, config_.horizon);
-        rest_.clear();
-        d = {DistanceStatus::separated, reach, {}, {}};
-        if (clipper_.intersect(object, ConvexPolytope::box(zone.bounds().inflated(reach)), near_))
-          known.unexplained(near_, rest_);
-        for (const ConvexPolytope& piece : rest_) {
-          if (zone.bounds().distance(piece.bounds()) >= d.distance) continue;
-          const DistanceResult e = distance(zone, piece);
-          if (e.status == DistanceStatus::failed || e.distance < d.distance) d = e;
-          if (d.status == DistanceStatus::failed || d.distance == 0) break;
-        }
+        d = distance_to_rest(zone, object, std::min(r.min_distance, config_.horizon), known);
+      } else if (d.status == DistanceStatus::separated && d.distance < r.min_distance && known.may_explain(object)) {
+        // The nearest part may be explained (a tuple of the robot's shadows reaching beyond
+        // known_extent elsewhere): what counts is the distance to the unexplained rest.
+        d = distance_to_rest(zone, object, std::min(r.min_distance, config_.horizon), known);
       }
       if (d.status == DistanceStatus::failed) {
         r.ok = false;
@@ -72,6 +64,22 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
     }
   }
   return r;
+}
+
+DistanceResult CollisionCheck::distance_to_rest(const ConvexPolytope& zone, const ConvexPolytope& object, double reach,
+                                                KnownSpace& known) {
+  // Looked for only where it could matter: within `reach` of the zone's box.
+  rest_.clear();
+  DistanceResult d{DistanceStatus::separated, reach, {}, {}};
+  if (clipper_.intersect(object, ConvexPolytope::box(zone.bounds().inflated(reach)), near_))
+    known.unexplained(near_, rest_);
+  for (const ConvexPolytope& piece : rest_) {
+    if (zone.bounds().distance(piece.bounds()) >= d.distance) continue;
+    const DistanceResult e = distance(zone, piece);
+    if (e.status == DistanceStatus::failed || e.distance < d.distance) d = e;
+    if (d.status == DistanceStatus::failed || d.distance == 0) break;
+  }
+  return d;
 }
 
 }  // namespace cellwatch

@@ -4,7 +4,10 @@
 //    already farther apart than the best distance found;
 //  - at distance zero the intersection volume is computed; it is a collision unless the known
 //    space explains it (the paper's test). Such an explained overlap still counts the distance
-//    from the zone to the unexplained rest of the object, so nothing hides behind it.
+//    from the zone to the unexplained rest of the object, so nothing hides behind it;
+//  - likewise an object that is partly explained (it meets a known body's grown box) counts by
+//    its unexplained rest: the robot's own shadows, intersected over sensors, may reach beyond
+//    known_extent somewhere and lie right beside a zone elsewhere.
 // Zones are checked in lookahead order, so the first collision found is at the earliest
 // configuration; the search stops there. A GJK that fails makes the result unsafe.
 #pragma once
@@ -51,6 +54,11 @@ class CollisionCheck {
   std::span<const unsigned char> inside_known() const { return known_object_; }
 
  private:
+  // Distance from the zone to the part of the object the known space does not explain, within
+  // `reach` of the zone's box (farther: `reach`, an underestimate).
+  DistanceResult distance_to_rest(const ConvexPolytope& zone, const ConvexPolytope& object, double reach,
+                                  KnownSpace& known);
+
   Config config_;
   Result result_;
   PolytopeClipper clipper_;

@@ -434,5 +434,6 @@ std::span<const ShadowHull> Engine::known_hulls(int sensor) const {
   return impl_->outputs[sensor].known_hulls.items();
 }
 std::span<const float> Engine::near_depth(int sensor) const { return impl_->stages[sensor]->near_depth(); }
+bool Engine::explained(const Vec3& p_W) const { return impl_->known_space.explains(p_W); }
 
 }  // namespace cellwatch

@@ -106,6 +106,9 @@ class Engine {
   std::span<const ShadowHull> hulls(int sensor) const;
   std::span<const ShadowHull> known_hulls(int sensor) const;
   std::span<const float> near_depth(int sensor) const;
+  // Whether the last cycle's known bodies explain the point (it lies in K ∩ N, README "What can
+  // hide behind the robot"): hidden from every sensor by known bodies, near one of them.
+  bool explained(const Vec3& p_W) const;
 
  private:
   struct Impl;

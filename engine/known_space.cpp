@@ -20,6 +20,27 @@ void KnownSpace::set(std::span<const std::span<const ShadowHull>> virtual_hulls,
   used_.reserve(largest);
 }
 
+bool KnownSpace::explains(const Vec3& p_W) const {
+  if (empty_) return false;
+  bool near = bodies_.empty();
+  for (const ConvexPolytope* b : bodies_) near = near || b->contains(p_W, config_.tolerance);
+  if (!near) return false;
+  for (const Members& sensor : sensors_) {
+    bool in = false;
+    for (const ConvexPolytope* c : sensor) in = in || c->contains(p_W, config_.tolerance);
+    if (!in) return false;
+  }
+  return true;
+}
+
+bool KnownSpace::may_explain(const ConvexPolytope& p) const {
+  if (empty_ || p.empty()) return false;
+  if (bodies_.empty()) return true;
+  for (const ConvexPolytope* b : bodies_)
+    if (b->bounds().inflated(config_.tolerance).intersects(p.bounds())) return true;
+  return false;
+}
+
 bool KnownSpace::inside(const ConvexPolytope& p, const ConvexPolytope& c) const {
   if (p.empty()) return true;
   const Aabb box = c.bounds().inflated(config_.tolerance);

@@ -37,6 +37,10 @@ class KnownSpace {
 
   // p ⊆ K ∩ N.
   bool explains(const ConvexPolytope& p);
+  // The point p_W lies in K ∩ N (within the tolerance).
+  bool explains(const Vec3& p_W) const;
+  // Some of p may be explained: known bodies are seen and p's box meets a grown body box (cheap).
+  bool may_explain(const ConvexPolytope& p) const;
   // p ⊆ N (cheap: N is a union of boxes). A fused object made only of known-body hulls lies in K
   // by construction (each real known hull lies within its virtual segment's hull), so for such
   // objects this alone decides.

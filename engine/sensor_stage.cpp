@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "kernels/enclosed_components.h"
 #include "kernels/footprint_dilation.h"
 
 namespace cellwatch {
@@ -128,54 +129,10 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   shadow_intervals(clip_, sensor_.center_rays().range_factor, depth, real_shadow_, real_);
   near_depths(real_, near_);
 
-  // Speck removal on the pixels that are not the robot's (before dilation, at pixel level).
-  auto robot_at = [&](size_t p) {
-    return with_robot && virtual_links0_[p] >= 0 && near_[p] < kInf && near_[p] >= virtual_near0_[p];
-  };
   if (config_.speck_pixels > 0) {
-    // Components of the whole image: valid pixels by depth continuity, invalid ones among
-    // themselves (their class is hidden: it joins regardless of depth; the key keeps them apart).
-    mask_.assign(n, 1);
-    classes_.resize(n);
-    key_.resize(n);
-    filtered_c_.resize(n);
-    const float lo = static_cast<float>(sensor_.min_range()), hi = static_cast<float>(sensor_.max_range());
-    for (size_t p = 0; p < n; ++p) {
-      const float d = depth[p];
-      const bool valid = d > 0 && d >= lo && d <= hi && d < kInf;
-      classes_[p] = valid ? kSurface : kHidden;
-      key_[p] = valid ? 0 : 1;
-      filtered_c_[p] = valid ? d : 0.0f;
-    }
-    speck_labeller_.label({shape_, mask_, filtered_c_, classes_, key_}, speck_labels_);
-    // An island lies in front of everything around it: every 4-neighbour outside it is a valid
-    // measurement farther away (for a dropout component: any valid measurement). Only small
-    // islands are specks; a fragment next to something nearer (an occluder) is not, and its
-    // footprints are covered by the dilation from that nearer neighbour anyway.
-    const auto components = speck_labeller_.segments();
-    island_.assign(components.size(), 1);
-    const int w = shape_.width, h = shape_.height;
-    auto check = [&](size_t p, size_t q) {
-      const std::int32_t a = speck_labels_[p] - 1, b = speck_labels_[q] - 1;
-      if (a == b) return;
-      const bool vp = key_[p] == 0, vq = key_[q] == 0;
-      if (vp && !(vq && depth[q] > depth[p])) island_[a] = 0;
-      if (vq && !(vp && depth[p] > depth[q])) island_[b] = 0;
-    };
-    for (int v = 0; v < h; ++v)
-      for (int u = 0; u < w; ++u) {
-        const size_t p = static_cast<size_t>(v) * w + u;
-        if (u + 1 < w) check(p, p + 1);
-        if (v + 1 < h) check(p, p + w);
-      }
-    for (size_t p = 0; p < n; ++p) {
-      const std::int32_t c = speck_labels_[p] - 1;
-      if (near_[p] == kInf || robot_at(p) || !island_[c] || components[c].pixels >= config_.speck_pixels) continue;
-      ++out.speck_pixels;
-      near_[p] = with_robot && virtual_links0_[p] >= 0 ? std::max(near_[p], virtual_near0_[p]) : kInf;
-    }
+    remove_specks(depth, with_robot, out);
+    if (with_robot) join_known_holes(out);
   }
-  if (with_robot && config_.speck_pixels > 0) fill_known_holes(out);
   if (config_.dilate_footprints) {
     dilate_footprints(near_, shape_, real_near_);
   } else {
@@ -200,35 +157,67 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   return segment_and_hull(real_near_, key_, with_robot ? &out.known_hulls : nullptr, out.hulls);
 }
 
-void SensorStage::fill_known_holes(Output& out) {
-  // Before dilation: small unknown components that touch known pixels and nothing else occupied —
+void SensorStage::remove_specks(std::span<const float> depth, bool with_robot, Output& out) {
+  // Components of the whole image: valid pixels by depth continuity, invalid ones among themselves
+  // (their class is hidden: it joins regardless of depth; the key keeps them apart).
+  const size_t n = near_.size();
+  mask_.assign(n, 1);
+  classes_.resize(n);
+  key_.resize(n);
+  filtered_c_.resize(n);
+  const float lo = static_cast<float>(sensor_.min_range()), hi = static_cast<float>(sensor_.max_range());
+  for (size_t p = 0; p < n; ++p) {
+    const float d = depth[p];
+    const bool valid = d > 0 && d >= lo && d <= hi && d < kInf;
+    classes_[p] = valid ? kSurface : kHidden;
+    key_[p] = valid ? 0 : 1;
+    filtered_c_[p] = valid ? d : 0.0f;
+  }
+  speck_labeller_.label({shape_, mask_, filtered_c_, classes_, key_}, speck_labels_);
+  // A speck's true extent is known to be small only when every neighbouring centre ray saw past
+  // it: a valid measurement farther away (for a dropout component: any valid measurement). The
+  // image border, invalid neighbours, nearer neighbours and the known bodies' dilated silhouettes
+  // (whose shadows are suppressed: the thing may continue behind them) leave it open.
+  const auto known_region = [&](size_t p) { return with_robot && virtual_links_[p] >= 0; };
+  const auto bounds = [&](size_t p, size_t q) {
+    if (key_[q] != 0 || known_region(q) || known_region(p)) return false;
+    return key_[p] != 0 || depth[q] > depth[p];
+  };
+  const auto components = speck_labeller_.segments();
+  enclosed_components(speck_labels_, shape_, components.size(), bounds, island_);
+  for (size_t p = 0; p < n; ++p) {
+    const std::int32_t c = speck_labels_[p] - 1;
+    if (known_region(p)) island_[c] = 0;  // also for pixels with no outside neighbour
+  }
+  for (size_t p = 0; p < n; ++p) {
+    const std::int32_t c = speck_labels_[p] - 1;
+    if (near_[p] == kInf || !island_[c] || components[c].pixels >= config_.speck_pixels) continue;
+    ++out.speck_pixels;
+    near_[p] = kInf;
+  }
+}
+
+void SensorStage::join_known_holes(Output& out) {
+  // Before dilation: small unknown components enclosed by known pixels (and measured-empty ones) —
   // a robot pixel measured nearer than the match tolerance allows (noise), not an object: anything
   // that small is below the detection capability. They start where the known part starts (or, off
-  // its virtual silhouette, are left to the footprint dilation of their known neighbours).
+  // its virtual silhouette, are left to the footprint dilation of their known neighbours). A hole
+  // at the image border, or next to anything else occupied, may be part of something larger.
   const size_t n = near_.size();
   auto known_at = [&](size_t p) { return virtual_links0_[p] >= 0 && near_[p] < kInf && near_[p] >= virtual_near0_[p]; };
   mask_.resize(n);
   for (size_t p = 0; p < n; ++p) mask_[p] = near_[p] < kInf && !known_at(p);
   speck_labeller_.label({shape_, mask_, {}, {}, {}}, speck_labels_);
   const auto holes = speck_labeller_.segments();
-  island_.assign(holes.size(), 1);     // touches only known or empty pixels
-  hole_key_.assign(holes.size(), -1);  // some known neighbour seen
-  const int w = shape_.width, h = shape_.height;
-  auto check = [&](size_t p, size_t q) {
-    if (speck_labels_[q] == speck_labels_[p]) return;
-    const std::int32_t c = speck_labels_[p] - 1;
-    if (known_at(q)) hole_key_[c] = 1;
-    else if (near_[q] < kInf) island_[c] = 0;
+  // Bounded by known pixels (at least one: hole_key_) and pixels empty by measurement (the ray
+  // saw through the box), not by speck removal. Every edge of an enclosed hole is visited.
+  hole_key_.assign(holes.size(), -1);
+  const auto bounds = [&](size_t p, size_t q) {
+    if (!known_at(q)) return real_.cls[q] == kEmpty;
+    hole_key_[static_cast<size_t>(speck_labels_[p]) - 1] = 1;
+    return true;
   };
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const size_t p = static_cast<size_t>(v) * w + u;
-      if (!mask_[p]) continue;
-      if (u > 0) check(p, p - 1);
-      if (u + 1 < w) check(p, p + 1);
-      if (v > 0) check(p, p - w);
-      if (v + 1 < h) check(p, p + w);
-    }
+  enclosed_components(speck_labels_, shape_, holes.size(), bounds, island_);
   for (size_t p = 0; p < n; ++p) {
     if (!mask_[p]) continue;
     const std::int32_t c = speck_labels_[p] - 1;

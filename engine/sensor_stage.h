@@ -107,8 +107,10 @@ class SensorStage {
   std::span<const std::int32_t> labels() const { return labels_; }
 
  private:
-  // Small unknown components inside the known pixels join them (see speck_pixels).
-  void fill_known_holes(Output& out);
+  // Small depth-continuous components in front of everything around them are removed, small
+  // unknown components enclosed by known pixels join them (see speck_pixels).
+  void remove_specks(std::span<const float> depth, bool with_robot, Output& out);
+  void join_known_holes(Output& out);
   // Gives every pixel the flying-pixel filter rejected the depth of its farthest valid neighbour.
   void resolve_flying_pixels(std::span<const float> depth, std::vector<float>& rejected) const;
   // Near depth values (sensor convention; 0 = from the optical centre, +inf = empty) of a pass.

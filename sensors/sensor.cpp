@@ -84,7 +84,8 @@ Sensor::Sensor(Config config) : config_(std::move(config)) {
   X_SW_ = c.X_WS.inverse();
   fill_grid(center_rays_, c.width, c.height, 0.0);
   fill_grid(corner_rays_, c.width + 1, c.height + 1, -0.5);
-  build_frustum();
+  build_frustum(0.5, frustum_);
+  build_frustum(0.0, sampled_frustum_);
 }
 
 Vec3 Sensor::ray_S(double x, double y) const {
@@ -138,11 +139,13 @@ bool Sensor::sees(const Vec3& p_W) const {
   return project(p_W, u, v, depth) && in_aperture(u, v) && in_range(depth);
 }
 
-void Sensor::build_frustum() {
+void Sensor::build_frustum(double inset, ConvexPolytope& f) {
   const double w = config_.width, h = config_.height;
-  // Aperture corners in image coordinates, in order around the image.
-  const double cx[4] = {-0.5, w - 0.5, w - 0.5, -0.5};
-  const double cy[4] = {-0.5, -0.5, h - 0.5, h - 0.5};
+  // Corners in image coordinates, in order around the image: the aperture (inset 0.5) or the
+  // outermost pixel centres (inset 0; a one-pixel-wide image keeps a tenth of a pixel).
+  const double ix = w > 1 ? inset : std::max(inset, 0.05), iy = h > 1 ? inset : std::max(inset, 0.05);
+  const double cx[4] = {-ix, w - 1 + ix, w - 1 + ix, -ix};
+  const double cy[4] = {-iy, -iy, h - 1 + iy, h - 1 + iy};
   const Intrinsics& k = config_.intrinsics;
   Vec3 plane_point[4];  // corner on the plane z_S = 1
   double min_cos = 1;
@@ -152,9 +155,9 @@ void Sensor::build_frustum() {
   }
   const double z_near = config_.depth_kind == DepthKind::radial ? config_.min_range * min_cos : config_.min_range;
   const double z_far = config_.max_range;
-  max_ray_range_ = config_.depth_kind == DepthKind::radial ? config_.max_range : config_.max_range / min_cos;
+  if (inset == 0.5)
+    max_ray_range_ = config_.depth_kind == DepthKind::radial ? config_.max_range : config_.max_range / min_cos;
 
-  ConvexPolytope& f = frustum_;
   f.clear();
   f.reserve(8, 6, 24);
   for (int i = 0; i < 4; ++i) f.add_vertex(z_near * plane_point[i]);

@@ -135,16 +135,21 @@ class Sensor {
   // z_S = min_range * cos(theta_max) (theta_max = largest angle between the optical axis and the
   // aperture, at an image corner), far cap at z_S = max_range. sees(p) implies frustum contains p.
   const ConvexPolytope& frustum() const { return frustum_; }
+  // The same pyramid over the outermost pixel centres instead of the aperture: the part of V
+  // where every point lies between pixel-centre rays. In the half-footprint strip beyond the
+  // outermost centres nothing samples the outer side, so footprint dilation cannot bound what
+  // the border pixels miss there: the surveilled space is built from this one.
+  const ConvexPolytope& sampled_frustum() const { return sampled_frustum_; }
 
  private:
   void fill_grid(RayGrid& grid, int columns, int rows, double offset) const;
-  void build_frustum();
+  void build_frustum(double inset, ConvexPolytope& out);
 
   Config config_;
   Pose X_SW_;
   RayGrid center_rays_;
   RayGrid corner_rays_;
-  ConvexPolytope frustum_;
+  ConvexPolytope frustum_, sampled_frustum_;
   double max_ray_range_ = 0;
 };
 

@@ -31,7 +31,7 @@ SurveilledSpace::SurveilledSpace(std::span<const Sensor> sensors, const Aabb& cl
   for (const Sensor& s : sensors) {
     names += (names.empty() ? "'" : ", '") + s.name() + "'";
     bool alive = true;
-    for (const Plane& plane : s.frustum().planes()) alive = alive && clipper.clip(polytope_, plane);
+    for (const Plane& plane : s.sampled_frustum().planes()) alive = alive && clipper.clip(polytope_, plane);
     if (!alive || polytope_.volume() < kMinVolume) {
       polytope_.clear();
       throw ConfigError("surveilled space is empty: the clip box " + box_text(clip_box) +

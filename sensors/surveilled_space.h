@@ -1,6 +1,7 @@
 // The surveilled space S of the paper: the clip box intersected with every sensor's visible volume
-// (Sensor::frustum(); for radial sensors the frustum is a slight superset of the visible volume,
-// see sensors/sensor.h, so S is too). The engine clips its per-sensor point sets to bounds(), the
+// as far as pixel centres sample it (Sensor::sampled_frustum(): the aperture less the outer half
+// of the border pixels' footprints; for radial sensors the frustum is a slight superset of the
+// visible volume, see sensors/sensor.h, so S is too). The engine clips its per-sensor point sets to bounds(), the
 // paper's "bounding box of S", and the fused objects to polytope().
 #pragma once
 

@@ -5,11 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
 #include "engine/collision_check.h"
+#include "engine/engine.h"
 #include "engine/fusion.h"
 #include "engine/sensor_stage.h"
+#include "robot/model_library.h"
 #include "sensors/surveilled_space.h"
 #include "tests/engine/scene_support.h"
 #include "tests/support/property.h"
@@ -78,10 +81,12 @@ std::string explain_miss(const testing::RandomCell& cell, const Fused& f, const 
 }
 
 void expect_every_true_point_covered(const SensorStage::Config& config, double capability, int cases) {
-  auto rng = testing::test_rng();
   long checked = 0;
-  int scenes = 0, too_small = 0;
+  int scenes = 0, too_small = 0, selected = 0;
   for (int iter = 0; iter < cases; ++iter) {
+    if (!testing::property_case_selected(iter)) continue;
+    ++selected;
+    auto rng = testing::case_rng(iter);
     testing::RandomCell cell = testing::random_cell(rng);
     Fused fused{SurveilledSpace(cell.sensors, cell.clip_box), {}, {}, {}};
     if (fused.space.polytope().empty()) continue;
@@ -102,39 +107,42 @@ void expect_every_true_point_covered(const SensorStage::Config& config, double c
         ++checked;
         bool covered = false;
         for (const FusedObject& o : fused.objects) covered = covered || o.polytope.contains(p, 1e-6);
-        ASSERT_TRUE(covered) << "scene " << iter << ": object " << k << " (" << to_string(cell.objects[k].shape.type)
+        ASSERT_TRUE(covered) << testing::case_label(iter) << ": object " << k << " (" << to_string(cell.objects[k].shape.type)
                              << ") point (" << p.x << ", " << p.y << ", " << p.z << ") is in S but in no fused object ("
                              << fused.objects.size() << " fused, " << cell.sensors.size() << " sensors)"
                              << explain_miss(cell, fused, p);
       }
     }
   }
-  EXPECT_GT(scenes, cases / 2);
-  EXPECT_GT(checked, 100 * cases);
-  std::printf("%d scenes, %ld true points in S checked, %d objects below the detection capability\n", scenes,
-              checked, too_small);
+  EXPECT_GT(scenes, selected / 2);
+  EXPECT_GT(checked, 100 * selected);
+  std::printf("seed %llu: %d scenes, %ld true points in S checked, %d objects below the detection capability\n",
+              static_cast<unsigned long long>(testing::property_seed()), scenes, checked, too_small);
 }
 
 TEST(Conservativeness, EveryTruePointInsideSIsInsideSomeFusedObject) {
   SensorStage::Config config;  // defaults: footprint dilation, slope margin, speck removal
   config.noise_margin = 0;     // noise-free images
-  expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(1000));
+  expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(10000));
 }
 
 TEST(Conservativeness, WithoutSpeckRemovalToo) {
   SensorStage::Config config;
   config.noise_margin = 0;
   config.speck_pixels = 0;
-  expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(300));
+  expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(3000));
 }
 
 TEST(Conservativeness, ReportedDistanceNeverExceedsTheTrueDistance) {
-  auto rng = testing::test_rng();
   SensorStage::Config config;
   config.noise_margin = 0;
   std::uniform_real_distribution<double> u(0, 1);
-  int compared = 0;
-  for (int iter = 0; iter < testing::property_cases(300); ++iter) {
+  int compared = 0, selected = 0;
+  const int cases = testing::property_cases(10000);
+  for (int iter = 0; iter < cases; ++iter) {
+    if (!testing::property_case_selected(iter)) continue;
+    ++selected;
+    auto rng = testing::case_rng(iter);
     testing::RandomCell cell = testing::random_cell(rng);
     Fused fused{SurveilledSpace(cell.sensors, cell.clip_box), {}, {}, {}};
     if (fused.space.polytope().empty()) continue;
@@ -166,9 +174,70 @@ TEST(Conservativeness, ReportedDistanceNeverExceedsTheTrueDistance) {
     }
     if (!std::isfinite(truth)) continue;
     ++compared;
-    EXPECT_LE(r.min_distance, truth + 1e-6) << "scene " << iter;
+    EXPECT_LE(r.min_distance, truth + 1e-6) << testing::case_label(iter);
   }
-  EXPECT_GT(compared, 10);
+  EXPECT_GT(compared, selected / 100);
+  std::printf("seed %llu: %d scenes, %d with a true distance compared\n",
+              static_cast<unsigned long long>(testing::property_seed()), selected, compared);
+}
+
+TEST(Conservativeness, WithARobotInTheCellEveryTruePointIsAnObstacleOrExplained) {
+  // The known-space path: objects near a robot at a random configuration (noise-free, 2 to 4
+  // cameras). Every true point in S lies in a fused object, or in the space the known bodies
+  // explain (hidden from every sensor by the robot and within known_extent of it) — nowhere else
+  // may a removal step (speck removal, holes joining the robot, the robot split) lose it.
+  long checked = 0, explained = 0;
+  int scenes = 0, too_small = 0;
+  for (const char* name : {"rx130", "ur10e"}) {
+    auto model = std::make_shared<const RobotModel>(load_builtin_robot(name));
+    const int cases = testing::property_cases(500);
+    for (int iter = 0; iter < cases; ++iter) {
+      if (!testing::property_case_selected(iter)) continue;
+      auto rng = testing::case_rng(iter);
+      const testing::RobotCell cell = testing::random_robot_cell(rng, model, 1 + static_cast<int>(rng() % 4));
+      Engine engine(cell.config);
+      std::vector<SensorFrame> frames;
+      for (const DepthImage& d : cell.depth) frames.push_back({d.pixels, 0.0});
+      const CycleReport& r = engine.process({0.0, frames, cell.q, {}});
+      ASSERT_NE(r.reason, UnsafeReason::hull_failed);
+      ASSERT_NE(r.reason, UnsafeReason::fusion_overflow);
+      ++scenes;
+      std::vector<Vec3> samples;
+      for (size_t k = 0; k < cell.objects.size(); ++k) {
+        const testing::TrueObject& o = cell.objects[k];
+        double width = INFINITY;
+        for (const Sensor& s : engine.sensors()) {
+          double u, v, depth;
+          if (!s.project(o.X_WO.t, u, v, depth)) continue;
+          const double w = o.shape.type == ShapeType::box ? std::min({o.shape.size.x, o.shape.size.y, o.shape.size.z})
+                                                          : 2 * o.shape.radius;
+          width = std::min(width, w / (depth / std::min(s.intrinsics().fx, s.intrinsics().fy)));
+        }
+        if (width < kDetectionCapability) {
+          ++too_small;
+          continue;
+        }
+        samples.clear();
+        o.shape.sample_interior(rng, 200, samples);
+        for (const Vec3& p_O : samples) {
+          const Vec3 p = o.X_WO * p_O;
+          if (!engine.surveilled_space().contains(p, -1e-6)) continue;
+          ++checked;
+          bool covered = engine.explained(p);
+          explained += covered;
+          for (const FusedObject& f : r.fused_objects) covered = covered || f.polytope.contains(p, 1e-6);
+          ASSERT_TRUE(covered) << name << " " << testing::case_label(iter) << ": object " << k << " ("
+                               << to_string(o.shape.type) << ") point (" << p.x << ", " << p.y << ", " << p.z
+                               << ") is in S but neither in a fused object (" << r.fused_objects.size()
+                               << ") nor explained by the robot";
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 20 * scenes);
+  std::printf("seed %llu: %d robot cells, %ld true points in S checked (%ld explained by the robot), %d objects "
+              "below the detection capability\n",
+              static_cast<unsigned long long>(testing::property_seed()), scenes, checked, explained, too_small);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include "engine/ground_truth.h"
 #include "engine/scenario.h"
+#include "robot/link_geometry.h"
 #include "robot/model_library.h"
 #include "robot/safety_zones.h"
 #include "robot/simulated_robot.h"
@@ -20,6 +21,7 @@
 #include "sensors/look_at.h"
 #include "sensors/raycast_scene.h"
 #include "sensors/surveilled_space.h"
+#include "tests/engine/scene_support.h"
 #include "tests/support/property.h"
 
 namespace cellwatch {
@@ -116,61 +118,44 @@ TEST(Engine, InvalidInputMakesTheCycleUnsafeWithItsReason) {
 TEST(Engine, TheRobotAloneIsNeverAnObstacle) {
   // Random configurations of a robot alone in a cell (floor and walls far away), 2 to 4 sensors
   // around it, noise-free: no collision, and no obstacle within known_extent of the robot.
-  auto rng = testing::test_rng();
-  std::uniform_real_distribution<double> u(0, 1);
   for (const char* name : {"rx130", "ur10e"}) {
     auto model = std::make_shared<const RobotModel>(load_builtin_robot(name));
-    for (int iter = 0; iter < testing::property_cases(60); ++iter) {
-      EngineConfig c;
-      c.clip_box = Aabb::from_min_max({-1.8, -1.8, 0.05}, {1.8, 1.8, 2.4});
-      const int n = 2 + static_cast<int>(u(rng) * 3);
-      for (int i = 0; i < n; ++i) {
-        Sensor::Config s;
-        s.name = "cam" + std::to_string(i);
-        s.width = 128;
-        s.height = 96;
-        s.intrinsics = Intrinsics::from_fov(128, 96, 75, 60);
-        s.depth_kind = i % 2 ? DepthKind::planar : DepthKind::radial;
-        s.min_range = 0.2;
-        s.max_range = 40;
-        const double az = 6.283 * (i + 0.3 * u(rng)) / n;
-        s.X_WS = look_at({3.6 * std::cos(az), 3.6 * std::sin(az), 2.8 + 0.4 * u(rng)}, {0, 0, 0.9});
-        c.sensors.push_back(s);
-      }
-      SensorStage::Config stage;
-      stage.noise_margin = 0.01f;
-      stage.known_margin = 0.03f;
-      c.sensor_stages = {stage};
-      c.robot = model;
-      c.safety_margin = 0.1;
-      c.known_extent = 0.3;
+    const int cases = testing::property_cases(600);
+    for (int iter = 0; iter < cases; ++iter) {
+      if (!testing::property_case_selected(iter)) continue;
+      auto rng = testing::case_rng(iter);
+      const testing::RobotCell cell = testing::random_robot_cell(rng, model, 0);
+      const EngineConfig& c = cell.config;
+      const std::vector<double>& q = cell.q;
       Engine engine(c);
-      // The real scene: the robot in a room whose floor lies far below (random configurations never
-      // meet it) and whose walls close it, so every other ray returns.
-      RaycastScene scene;
-      RobotParts parts(*model, scene, 0);
-      const struct {
-        Vec3 centre, size;
-      } room[] = {{{0, 0, -4}, {24, 24, 0.1}}, {{0, 0, 8}, {24, 24, 0.1}},  {{-12, 0, 2}, {0.1, 24, 12}},
-                  {{12, 0, 2}, {0.1, 24, 12}}, {{0, -12, 2}, {24, 0.1, 12}}, {{0, 12, 2}, {24, 0.1, 12}}};
-      for (const auto& wall : room) scene.set_pose(scene.add_box(wall.size, 1000), Pose::translation(wall.centre));
-      std::vector<double> q(model->dof());
-      for (int j = 0; j < model->dof(); ++j) {
-        const Joint& joint = model->movable_joint(j);
-        const double lo = std::max(joint.lower, -3.0), hi = std::min(joint.upper, 3.0);
-        q[j] = lo + u(rng) * (hi - lo);
-      }
-      parts.set_configuration(scene, q, Pose::identity());
-      scene.commit();
-      std::vector<DepthImage> depth(n);
-      std::vector<SensorFrame> frames(n);
-      IdImage ids;
-      for (int i = 0; i < n; ++i) {
-        scene.render(engine.sensors()[i], depth[i], ids);
-        frames[i] = {depth[i].pixels, 0.0};
-      }
+      std::vector<SensorFrame> frames;
+      for (const DepthImage& d : cell.depth) frames.push_back({d.pixels, 0.0});
       const CycleReport& r = engine.process({0.0, frames, q, {}});
-      EXPECT_FALSE(r.collision) << name << " iteration " << iter << ": " << r.reason_text;
+      EXPECT_FALSE(r.collision) << name << " " << testing::case_label(iter) << ": " << r.reason_text;
+      if (r.closest_object >= 0 && std::getenv("DBG")) {
+        const FusedObject& o = r.fused_objects[r.closest_object];
+        std::printf("closest %d of %zu fused, distance %g, zone %d\n", r.closest_object, r.fused_objects.size(), r.min_distance, r.closest_zone);
+        for (size_t s = 0; s < o.tuple.size(); ++s) {
+          const ShadowHull& h = engine.hulls(static_cast<int>(s))[o.tuple[s]];
+          const auto labels = engine.labels(static_cast<int>(s));
+          const auto near = engine.near_depth(static_cast<int>(s));
+          const int w = engine.sensors()[s].width();
+          std::printf("  sensor %zu hull %d link %d pixels %d:", s, o.tuple[s], h.link, h.pixels);
+          int shown = 0;
+          for (size_t p = 0; p < labels.size() && shown < 12; ++p)
+            if (labels[p] == o.tuple[s] + 1) { std::printf(" (%zu,%zu) %.3f/%.3f", p % w, p / w, cell.depth[s].pixels[p], near[p]); ++shown; }
+          std::printf("\n");
+        }
+        const Aabb b = o.polytope.bounds();
+        std::printf("  object bounds %.2f %.2f %.2f - %.2f %.2f %.2f\n", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
+        const Vec3 pt = r.closest_point_object;
+        std::printf("  closest point %.3f %.3f %.3f explained %d all_known %d\n", pt.x, pt.y, pt.z, engine.explained(pt), o.all_known);
+        for (size_t s = 0; s < o.tuple.size(); ++s) {
+          int in = 0;
+          for (const ShadowHull& h : engine.known_hulls(static_cast<int>(s))) in += h.polytope.contains(pt, 1e-6);
+          std::printf("  sensor %zu: in %d known hulls of %zu; in S %d\n", s, in, engine.known_hulls(static_cast<int>(s)).size(), engine.surveilled_space().contains(pt, 1e-6));
+        }
+      }
       if (r.collision && std::getenv("DBG")) {
         const FusedObject& o = r.fused_objects[r.collision_object];
         std::printf("all_known %d; zone link %d\n", o.all_known, 0);
@@ -182,7 +167,10 @@ TEST(Engine, TheRobotAloneIsNeverAnObstacle) {
         std::printf("  object bounds %.2f %.2f %.2f - %.2f %.2f %.2f; known %d\n", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z, r.known);
       }
       EXPECT_TRUE(r.safe) << r.reason_text;
-      EXPECT_GE(r.min_distance, c.known_extent - c.safety_margin - 1e-3) << name << " iteration " << iter;
+      // Unexplained space lies beyond known_extent of the link boxes; a zone reaches at most the
+      // ball cover's circumradius times the margin beyond its link.
+      const double zone_reach = unit_ball_cover(kInflationSubdivisions).circumradius * c.safety_margin;
+      EXPECT_GE(r.min_distance, c.known_extent - zone_reach - 1e-6) << name << " " << testing::case_label(iter);
       EXPECT_GT(r.robot_pieces, 0);
     }
   }

@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "engine/ground_truth.h"
+#include "robot/robot_model.h"
+#include "robot/robot_scene.h"
 #include "sensors/look_at.h"
 #include "sensors/raycast_scene.h"
 
@@ -82,6 +84,80 @@ double width_in_footprints(const RandomCell& cell, const TrueObject& o) {
 
 double true_distance(const ConvexPolytope& zone, const TrueObject& o) {
   return distance_lower_bound(zone, PlacedShape{o.shape, o.X_WO});
+}
+
+RobotCell random_robot_cell(std::mt19937_64& rng, std::shared_ptr<const RobotModel> model, int objects) {
+  std::uniform_real_distribution<double> u(0, 1);
+  RobotCell cell;
+  EngineConfig& c = cell.config;
+  c.clip_box = Aabb::from_min_max({-1.8, -1.8, 0.05}, {1.8, 1.8, 2.4});
+  const int n = 2 + static_cast<int>(u(rng) * 3);
+  for (int i = 0; i < n; ++i) {
+    Sensor::Config s;
+    s.name = "cam" + std::to_string(i);
+    s.width = 128;
+    s.height = 96;
+    s.intrinsics = Intrinsics::from_fov(128, 96, 75, 60);
+    s.depth_kind = i % 2 ? DepthKind::planar : DepthKind::radial;
+    s.min_range = 0.2;
+    s.max_range = 40;
+    const double az = 6.283 * (i + 0.3 * u(rng)) / n;
+    s.X_WS = look_at({3.6 * std::cos(az), 3.6 * std::sin(az), 2.8 + 0.4 * u(rng)}, {0, 0, 0.9});
+    c.sensors.push_back(s);
+  }
+  SensorStage::Config stage;
+  stage.noise_margin = 0.01f;
+  stage.known_margin = 0.03f;
+  c.sensor_stages = {stage};
+  c.robot = model;
+  c.safety_margin = 0.1;
+  c.known_extent = 0.3;
+
+  cell.q.resize(model->dof());
+  for (int j = 0; j < model->dof(); ++j) {
+    const Joint& joint = model->movable_joint(j);
+    const double lo = std::max(joint.lower, -3.0), hi = std::min(joint.upper, 3.0);
+    cell.q[j] = lo + u(rng) * (hi - lo);
+  }
+  // Unknown objects near the robot: centred within 0.6 m of a random link, not touching any.
+  const std::vector<Pose> X_WL = model->link_poses(cell.q);
+  std::vector<ConvexPolytope> links;
+  for (const int l : model->geometry_links()) {
+    links.push_back(model->link(l).hull);
+    links.back().transform(X_WL[l]);
+  }
+  for (int k = 0, tries = 0; k < objects && tries < 100 * objects; ++tries) {
+    const double kind = u(rng);
+    Shape shape = kind < 0.4   ? Shape::box({0.1 + 0.4 * u(rng), 0.1 + 0.4 * u(rng), 0.1 + 0.6 * u(rng)})
+                  : kind < 0.7 ? Shape::sphere(0.05 + 0.2 * u(rng))
+                               : Shape::capsule(0.05 + 0.15 * u(rng), 0.1 + 0.5 * u(rng));
+    const Aabb near = links[static_cast<size_t>(u(rng) * links.size()) % links.size()].bounds().inflated(0.6);
+    const Vec3 centre{near.min.x + u(rng) * (near.max.x - near.min.x), near.min.y + u(rng) * (near.max.y - near.min.y),
+                      near.min.z + u(rng) * (near.max.z - near.min.z)};
+    const TrueObject o{shape, Pose::from_rpy(centre, {6.283 * u(rng), 6.283 * u(rng), 6.283 * u(rng)})};
+    if (!c.clip_box.contains(centre)) continue;
+    bool clear = true;
+    for (const ConvexPolytope& link : links) clear = clear && true_distance(link, o) > 0.02;
+    if (!clear) continue;
+    cell.objects.push_back(o);
+    ++k;
+  }
+
+  RaycastScene scene;
+  RobotParts parts(*model, scene, 0);
+  const struct {
+    Vec3 centre, size;
+  } room[] = {{{0, 0, -4}, {24, 24, 0.1}}, {{0, 0, 8}, {24, 24, 0.1}},  {{-12, 0, 2}, {0.1, 24, 12}},
+              {{12, 0, 2}, {0.1, 24, 12}}, {{0, -12, 2}, {24, 0.1, 12}}, {{0, 12, 2}, {24, 0.1, 12}}};
+  for (const auto& wall : room) scene.set_pose(scene.add_box(wall.size, 1000), Pose::translation(wall.centre));
+  for (size_t k = 0; k < cell.objects.size(); ++k)
+    scene.set_pose(cell.objects[k].shape.add_to(scene, 2000 + static_cast<int>(k)), cell.objects[k].X_WO);
+  parts.set_configuration(scene, cell.q, Pose::identity());
+  scene.commit();
+  cell.depth.resize(n);
+  IdImage ids;
+  for (int i = 0; i < n; ++i) scene.render(Sensor(c.sensors[i]), cell.depth[i], ids);
+  return cell;
 }
 
 }  // namespace cellwatch::testing

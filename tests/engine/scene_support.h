@@ -2,8 +2,11 @@
 // above it looking in, and random boxes, spheres and capsules inside, rendered exactly.
 #pragma once
 
+#include <memory>
 #include <random>
 #include <vector>
+
+#include "engine/engine.h"
 
 #include "kernels/aabb.h"
 #include "kernels/pose.h"
@@ -43,5 +46,17 @@ double width_in_footprints(const RandomCell& cell, const TrueObject& object);
 
 // Exact Euclidean distance between a convex polytope and a true object (0 when they overlap).
 double true_distance(const ConvexPolytope& zone, const TrueObject& object);
+
+// A robot (at a random configuration, base at the origin) in a room whose floor lies far below
+// and whose walls close it, 2 to 4 cameras around it, optional unknown objects near it (not
+// touching the robot), rendered exactly. The engine's configuration is noise-free with small
+// margins; callers may change it before building the engine.
+struct RobotCell {
+  EngineConfig config;
+  std::vector<double> q;
+  std::vector<TrueObject> objects;
+  std::vector<DepthImage> depth;  // per sensor
+};
+RobotCell random_robot_cell(std::mt19937_64& rng, std::shared_ptr<const RobotModel> model, int objects);
 
 }  // namespace cellwatch::testing

@@ -25,14 +25,16 @@ Sensor square_sensor(const std::string& name, DepthKind kind, const Vec3& positi
 }
 
 const Aabb kHuge = Aabb::from_min_max({-100, -100, -100}, {100, 100, 100});
+// S ends at the outermost pixel centres: of a 64-pixel aperture, 63 pixel widths remain.
+constexpr double kSampled = 63.0 / 64.0;
 
 TEST(SurveilledSpace, OneSensorInAHugeBoxIsItsFrustum) {
   // 90 degree square planar pyramid from z = 1 to z = 5: frustum volume (1/3)(A_far h_far - A_near h_near).
   const Sensor s = square_sensor("a", DepthKind::planar, {0, 0, 0}, {0, 0, 1}, 90, 1, 5);
   const SurveilledSpace space(std::vector<Sensor>{s}, kHuge);
-  EXPECT_NEAR(space.volume(), (100.0 * 5 - 4.0 * 1) / 3, 1e-6);
+  EXPECT_NEAR(space.volume(), kSampled * kSampled * (100.0 * 5 - 4.0 * 1) / 3, 1e-6);
   EXPECT_NEAR(space.bounds().max.z, 5, 1e-6);
-  EXPECT_NEAR(space.bounds().max.x, 5, 1e-6);
+  EXPECT_NEAR(space.bounds().max.x, 5 * kSampled, 1e-6);
 }
 
 TEST(SurveilledSpace, ABoxInsideTheFrustumIsTheBox) {
@@ -51,13 +53,21 @@ TEST(SurveilledSpace, OpposingSensorsGiveABipyramid) {
   const Sensor b = square_sensor("b", DepthKind::planar, {0, 0, 5}, {0, 0, 0}, 90, 0.1, 20);
   const SurveilledSpace space(std::vector<Sensor>{a, b}, kHuge);
   const double tip = 0.2 * 0.2 * 0.1 / 3;
-  EXPECT_NEAR(space.volume(), 2 * 100.0 * 5 / 3 - 2 * tip, 1e-6);
-  EXPECT_NEAR(space.bounds().max.x, 5, 1e-6);
+  EXPECT_NEAR(space.volume(), kSampled * kSampled * (2 * 100.0 * 5 / 3 - 2 * tip), 1e-6);
+  EXPECT_NEAR(space.bounds().max.x, 5 * kSampled, 1e-6);
   EXPECT_NEAR(space.bounds().min.z, -4.9, 1e-6);
   EXPECT_EQ(space.polytope().validate(1e-9), "");
 }
 
-// Planar sensors: S contains exactly the points in the clip box seen by every sensor.
+// Seen between pixel-centre rays: inside the outermost pixel centres, in range.
+bool sampled(const Sensor& s, const Vec3& p) {
+  double u, v, depth;
+  return s.project(p, u, v, depth) && u >= 0 && v >= 0 && u <= s.width() - 1 && v <= s.height() - 1 &&
+         s.in_range(depth);
+}
+
+// Planar sensors: S contains exactly the points in the clip box every sensor sees between its
+// pixel-centre rays.
 TEST(SurveilledSpace, ContainsExactlyWhatEverySensorSees) {
   auto rng = testing::test_rng();
   for (int i = 0; i < testing::property_cases(30); ++i) {
@@ -72,7 +82,7 @@ TEST(SurveilledSpace, ContainsExactlyWhatEverySensorSees) {
       const Vec3 p{testing::uniform(rng, sample.min.x, sample.max.x), testing::uniform(rng, sample.min.y, sample.max.y),
                    testing::uniform(rng, sample.min.z, sample.max.z)};
       bool seen = box.contains(p);
-      for (const Sensor& s : sensors) seen = seen && s.sees(p);
+      for (const Sensor& s : sensors) seen = seen && sampled(s, p);
       const double margin = space.polytope().max_plane_distance(p);
       if (std::fabs(margin) < 1e-7) continue;  // on the boundary
       EXPECT_EQ(seen, margin < 0);

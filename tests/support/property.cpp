@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <functional>
+#include <string>
 
 namespace cellwatch::testing {
 
@@ -18,12 +19,38 @@ int property_cases(int release_cases) {
   return std::max(1, static_cast<int>(n));
 }
 
-std::mt19937_64 test_rng() {
+std::uint64_t property_seed() {
+  const char* s = std::getenv("CELLWATCH_PROPERTY_SEED");
+  return s ? std::strtoull(s, nullptr, 10) : 0;
+}
+
+namespace {
+std::uint64_t test_seed() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "none";
-  std::uint64_t seed = std::hash<std::string>{}(name);
-  if (const char* s = std::getenv("CELLWATCH_SEED")) seed ^= std::strtoull(s, nullptr, 10);
-  return std::mt19937_64(seed);
+  return std::hash<std::string>{}(name) ^ property_seed();
+}
+// splitmix64's finaliser: neighbouring scene indices give unrelated seeds.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+}  // namespace
+
+std::mt19937_64 test_rng() { return std::mt19937_64(test_seed()); }
+
+std::mt19937_64 case_rng(int k) { return std::mt19937_64(mix(test_seed() ^ mix(static_cast<std::uint64_t>(k)))); }
+
+bool property_case_selected(int k) {
+  const char* s = std::getenv("CELLWATCH_PROPERTY_CASE");
+  return !s || std::atoi(s) == k;
+}
+
+std::string case_label(int k) {
+  return "scene " + std::to_string(k) + " (rerun alone: CELLWATCH_PROPERTY_SEED=" + std::to_string(property_seed()) +
+         " CELLWATCH_PROPERTY_CASE=" + std::to_string(k) + ")";
 }
 
 std::string source_path(const std::string& relative) {

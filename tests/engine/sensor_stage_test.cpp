@@ -1,0 +1,238 @@
+// The per-sensor stage against ground truth, built on purpose where removal steps lose their
+// premise: an object far wider than the detection capability entering the camera's view across
+// each image edge and corner, seen by a few pixels only. Every true point of it inside the
+// sensor's part of S must lie in one of the sensor's shadow hulls, whatever the filters do.
+#include "engine/sensor_stage.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "sensors/look_at.h"
+#include "sensors/raycast_scene.h"
+#include "sensors/shape.h"
+#include "sensors/surveilled_space.h"
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+constexpr int kObject = 1, kKnown = 2, kRoom = 1000;
+
+struct BorderCase {
+  const char* edge;
+  double dx, dy;  // direction in the image towards that edge (+x right, +y down)
+};
+constexpr BorderCase kEdges[] = {{"left", -1, 0},    {"right", 1, 0},   {"top", 0, -1},     {"bottom", 0, 1},
+                                 {"top-left", -1, -1}, {"top-right", 1, -1}, {"bottom-left", -1, 1},
+                                 {"bottom-right", 1, 1}};
+
+struct Cell {
+  Aabb clip_box = Aabb::from_min_max({-2, -2, 0.05}, {2, 2, 2.2});
+  Sensor sensor;
+  RaycastScene scene;
+  int object = -1, known = -1;
+  Shape shape;
+
+  Cell(DepthKind kind, const Shape& s, bool with_known) : sensor(make_sensor(kind)), shape(s) {
+    // Floor just below the box, walls far away: every other ray returns a depth beyond S.
+    scene.set_pose(scene.add_box({30, 30, 0.1}, kRoom), Pose::translation({0, 0, -0.07}));
+    object = shape.add_to(scene, kObject);
+    if (with_known) known = scene.add_box({0.9, 0.9, 0.2}, kKnown);
+  }
+  static Sensor make_sensor(DepthKind kind) {
+    Sensor::Config c;
+    c.name = "cam";
+    c.width = 96;
+    c.height = 72;
+    c.intrinsics = Intrinsics::from_fov(96, 72, 64, 50);
+    c.depth_kind = kind;
+    c.min_range = 0.2;
+    c.max_range = 20;
+    c.X_WS = look_at({0.2, -0.1, 3.4}, {0, 0, 0.8});
+    return Sensor(c);
+  }
+  // World point seen at image point (x, y) at the given depth along the optical axis.
+  Vec3 at_image(double x, double y, double z) const {
+    const Vec3 r = sensor.ray_S(x, y);
+    return sensor.X_WS() * (r * (z / r.z));
+  }
+};
+
+// Places the object at image point `xy` (depth z) and counts the pixels that see it.
+int place(Cell& cell, double x, double y, double z, Pose& X_WO, DepthImage& depth, IdImage& ids) {
+  X_WO = Pose::translation(cell.at_image(x, y, z));
+  cell.scene.set_pose(cell.object, X_WO);
+  cell.scene.commit();
+  cell.scene.render(cell.sensor, depth, ids);
+  int n = 0;
+  for (const std::int32_t id : ids.pixels) n += id == kObject;
+  return n;
+}
+
+// Slides the object from the image centre out across the edge until min..max pixels see it.
+bool slide_out(Cell& cell, const BorderCase& e, std::pair<int, int> pixels, double z, Pose& X_WO, DepthImage& depth,
+               IdImage& ids, int& seen) {
+  const double cx = cell.sensor.intrinsics().cx, cy = cell.sensor.intrinsics().cy;
+  double lo = 0, hi = 2;  // fraction of the way to (and beyond) the edge
+  auto point = [&](double s) {
+    return std::pair{cx + e.dx * s * (cx + 0.5), cy + e.dy * s * (cy + 0.5)};
+  };
+  for (int it = 0; it < 60; ++it) {
+    const double s = 0.5 * (lo + hi);
+    const auto [x, y] = point(s);
+    seen = place(cell, x, y, z, X_WO, depth, ids);
+    if (seen >= pixels.first && seen <= pixels.second) return true;
+    (seen < pixels.first ? hi : lo) = s;
+  }
+  return false;
+}
+
+// Every sampled true point of the object inside S (strictly) lies in one of the stage's hulls.
+// Samples until 200 points inside S are checked (or 2 x 10^5 tried); returns how many were.
+int expect_covered(const Cell& cell, const Pose& X_WO, const SensorStage::Output& out, const std::string& what) {
+  SurveilledSpace space(std::span<const Sensor>(&cell.sensor, 1), cell.clip_box);
+  auto rng = testing::test_rng();
+  std::vector<Vec3> samples;
+  int inside = 0;
+  for (int tried = 0; tried < testing::property_cases(200000) && inside < 200; tried += 20000) {
+    samples.clear();
+    cell.shape.sample_interior(rng, 20000, samples);
+    for (const Vec3& p_O : samples) {
+      const Vec3 p = X_WO * p_O;
+      if (!space.polytope().contains(p, -1e-6)) continue;
+      ++inside;
+      bool covered = false;
+      for (const ShadowHull& h : out.hulls) covered = covered || h.polytope.contains(p, 1e-6);
+      EXPECT_TRUE(covered) << what << ": point (" << p.x << ", " << p.y << ", " << p.z << ") in S is in none of "
+                           << out.hulls.size() << " hulls (" << out.speck_pixels << " speck pixels)";
+      if (!covered) return inside;
+    }
+  }
+  return inside;
+}
+
+struct Variant {
+  const char* name;
+  SensorStage::Config config;
+};
+
+std::vector<Variant> variants() {
+  SensorStage::Config base;
+  base.noise_margin = 0;
+  base.known_margin = 0.02f;
+  std::vector<Variant> v;
+  v.push_back({"defaults (speck removal)", base});
+  SensorStage::Config big = base;
+  big.speck_pixels = 12;
+  v.push_back({"speck_pixels 12", big});
+  SensorStage::Config flying = base;
+  flying.reject_flying_pixels = true;
+  v.push_back({"flying-pixel rejection", flying});
+  // Edge-preserving, as scenarios configure it (noise-free: a 1 cm gate).
+  base.mean.gate_abs = 0.01f;
+  SensorStage::Config mean = base;
+  mean.mean_filter = true;
+  v.push_back({"mean filter", mean});
+  SensorStage::Config all = base;
+  all.reject_flying_pixels = true;
+  all.mean_filter = true;
+  all.speck_pixels = 12;
+  v.push_back({"every filter", all});
+  return v;
+}
+
+const Shape kShapes[] = {Shape::box({0.45, 0.35, 0.5}), Shape::sphere(0.25), Shape::capsule(0.15, 0.5)};
+
+TEST(SensorStageBorder, AnObjectEnteringTheViewAtAnyEdgeIsKept) {
+  int cases = 0, with_points = 0;
+  const std::vector<Variant> variants_ = variants();
+  for (const DepthKind kind : {DepthKind::radial, DepthKind::planar})
+    for (const Shape& shape : kShapes)
+      for (const BorderCase& e : kEdges)
+        for (const auto& pixels : {std::pair{1, 2}, std::pair{3, 6}}) {
+          Cell cell(kind, shape, false);
+          Pose X_WO;
+          DepthImage depth;
+          IdImage ids;
+          int seen = 0;
+          ASSERT_TRUE(slide_out(cell, e, pixels, 2.2, X_WO, depth, ids, seen)) << e.edge;
+          ++cases;
+          for (const Variant& v : variants_) {
+            SensorStage stage(cell.sensor, 0, cell.clip_box, v.config);
+            SensorStage::Output out;
+            ASSERT_EQ(stage.run({depth.pixels, {}, {}}, out), SensorStage::Status::ok);
+            const int checked = expect_covered(cell, X_WO, out,
+                                               std::string(to_string(kind)) + " " + to_string(shape.type) + " at the " +
+                                                   e.edge + " edge, " + std::to_string(seen) + " pixels, " + v.name);
+            if (&v == &variants_[0]) with_points += checked > 0;
+          }
+        }
+  // A sliver seen by one pixel may lie wholly in the border strip outside S; most do not.
+  EXPECT_GT(with_points, cases / 2);
+}
+
+TEST(SensorStageBorder, AnObjectInFrontOfAKnownBodyAtTheEdgeIsKept) {
+  // The known body fills the image's border region behind the object: the object's few pixels are
+  // unknown pixels next to known ones and the border — not a hole of the known body.
+  for (const DepthKind kind : {DepthKind::radial, DepthKind::planar})
+    for (const BorderCase& e : kEdges) {
+      Cell cell(kind, Shape::sphere(0.2), true);
+      Pose X_WO;
+      DepthImage depth, vdepth;
+      IdImage ids, vids;
+      int seen = 0;
+      ASSERT_TRUE(slide_out(cell, e, {1, 4}, 2.0, X_WO, depth, ids, seen)) << e.edge;
+      // The known body just behind the object, straddling the same border.
+      const double cx = cell.sensor.intrinsics().cx, cy = cell.sensor.intrinsics().cy;
+      const Vec3 behind = cell.at_image(cx + e.dx * (cx + 0.5), cy + e.dy * (cy + 0.5), 2.6);
+      cell.scene.set_pose(cell.known, Pose::translation(behind));
+      cell.scene.commit();
+      cell.scene.render(cell.sensor, depth, ids);
+      cell.scene.set_enabled(cell.object, false);
+      cell.scene.commit();
+      cell.scene.render(cell.sensor, vdepth, vids);
+      std::vector<std::int32_t> links(vids.pixels.size());
+      int known_pixels = 0;
+      for (size_t p = 0; p < links.size(); ++p) {
+        links[p] = vids.pixels[p] == kKnown ? 0 : -1;
+        known_pixels += links[p] == 0;
+      }
+      ASSERT_GT(known_pixels, 20) << e.edge;
+      for (const Variant& v : variants()) {
+        SensorStage stage(cell.sensor, 0, cell.clip_box, v.config);
+        SensorStage::Output out;
+        ASSERT_EQ(stage.run({depth.pixels, vdepth.pixels, links}, out), SensorStage::Status::ok);
+        expect_covered(cell, X_WO, out,
+                       std::string(to_string(kind)) + " sphere before a known body at the " + e.edge + " edge, " +
+                           std::to_string(seen) + " pixels, " + v.name);
+      }
+    }
+}
+
+TEST(SensorStageSpecks, AnIsolatedOutlierInFreeSpaceIsStillRemoved) {
+  // The rule keeps what it must remove: a 2-pixel outlier well inside the image, in front of the
+  // floor, leaves no hull; the same outlier at the border is kept.
+  Cell cell(DepthKind::planar, Shape::sphere(0.1), false);
+  cell.scene.set_enabled(cell.object, false);
+  cell.scene.commit();
+  DepthImage depth;
+  IdImage ids;
+  cell.scene.render(cell.sensor, depth, ids);
+  SensorStage::Config config;
+  config.noise_margin = 0;
+  for (const bool at_border : {false, true}) {
+    DepthImage d = depth;
+    const int u = at_border ? 0 : 40, v = 30;
+    d.at(u, v) = d.at(u, v + 1) = 1.5f;
+    SensorStage stage(cell.sensor, 0, cell.clip_box, config);
+    SensorStage::Output out;
+    ASSERT_EQ(stage.run({d.pixels, {}, {}}, out), SensorStage::Status::ok);
+    EXPECT_EQ(out.hulls.size(), at_border ? 1u : 0u) << (at_border ? "at the border" : "inside");
+    EXPECT_EQ(out.speck_pixels, at_border ? 0 : 2);
+  }
+}
+
+}  // namespace
+}  // namespace cellwatch
