@@ -78,45 +78,62 @@ void SensorStage::resolve_flying_pixels(std::span<const float> depth, std::vecto
 SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   out.hulls.clear();
   out.known_hulls.clear();
-  out.hidden_pixels = 0;
-  out.robot_pixels = 0;
+  out.hidden_pixels = out.robot_pixels = out.speck_pixels = 0;
   const size_t n = shape_.pixels();
   const bool with_robot = !in.virtual_depth.empty();
   if (in.depth.size() != n || (with_robot && (in.virtual_depth.size() != n || in.virtual_links.size() != n)))
     return Status::frame_size;
-
-  // Known objects: the virtual image, one segment (or more) per link.
   if (with_robot) {
-    // The virtual image goes through the same depth filter as the real one, so that the two stay
-    // comparable pixel by pixel (a mean blends neighbouring links alike in both).
-    std::span<const float> vdepth = in.virtual_depth;
-    if (config_.mean_filter) {
-      depth_mean_3x3(vdepth, shape_, config_.mean, filtered_b_);
-      vdepth = filtered_b_;
-    }
-    shadow_intervals(clip_, sensor_.center_rays().range_factor, vdepth, virtual_shadow_, virtual_);
-    near_depths(virtual_, virtual_near0_);
-    virtual_links0_.assign(in.virtual_links.begin(), in.virtual_links.end());
-    for (size_t p = 0; p < n; ++p)
-      if (virtual_links0_[p] < 0 || virtual_near0_[p] == kInf) {
-        virtual_near0_[p] = kInf;
-        virtual_links0_[p] = -1;
-      }
-    virtual_near_ = virtual_near0_;
-    virtual_links_ = virtual_links0_;
-    const int passes = (config_.dilate_footprints ? 1 : 0) + config_.extra_known_dilations;
-    for (int k = 0; k < passes; ++k) {
-      dilate_footprints(virtual_near_, virtual_links_, shape_, dilation_depth_, dilation_links_);
-      virtual_near_.swap(dilation_depth_);
-      virtual_links_.swap(dilation_links_);
-    }
-    const Status s = segment_and_hull(virtual_near_, virtual_links_, nullptr, out.known_hulls);
+    const Status s = virtual_pass(in, out);
     if (s != Status::ok) return s;
-    virtual_labels_.assign(labels_.begin(), labels_.end());
   }
+  const std::span<const float> depth = filter_real(in.depth);
+  shadow_intervals(clip_, sensor_.center_rays().range_factor, depth, real_shadow_, real_);
+  near_depths(real_, near_);
+  if (config_.speck_pixels > 0) {
+    remove_specks(depth, with_robot, out);
+    if (with_robot) join_known_holes(depth, out);
+  }
+  if (config_.dilate_footprints) {
+    dilate_footprints(near_, shape_, real_near_);
+  } else {
+    real_near_ = near_;
+  }
+  key_real_pixels(with_robot, out);
+  return segment_and_hull(real_near_, key_, with_robot ? &out.known_hulls : nullptr, out.hulls);
+}
 
-  // The real image: filters, the shadow interval of every ray.
-  std::span<const float> depth = in.depth;
+SensorStage::Status SensorStage::virtual_pass(const Input& in, Output& out) {
+  // Known objects: the virtual image, one segment (or more) per link. It goes through the same
+  // depth filter as the real one, so that the two stay comparable pixel by pixel (a mean blends
+  // neighbouring links alike in both).
+  std::span<const float> vdepth = in.virtual_depth;
+  if (config_.mean_filter) {
+    depth_mean_3x3(vdepth, shape_, config_.mean, filtered_b_);
+    vdepth = filtered_b_;
+  }
+  shadow_intervals(clip_, sensor_.center_rays().range_factor, vdepth, virtual_shadow_, virtual_);
+  near_depths(virtual_, virtual_near0_);
+  virtual_links0_.assign(in.virtual_links.begin(), in.virtual_links.end());
+  for (size_t p = 0; p < virtual_links0_.size(); ++p)
+    if (virtual_links0_[p] < 0 || virtual_near0_[p] == kInf) {
+      virtual_near0_[p] = kInf;
+      virtual_links0_[p] = -1;
+    }
+  virtual_near_ = virtual_near0_;
+  virtual_links_ = virtual_links0_;
+  const int passes = (config_.dilate_footprints ? 1 : 0) + config_.extra_known_dilations;
+  for (int k = 0; k < passes; ++k) {
+    dilate_footprints(virtual_near_, virtual_links_, shape_, dilation_depth_, dilation_links_);
+    virtual_near_.swap(dilation_depth_);
+    virtual_links_.swap(dilation_links_);
+  }
+  const Status s = segment_and_hull(virtual_near_, virtual_links_, nullptr, out.known_hulls);
+  virtual_labels_.assign(labels_.begin(), labels_.end());
+  return s;
+}
+
+std::span<const float> SensorStage::filter_real(std::span<const float> depth) {
   if (config_.reject_flying_pixels) {
     reject_flying_pixels(depth, shape_, config_.flying_pixels, filtered_a_);
     resolve_flying_pixels(depth, filtered_a_);
@@ -126,35 +143,23 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
     depth_mean_3x3(depth, shape_, config_.mean, filtered_b_);
     depth = filtered_b_;
   }
-  shadow_intervals(clip_, sensor_.center_rays().range_factor, depth, real_shadow_, real_);
-  near_depths(real_, near_);
+  return depth;
+}
 
-  if (config_.speck_pixels > 0) {
-    remove_specks(depth, with_robot, out);
-    if (with_robot) join_known_holes(out);
-  }
-  if (config_.dilate_footprints) {
-    dilate_footprints(near_, shape_, real_near_);
-  } else {
-    real_near_ = near_;
-  }
-
-  key_.resize(n);
-  for (size_t p = 0; p < n; ++p) {
+void SensorStage::key_real_pixels(bool with_robot, Output& out) {
+  // The pixel's shadow lies inside the shadow of the virtual segment there when the real occupied
+  // interval starts no nearer than the virtual one. Keyed by that virtual segment (not just its
+  // link), every real known segment lies within one virtual segment, so its hull lies within
+  // that segment's hull.
+  key_.resize(real_near_.size());
+  for (size_t p = 0; p < key_.size(); ++p) {
     const float d = real_near_[p];
     std::int32_t key = d == 0 ? kHiddenKey : kUnknownKey;
-    // The pixel's shadow lies inside the shadow of the virtual segment there when the real occupied
-    // interval starts no nearer than the virtual one. Keyed by that virtual segment (not just its
-    // link), every real known segment lies within one virtual segment, so its hull lies within
-    // that segment's hull.
     if (with_robot && d < kInf && virtual_labels_[p] > 0 && d >= virtual_near_[p]) key = virtual_labels_[p];
     key_[p] = key;
+    out.robot_pixels += key >= 0;
+    out.hidden_pixels += d == 0;
   }
-  for (size_t p = 0; p < n; ++p) {
-    out.robot_pixels += key_[p] >= 0;
-    out.hidden_pixels += real_near_[p] == 0;
-  }
-  return segment_and_hull(real_near_, key_, with_robot ? &out.known_hulls : nullptr, out.hulls);
 }
 
 void SensorStage::remove_specks(std::span<const float> depth, bool with_robot, Output& out) {
@@ -197,7 +202,7 @@ void SensorStage::remove_specks(std::span<const float> depth, bool with_robot, O
   }
 }
 
-void SensorStage::join_known_holes(Output& out) {
+void SensorStage::join_known_holes(std::span<const float> depth, Output& out) {
   // Before dilation: small unknown components enclosed by known pixels (and measured-empty ones) —
   // a robot pixel measured nearer than the match tolerance allows (noise), not an object: anything
   // that small is below the detection capability. They start where the known part starts (or, off
@@ -209,11 +214,17 @@ void SensorStage::join_known_holes(Output& out) {
   for (size_t p = 0; p < n; ++p) mask_[p] = near_[p] < kInf && !known_at(p);
   speck_labeller_.label({shape_, mask_, {}, {}, {}}, speck_labels_);
   const auto holes = speck_labeller_.segments();
-  // Bounded by known pixels (at least one: hole_key_) and pixels empty by measurement (the ray
-  // saw through the box), not by speck removal. Every edge of an enclosed hole is visited.
+  // Bounded by pixels empty by measurement (the ray saw through the box; not emptied by speck
+  // removal) and by known pixels (at least one: hole_key_) farther than the hole: a known body
+  // nearer than it may hide the rest of what the hole shows (an object peeking out from behind
+  // the robot). A dropout (no depth) is bounded by any known neighbour. Every edge of an
+  // enclosed hole is visited.
+  const float lo = static_cast<float>(sensor_.min_range()), hi = static_cast<float>(sensor_.max_range());
   hole_key_.assign(holes.size(), -1);
   const auto bounds = [&](size_t p, size_t q) {
     if (!known_at(q)) return real_.cls[q] == kEmpty;
+    const bool measured = depth[p] >= lo && depth[p] <= hi && depth[p] > 0;
+    if (measured && !(depth[q] > depth[p])) return false;
     hole_key_[static_cast<size_t>(speck_labels_[p]) - 1] = 1;
     return true;
   };

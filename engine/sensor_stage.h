@@ -107,10 +107,16 @@ class SensorStage {
   std::span<const std::int32_t> labels() const { return labels_; }
 
  private:
+  // The steps of run(), in order.
+  Status virtual_pass(const Input& in, Output& out);
+  std::span<const float> filter_real(std::span<const float> depth);  // flying pixels, mean
   // Small depth-continuous components in front of everything around them are removed, small
   // unknown components enclosed by known pixels join them (see speck_pixels).
   void remove_specks(std::span<const float> depth, bool with_robot, Output& out);
-  void join_known_holes(Output& out);
+  void join_known_holes(std::span<const float> depth, Output& out);
+  // Segment keys of the dilated real image: the virtual segment where the pixel is a known body's,
+  // else unknown or hidden.
+  void key_real_pixels(bool with_robot, Output& out);
   // Gives every pixel the flying-pixel filter rejected the depth of its farthest valid neighbour.
   void resolve_flying_pixels(std::span<const float> depth, std::vector<float>& rejected) const;
   // Near depth values (sensor convention; 0 = from the optical centre, +inf = empty) of a pass.

@@ -226,6 +226,28 @@ TEST(Conservativeness, WithARobotInTheCellEveryTruePointIsAnObstacleOrExplained)
           bool covered = engine.explained(p);
           explained += covered;
           for (const FusedObject& f : r.fused_objects) covered = covered || f.polytope.contains(p, 1e-6);
+          if (!covered && std::getenv("DBG")) {
+            for (size_t i = 0; i < engine.sensors().size(); ++i) {
+              const Sensor& sen = engine.sensors()[i];
+              double u, v, depth;
+              sen.project(p, u, v, depth);
+              const int pu = static_cast<int>(std::lround(u)), pv = static_cast<int>(std::lround(v));
+              const size_t px = static_cast<size_t>(pv) * sen.width() + pu;
+              int in = 0, kin = 0;
+              for (const ShadowHull& h : engine.hulls(static_cast<int>(i))) in += h.polytope.contains(p, 1e-6);
+              for (const ShadowHull& h : engine.known_hulls(static_cast<int>(i))) kin += h.polytope.contains(p, 1e-6);
+              std::printf("sensor %zu: pixel (%.2f, %.2f) depth %.3f measured %.3f near %.3f label %d; in %d hulls, %d known hulls; specks %d\n", i, u, v, depth,
+                          cell.depth[i].pixels[px], engine.near_depth(static_cast<int>(i))[px], engine.labels(static_cast<int>(i))[px], in, kin, r.speck_pixels[i]);
+              for (int y = pv - 3; y <= pv + 3; ++y) {
+                std::printf("   ");
+                for (int x = pu - 3; x <= pu + 3; ++x) {
+                  const size_t q = static_cast<size_t>(y) * sen.width() + x;
+                  std::printf(" %6.3f/%6.3f/%3d", cell.depth[i].pixels[q], engine.near_depth(static_cast<int>(i))[q], engine.labels(static_cast<int>(i))[q]);
+                }
+                std::printf("\n");
+              }
+            }
+          }
           ASSERT_TRUE(covered) << name << " " << testing::case_label(iter) << ": object " << k << " ("
                                << to_string(o.shape.type) << ") point (" << p.x << ", " << p.y << ", " << p.z
                                << ") is in S but neither in a fused object (" << r.fused_objects.size()

@@ -91,7 +91,10 @@ bool slide_out(Cell& cell, const BorderCase& e, std::pair<int, int> pixels, doub
 
 // Every sampled true point of the object inside S (strictly) lies in one of the stage's hulls.
 // Samples until 200 points inside S are checked (or 2 x 10^5 tried); returns how many were.
-int expect_covered(const Cell& cell, const Pose& X_WO, const SensorStage::Output& out, const std::string& what) {
+// With `seen_by`, only points whose nearest pixel there is within one pixel of one showing `id`
+// count (the footprints the sliver's own pixels and their dilation answer for).
+int expect_covered(const Cell& cell, const Pose& X_WO, const SensorStage::Output& out, const std::string& what,
+                   const IdImage* seen_by = nullptr, int id = 0) {
   SurveilledSpace space(std::span<const Sensor>(&cell.sensor, 1), cell.clip_box);
   auto rng = testing::test_rng();
   std::vector<Vec3> samples;
@@ -102,6 +105,15 @@ int expect_covered(const Cell& cell, const Pose& X_WO, const SensorStage::Output
     for (const Vec3& p_O : samples) {
       const Vec3 p = X_WO * p_O;
       if (!space.polytope().contains(p, -1e-6)) continue;
+      if (seen_by) {
+        double u, v, depth;
+        cell.sensor.project(p, u, v, depth);
+        const int pu = static_cast<int>(std::lround(u)), pv = static_cast<int>(std::lround(v));
+        bool near_id = false;
+        for (int y = pv - 1; y <= pv + 1; ++y)
+          for (int x = pu - 1; x <= pu + 1; ++x) near_id = near_id || (seen_by->contains(x, y) && seen_by->at(x, y) == id);
+        if (!near_id) continue;
+      }
       ++inside;
       bool covered = false;
       for (const ShadowHull& h : out.hulls) covered = covered || h.polytope.contains(p, 1e-6);
@@ -211,6 +223,44 @@ TEST(SensorStageBorder, AnObjectInFrontOfAKnownBodyAtTheEdgeIsKept) {
     }
 }
 
+TEST(SensorStageKnown, AnObjectPeekingOutFromBehindAKnownBodyIsKept) {
+  // The object stands behind the known body and shows a few pixels beside its silhouette: they are
+  // unknown pixels next to known ones that are nearer — the rest of the object is hidden behind
+  // the body, so they are not a hole of the body to be joined to it.
+  int placed = 0;
+  for (const DepthKind kind : {DepthKind::radial, DepthKind::planar})
+    for (const BorderCase& e : kEdges) {
+      Cell cell(kind, Shape::sphere(0.2), true);
+      const double cx = cell.sensor.intrinsics().cx, cy = cell.sensor.intrinsics().cy;
+      cell.scene.set_pose(cell.known, Pose::translation(cell.at_image(cx, cy, 2.0)));
+      Pose X_WO;
+      DepthImage depth, vdepth;
+      IdImage ids, vids;
+      int seen = 0;
+      for (double s = 0; s < 0.5 && !(seen >= 1 && seen <= 4); s += 0.002)
+        seen = place(cell, cx + e.dx * s * cx, cy + e.dy * s * cy, 2.6, X_WO, depth, ids);
+      if (!(seen >= 1 && seen <= 4)) continue;  // stepped over the few-pixel band
+      ++placed;
+      cell.scene.set_enabled(cell.object, false);
+      cell.scene.commit();
+      cell.scene.render(cell.sensor, vdepth, vids);
+      std::vector<std::int32_t> links(vids.pixels.size());
+      for (size_t p = 0; p < links.size(); ++p) links[p] = vids.pixels[p] == kKnown ? 0 : -1;
+      for (const Variant& v : variants()) {
+        SensorStage stage(cell.sensor, 0, cell.clip_box, v.config);
+        SensorStage::Output out;
+        ASSERT_EQ(stage.run({depth.pixels, vdepth.pixels, links}, out), SensorStage::Status::ok);
+        // Known-keyed hulls count: whether they explain the object is the known space's question
+        // (decided over every sensor, tested in the conservativeness suite with a robot).
+        expect_covered(cell, X_WO, out,
+                       std::string(to_string(kind)) + " sphere behind a known body towards the " + e.edge + ", " +
+                           std::to_string(seen) + " pixels, " + v.name,
+                       &ids, kObject);
+      }
+    }
+  EXPECT_GT(placed, 8);
+}
+
 TEST(SensorStageSpecks, AnIsolatedOutlierInFreeSpaceIsStillRemoved) {
   // The rule keeps what it must remove: a 2-pixel outlier well inside the image, in front of the
   // floor, leaves no hull; the same outlier at the border is kept.
@@ -228,9 +278,11 @@ TEST(SensorStageSpecks, AnIsolatedOutlierInFreeSpaceIsStillRemoved) {
     d.at(u, v) = d.at(u, v + 1) = 1.5f;
     SensorStage stage(cell.sensor, 0, cell.clip_box, config);
     SensorStage::Output out;
-    ASSERT_EQ(stage.run({d.pixels, {}, {}}, out), SensorStage::Status::ok);
-    EXPECT_EQ(out.hulls.size(), at_border ? 1u : 0u) << (at_border ? "at the border" : "inside");
-    EXPECT_EQ(out.speck_pixels, at_border ? 0 : 2);
+    for (int cycle = 0; cycle < 2; ++cycle) {  // counts are per run, not accumulated
+      ASSERT_EQ(stage.run({d.pixels, {}, {}}, out), SensorStage::Status::ok);
+      EXPECT_EQ(out.hulls.size(), at_border ? 1u : 0u) << (at_border ? "at the border" : "inside");
+      EXPECT_EQ(out.speck_pixels, at_border ? 0 : 2);
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <string>
@@ -44,8 +45,13 @@ std::mt19937_64 test_rng() { return std::mt19937_64(test_seed()); }
 std::mt19937_64 case_rng(int k) { return std::mt19937_64(mix(test_seed() ^ mix(static_cast<std::uint64_t>(k)))); }
 
 bool property_case_selected(int k) {
-  const char* s = std::getenv("CELLWATCH_PROPERTY_CASE");
-  return !s || std::atoi(s) == k;
+  if (const char* s = std::getenv("CELLWATCH_PROPERTY_CASE")) return std::atoi(s) == k;
+  // "i/n": this process runs every n-th scene from scene i (long soak runs on several cores).
+  if (const char* s = std::getenv("CELLWATCH_PROPERTY_SHARD")) {
+    int i = 0, n = 1;
+    if (std::sscanf(s, "%d/%d", &i, &n) == 2 && n > 0) return k % n == i;
+  }
+  return true;
 }
 
 std::string case_label(int k) {

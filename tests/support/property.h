@@ -22,7 +22,8 @@ std::mt19937_64 test_rng();
 // Scene-by-scene property suites: scene k of a test has a generator of its own (from the test's
 // name, the seed and k), so a failure reruns alone with CELLWATCH_PROPERTY_SEED=s
 // CELLWATCH_PROPERTY_CASE=k (which makes property_case_selected true for scene k only). The
-// failure message names both: case_label(k).
+// failure message names both: case_label(k). CELLWATCH_PROPERTY_SHARD=i/n selects scenes
+// k = i mod n (a soak run split over processes).
 std::mt19937_64 case_rng(int k);
 bool property_case_selected(int k);
 std::string case_label(int k);
