@@ -12,6 +12,8 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
   r = Result{};
   r.min_distance = std::numeric_limits<double>::infinity();
   known_object_.assign(objects.size(), 0);
+  rest_ready_.assign(objects.size(), 0);
+  if (rests_.size() < objects.size()) rests_.resize(objects.size());
   for (size_t j = 0; j < objects.size(); ++j) {
     if (known.explains(objects[j].polytope)) {
       known_object_[j] = 1;
@@ -41,11 +43,11 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
           return r;
         }
         ++r.explained_overlaps;
-        d = distance_to_rest(zone, object, std::min(r.min_distance, config_.horizon), known);
+        d = distance_to_rest(zone, j, objects[j].polytope, std::min(r.min_distance, config_.horizon), known);
       } else if (d.status == DistanceStatus::separated && d.distance < r.min_distance && known.may_explain(object)) {
         // The nearest part may be explained (a tuple of the robot's shadows reaching beyond
         // known_extent elsewhere): what counts is the distance to the unexplained rest.
-        d = distance_to_rest(zone, object, std::min(r.min_distance, config_.horizon), known);
+        d = distance_to_rest(zone, j, objects[j].polytope, std::min(r.min_distance, config_.horizon), known);
       }
       if (d.status == DistanceStatus::failed) {
         r.ok = false;
@@ -66,14 +68,17 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
   return r;
 }
 
-DistanceResult CollisionCheck::distance_to_rest(const ConvexPolytope& zone, const ConvexPolytope& object, double reach,
-                                                KnownSpace& known) {
-  // Looked for only where it could matter: within `reach` of the zone's box.
-  rest_.clear();
+DistanceResult CollisionCheck::distance_to_rest(const ConvexPolytope& zone, int j, const ConvexPolytope& object,
+                                                double reach, KnownSpace& known) {
+  // The rest is decomposed once per object and cycle, then serves every zone.
+  ReusableList<ConvexPolytope>& rest = rests_[j];
+  if (!rest_ready_[j]) {
+    rest.clear();
+    known.unexplained(object, rest);
+    rest_ready_[j] = 1;
+  }
   DistanceResult d{DistanceStatus::separated, reach, {}, {}};
-  if (clipper_.intersect(object, ConvexPolytope::box(zone.bounds().inflated(reach)), near_))
-    known.unexplained(near_, rest_);
-  for (const ConvexPolytope& piece : rest_) {
+  for (const ConvexPolytope& piece : rest) {
     if (zone.bounds().distance(piece.bounds()) >= d.distance) continue;
     const DistanceResult e = distance(zone, piece);
     if (e.status == DistanceStatus::failed || e.distance < d.distance) d = e;

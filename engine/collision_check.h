@@ -54,16 +54,17 @@ class CollisionCheck {
   std::span<const unsigned char> inside_known() const { return known_object_; }
 
  private:
-  // Distance from the zone to the part of the object the known space does not explain, within
-  // `reach` of the zone's box (farther: `reach`, an underestimate).
-  DistanceResult distance_to_rest(const ConvexPolytope& zone, const ConvexPolytope& object, double reach,
+  // Distance from the zone to the part of object j the known space does not explain, resolved up
+  // to `reach` (farther: `reach`, an underestimate).
+  DistanceResult distance_to_rest(const ConvexPolytope& zone, int j, const ConvexPolytope& object, double reach,
                                   KnownSpace& known);
 
   Config config_;
   Result result_;
   PolytopeClipper clipper_;
-  ConvexPolytope overlap_, near_;
-  ReusableList<ConvexPolytope> rest_;
+  ConvexPolytope overlap_;
+  std::vector<ReusableList<ConvexPolytope>> rests_;  // per object: pieces covering its unexplained rest
+  std::vector<unsigned char> rest_ready_;
   std::vector<unsigned char> known_object_;
 };
 

@@ -92,7 +92,7 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   near_depths(real_, near_);
   if (config_.speck_pixels > 0) {
     remove_specks(depth, with_robot, out);
-    if (with_robot) join_known_holes(depth, out);
+    if (with_robot) join_known_holes(out);
   }
   if (config_.dilate_footprints) {
     dilate_footprints(near_, shape_, real_near_);
@@ -181,28 +181,24 @@ void SensorStage::remove_specks(std::span<const float> depth, bool with_robot, O
   speck_labeller_.label({shape_, mask_, filtered_c_, classes_, key_}, speck_labels_);
   // A speck's true extent is known to be small only when every neighbouring centre ray saw past
   // it: a valid measurement farther away (for a dropout component: any valid measurement). The
-  // image border, invalid neighbours, nearer neighbours and the known bodies' dilated silhouettes
-  // (whose shadows are suppressed: the thing may continue behind them) leave it open.
-  const auto known_region = [&](size_t p) { return with_robot && virtual_links_[p] >= 0; };
-  const auto bounds = [&](size_t p, size_t q) {
-    if (key_[q] != 0 || known_region(q) || known_region(p)) return false;
-    return key_[p] != 0 || depth[q] > depth[p];
-  };
+  // image border, invalid neighbours and nearer neighbours (an occluder: the thing may continue
+  // behind it) leave it open. A farther neighbour bounds it even when that neighbour is a known
+  // body: to continue behind the body the surface would have to fall away by more than the
+  // footprint slope allows, and within that slope the body's own dilated near depth covers it.
+  const auto bounds = [&](size_t p, size_t q) { return key_[q] == 0 && (key_[p] != 0 || depth[q] > depth[p]); };
   const auto components = speck_labeller_.segments();
   enclosed_components(speck_labels_, shape_, components.size(), bounds, island_);
   for (size_t p = 0; p < n; ++p) {
     const std::int32_t c = speck_labels_[p] - 1;
-    if (known_region(p)) island_[c] = 0;  // also for pixels with no outside neighbour
-  }
-  for (size_t p = 0; p < n; ++p) {
-    const std::int32_t c = speck_labels_[p] - 1;
     if (near_[p] == kInf || !island_[c] || components[c].pixels >= config_.speck_pixels) continue;
     ++out.speck_pixels;
-    near_[p] = kInf;
+    // Inside a known body's silhouette the pixel reverts to the body (a robot pixel measured too
+    // near); elsewhere it is removed.
+    near_[p] = with_robot && virtual_links0_[p] >= 0 ? std::max(near_[p], virtual_near0_[p]) : kInf;
   }
 }
 
-void SensorStage::join_known_holes(std::span<const float> depth, Output& out) {
+void SensorStage::join_known_holes(Output& out) {
   // Before dilation: small unknown components enclosed by known pixels (and measured-empty ones) —
   // a robot pixel measured nearer than the match tolerance allows (noise), not an object: anything
   // that small is below the detection capability. They start where the known part starts (or, off
@@ -215,16 +211,14 @@ void SensorStage::join_known_holes(std::span<const float> depth, Output& out) {
   speck_labeller_.label({shape_, mask_, {}, {}, {}}, speck_labels_);
   const auto holes = speck_labeller_.segments();
   // Bounded by pixels empty by measurement (the ray saw through the box; not emptied by speck
-  // removal) and by known pixels (at least one: hole_key_) farther than the hole: a known body
-  // nearer than it may hide the rest of what the hole shows (an object peeking out from behind
-  // the robot). A dropout (no depth) is bounded by any known neighbour. Every edge of an
-  // enclosed hole is visited.
-  const float lo = static_cast<float>(sensor_.min_range()), hi = static_cast<float>(sensor_.max_range());
+  // removal) and by known pixels (at least one: hole_key_) whose occupied interval starts
+  // farther than the hole's: a known body nearer than the hole may hide the rest of what the
+  // hole shows (an object peeking out from behind the robot). A dropout (occupied from the
+  // centre) is bounded by any known neighbour. Every edge of an enclosed hole is visited.
   hole_key_.assign(holes.size(), -1);
   const auto bounds = [&](size_t p, size_t q) {
     if (!known_at(q)) return real_.cls[q] == kEmpty;
-    const bool measured = depth[p] >= lo && depth[p] <= hi && depth[p] > 0;
-    if (measured && !(depth[q] > depth[p])) return false;
+    if (real_.cls[p] != kHidden && !(near_[q] > near_[p])) return false;
     hole_key_[static_cast<size_t>(speck_labels_[p]) - 1] = 1;
     return true;
   };

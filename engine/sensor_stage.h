@@ -113,7 +113,7 @@ class SensorStage {
   // Small depth-continuous components in front of everything around them are removed, small
   // unknown components enclosed by known pixels join them (see speck_pixels).
   void remove_specks(std::span<const float> depth, bool with_robot, Output& out);
-  void join_known_holes(std::span<const float> depth, Output& out);
+  void join_known_holes(Output& out);
   // Segment keys of the dilated real image: the virtual segment where the pixel is a known body's,
   // else unknown or hidden.
   void key_real_pixels(bool with_robot, Output& out);
