@@ -63,7 +63,7 @@ HullStatus ShadowHullBuilder::build(const std::int32_t* labels, const float* nea
   const int w = sensor_.width();
   const int bw = box.u1 - box.u0 + 1, bh = box.v1 - box.v0 + 1;
   points_.clear();
-  if (bw <= 0 || bh <= 0) return convex_hull(points_, out);
+  if (bw <= 0 || bh <= 0) return hull_of_points(out);
   const int cw = bw + 1;  // corners per row of the segment box
   corner_depth_.assign(static_cast<size_t>(cw) * (bh + 1), kInf);
 
@@ -106,6 +106,15 @@ HullStatus ShadowHullBuilder::build(const std::int32_t* labels, const float* nea
     if (keep_[local]) points_.push_back(X_WS * near_S_[local]);
   if (origin_point) points_.push_back(sensor_.origin_W());
   add_far_points(box, labels, label);
+  return hull_of_points(out);
+}
+
+HullStatus ShadowHullBuilder::hull_of_points(ConvexPolytope& out) {
+  const HullStatus status = hull_.build(points_, out);
+  if (status != HullStatus::failed) return status;
+  // The own hull is exact in its decisions and has not failed in the property suites; should it
+  // ever, qhull (which allocates) keeps the cycle safe rather than unsafe.
+  ++qhull_fallbacks_;
   return convex_hull(points_, out);
 }
 

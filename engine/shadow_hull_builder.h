@@ -21,12 +21,14 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "kernels/aabb.h"
 #include "kernels/convex_hull.h"
 #include "kernels/convex_polytope.h"
 #include "kernels/intersect.h"
+#include "kernels/quick_hull.h"
 #include "sensors/sensor.h"
 
 namespace cellwatch {
@@ -55,6 +57,9 @@ class ShadowHullBuilder {
 
   // Points given to the hull by the last build() (after reduction), for tests and statistics.
   int last_point_count() const { return static_cast<int>(points_.size()); }
+  std::span<const Vec3> last_points() const { return points_; }
+  // Builds whose own hull (kernels/quick_hull.h) failed and qhull (convex_hull) stood in.
+  long qhull_fallbacks() const { return qhull_fallbacks_; }
   int last_near_count_before_reduction() const { return near_before_reduction_; }
 
  private:
@@ -63,6 +68,7 @@ class ShadowHullBuilder {
   void reduce_line(bool along_rows, int fixed, int count);
   bool removable(size_t local) const;
   void add_far_points(const PixelBox& box, const std::int32_t* labels, std::int32_t label);
+  HullStatus hull_of_points(ConvexPolytope& out);
 
   const Sensor& sensor_;
   Aabb clip_box_;
@@ -87,7 +93,9 @@ class ShadowHullBuilder {
   std::vector<unsigned char> far_mark_;   // per vertex of the clipped cone: already a far point
   ConvexPolytope cone_box_;
   PolytopeClipper clipper_;
+  QuickHull hull_;
   int near_before_reduction_ = 0;
+  long qhull_fallbacks_ = 0;
 };
 
 }  // namespace cellwatch

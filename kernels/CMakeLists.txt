@@ -2,6 +2,9 @@ add_library(cellwatch_kernels
   pose.cpp
   convex_polytope.cpp
   convex_hull.cpp
+  degenerate_hull.cpp
+  quick_hull.cpp
+  exact_predicates.cpp
   intersect.cpp
   distance.cpp
   footprint_dilation.cpp
@@ -18,7 +21,8 @@ add_library(cellwatch_kernels
 cellwatch_defaults(cellwatch_kernels)
 target_link_libraries(cellwatch_kernels PUBLIC cellwatch_flags
   PRIVATE Eigen3::Eigen Qhull::qhull_r ccd fcl hwy::hwy)
-# SIMD kernels and their scalar references must round alike: no fused multiply-add contraction.
+# SIMD kernels and their scalar references must round alike, and the exact predicates' error-free
+# transformations need plain products: no fused multiply-add contraction.
 set_source_files_properties(
-  depth_filters.cpp depth_filters_reference.cpp shadow_interval.cpp shadow_interval_reference.cpp
+  exact_predicates.cpp depth_filters.cpp depth_filters_reference.cpp shadow_interval.cpp shadow_interval_reference.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

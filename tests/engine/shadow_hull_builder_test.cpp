@@ -2,10 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <optional>
 
+#include "engine/engine.h"
+#include "engine/scenario.h"
+#include "robot/simulated_robot.h"
+#include "sensors/cell_simulation.h"
 #include "sensors/look_at.h"
+#include "tests/kernels/allocation_counter.h"
 #include "tests/support/property.h"
 
 namespace cellwatch {
@@ -186,6 +194,141 @@ TEST(ShadowHullBuilder, FlatWallReducesToItsOutlineAndIsExact) {
   const double ax = 20 / fx, ay = 20 / fy;  // footprint extent per metre of depth
   const double expected = ax * ay * (std::pow(5.0, 3) - std::pow(3.0, 3)) / 3;
   EXPECT_NEAR(hull.volume(), expected, 1e-6 * expected);
+}
+
+// The builder's own hull (kernels/quick_hull.h) against qhull (convex_hull) on the same points:
+// a valid polytope holding every point exactly, never smaller than qhull's hull and larger by
+// round-off at most. Collects the worst relative volume excess and the point counts.
+struct OracleStats {
+  const char* what;
+  double worst_excess = 0;
+  long hulls = 0, points = 0, max_points = 0;
+  ~OracleStats() {
+    if (hulls)
+      std::printf("[ own hull ] %s: %ld hulls, %.1f points on average (max %ld), volume at most %.3g relative above qhull's\n",
+                  what, hulls, static_cast<double>(points) / hulls, max_points, worst_excess);
+  }
+};
+
+void expect_same_as_qhull(const ShadowHullBuilder& builder, const ConvexPolytope& own, HullStatus status, OracleStats& stats) {
+  const auto points = builder.last_points();
+  ConvexPolytope oracle;
+  const HullStatus expected = convex_hull(points, oracle);
+  ASSERT_EQ(status, expected);
+  EXPECT_EQ(builder.qhull_fallbacks(), 0);
+  if (status != HullStatus::ok) return;  // thickened: the same shared code (kernels/degenerate_hull.h)
+  Aabb b;
+  for (const Vec3& p : points) b.extend(p);
+  const double scale = std::max(norm(b.size()), norm(b.center()));
+  ASSERT_EQ(own.validate(1e-11 * scale), "");
+  double outside = -1;
+  for (const Vec3& p : points) outside = std::max(outside, own.max_plane_distance(p));
+  EXPECT_LE(outside, 0.0);
+  const double slack = 1e-9 * oracle.volume() + 1e-15 * scale * scale * scale;
+  EXPECT_GE(own.volume(), oracle.volume() - slack);
+  EXPECT_LE(own.volume(), oracle.volume() + slack);
+  stats.worst_excess = std::max(stats.worst_excess, own.volume() / oracle.volume() - 1);
+  ++stats.hulls;
+  stats.points += static_cast<long>(points.size());
+  stats.max_points = std::max(stats.max_points, static_cast<long>(points.size()));
+}
+
+TEST(ShadowHullBuilder, OwnHullMatchesQhullOnRandomSegments) {
+  auto rng = testing::test_rng();
+  OracleStats stats{"random segments"};
+  for (int iter = 0; iter < testing::property_cases(300); ++iter) {
+    const Scene s = random_scene(rng);
+    if (s.bbox.u1 < 0) continue;
+    for (const bool reduce : {false, true}) {
+      ShadowHullBuilder builder(s.sensor, s.box, {.reduce_points = reduce});
+      ConvexPolytope hull;
+      const HullStatus status = builder.build(s.labels.data(), s.near.data(), 1, s.bbox, hull);
+      expect_same_as_qhull(builder, hull, status, stats);
+    }
+    if (::testing::Test::HasFailure()) break;
+  }
+}
+
+// Real segments: the paper cell's frames (noisy) through the engine; every segment of every
+// sensor rebuilt from the engine's labels and near depths, compared with the engine's own hull and
+// with qhull on the same points.
+TEST(ShadowHullBuilder, OwnHullMatchesQhullOnPaperCellSegments) {
+  Scenario sc = load_scenario(testing::source_path("scenarios/paper_cell.yaml"));
+  Engine engine(sc.engine);
+  CellSimulation sim(sc.cell);
+  std::optional<SimulatedRobot> robot;
+  if (sc.robot) robot.emplace(sim, *sc.robot);
+  std::vector<DepthImage> depth;
+  std::vector<IdImage> ids;
+  std::vector<SensorFrame> frames;
+  JointConfigurations lookahead;
+  const int n = static_cast<int>(engine.sensors().size());
+  std::vector<std::optional<ShadowHullBuilder>> builders(n);
+  for (int i = 0; i < n; ++i) {
+    const auto& stages = sc.engine.sensor_stages;
+    // The engine's stages clip to S's bounding box.
+    builders[i].emplace(engine.sensors()[i], engine.surveilled_bounds(), (stages.size() == 1 ? stages[0] : stages[i]).hull);
+  }
+  OracleStats stats{"paper cell segments"};
+  const int frame_count = testing::property_cases(60);
+  for (int k = 0; k < frame_count; ++k) {
+    const int frame = k * (sc.cell.run.frames / frame_count);
+    const double t = sc.cell.run.frame_time(frame);
+    sim.render_frame(frame, depth, ids, true);
+    frames.clear();
+    for (const DepthImage& d : depth) frames.push_back({d.pixels, t});
+    CycleInput in{t, frames, {}, {}};
+    if (sc.robot) {
+      in.q_now = robot->q();
+      sc.robot->trajectory.lookahead(t, sc.robot->lookahead, lookahead);
+      in.lookahead = {lookahead[0].data(), static_cast<size_t>(lookahead.count() * lookahead.dof())};
+    }
+    engine.process(in);
+    for (int i = 0; i < n; ++i) {
+      const Sensor& sensor = engine.sensors()[i];
+      const auto labels = engine.labels(i);
+      const auto hulls = engine.hulls(i);
+      std::vector<PixelBox> boxes(hulls.size(), PixelBox{sensor.width(), sensor.height(), -1, -1});
+      for (int v = 0; v < sensor.height(); ++v)
+        for (int u = 0; u < sensor.width(); ++u) {
+          const int l = labels[static_cast<size_t>(v) * sensor.width() + u];
+          if (l < 1 || l > static_cast<int>(hulls.size())) continue;
+          PixelBox& b = boxes[l - 1];
+          b = {std::min(b.u0, u), std::min(b.v0, v), std::max(b.u1, u), std::max(b.v1, v)};
+        }
+      for (size_t h = 0; h < hulls.size(); ++h) {
+        if (boxes[h].u1 < 0) continue;
+        ConvexPolytope hull;
+        const HullStatus status = builders[i]->build(labels.data(), engine.near_depth(i).data(), static_cast<std::int32_t>(h + 1),
+                                                     boxes[h], hull);
+        EXPECT_NEAR(hull.volume(), hulls[h].polytope.volume(), 1e-12 * std::max(1.0, hull.volume())) << "sensor " << i;
+        expect_same_as_qhull(*builders[i], hull, status, stats);
+      }
+    }
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_GT(stats.hulls, frame_count);
+}
+
+TEST(ShadowHullBuilder, NoAllocationAfterWarmUp) {
+  auto rng = testing::test_rng();
+  std::vector<Scene> scenes;
+  while (scenes.size() < 20) {
+    Scene s = random_scene(rng);
+    if (s.bbox.u1 >= 0) scenes.push_back(std::move(s));
+  }
+  // One builder per scene (the sensor is part of the builder), each warmed up once.
+  std::vector<std::optional<ShadowHullBuilder>> builders(scenes.size());
+  ConvexPolytope hull;
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    builders[i].emplace(scenes[i].sensor, scenes[i].box, ShadowHullBuilder::Config{});
+    builders[i]->build(scenes[i].labels.data(), scenes[i].near.data(), 1, scenes[i].bbox, hull);
+  }
+  const auto before = testing::allocation_count();
+  for (int round = 0; round < 3; ++round)
+    for (size_t i = 0; i < scenes.size(); ++i)
+      builders[i]->build(scenes[i].labels.data(), scenes[i].near.data(), 1, scenes[i].bbox, hull);
+  EXPECT_EQ(testing::allocation_count(), before);
 }
 
 }  // namespace

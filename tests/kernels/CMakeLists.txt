@@ -1,11 +1,11 @@
 # Oracles (qhull's C interface, exhaustive feature searches) and random shapes for the property
 # suites. Never Qhull::qhullcpp: it replaces qh_fprintf process-wide (see kernels/convex_hull.cpp).
-add_library(cellwatch_kernels_test_support STATIC random_polytopes.cpp polytope_oracles.cpp qhull_oracle.cpp)
+add_library(cellwatch_kernels_test_support STATIC random_polytopes.cpp polytope_oracles.cpp qhull_oracle.cpp hull_checks.cpp)
 cellwatch_defaults(cellwatch_kernels_test_support)
-target_link_libraries(cellwatch_kernels_test_support PUBLIC cellwatch_kernels PRIVATE Qhull::qhull_r)
+target_link_libraries(cellwatch_kernels_test_support PUBLIC cellwatch_kernels PRIVATE Qhull::qhull_r GTest::gtest)
 
 cellwatch_test(cellwatch_kernels_tests
-  SOURCES pose_test.cpp convex_polytope_test.cpp convex_hull_test.cpp intersect_test.cpp distance_test.cpp allocation_counter.cpp
+  SOURCES pose_test.cpp convex_polytope_test.cpp convex_hull_test.cpp quick_hull_test.cpp intersect_test.cpp distance_test.cpp allocation_counter.cpp
   LIBS cellwatch_kernels cellwatch_kernels_test_support)
 cellwatch_test(cellwatch_image_kernels_tests
   SOURCES image_kernels_support.cpp allocation_counter.cpp depth_filters_test.cpp
