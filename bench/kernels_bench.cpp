@@ -8,6 +8,7 @@
 #include "kernels/convex_hull.h"
 #include "kernels/distance.h"
 #include "kernels/intersect.h"
+#include "kernels/quick_hull.h"
 #include "tests/kernels/random_polytopes.h"
 
 namespace cellwatch {
@@ -17,7 +18,8 @@ constexpr int kSets = 16;
 
 enum class Cloud { cube, sphere };
 
-void BM_ConvexHull(benchmark::State& state, Cloud cloud) {
+// qhull (convex_hull) or the own hull (QuickHull, reused as on the cycle's path).
+void BM_ConvexHull(benchmark::State& state, Cloud cloud, bool own) {
   testing::Rng rng(1);
   const int n = static_cast<int>(state.range(0));
   std::vector<std::vector<Vec3>> sets;
@@ -25,17 +27,24 @@ void BM_ConvexHull(benchmark::State& state, Cloud cloud) {
     sets.push_back(cloud == Cloud::cube ? testing::cube_cloud(rng, n, {}, 0.5) : testing::sphere_cloud(rng, n, {}, 0.5));
   }
   ConvexPolytope out;
+  QuickHull quick;
   double vertices = 0;
   int i = 0;
   for (auto _ : state) {
-    convex_hull(sets[i++ % kSets], out);
+    const auto& points = sets[i++ % kSets];
+    if (own)
+      quick.build(points, out);
+    else
+      convex_hull(points, out);
     vertices += out.vertices().size();
     benchmark::DoNotOptimize(out.vertices().data());
   }
   state.counters["hull_vertices"] = vertices / state.iterations();
 }
-BENCHMARK_CAPTURE(BM_ConvexHull, cube, Cloud::cube)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_ConvexHull, sphere, Cloud::sphere)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ConvexHull, cube, Cloud::cube, false)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ConvexHull, sphere, Cloud::sphere, false)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ConvexHull, own_cube, Cloud::cube, true)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ConvexHull, own_sphere, Cloud::sphere, true)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
 // Pairs of ~100-vertex sphere-like hulls of radius 1; b's centre at `offset` in a random direction.
 struct Pairs {

@@ -147,9 +147,11 @@ void ShadowHullBuilder::reduce_line(bool along_rows, int fixed, int count) {
       const double s_b = cross2(cx - ax, cz - az, bx - ax, bz - az);
       const double s_o = cross2(cx - ax, cz - az, -ax, -az);
       if (s_o == 0) break;
-      // b lies behind the chord a-c (away from the centre), or within epsilon in front of it.
-      const double chord = std::hypot(cx - ax, cz - az);
-      if ((s_o > 0 ? s_b : -s_b) > config_.reduction_epsilon * chord) break;
+      // b lies behind the chord a-c (away from the centre), or within epsilon in front of it
+      // (compared squared: no square root per test).
+      const double ahead = s_o > 0 ? s_b : -s_b;
+      const double eps = config_.reduction_epsilon;
+      if (ahead > 0 && ahead * ahead > eps * eps * ((cx - ax) * (cx - ax) + (cz - az) * (cz - az))) break;
       keep_[b] = 0;
       chain_.pop_back();
     }

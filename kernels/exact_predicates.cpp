@@ -68,22 +68,11 @@ class ExactSum {
       add(a), add(b);
     }
   }
-  void add_product(double x, double y) {
-    if (x == 0 || y == 0) return;
-    double a, b;
-    two_product(x, y, a, b);
-    add(a), add(b);
-  }
   // The largest component carries the sign.
   int sign() const {
     for (int i = n_; i-- > 0;)
       if (e_[i] != 0) return e_[i] > 0 ? 1 : -1;
     return 0;
-  }
-  double estimate() const {
-    double s = 0;
-    for (int i = 0; i < n_; ++i) s += e_[i];
-    return s;
   }
 
  private:
@@ -133,18 +122,22 @@ int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p) {
 }
 
 Vec3 accurate_cross(const Vec3& a, const Vec3& b, const Vec3& c) {
+  // With u = b - a and v = c - a held exactly as hi + lo, a component is
+  // (u_i v_j - u_j v_i) = (p1 - p2) + (e1 - e2) + (hi x lo terms) + (lo x lo terms), where
+  // hi products are split exactly (p + e). Where p1 and p2 nearly cancel (a sliver), p1 - p2 is
+  // exact (Sterbenz); the rest is of order eps |u| |v| and is rounded once more, the lo x lo terms
+  // (eps^2) are dropped: the error is about eps |component| + 3 eps^2 |u| |v|.
   const Diff u[3] = {{b.x, a.x}, {b.y, a.y}, {b.z, a.z}};
   const Diff v[3] = {{c.x, a.x}, {c.y, a.y}, {c.z, a.z}};
   Vec3 out;
   for (int axis = 0; axis < 3; ++axis) {
-    const int i = (axis + 1) % 3, j = (axis + 2) % 3;  // component = u_i v_j - u_j v_i
-    ExactSum sum;
-    for (int s = 0; s < 2; ++s)
-      for (int t = 0; t < 2; ++t) {
-        sum.add_product(u[i].v[s], v[j].v[t]);
-        sum.add_product(-u[j].v[s], v[i].v[t]);
-      }
-    out[axis] = sum.estimate();
+    const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+    double p1, e1, p2, e2;
+    two_product(u[i].v[0], v[j].v[0], p1, e1);
+    two_product(u[j].v[0], v[i].v[0], p2, e2);
+    const double small = (e1 - e2) + (u[i].v[0] * v[j].v[1] + u[i].v[1] * v[j].v[0]) -
+                         (u[j].v[0] * v[i].v[1] + u[j].v[1] * v[i].v[0]);
+    out[axis] = (p1 - p2) + small;
   }
   return out;
 }

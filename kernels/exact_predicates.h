@@ -13,8 +13,9 @@ namespace cellwatch {
 // kMaxCoordinate (convex_polytope.h) in magnitude.
 int orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& p);
 
-// cross(b - a, c - a) with every component correctly rounded up to a few units in the last place,
-// also for slivers whose naive cross product is mostly round-off (the differences are kept exact).
+// cross(b - a, c - a) with every component within about one unit in the last place (plus
+// 3 eps^2 |b - a| |c - a|), also for slivers whose naive cross product is mostly round-off: the
+// differences are kept exact and the products split.
 Vec3 accurate_cross(const Vec3& a, const Vec3& b, const Vec3& c);
 
 }  // namespace cellwatch

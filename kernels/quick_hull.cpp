@@ -54,14 +54,17 @@ bool QuickHull::above(const Face& f, int p) const {
   return orientation(p_[f.v[0]], p_[f.v[1]], p_[f.v[2]], p_[p]) > 0;
 }
 
-// Puts p on the outside list of the candidate it lies farthest above; drops it when it lies
-// above none (then it is inside the hull, by quickhull's partition lemma).
+// Puts p on the outside list of the first candidate it lies clearly above (any face it is above
+// will do; testing every candidate to find the farthest costs more than it saves), else of the
+// one it lies farthest above; drops it when it lies above none (then it is inside the hull, by
+// quickhull's partition lemma).
 void QuickHull::assign(int p, std::span<const int> candidates) {
   int best = -1;
   double best_distance = -std::numeric_limits<double>::infinity();
   for (const int f : candidates) {
     const double d = distance(faces_[f], p);
     if (d > best_distance && above(faces_[f], p)) best = f, best_distance = d;
+    if (best_distance > tau_) break;
   }
   if (best < 0) return;
   Face& face = faces_[best];
@@ -257,6 +260,7 @@ void QuickHull::add_group_polygon(int group, int begin, int end) {
   auto add_triangle = [&](int f) {
     for (const int v : faces_[f].v) poly_index_.push_back(v);
     poly_begin_.push_back(static_cast<int>(poly_index_.size()));
+    poly_face_.push_back(f);
   };
   if (end - begin == 1) {
     add_triangle(group_faces_[begin]);
@@ -289,6 +293,7 @@ void QuickHull::add_group_polygon(int group, int begin, int end) {
   }
   if (simple) {
     poly_begin_.push_back(static_cast<int>(poly_index_.size()));
+    poly_face_.push_back(group_faces_[begin]);  // the seed: the group's largest face
     return;
   }
   poly_index_.resize(mark);
@@ -314,6 +319,7 @@ bool QuickHull::emit(ConvexPolytope& out) {
   // Polygons as point indices.
   poly_index_.clear();
   poly_begin_.assign(1, 0);
+  poly_face_.clear();
   std::fill(point_stamp_.begin(), point_stamp_.end(), 0);
   loop_stamp_ = 0;
   const int groups = static_cast<int>(group_begin_.size()) - 1;
@@ -340,26 +346,23 @@ bool QuickHull::emit(ConvexPolytope& out) {
     --poly_size_[second_poly_[v]];
   }
 
-  // Output: planes through accurate Newell normals, offsets over every hull vertex plus the
-  // round-off bound of a dot product (so that every input point passes in floating point).
-  const double margin = 16 * kUnitRoundoff * scale_;
+  // Output: each polygon takes the plane of one of its triangles (a merged patch: its seed, the
+  // largest). Every hull vertex lies below that triangle's exact plane (the mesh is exactly
+  // convex) and its unit normal is accurate to a few eps, so for every input point p (inside the
+  // exact hull) the rounded dot(n, p) stays below the largest over the face's own vertices plus
+  // `margin`: no pass over all points is needed.
+  const double margin = 32 * kUnitRoundoff * scale_;
   const double face_tolerance = 8 * tau_;
   out.clear();
   out.reserve(static_cast<int>(hull_points_.size()), polys, static_cast<int>(poly_index_.size()));
   std::fill(out_index_.begin(), out_index_.end(), -1);
   for (int f = 0; f < polys; ++f) {
-    ordered_.clear();
     new_faces_.clear();  // reused: the polygon's kept point indices
     for (int i = poly_begin_[f]; i < poly_begin_[f + 1]; ++i)
       if (!removed_[poly_index_[i]]) new_faces_.push_back(poly_index_[i]);
-    Vec3 normal;
-    const Vec3& o = p_[new_faces_[0]];
-    for (size_t k = 1; k + 1 < new_faces_.size(); ++k) normal += accurate_cross(o, p_[new_faces_[k]], p_[new_faces_[k + 1]]);
-    const double length = norm(normal);
-    if (!(length > 0)) return false;
-    normal /= length;
+    const Vec3 normal = faces_[poly_face_[f]].normal;
     double offset = -std::numeric_limits<double>::infinity();
-    for (const int v : hull_points_) offset = std::max(offset, dot(normal, p_[v]));
+    for (const int v : new_faces_) offset = std::max(offset, dot(normal, p_[v]));
     offset += margin;
     for (int& v : new_faces_) {
       if (offset - dot(normal, p_[v]) > face_tolerance) return false;

@@ -6,12 +6,13 @@
 //
 // Same contract as convex_hull() (convex_hull.h), which uses qhull and stays the reference:
 // merged counter-clockwise faces; every input point satisfies every output plane in floating
-// point (offsets are the largest over the hull's vertices plus a bound on the round-off of a dot
-// product, valid because every input point is inside the exact hull of those vertices); every
-// output vertex is an input point; degenerate inputs are thickened the same way (shared code,
-// kernels/degenerate_hull.h). Faces' vertices lie within 2^11 eps * S of their plane (S: the
-// largest |x| + |y| + |z| of the input). A build whose result would not meet that returns
-// `failed` (never seen in the property suites; callers may fall back to convex_hull()).
+// point (a face's offset is the largest over its vertices plus 32 eps * S, S the largest
+// |x| + |y| + |z| of the input: a bound on the round-off of the accurate normal and of a dot
+// product, valid because every input point is inside the exact hull); every output vertex is an
+// input point; degenerate inputs are thickened the same way (shared code,
+// kernels/degenerate_hull.h). Faces' vertices lie within 2^11 eps * S of their plane. A build
+// whose result would not meet that returns `failed` (never seen in the property suites; callers
+// may fall back to convex_hull()). Expected time O(n log n) like quickhull's.
 #pragma once
 
 #include <span>
@@ -75,7 +76,7 @@ class QuickHull {
   std::vector<int> hull_points_, valence_, first_poly_, second_poly_, out_index_;
   std::vector<unsigned char> removed_;
   std::vector<int> group_faces_, group_begin_;
-  std::vector<int> poly_index_, poly_begin_, poly_size_;
+  std::vector<int> poly_index_, poly_begin_, poly_size_, poly_face_;
   DegenerateHullScratch degenerate_;
 };
 
