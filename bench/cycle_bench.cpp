@@ -1,10 +1,11 @@
 // The surveillance cycle, timed: the paper's configuration (2 sensors 160x120) with 0 to 6 unknown
 // objects, 1 to 8 sensors (the shape of the paper's Fig. 3), and a modern one (4 sensors
 // 640x480). Frames are simulated (with noise) before timing; only Engine::process is timed. Each
-// benchmark reports the mean stage times and the heap allocations per cycle after warm-up
-// (counted by interposing malloc and friends in this binary).
+// benchmark reports the mean stage times, the median and p99 cycle, and the heap allocations per
+// cycle after warm-up (counted by interposing malloc and friends in this binary).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -142,6 +143,8 @@ void run_cycles(benchmark::State& state, int sensors, int objects, int width, in
   for (; k < 2 * n; ++k) cycle(k);  // warm-up: every buffer at its working size
   double sensors_ms = 0, known_ms = 0, fusion_ms = 0, distance_ms = 0, total_ms = 0, fused = 0, safe = 0;
   long cycles = 0;
+  std::vector<double> totals;
+  totals.reserve(1 << 16);  // before counting: the timed loop must not allocate
   const long allocations0 = g_allocations.load();
   for (auto _ : state) {
     const CycleReport& r = cycle(k++);
@@ -150,6 +153,7 @@ void run_cycles(benchmark::State& state, int sensors, int objects, int width, in
     fusion_ms += r.stage_ms.fusion;
     distance_ms += r.stage_ms.distance;
     total_ms += r.stage_ms.total;
+    if (totals.size() < totals.capacity()) totals.push_back(r.stage_ms.total);
     fused += r.fused;
     safe += r.safe;
     ++cycles;
@@ -163,6 +167,12 @@ void run_cycles(benchmark::State& state, int sensors, int objects, int width, in
   state.counters["fused"] = fused / c;
   state.counters["safe"] = safe / c;
   state.counters["allocs_per_cycle"] = static_cast<double>(g_allocations.load() - allocations0) / c;
+  // The mean hides the tail that matters beside a robot: median and 99th percentile of the cycle.
+  if (!totals.empty()) {
+    std::sort(totals.begin(), totals.end());
+    state.counters["median_ms"] = totals[totals.size() / 2];
+    state.counters["p99_ms"] = totals[std::min(totals.size() - 1, totals.size() * 99 / 100)];
+  }
 }
 
 // The paper's Fig. 3, left: 2 sensors 160x120, 0..6 unknown objects.
