@@ -20,40 +20,13 @@
 #include "sensors/look_at.h"
 #include "sensors/raycast_scene.h"
 #include "sensors/surveilled_space.h"
+#include "tests/engine/scenario_rig.h"
 #include "tests/support/property.h"
 
 namespace cellwatch {
 namespace {
 
-// A scenario in simulation with its engine: one call per frame.
-struct Rig {
-  Scenario sc;
-  Engine engine;
-  CellSimulation sim;
-  std::optional<SimulatedRobot> robot;
-  std::vector<DepthImage> depth;
-  std::vector<IdImage> ids;
-  std::vector<SensorFrame> frames;
-  JointConfigurations lookahead;
-
-  explicit Rig(const std::string& file) : sc(load_scenario(testing::source_path(file))), engine(sc.engine), sim(sc.cell) {
-    if (sc.robot) robot.emplace(sim, *sc.robot);
-  }
-  CycleInput input(int frame, bool noise) {
-    const double t = sc.cell.run.frame_time(frame);
-    sim.render_frame(frame, depth, ids, noise);
-    frames.clear();
-    for (const DepthImage& d : depth) frames.push_back({d.pixels, t});
-    CycleInput in{t, frames, {}, {}};
-    if (sc.robot) {
-      in.q_now = robot->q();
-      sc.robot->trajectory.lookahead(t, sc.robot->lookahead, lookahead);
-      in.lookahead = {lookahead[0].data(), static_cast<size_t>(lookahead.count() * lookahead.dof())};
-    }
-    return in;
-  }
-  const CycleReport& cycle(int frame, bool noise) { return engine.process(input(frame, noise)); }
-};
+using Rig = testing::ScenarioRig;
 
 TEST(Engine, InvalidInputMakesTheCycleUnsafeWithItsReason) {
   Rig rig("scenarios/paper_cell.yaml");

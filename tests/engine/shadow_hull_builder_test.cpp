@@ -8,11 +8,8 @@
 #include <limits>
 #include <optional>
 
-#include "engine/engine.h"
-#include "engine/scenario.h"
-#include "robot/simulated_robot.h"
-#include "sensors/cell_simulation.h"
 #include "sensors/look_at.h"
+#include "tests/engine/scenario_rig.h"
 #include "tests/kernels/allocation_counter.h"
 #include "tests/support/property.h"
 
@@ -253,37 +250,19 @@ TEST(ShadowHullBuilder, OwnHullMatchesQhullOnRandomSegments) {
 // sensor rebuilt from the engine's labels and near depths, compared with the engine's own hull and
 // with qhull on the same points.
 TEST(ShadowHullBuilder, OwnHullMatchesQhullOnPaperCellSegments) {
-  Scenario sc = load_scenario(testing::source_path("scenarios/paper_cell.yaml"));
-  Engine engine(sc.engine);
-  CellSimulation sim(sc.cell);
-  std::optional<SimulatedRobot> robot;
-  if (sc.robot) robot.emplace(sim, *sc.robot);
-  std::vector<DepthImage> depth;
-  std::vector<IdImage> ids;
-  std::vector<SensorFrame> frames;
-  JointConfigurations lookahead;
+  testing::ScenarioRig rig("scenarios/paper_cell.yaml");
+  const Engine& engine = rig.engine;
   const int n = static_cast<int>(engine.sensors().size());
   std::vector<std::optional<ShadowHullBuilder>> builders(n);
   for (int i = 0; i < n; ++i) {
-    const auto& stages = sc.engine.sensor_stages;
+    const auto& stages = rig.sc.engine.sensor_stages;
     // The engine's stages clip to S's bounding box.
     builders[i].emplace(engine.sensors()[i], engine.surveilled_bounds(), (stages.size() == 1 ? stages[0] : stages[i]).hull);
   }
   OracleStats stats{"paper cell segments"};
   const int frame_count = testing::property_cases(60);
   for (int k = 0; k < frame_count; ++k) {
-    const int frame = k * (sc.cell.run.frames / frame_count);
-    const double t = sc.cell.run.frame_time(frame);
-    sim.render_frame(frame, depth, ids, true);
-    frames.clear();
-    for (const DepthImage& d : depth) frames.push_back({d.pixels, t});
-    CycleInput in{t, frames, {}, {}};
-    if (sc.robot) {
-      in.q_now = robot->q();
-      sc.robot->trajectory.lookahead(t, sc.robot->lookahead, lookahead);
-      in.lookahead = {lookahead[0].data(), static_cast<size_t>(lookahead.count() * lookahead.dof())};
-    }
-    engine.process(in);
+    rig.cycle(k * (rig.sc.cell.run.frames / frame_count), true);
     for (int i = 0; i < n; ++i) {
       const Sensor& sensor = engine.sensors()[i];
       const auto labels = engine.labels(i);

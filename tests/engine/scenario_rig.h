@@ -1,0 +1,47 @@
+// A scenario file in simulation with its engine, for the engine's end-to-end tests: one call
+// per frame renders every sensor (with or without noise) and runs the cycle.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/engine.h"
+#include "engine/scenario.h"
+#include "robot/simulated_robot.h"
+#include "sensors/cell_simulation.h"
+#include "tests/support/property.h"
+
+namespace cellwatch::testing {
+
+// A scenario in simulation with its engine: one call per frame.
+struct ScenarioRig {
+  Scenario sc;
+  Engine engine;
+  CellSimulation sim;
+  std::optional<SimulatedRobot> robot;
+  std::vector<DepthImage> depth;
+  std::vector<IdImage> ids;
+  std::vector<SensorFrame> frames;
+  JointConfigurations lookahead;
+
+  explicit ScenarioRig(const std::string& file) : sc(load_scenario(source_path(file))), engine(sc.engine), sim(sc.cell) {
+    if (sc.robot) robot.emplace(sim, *sc.robot);
+  }
+  CycleInput input(int frame, bool noise) {
+    const double t = sc.cell.run.frame_time(frame);
+    sim.render_frame(frame, depth, ids, noise);
+    frames.clear();
+    for (const DepthImage& d : depth) frames.push_back({d.pixels, t});
+    CycleInput in{t, frames, {}, {}};
+    if (sc.robot) {
+      in.q_now = robot->q();
+      sc.robot->trajectory.lookahead(t, sc.robot->lookahead, lookahead);
+      in.lookahead = {lookahead[0].data(), static_cast<size_t>(lookahead.count() * lookahead.dof())};
+    }
+    return in;
+  }
+  const CycleReport& cycle(int frame, bool noise) { return engine.process(input(frame, noise)); }
+};
+
+}  // namespace cellwatch::testing
