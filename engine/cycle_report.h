@@ -21,7 +21,6 @@ enum class UnsafeReason {
   frame_size,          // a frame's size differs from its sensor's resolution
   joint_state,         // q_now or a lookahead configuration has the wrong size or is not finite
   hull_failed,         // a convex hull failed
-  fusion_overflow,     // more fused objects than the configured bound
   distance_failed,     // a GJK distance did not converge
 };
 const char* to_string(UnsafeReason reason);
@@ -57,6 +56,11 @@ struct CycleReport {
   int robot_pieces = 0;       // fused objects wholly inside a known volume (the robot itself)
   int known = 0;              // known volumes
   int zones = 0;
+  // Fusion's bounded work (Fusion::Config::max_clips): clip operations spent, and fused objects
+  // that are covers (partial tuples emitted unrefined when the budget ran out; all-known ones
+  // counted apart, as they may make the robot's own shadow an obstacle).
+  int fusion_clips = 0, fusion_covers = 0, fusion_known_covers = 0;
+  std::vector<int> fusion_tried, fusion_survived;  // per level of the search: intersections taken, non-empty
   StageTimes stage_ms;
 
   std::span<const FusedObject> fused_objects;

@@ -200,7 +200,9 @@ struct Engine::Impl {
     }
     virtual_depth.resize(n);
     virtual_links.resize(n);
-    for (auto* v : {&report.segments, &report.hidden_pixels, &report.robot_pixels, &report.speck_pixels}) v->reserve(n);
+    for (auto* v : {&report.segments, &report.hidden_pixels, &report.robot_pixels, &report.speck_pixels,
+                    &report.fusion_tried, &report.fusion_survived})
+      v->reserve(n);
     report.reason_text.reserve(256);
   }
 
@@ -273,6 +275,9 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.robot_pixels.assign(n, 0);
   r.speck_pixels.assign(n, 0);
   r.fused = r.robot_pieces = r.known = r.zones = 0;
+  r.fusion_clips = r.fusion_covers = r.fusion_known_covers = 0;
+  r.fusion_tried.clear();
+  r.fusion_survived.clear();
   r.stage_ms = {};
   r.fused_objects = {};
   r.robot_piece = {};
@@ -373,10 +378,14 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.known_volumes = known.items();
   r.stage_ms.known += ms_since(t);
   t = Clock::now();
-  if (fusion.fuse(hull_views, space.polytope(), fused, with_known ? &known_space : nullptr) != Fusion::Status::ok)
-    return unsafe(UnsafeReason::fusion_overflow, -1,
-                  "more than " + number_text(config.fusion.max_objects) + " fused objects");
+  fusion.fuse(hull_views, space.polytope(), fused, with_known ? &known_space : nullptr);
   r.stage_ms.fusion = ms_since(t);
+  const Fusion::Stats& fs = fusion.stats();
+  r.fusion_clips = fs.clips;
+  r.fusion_covers = fs.covers;
+  r.fusion_known_covers = fs.known_covers;
+  r.fusion_tried.assign(fs.tried.begin(), fs.tried.end());
+  r.fusion_survived.assign(fs.survived.begin(), fs.survived.end());
   r.fused = static_cast<int>(fused.size());
   r.fused_objects = fused.items();
   r.safety_zones = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());

@@ -12,6 +12,9 @@ struct FusedObject {
   ConvexPolytope polytope;  // world frame, clipped to the surveilled space
   std::vector<int> tuple;   // provenance: tuple[i] = index, in sensor i's hull list, of the hull that made it
   bool all_known = false;   // every hull of the tuple came from known-object pixels (robot links, known objects)
+  // Fusion's bounded-work fallback: the partial intersection over the sensors whose tuple entry
+  // is >= 0, clipped to boxes around the other sensors' hulls (a superset of its completions).
+  bool cover = false;
 };
 
 }  // namespace cellwatch

@@ -3,61 +3,125 @@
 #include <algorithm>
 #include <numeric>
 
+#include "sensors/config_error.h"
+#include "sensors/number_text.h"
+
 namespace cellwatch {
 
+Fusion::Fusion(const Config& config) : config_(config) {
+  if (config_.max_clips < 1)
+    throw ConfigError("fusion: max_clips must be >= 1, got " + number_text(config_.max_clips));
+}
+
 Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
-                            ReusableList<FusedObject>& out, KnownSpace* known, int link_filter) {
+                  ReusableList<FusedObject>& out, KnownSpace* known, int link_filter) {
   out.clear();
   known_ = known && !known->empty() ? known : nullptr;
   link_filter_ = link_filter;
-  pruned_ = 0;
   const int n = static_cast<int>(hulls.size());
-  if (n == 0) return Status::ok;
+  stats_.clips = stats_.covers = stats_.known_covers = stats_.pruned = 0;
+  stats_.tried.assign(n, 0);
+  stats_.survived.assign(n, 0);
+  if (n == 0) {
+    stats_.order.clear();
+    return Status::ok;
+  }
   hulls_ = hulls;
   space_ = &space;
   order_.resize(n);
   std::iota(order_.begin(), order_.end(), 0);
   std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) { return hulls[a].size() < hulls[b].size(); });
+  stats_.order.assign(order_.begin(), order_.end());
   chosen_.assign(n, -1);
   if (static_cast<int>(level_.size()) < n + 1) level_.resize(n + 1);
-  return descend(0, true, false, out) ? Status::ok : Status::overflow;
+  if (static_cast<int>(candidates_.size()) < n) candidates_.resize(n);
+  stats_.clips = descend(0, config_.max_clips, true, false, out);
+  return Status::ok;
 }
 
-bool Fusion::descend(int level, bool all_known, bool near, ReusableList<FusedObject>& out) {
+int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableList<FusedObject>& out) {
   const int n = static_cast<int>(order_.size());
   const int sensor = order_[level];
   const ConvexPolytope& so_far = level == 0 ? *space_ : level_[level - 1];
-  const auto candidates = hulls_[sensor];
-  for (int i = 0; i < static_cast<int>(candidates.size()); ++i) {
-    if (link_filter_ != kAllLinks && candidates[i].link != link_filter_) continue;
-    const bool known_here = all_known && candidates[i].link >= 0;
-    if (known_ && known_here && near) {  // an explained all-known continuation
-      ++pruned_;
+  const auto hulls = hulls_[sensor];
+  std::vector<int>& candidates = candidates_[level];
+  candidates.clear();
+  for (int i = 0; i < static_cast<int>(hulls.size()); ++i) {
+    if (!takes_part(hulls[i])) continue;
+    if (known_ && all_known && near && hulls[i].link >= 0) {  // an explained all-known continuation
+      ++stats_.pruned;
       continue;
     }
-    const ConvexPolytope& hull = candidates[i].polytope;
-    if (!hull.bounds().intersects(so_far.bounds())) continue;
+    if (hulls[i].polytope.bounds().intersects(so_far.bounds())) candidates.push_back(i);
+  }
+  const int count = static_cast<int>(candidates.size());
+  if (count > budget) return cover(level, budget, all_known, out);
+
+  int spent = 0;
+  for (int k = 0; k < count; ++k) {
+    // This candidate may spend all that is left except a reserve for each sibling after it.
+    const int left = budget - spent, after = count - k - 1;
+    const int reserve = after > 0 ? std::max(1, left / (2 * (after + 1))) : 0;
+    const int allowance = left - after * reserve;  // >= 1, since left >= count - k
+    const int i = candidates[k];
+    const ShadowHull& h = hulls[i];
+    const bool known_here = all_known && h.link >= 0;
     ConvexPolytope& here = level_[level];
-    if (!clipper_.intersect(so_far, hull, here)) continue;
+    ++spent;
+    ++stats_.tried[level];
+    if (!clipper_.intersect(so_far, h.polytope, here)) continue;
+    ++stats_.survived[level];
     chosen_[sensor] = i;
     // From the second sensor on, an all-known intersection is usually compact enough to test.
     const bool near_here = known_ && known_here && level >= 1 && known_->near_bodies(here);
     if (near_here && level + 1 == n) {
-      ++pruned_;
+      ++stats_.pruned;
       continue;
     }
     if (level + 1 < n) {
-      if (!descend(level + 1, known_here, near_here, out)) return false;
+      spent += descend(level + 1, allowance - 1, known_here, near_here, out);
       continue;
     }
-    if (static_cast<int>(out.size()) >= config_.max_objects) return false;
     FusedObject& o = out.push();
     o.polytope = here;  // copy-assign reuses o's buffers
     o.tuple.assign(chosen_.begin(), chosen_.end());
+    o.cover = false;
     o.all_known = true;
     for (int s = 0; s < n; ++s) o.all_known = o.all_known && hulls_[s][chosen_[s]].link >= 0;
   }
-  return true;
+  chosen_[sensor] = -1;
+  return spent;
+}
+
+int Fusion::cover(int level, int budget, bool all_known, ReusableList<FusedObject>& out) {
+  const int n = static_cast<int>(order_.size());
+  cover_ = level == 0 ? *space_ : level_[level - 1];
+  int spent = 0;
+  // Every completion lies, for each remaining sensor, in one of its hulls that meets the partial
+  // tuple: clip to the box around those (while the budget lasts); none at all: no completion.
+  for (int l = level; l < n; ++l) {
+    Aabb box;
+    for (const ShadowHull& h : hulls_[order_[l]])
+      if (takes_part(h) && h.polytope.bounds().intersects(cover_.bounds())) box.extend(h.polytope.bounds());
+    if (box.empty()) return spent;
+    if (spent == budget) continue;
+    ++spent;
+    const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    bool nonempty = true;
+    for (int a = 0; a < 3 && nonempty; ++a) {
+      nonempty = clipper_.clip(cover_, Plane{axes[a], dot(axes[a], box.max)}) &&
+                 clipper_.clip(cover_, Plane{-axes[a], -dot(axes[a], box.min)});
+    }
+    if (!nonempty) return spent;
+  }
+  FusedObject& o = out.push();
+  o.polytope = cover_;
+  o.tuple.assign(chosen_.begin(), chosen_.end());  // -1 for the sensors not intersected
+  o.cover = true;
+  o.all_known = false;  // not every sensor's hull is in it: nothing is explained by construction
+  ++stats_.covers;
+  stats_.known_covers += all_known && level > 0;
+  return spent;
 }
 
 }  // namespace cellwatch

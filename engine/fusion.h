@@ -4,9 +4,20 @@
 // made only of known-body hulls lies in the known space's K by construction; once its partial
 // intersection also lies near the known bodies, every all-known continuation is explained (the
 // robot itself) and dropped: the robot's link-by-link tuples never multiply over sensors.
+//
+// Bounded work for every input. Each clip operation (a partial tuple intersected with a hull, or
+// with a box) costs one unit of Config::max_clips. A partial tuple whose continuations cannot be
+// paid for — more candidate hulls at the next level than the units its subtree may spend — is not
+// refined further: its partial intersection P (over the sensors so far) is a superset of every
+// completion, so P, clipped to the bounding box of each remaining sensor's hulls that meet it, is
+// emitted instead (a *cover*, FusedObject::cover). The result stays conservative, never
+// overflows, and is exact (identical to full enumeration) whenever the budget suffices.
+// Budget split: a subtree may spend everything except a reserve of half a fair share for each
+// sibling still to come (so one heavy region cannot starve the rest, but usually ends exact).
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "engine/fused_object.h"
 #include "engine/known_space.h"
@@ -19,25 +30,44 @@ namespace cellwatch {
 class Fusion {
  public:
   struct Config {
-    // Bounded latency: a cycle producing more fused objects than this is unsafe (overflow).
-    int max_objects = 4096;
+    // Clip operations per fuse() (>= 1). Every fused object costs at least one, except possibly
+    // one cover of S itself, so fuse() returns at most max_clips + 1 objects.
+    int max_clips = 20000;
   };
-  enum class Status { ok, overflow };
+  // What the last fuse() did. Per level l of the search (the l-th sensor in the search order):
+  // partial tuples tried (exact intersections) and non-empty.
+  struct Stats {
+    int clips = 0;             // clip operations spent (<= max_clips)
+    int covers = 0;            // partial tuples emitted unrefined (the fallback)
+    int known_covers = 0;      // of which all-known partial tuples (the robot may show as an obstacle)
+    int pruned = 0;            // partial tuples dropped as explained (all-known and near the bodies)
+    std::vector<int> tried, survived;
+    std::vector<int> order;    // the search order: sensors by ascending hull count
+  };
 
-  explicit Fusion(const Config& config) : config_(config) {}
+  // fuse() cannot fail (bounded work, covers instead of overflow); the status stays for callers.
+  enum class Status { ok };
+
+  explicit Fusion(const Config& config);
 
   // hulls[i] lists sensor i's hulls; `space` is the surveilled space S (every result is clipped
-  // to it). With `known`, explained known-body tuples are dropped (counted in pruned()); with
-  // link_filter >= -1 only hulls of that link take part. Replaces `out`'s content.
+  // to it). With `known`, explained known-body tuples are dropped (counted in stats().pruned);
+  // with link_filter >= -1 only hulls of that link take part. Replaces `out`'s content.
   Status fuse(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
-              ReusableList<FusedObject>& out, KnownSpace* known = nullptr, int link_filter = kAllLinks);
+            ReusableList<FusedObject>& out, KnownSpace* known = nullptr, int link_filter = kAllLinks);
   static constexpr int kAllLinks = -1000;
+  const Stats& stats() const { return stats_; }
   // Partial tuples the last fuse() dropped as explained.
-  int pruned() const { return pruned_; }
+  int pruned() const { return stats_.pruned; }
 
  private:
+  // Refines the partial tuple of `level` (level_[level - 1], or S) with the hulls of sensor
+  // order_[level], spending at most `budget` clips; returns the clips spent.
   // all_known: every hull so far is a known body's; near: and their intersection is near the bodies.
-  bool descend(int level, bool all_known, bool near, ReusableList<FusedObject>& out);
+  int descend(int level, int budget, bool all_known, bool near, ReusableList<FusedObject>& out);
+  // Emits the partial tuple of `level` as a cover of all its completions; returns the clips spent.
+  int cover(int level, int budget, bool all_known, ReusableList<FusedObject>& out);
+  bool takes_part(const ShadowHull& h) const { return link_filter_ == kAllLinks || h.link == link_filter_; }
 
   Config config_;
   PolytopeClipper clipper_;
@@ -45,10 +75,12 @@ class Fusion {
   std::vector<int> order_;             // sensors by ascending hull count
   std::vector<int> chosen_;            // chosen_[sensor] = hull index on the current path
   std::vector<ConvexPolytope> level_;  // level_[k] = intersection of the first k+1 chosen hulls
+  std::vector<std::vector<int>> candidates_;  // per level: hulls whose boxes meet the partial tuple
+  ConvexPolytope cover_;
   const ConvexPolytope* space_ = nullptr;
   KnownSpace* known_ = nullptr;
   int link_filter_ = kAllLinks;
-  int pruned_ = 0;
+  Stats stats_;
 };
 
 }  // namespace cellwatch

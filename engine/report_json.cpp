@@ -30,7 +30,6 @@ const char* to_string(UnsafeReason r) {
     case UnsafeReason::frame_size: return "frame_size";
     case UnsafeReason::joint_state: return "joint_state";
     case UnsafeReason::hull_failed: return "hull_failed";
-    case UnsafeReason::fusion_overflow: return "fusion_overflow";
     case UnsafeReason::distance_failed: return "distance_failed";
   }
   return "unknown";
@@ -55,6 +54,8 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
                  {"robot_pieces", r.robot_pieces},  {"known", r.known},
                  {"zones", r.zones},                {"hidden_pixels", r.hidden_pixels},
                  {"robot_pixels", r.robot_pixels},  {"speck_pixels", r.speck_pixels}};
+  j["fusion"] = {{"clips", r.fusion_clips}, {"covers", r.fusion_covers}, {"known_covers", r.fusion_known_covers},
+                 {"tried", r.fusion_tried}, {"survived", r.fusion_survived}};
   j["stage_ms"] = {{"sensors", r.stage_ms.sensors}, {"fusion", r.stage_ms.fusion}, {"known", r.stage_ms.known},
                    {"distance", r.stage_ms.distance}, {"total", r.stage_ms.total}};
   for (const ReportExtra& e : extra) j[e.key] = number_or_null(e.value);

@@ -54,7 +54,7 @@ VelocityLimit::Config read_velocity(const ConfigNode& v) {
 EngineConfig make_engine_config(const CellScenario& cell, const std::optional<RobotConfig>& robot) {
   const ConfigNode e = cell.engine;
   e.check_keys({"noise_sigmas", "noise_margin", "match_sigmas", "calibration_error", "known_margin", "filters",
-                "segmentation", "footprint", "reduce_points", "invalid_pixels", "max_frame_age", "max_objects",
+                "segmentation", "footprint", "reduce_points", "invalid_pixels", "max_frame_age", "max_clips",
                 "threads", "known_tolerance", "velocity", "known_objects", "static_link_zones", "known_extent"});
   EngineConfig c;
   for (const Sensor& s : cell.sensors) c.sensors.push_back(s.config());
@@ -113,8 +113,8 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   if (c.sensor_stages.empty()) c.sensor_stages.push_back(base);
 
   c.max_frame_age = e.has("max_frame_age") ? e["max_frame_age"].as_positive() : c.max_frame_age;
-  c.fusion.max_objects = e.get("max_objects", c.fusion.max_objects);
-  if (c.fusion.max_objects < 1) e["max_objects"].fail("expected an integer >= 1");
+  c.fusion.max_clips = e.get("max_clips", c.fusion.max_clips);
+  if (c.fusion.max_clips < 1) e["max_clips"].fail("expected an integer >= 1");
   c.threads = e.get("threads", 0);
   if (c.threads < 0) e["threads"].fail("expected an integer >= 0");
   c.known_tolerance = e.has("known_tolerance") ? e["known_tolerance"].as_non_negative() : 1e-6;

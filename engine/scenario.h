@@ -13,7 +13,7 @@
 //   reduce_points: true
 //   invalid_pixels: occupied       # occupied | empty (empty is UNSAFE: dropouts hide objects)
 //   max_frame_age: 0.1             # s
-//   max_objects: 4096
+//   max_clips: 20000               # fusion's work bound per cycle (clip operations; covers beyond)
 //   threads: 0                     # 0: every core
 //   known_tolerance: 1.0e-6        # m
 //   known_objects: [conveyor]      # static objects (by name) suppressed like the robot: not obstacles

@@ -2,6 +2,7 @@ add_executable(cellwatch
   main.cpp
   commands.cpp
   run_command.cpp
+  fusion_provenance.cpp
   picture_command.cpp
   render_command.cpp
   version_command.cpp

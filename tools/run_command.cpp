@@ -20,6 +20,7 @@
 #include "robot/simulated_robot.h"
 #include "sensors/cell_simulation.h"
 #include "sensors/config_error.h"
+#include "tools/fusion_provenance.h"
 
 namespace cellwatch::tools {
 
@@ -28,6 +29,8 @@ namespace {
 struct RunArgs {
   std::string scenario;
   int frames = -1;
+  int start = 0;
+  bool fusion_stats = false;
   std::string report;
   bool dump = false;
   bool no_noise = false;
@@ -96,7 +99,12 @@ void run(const RunArgs& a) {
   JointConfigurations lookahead;
   std::vector<GroundTruth::Kind> kinds;
   std::vector<double> engine_ms, sim_ms, stage_sensors, stage_known, stage_fusion, stage_distance, distances;
-  std::vector<double> fused_counts, robot_piece_counts, pseudo_counts;
+  std::vector<double> fused_counts, robot_piece_counts, pseudo_counts, clip_counts;
+  int cover_cycles = 0, known_cover_cycles = 0;
+  long covers = 0;
+  std::vector<std::string> object_names;
+  for (const SceneObject& o : sc.cell.objects) object_names.push_back(o.name());
+  FusionProvenance provenance(std::move(object_names));
   std::map<std::string, int> unsafe_reasons;
   int safe = 0, collisions = 0, cycles_with_pseudo = 0, unsound = 0;
   long first_collision = -1;
@@ -106,7 +114,7 @@ void run(const RunArgs& a) {
   std::vector<Bucket> buckets(bucket_count);
   const auto wall0 = Clock::now();
 
-  for (int k = 0; k < frames; ++k) {
+  for (int k = a.start; k < a.start + frames; ++k) {
     const double t = sc.cell.run.frame_time(k);
     const auto s0 = Clock::now();
     sim.render_frame(k, depth, ids, !a.no_noise);
@@ -142,6 +150,11 @@ void run(const RunArgs& a) {
       // The reported distance must never exceed the true one (noise aside: margins are statistical).
       if (r.safe && std::isfinite(r.min_distance) && r.min_distance > true_distance + 1e-6) ++unsound;
     }
+    if (a.fusion_stats) provenance.add(*engine, r, ids, kinds);
+    clip_counts.push_back(r.fusion_clips);
+    covers += r.fusion_covers;
+    cover_cycles += r.fusion_covers > 0;
+    known_cover_cycles += r.fusion_known_covers > 0;
     if (r.safe) {
       ++safe;
       if (std::isfinite(r.min_distance)) distances.push_back(r.min_distance);
@@ -158,7 +171,7 @@ void run(const RunArgs& a) {
     fused_counts.push_back(r.fused);
     robot_piece_counts.push_back(r.robot_pieces);
     scale_sum += r.velocity_scale;
-    Bucket& b = buckets[std::min(bucket_count - 1, k * bucket_count / std::max(frames, 1))];
+    Bucket& b = buckets[std::min(bucket_count - 1, (k - a.start) * bucket_count / std::max(frames, 1))];
     if (b.cycles == 0) b.t0 = t;
     b.t1 = t;
     ++b.cycles;
@@ -201,6 +214,10 @@ void run(const RunArgs& a) {
   std::printf("obstacles    per cycle: %.1f fused objects (obstacles, pseudo-objects included), after %.1f robot pieces "
               "explained by the known volumes were dropped\n",
               mean(fused_counts), mean(robot_piece_counts));
+  std::printf("fusion       clips per cycle: mean %.0f, p99 %.0f, max %.0f (budget %d); covers (bounded-work fallback) "
+              "%ld in %d cycles, all-known in %d\n",
+              mean(clip_counts), quantile(clip_counts, 0.99), quantile(clip_counts, 1.0), sc.engine.fusion.max_clips,
+              covers, cover_cycles, known_cover_cycles);
   if (ground_truth) {
     std::printf("pseudo       %.2f pseudo-objects per cycle (no true object inside), in %d of %d cycles (%.1f %%)\n",
                 mean(pseudo_counts), cycles_with_pseudo, frames, 100.0 * cycles_with_pseudo / std::max(frames, 1));
@@ -213,6 +230,7 @@ void run(const RunArgs& a) {
                 std::isfinite(b.min_distance) ? (std::to_string(b.min_distance).substr(0, 5) + " m").c_str() : "none",
                 b.scale / b.cycles, b.unsafe, b.collisions, b.pseudo);
   }
+  if (a.fusion_stats) provenance.print(stdout);
   if (report.is_open()) std::printf("\nreport: %s (%d lines%s)\n", a.report.c_str(), frames, a.dump ? ", with geometry" : "");
 }
 
@@ -228,6 +246,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--frames", args->frames, "Frames to run (default: the scenario's run.frames)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--report", args->report, "Write the JSON Lines report here");
+  cmd->add_option("--start", args->start, "First frame to run (default 0)")->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--fusion-stats", args->fusion_stats,
+                "Print where fusion's tuples and fused objects come from (per sensor, segment kind, true object)");
   cmd->add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone (vertices, faces) to the report");
   cmd->add_flag("--no-noise", args->no_noise, "Noise-free sensors");
   cmd->add_flag("--no-ground-truth", args->no_ground_truth, "Skip the ground-truth analysis (pseudo-objects, soundness)");

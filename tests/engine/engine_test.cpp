@@ -175,6 +175,7 @@ TEST(Engine, TheRobotAloneIsNeverAnObstacle) {
         const FusedObject& o = r.fused_objects[r.collision_object];
         std::printf("all_known %d; zone link %d\n", o.all_known, 0);
         for (size_t s = 0; s < o.tuple.size(); ++s) {
+          if (o.tuple[s] < 0) continue;  // a cover: not intersected with this sensor
           const ShadowHull& h = engine.hulls(static_cast<int>(s))[o.tuple[s]];
           std::printf("  sensor %zu hull %d link %d pixels %d\n", s, o.tuple[s], h.link, h.pixels);
         }

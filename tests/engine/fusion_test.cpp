@@ -21,6 +21,34 @@ ShadowHull box_hull(int sensor, int segment, const Vec3& lo, const Vec3& hi, int
 
 const ConvexPolytope kSpace = ConvexPolytope::box(Aabb::from_min_max({-10, -10, -10}, {10, 10, 10}));
 
+// Random boxes per sensor (shared by the oracle tests): every other one a known link's.
+std::vector<std::vector<ShadowHull>> random_hulls(std::mt19937_64& rng, int n, int max_per_sensor) {
+  std::uniform_real_distribution<double> c(-2, 2), s(0.2, 2.5);
+  std::uniform_int_distribution<int> count(0, max_per_sensor);
+  std::vector<std::vector<ShadowHull>> per(n);
+  for (int i = 0; i < n; ++i) {
+    const int m = count(rng);
+    for (int k = 0; k < m; ++k) {
+      const Vec3 lo{c(rng), c(rng), c(rng)};
+      per[i].push_back(box_hull(i, k, lo, lo + Vec3{s(rng), s(rng), s(rng)}, k % 2 ? 3 : -1));
+    }
+  }
+  return per;
+}
+
+// A point inside p: a random convex combination of its vertices.
+Vec3 random_point_in(std::mt19937_64& rng, const ConvexPolytope& p) {
+  std::uniform_real_distribution<double> w(0, 1);
+  Vec3 sum{};
+  double total = 0;
+  for (const Vec3& v : p.vertices()) {
+    const double x = w(rng);
+    sum = sum + x * v;
+    total += x;
+  }
+  return (1 / total) * sum;
+}
+
 TEST(Fusion, TwoSensorsTwoObjectsGiveTheFigureTwoPseudoObjects) {
   // Fig. 2 of the paper from above: two objects seen by two sensors, each sensor's shadows are
   // long boxes along its viewing direction: sensor 0 looks along +y, sensor 1 along -x.
@@ -32,7 +60,7 @@ TEST(Fusion, TwoSensorsTwoObjectsGiveTheFigureTwoPseudoObjects) {
   const std::span<const ShadowHull> hulls[] = {s0, s1};
   Fusion fusion({});
   ReusableList<FusedObject> out;
-  ASSERT_EQ(fusion.fuse(hulls, kSpace, out), Fusion::Status::ok);
+  fusion.fuse(hulls, kSpace, out);
   // Real objects (0,0) and (2,2), and the pseudo-object at (0,2) where sensor 0's shadow of the
   // first object meets sensor 1's shadow of the second. At (2,0) the shadows do not meet.
   std::map<std::pair<int, int>, double> volumes;
@@ -45,22 +73,15 @@ TEST(Fusion, TwoSensorsTwoObjectsGiveTheFigureTwoPseudoObjects) {
 
 TEST(Fusion, MatchesBruteForceOverAllTuples) {
   auto rng = testing::test_rng();
-  std::uniform_real_distribution<double> c(-2, 2), s(0.2, 2.5);
-  std::uniform_int_distribution<int> sensors(1, 4), count(0, 4);
+  std::uniform_int_distribution<int> sensors(1, 4);
   for (int iter = 0; iter < testing::property_cases(300); ++iter) {
     const int n = sensors(rng);
-    std::vector<std::vector<ShadowHull>> per(n);
-    for (int i = 0; i < n; ++i) {
-      const int m = count(rng);
-      for (int k = 0; k < m; ++k) {
-        const Vec3 lo{c(rng), c(rng), c(rng)};
-        per[i].push_back(box_hull(i, k, lo, lo + Vec3{s(rng), s(rng), s(rng)}, k % 2 ? 3 : -1));
-      }
-    }
+    const auto per = random_hulls(rng, n, 4);
     std::vector<std::span<const ShadowHull>> hulls(per.begin(), per.end());
     Fusion fusion({});
     ReusableList<FusedObject> out;
-    ASSERT_EQ(fusion.fuse(hulls, kSpace, out), Fusion::Status::ok);
+    fusion.fuse(hulls, kSpace, out);
+    EXPECT_EQ(fusion.stats().covers, 0);  // the default budget is ample here
 
     // Oracle: every tuple, intersected directly.
     std::map<std::vector<int>, double> expected;
@@ -97,24 +118,103 @@ TEST(Fusion, ResultsAreClippedToTheSurveilledSpace) {
   const ConvexPolytope space = ConvexPolytope::box(Aabb::from_min_max({1, 1, 1}, {2, 2, 9}));
   Fusion fusion({});
   ReusableList<FusedObject> out;
-  ASSERT_EQ(fusion.fuse(hulls, space, out), Fusion::Status::ok);
+  fusion.fuse(hulls, space, out);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_NEAR(out[0].polytope.volume(), 3.0, 1e-7);
 }
 
-TEST(Fusion, TooManyObjectsIsAnOverflowNotATruncation) {
-  std::vector<ShadowHull> s0, s1;
-  for (int k = 0; k < 5; ++k) {
-    s0.push_back(box_hull(0, k, {k * 1.0, -1, -1}, {k + 0.5, 10, 1}));
-    s1.push_back(box_hull(1, k, {-1, k * 1.0, -1}, {10, k + 0.5, 1}));
+TEST(Fusion, AnyBudgetIsKeptAndTheResultCoversTheExactFusion) {
+  // Oracle: the unbounded fusion. With any budget, at most max_clips clips are spent, at most
+  // max_clips + 1 objects come out, and every point of every exact fused object lies in one of them.
+  auto rng = testing::test_rng();
+  std::uniform_int_distribution<int> sensors(2, 6), budget(1, 20);
+  int covered_cases = 0;
+  for (int iter = 0; iter < testing::property_cases(400); ++iter) {
+    const int n = sensors(rng);
+    const auto per = random_hulls(rng, n, 10);
+    std::vector<std::span<const ShadowHull>> hulls(per.begin(), per.end());
+    Fusion exact({.max_clips = 1 << 30});
+    ReusableList<FusedObject> all, bounded;
+    exact.fuse(hulls, kSpace, all);
+    EXPECT_EQ(exact.stats().covers, 0);
+    const int b = budget(rng);
+    Fusion fusion({.max_clips = b});
+    fusion.fuse(hulls, kSpace, bounded);
+    ASSERT_LE(fusion.stats().clips, b);
+    ASSERT_LE(static_cast<int>(bounded.size()), b + 1);
+    int covers = 0;
+    for (const FusedObject& o : bounded) {
+      covers += o.cover;
+      EXPECT_EQ(o.polytope.validate(1e-7), "");
+      ASSERT_EQ(o.tuple.size(), static_cast<size_t>(n));
+      // A cover lies in the hulls it names (the partial tuple it stands for).
+      if (!o.cover) continue;
+      EXPECT_FALSE(o.all_known);
+      for (int i = 0; i < n; ++i) {
+        if (o.tuple[i] < 0) continue;
+        for (const Vec3& v : o.polytope.vertices())
+          EXPECT_LE(per[i][o.tuple[i]].polytope.max_plane_distance(v), 1e-7);
+      }
+    }
+    EXPECT_EQ(covers, fusion.stats().covers);
+    covered_cases += covers > 0;
+    for (const FusedObject& e : all) {
+      for (int k = 0; k < 20; ++k) {
+        const Vec3 p = random_point_in(rng, e.polytope);
+        bool inside = false;
+        for (const FusedObject& o : bounded) inside = inside || o.polytope.contains(p, 1e-7);
+        ASSERT_TRUE(inside) << "iteration " << iter << ": budget " << b << " lost a point of tuple " << e.tuple[0];
+      }
+    }
   }
-  const std::span<const ShadowHull> hulls[] = {s0, s1};
-  Fusion small({.max_objects = 24});
+  EXPECT_GT(covered_cases, testing::property_cases(400) / 20);  // the fallback was exercised
+}
+
+TEST(Fusion, EnoughBudgetIsExact) {
+  // A budget of exactly what the unbounded search spends gives the same objects and no cover.
+  auto rng = testing::test_rng();
+  for (int iter = 0; iter < testing::property_cases(100); ++iter) {
+    const auto per = random_hulls(rng, 4, 5);
+    std::vector<std::span<const ShadowHull>> hulls(per.begin(), per.end());
+    Fusion exact({.max_clips = 1 << 30});
+    ReusableList<FusedObject> all, bounded;
+    exact.fuse(hulls, kSpace, all);
+    if (exact.stats().clips == 0) continue;
+    Fusion fusion({.max_clips = exact.stats().clips});
+    fusion.fuse(hulls, kSpace, bounded);
+    EXPECT_EQ(fusion.stats().covers, 0);
+    ASSERT_EQ(bounded.size(), all.size());
+    for (size_t k = 0; k < all.size(); ++k) EXPECT_EQ(bounded[k].tuple, all[k].tuple);
+  }
+}
+
+TEST(Fusion, ManyFragmentsStayWithinTheBudget) {
+  // Two sensors with a grid of thin crossing slabs each: 40 x 40 = 1600 tuples, all non-empty.
+  std::vector<ShadowHull> s0, s1, s2;
+  for (int k = 0; k < 40; ++k) {
+    s0.push_back(box_hull(0, k, {k * 0.1, -1, -1}, {k * 0.1 + 0.05, 10, 1}));
+    s1.push_back(box_hull(1, k, {-1, k * 0.1, -1}, {10, k * 0.1 + 0.05, 1}));
+  }
+  s2.push_back(box_hull(2, 0, {-1, -1, -1}, {10, 10, 0.5}));
+  const std::span<const ShadowHull> hulls[] = {s0, s1, s2};
+  Fusion exact({.max_clips = 1 << 30});
   ReusableList<FusedObject> out;
-  EXPECT_EQ(small.fuse(hulls, kSpace, out), Fusion::Status::overflow);
-  Fusion enough({.max_objects = 25});
-  EXPECT_EQ(enough.fuse(hulls, kSpace, out), Fusion::Status::ok);
-  EXPECT_EQ(out.size(), 25u);
+  exact.fuse(hulls, kSpace, out);
+  EXPECT_EQ(out.size(), 1600u);
+  Fusion bounded({.max_clips = 200});
+  bounded.fuse(hulls, kSpace, out);
+  EXPECT_LE(bounded.stats().clips, 200);
+  EXPECT_GT(bounded.stats().covers, 0);
+  EXPECT_LE(static_cast<int>(out.size()), 201);
+  // Every exact object's centre is covered, and covers were clipped to the last sensor's box.
+  for (int a = 0; a < 40; ++a)
+    for (int b = 0; b < 40; ++b) {
+      const Vec3 p{a * 0.1 + 0.025, b * 0.1 + 0.025, 0};
+      bool inside = false;
+      for (const FusedObject& o : out) inside = inside || o.polytope.contains(p, 1e-9);
+      ASSERT_TRUE(inside) << a << ", " << b;
+    }
+  for (const FusedObject& o : out) EXPECT_LE(o.polytope.bounds().max.z, 0.5 + 1e-6);
 }
 
 }  // namespace

@@ -1,0 +1,112 @@
+// Fusion's work bound against adversarial frames: every sensor's image shattered into hundreds of
+// segments (salt-and-pepper depth: dropouts and returns far too near; a fence of thin poles), fused
+// with a small clip budget. The bound must hold (counted clip operations, not time) and the result
+// must stay conservative against the ground truth of the scene.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/fusion.h"
+#include "engine/sensor_stage.h"
+#include "sensors/surveilled_space.h"
+#include "tests/engine/scene_support.h"
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+constexpr double kDetectionCapability = 3.0;  // as in conservativeness_test.cpp
+
+// A row of thin poles across the cell (each below the detection capability: it shatters the
+// images behind it but is not itself guaranteed to be seen).
+void add_fence(std::mt19937_64& rng, testing::RandomCell& cell) {
+  std::uniform_real_distribution<double> u(0, 1);
+  const Aabb& b = cell.clip_box;
+  const Vec3 from{b.min.x + u(rng) * (b.max.x - b.min.x), b.min.y, 0};
+  const Vec3 to{b.min.x + u(rng) * (b.max.x - b.min.x), b.max.y, 0};
+  const double height = b.max.z - b.min.z;
+  for (int k = 0; k < 24; ++k) {
+    const Vec3 c = from + ((k + 0.5) / 24) * (to - from) + Vec3{0, 0, b.min.z + height / 2};
+    cell.objects.push_back({Shape::cylinder(0.004, height), Pose::translation(c)});
+  }
+}
+
+// Salt and pepper, both conservative: a dropout occupies its whole ray, a return nearer than the
+// surface occupies more of it.
+void shatter(std::mt19937_64& rng, testing::RandomCell& cell, double rate) {
+  std::uniform_real_distribution<double> u(0, 1);
+  for (DepthImage& d : cell.depth)
+    for (float& z : d.pixels) {
+      const double x = u(rng);
+      if (x < rate / 2) z = NAN;
+      else if (x < rate && std::isfinite(z)) z = static_cast<float>(z * (0.3 + 0.65 * u(rng)));
+    }
+}
+
+TEST(AdversarialFusion, ShatteredImagesKeepTheClipBudgetAndStayConservative) {
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> u(0, 1);
+  SensorStage::Config config;
+  config.noise_margin = 0;  // noise-free scene, but...
+  config.speck_pixels = 0;  // ...every speck stays: hundreds of segments per sensor
+  const int cases = testing::property_cases(20);
+  int shattered = 0, with_covers = 0, scenes = 0;
+  long checked = 0;
+  for (int iter = 0; iter < cases; ++iter) {
+    testing::RandomCell cell = testing::random_cell(rng, {.min_sensors = 2, .max_sensors = 5, .min_objects = 1,
+                                                          .max_objects = 4, .min_width = 96, .max_width = 128});
+    const size_t true_objects = cell.objects.size();
+    if (u(rng) < 0.5) {
+      add_fence(rng, cell);
+      testing::render(cell);
+    }
+    shatter(rng, cell, 0.05 + 0.1 * u(rng));
+    SurveilledSpace space(cell.sensors, cell.clip_box);
+    if (space.polytope().empty()) continue;
+    ++scenes;
+    std::vector<std::unique_ptr<SensorStage>> stages;
+    std::vector<SensorStage::Output> outputs(cell.sensors.size());
+    std::vector<std::span<const ShadowHull>> views;
+    size_t fewest = SIZE_MAX;
+    for (size_t i = 0; i < cell.sensors.size(); ++i) {
+      stages.push_back(std::make_unique<SensorStage>(cell.sensors[i], static_cast<int>(i), space.bounds(), config));
+      ASSERT_EQ(stages[i]->run({cell.depth[i].pixels, {}, {}}, outputs[i]), SensorStage::Status::ok);
+      views.push_back(outputs[i].hulls.items());
+      fewest = std::min(fewest, outputs[i].hulls.size());
+    }
+    shattered += fewest >= 100;
+    const int budget = 500 + static_cast<int>(3000 * u(rng));
+    Fusion fusion({.max_clips = budget});
+    ReusableList<FusedObject> fused;
+    ASSERT_EQ(fusion.fuse(views, space.polytope(), fused), Fusion::Status::ok);
+    ASSERT_LE(fusion.stats().clips, budget) << "scene " << iter;
+    ASSERT_LE(static_cast<int>(fused.size()), budget + 1) << "scene " << iter;
+    with_covers += fusion.stats().covers > 0;
+
+    // Ground truth: every sampled point of every true object (not the poles) inside S is covered.
+    std::vector<Vec3> samples;
+    for (size_t k = 0; k < true_objects; ++k) {
+      if (testing::width_in_footprints(cell, cell.objects[k]) < kDetectionCapability) continue;
+      samples.clear();
+      cell.objects[k].shape.sample_interior(rng, 100, samples);
+      for (const Vec3& p_O : samples) {
+        const Vec3 p = cell.objects[k].X_WO * p_O;
+        if (!space.polytope().contains(p, -1e-6)) continue;
+        ++checked;
+        bool covered = false;
+        for (const FusedObject& o : fused) covered = covered || o.polytope.contains(p, 1e-6);
+        ASSERT_TRUE(covered) << "scene " << iter << ": object " << k << " point (" << p.x << ", " << p.y << ", "
+                             << p.z << ") is in S but in no fused object (" << fused.size() << " fused, "
+                             << fusion.stats().covers << " covers, budget " << budget << ")";
+      }
+    }
+  }
+  EXPECT_GT(scenes, cases / 2);
+  EXPECT_GT(shattered, scenes / 2);    // the images were shattered...
+  EXPECT_GT(with_covers, scenes / 2);  // ...so far that the budget ran out and covers were taken
+  EXPECT_GT(checked, 20L * scenes);
+}
+
+}  // namespace
+}  // namespace cellwatch
