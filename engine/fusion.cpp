@@ -106,13 +106,7 @@ int Fusion::cover(int level, int budget, bool all_known, ReusableList<FusedObjec
     if (box.empty()) return spent;
     if (spent == budget) continue;
     ++spent;
-    const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-    bool nonempty = true;
-    for (int a = 0; a < 3 && nonempty; ++a) {
-      nonempty = clipper_.clip(cover_, Plane{axes[a], dot(axes[a], box.max)}) &&
-                 clipper_.clip(cover_, Plane{-axes[a], -dot(axes[a], box.min)});
-    }
-    if (!nonempty) return spent;
+    if (!clipper_.clip(cover_, box)) return spent;
   }
   FusedObject& o = out.push();
   o.polytope = cover_;

@@ -362,6 +362,29 @@ bool PolytopeClipper::clip(ConvexPolytope& p, const Plane& plane, double toleran
   return true;
 }
 
+bool PolytopeClipper::clip(ConvexPolytope& p, const Aabb& box, double tolerance) {
+  if (p.empty()) return false;
+  if (box.empty()) {
+    p.clear();
+    return false;
+  }
+  tolerance = sanitized(tolerance);
+  const Plane planes[6] = {{{1, 0, 0}, box.max.x},  {{-1, 0, 0}, -box.min.x}, {{0, 1, 0}, box.max.y},
+                           {{0, -1, 0}, -box.min.y}, {{0, 0, 1}, box.max.z},  {{0, 0, -1}, -box.min.z}};
+  load(p);
+  bool changed = false;
+  for (const Plane& pl : planes) {
+    const Result r = cut_or_keep(pl, tolerance);
+    if (r == Result::empty) {
+      p.clear();
+      return false;
+    }
+    changed = changed || r == Result::clipped;
+  }
+  if (changed) store(p);
+  return true;
+}
+
 bool PolytopeClipper::intersect(const ConvexPolytope& a, const ConvexPolytope& b, ConvexPolytope& out,
                                 double tolerance) {
   tolerance = sanitized(tolerance);

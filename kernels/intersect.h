@@ -35,6 +35,8 @@ class PolytopeClipper {
   // leaves `p` empty) when nothing remains. A plane with a non-finite or zero normal or a
   // non-finite offset leaves `p` unchanged (conservative). `plane.normal` must be unit length.
   bool clip(ConvexPolytope& p, const Plane& plane, double tolerance = kClipTolerance);
+  // Clips `p` to the box (its six halfspaces, each pushed out by tolerance). An empty box empties p.
+  bool clip(ConvexPolytope& p, const Aabb& box, double tolerance = kClipTolerance);
   // out = a ∩ b (out may not alias a or b). Returns false when the intersection is empty.
   // a ∩ b ⊆ out, every vertex of out lies in the one of a and b that was clipped (up to round-off)
   // and within 1.5 tolerance of the other one's planes; out.validate(4 * tolerance) passes for
