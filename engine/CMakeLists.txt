@@ -1,7 +1,6 @@
 add_library(cellwatch_engine
   velocity_limit.cpp
   fusion.cpp
-  known_fragments.cpp
   collision_check.cpp
   known_space.cpp
   shadow_hull_builder.cpp

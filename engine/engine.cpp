@@ -109,10 +109,6 @@ struct Engine::Impl {
   std::vector<ConvexPolytope> bodies;         // world frame: links, then known objects
   std::vector<Pose> X_WL;
   std::vector<std::span<const ShadowHull>> hull_views, known_views;
-  // What fusion takes per sensor (known fragments merged), and per entry the real hull it stands for.
-  std::vector<KnownFragments> fragments;
-  std::vector<ReusableList<ShadowHull>> fusion_hulls;
-  std::vector<std::vector<int>> fusion_source;
   tbb::task_arena arena;
 
   CycleReport report;
@@ -159,9 +155,6 @@ struct Engine::Impl {
     real_ms.resize(n);
     known_ms.resize(n);
     hull_views.resize(n);
-    fragments.assign(n, KnownFragments(config.known_fragments));
-    fusion_hulls.resize(n);
-    fusion_source.resize(n);
     known_views.resize(n);
     if (!(config.max_frame_age > 0))
       throw ConfigError("engine: max_frame_age must be > 0, got " + number_text(config.max_frame_age));
@@ -355,7 +348,6 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
       known_ms[i] = ms_since(t0);
       const auto t1 = Clock::now();
       status[i] = stages[i]->run(input, outputs[i]);
-      fragments[i].merge(outputs[i].hulls.items(), outputs[i].known_hulls.items(), fusion_hulls[i], fusion_source[i]);
       real_ms[i] = ms_since(t1);
     });
   });
@@ -370,7 +362,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
       return unsafe(UnsafeReason::frame_size, i, "sensor " + sensors[i].name() + ": image size mismatch");
     if (status[i] == SensorStage::Status::hull_failed)
       return unsafe(UnsafeReason::hull_failed, i, "sensor " + sensors[i].name() + ": a shadow hull failed");
-    hull_views[i] = fusion_hulls[i].items();
+    hull_views[i] = outputs[i].hulls.items();
     known_views[i] = outputs[i].known_hulls.items();
   }
 
@@ -394,9 +386,6 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.fusion_known_covers = fs.known_covers;
   r.fusion_tried.assign(fs.tried.begin(), fs.tried.end());
   r.fusion_survived.assign(fs.survived.begin(), fs.survived.end());
-  for (FusedObject& o : fused)  // provenance in the sensors' own hull lists
-    for (int i = 0; i < n; ++i)
-      if (o.tuple[i] >= 0) o.tuple[i] = fusion_source[i][o.tuple[i]];
   r.fused = static_cast<int>(fused.size());
   r.fused_objects = fused.items();
   r.safety_zones = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());

@@ -16,7 +16,6 @@
 #include "engine/collision_check.h"
 #include "engine/cycle_report.h"
 #include "engine/fusion.h"
-#include "engine/known_fragments.h"
 #include "engine/sensor_stage.h"
 #include "engine/velocity_limit.h"
 #include "kernels/aabb.h"
@@ -64,9 +63,6 @@ struct EngineConfig {
   int threads = 0;             // worker threads for the per-sensor stage; 0: all cores
 
   Fusion::Config fusion;
-  // Fragment control before fusion: a sensor's known fragments inside one virtual hull are fused
-  // as one (KnownFragments; conservative, and the robot is still recognised).
-  KnownFragments::Config known_fragments;
   VelocityLimit::Config velocity;
   // Metres by which a point may lie outside the known space and still count as explained: known
   // volumes and the robot's own fused pieces share faces, so exact containment fails by rounding.

@@ -13,7 +13,6 @@
 //   reduce_points: true
 //   invalid_pixels: occupied       # occupied | empty (empty is UNSAFE: dropouts hide objects)
 //   max_frame_age: 0.1             # s
-//   merge_known_fragments: true   # fuse a sensor's known fragments inside one virtual hull as one
 //   max_clips: 20000               # fusion's work bound per cycle (clip operations; covers beyond)
 //   threads: 0                     # 0: every core
 //   known_tolerance: 1.0e-6        # m

@@ -251,6 +251,26 @@ TEST(Clip, CornerThroughAVertexAndNonFinitePlanes) {
   }
 }
 
+TEST(Clip, ToABoxMatchesTheIntersectionWithTheBox) {
+  // Oracle: intersect() with the box as a polytope. Empty boxes empty the polytope.
+  auto rng = testing::test_rng();
+  PolytopeClipper clipper;
+  for (int i = 0; i < testing::property_cases(300); ++i) {
+    const ConvexPolytope p = testing::random_polytope(rng, {0, 0, 0}, 1.0);
+    const Vec3 c = testing::uniform_in_box(rng, Aabb::from_center_size({}, {2, 2, 2}));
+    const Aabb box = Aabb::from_center_size(c, {uniform(rng, 0.1, 2), uniform(rng, 0.1, 2), uniform(rng, 0.1, 2)});
+    ConvexPolytope clipped = p, expected;
+    const bool nonempty = clipper.clip(clipped, box);
+    ASSERT_EQ(nonempty, clipper.intersect(p, ConvexPolytope::box(box), expected)) << i;
+    if (!nonempty) continue;
+    EXPECT_NEAR(clipped.volume(), expected.volume(), 1e-9) << i;
+    EXPECT_EQ(clipped.validate(4 * kTol), "");
+  }
+  ConvexPolytope q = ConvexPolytope::box(Aabb::from_min_max({0, 0, 0}, {1, 1, 1}));
+  EXPECT_FALSE(clipper.clip(q, Aabb{}));
+  EXPECT_TRUE(q.empty());
+}
+
 TEST(Clip, InputNotConvexWithinTheToleranceIsLeftUnchanged) {
   // A unit cube whose top face is a shallow inverted pyramid: its centre is dented 3 nm down. A
   // plane 1 nm below the top (after the push) keeps the dent's tip but cuts the corners around
