@@ -400,7 +400,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.closest_object = c.closest_object;
   r.closest_point_zone = c.closest_point_zone;
   r.closest_point_object = c.closest_point_object;
-  r.robot_pieces = c.skipped_known + fusion.pruned();
+  r.robot_pieces = c.skipped_known + fs.pruned + fs.explained;
   r.robot_piece = collision.inside_known();
   if (!c.ok) {
     char text[160];

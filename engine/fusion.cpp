@@ -19,7 +19,7 @@ Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, 
   known_ = known && !known->empty() ? known : nullptr;
   link_filter_ = link_filter;
   const int n = static_cast<int>(hulls.size());
-  stats_.clips = stats_.covers = stats_.known_covers = stats_.pruned = 0;
+  stats_.clips = stats_.covers = stats_.known_covers = stats_.pruned = stats_.explained = 0;
   stats_.tried.assign(n, 0);
   stats_.survived.assign(n, 0);
   if (n == 0) {
@@ -79,7 +79,21 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
       continue;
     }
     if (level + 1 < n) {
-      spent += descend(level + 1, allowance - 1, known_here, near_here, out);
+      int left_here = allowance - 1;
+      // A mixed partial tuple the known space already explains: so is every completion (each
+      // would be skipped as the robot itself), so its subtree is dropped. The test costs a unit
+      // and one per convex difference it took (at most what is left here).
+      if (known_ && !known_here && level >= 1 && left_here >= 2) {
+        const bool explained = known_->explains_within(here, left_here - 2);
+        const int cost = 1 + known_->last_differences();
+        spent += cost;
+        left_here -= cost;
+        if (explained) {
+          ++stats_.explained;
+          continue;
+        }
+      }
+      spent += descend(level + 1, left_here, known_here, near_here, out);
       continue;
     }
     FusedObject& o = out.push();

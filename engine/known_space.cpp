@@ -15,7 +15,11 @@ void KnownSpace::set(std::span<const std::span<const ShadowHull>> virtual_hulls,
     largest = std::max(largest, sensors_[i].size());
   }
   bodies_.clear();
-  for (const ConvexPolytope& b : bodies) bodies_.push_back(&b);
+  bodies_bounds_ = Aabb{};
+  for (const ConvexPolytope& b : bodies) {
+    bodies_.push_back(&b);
+    bodies_bounds_.extend(b.bounds());
+  }
   if (pieces_.size() < largest + 1) pieces_.resize(largest + 1);
   used_.reserve(largest);
 }
@@ -107,10 +111,12 @@ void KnownSpace::uncovered(const ConvexPolytope& p, const Members& members, int 
   used_[next] = 0;
 }
 
-bool KnownSpace::explains(const ConvexPolytope& p) {
+bool KnownSpace::explains_within(const ConvexPolytope& p, int max_differences) {
+  budget_ = limit_ = std::min(max_differences, config_.max_differences);
   if (empty_) return false;
-  budget_ = config_.max_differences;
   if (!bodies_.empty()) {
+    const Aabb box = bodies_bounds_.inflated(config_.tolerance);
+    if (!box.contains(p.bounds().min) || !box.contains(p.bounds().max)) return false;  // not in N
     used_.assign(bodies_.size(), 0);
     if (!covered(p, bodies_, 0)) return false;
   }
@@ -123,13 +129,13 @@ bool KnownSpace::explains(const ConvexPolytope& p) {
 
 bool KnownSpace::near_bodies(const ConvexPolytope& p) {
   if (bodies_.empty()) return true;
-  budget_ = config_.max_differences;
+  budget_ = limit_ = config_.max_differences;
   used_.assign(bodies_.size(), 0);
   return covered(p, bodies_, 0);
 }
 
 void KnownSpace::unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out) {
-  budget_ = config_.max_differences;
+  budget_ = limit_ = config_.max_differences;
   if (empty_) {
     out.push() = p;
     return;

@@ -9,6 +9,7 @@
 // of a member counts as inside (known volumes and the robot's own fused pieces share faces).
 #pragma once
 
+#include <algorithm>
 #include <span>
 #include <vector>
 
@@ -36,7 +37,11 @@ class KnownSpace {
   bool empty() const { return empty_; }
 
   // p ⊆ K ∩ N.
-  bool explains(const ConvexPolytope& p);
+  bool explains(const ConvexPolytope& p) { return explains_within(p, config_.max_differences); }
+  // The same with at most max_differences convex differences (fewer errs safe: "not explained").
+  bool explains_within(const ConvexPolytope& p, int max_differences);
+  // Convex differences the last explains took (its work: each clips a copy of p by a member's faces).
+  int last_differences() const { return limit_ - std::max(budget_, 0); }
   // p ⊆ N (cheap: N is a union of boxes). A fused object made only of known-body hulls lies in K
   // by construction (each real known hull lies within its virtual segment's hull), so for such
   // objects this alone decides.
@@ -56,10 +61,12 @@ class KnownSpace {
   Config config_;
   std::vector<Members> sensors_;  // per sensor: its virtual hulls
   Members bodies_;
+  Aabb bodies_bounds_;  // around every body: N lies in it
   bool empty_ = true;
   std::vector<unsigned char> used_;                   // per member of the set being tested
   std::vector<unsigned char> vertex_hit_;
   int budget_ = 0;  // differences left in the current query
+  int limit_ = 0;   // differences the current query started with
   std::vector<ReusableList<ConvexPolytope>> pieces_;  // per recursion depth
   PolytopeClipper clipper_;
 };

@@ -188,6 +188,50 @@ TEST(Fusion, EnoughBudgetIsExact) {
   }
 }
 
+TEST(Fusion, DroppingExplainedSubtreesLosesNoUnexplainedPoint) {
+  // Oracle: fusion without known space. Every point of an exact fused object that the known space
+  // does not explain lies in an object of the fusion with known space (which drops explained
+  // all-known continuations and explained mixed partial tuples with their subtrees).
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> c(-2, 2), big(1.5, 4), small(0.2, 1), shrink(0, 0.3);
+  int dropped = 0;
+  for (int iter = 0; iter < testing::property_cases(200); ++iter) {
+    const int n = 3;
+    std::vector<std::vector<ShadowHull>> real(n), virt(n);
+    std::vector<ConvexPolytope> bodies;
+    for (int b = 0; b < 2; ++b) {
+      const Vec3 lo{c(rng), c(rng), c(rng)};
+      bodies.push_back(ConvexPolytope::box(Aabb::from_min_max(lo, lo + Vec3{big(rng), big(rng), big(rng)})));
+    }
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 lo{c(rng), c(rng), c(rng)}, hi = lo + Vec3{big(rng), big(rng), big(rng)};
+        virt[i].push_back(box_hull(i, k, lo, hi, 3));
+        // A real known hull lies inside its virtual one (as the sensor stage guarantees).
+        const Vec3 d = shrink(rng) * (hi - lo);
+        real[i].push_back(box_hull(i, 2 * k, lo + d, hi - d, 3));
+        const Vec3 ulo{c(rng), c(rng), c(rng)};
+        real[i].push_back(box_hull(i, 2 * k + 1, ulo, ulo + Vec3{small(rng), small(rng), small(rng)}));
+      }
+    }
+    std::vector<std::span<const ShadowHull>> hulls(real.begin(), real.end()), virtual_hulls(virt.begin(), virt.end());
+    KnownSpace known;
+    known.set(virtual_hulls, bodies);
+    Fusion plain({}), pruning({});
+    ReusableList<FusedObject> all, kept;
+    plain.fuse(hulls, kSpace, all);
+    pruning.fuse(hulls, kSpace, kept, &known);
+    dropped += pruning.stats().explained;
+    for (const FusedObject& e : all) {
+      if (known.explains(e.polytope)) continue;  // skipped as the robot itself either way
+      bool found = false;
+      for (const FusedObject& o : kept) found = found || o.tuple == e.tuple;
+      EXPECT_TRUE(found) << "iteration " << iter << ": an unexplained tuple was dropped";
+    }
+  }
+  EXPECT_GT(dropped, 0);  // the mixed-subtree rule was exercised
+}
+
 TEST(Fusion, ManyFragmentsStayWithinTheBudget) {
   // Two sensors with a grid of thin crossing slabs each: 40 x 40 = 1600 tuples, all non-empty.
   std::vector<ShadowHull> s0, s1, s2;
