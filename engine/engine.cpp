@@ -97,6 +97,7 @@ struct Engine::Impl {
 
   Fusion fusion, known_fusion;
   KnownSpace known_space;
+  std::unique_ptr<VoxelOccupancy> voxels;
   CollisionCheck collision;
   VelocityLimit velocity;
   ReusableList<FusedObject> fused, known, known_one;  // known: per-body known volumes, for the report
@@ -155,6 +156,12 @@ struct Engine::Impl {
     real_ms.resize(n);
     known_ms.resize(n);
     hull_views.resize(n);
+    if (config.voxel_size > 0) {
+      voxels = std::make_unique<VoxelOccupancy>(VoxelOccupancy::Config{.voxel = config.voxel_size});
+      voxels->reset(space.bounds(), n);
+    } else if (!(config.voxel_size == 0)) {
+      throw ConfigError("engine: voxel_size must be >= 0 (0: off), got " + number_text(config.voxel_size));
+    }
     known_views.resize(n);
     if (!(config.max_frame_age > 0))
       throw ConfigError("engine: max_frame_age must be > 0, got " + number_text(config.max_frame_age));
@@ -275,7 +282,8 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.robot_pixels.assign(n, 0);
   r.speck_pixels.assign(n, 0);
   r.fused = r.robot_pieces = r.known = r.zones = 0;
-  r.fusion_clips = r.fusion_covers = r.fusion_known_covers = 0;
+  r.fusion_clips = r.fusion_covers = r.fusion_known_covers = r.fusion_voxel_pruned = r.voxel_misses = 0;
+  r.voxels_marked = 0;
   r.fusion_tried.clear();
   r.fusion_survived.clear();
   r.stage_ms = {};
@@ -348,6 +356,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
       known_ms[i] = ms_since(t0);
       const auto t1 = Clock::now();
       status[i] = stages[i]->run(input, outputs[i]);
+      if (voxels) voxels->mark(i, outputs[i].hulls.items());
       real_ms[i] = ms_since(t1);
     });
   });
@@ -378,7 +387,9 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.known_volumes = known.items();
   r.stage_ms.known += ms_since(t);
   t = Clock::now();
-  fusion.fuse(hull_views, space.polytope(), fused, with_known ? &known_space : nullptr);
+  if (voxels) voxels->combine();
+  fusion.fuse(hull_views, space.polytope(), fused, with_known ? &known_space : nullptr, Fusion::kAllLinks,
+              voxels.get());
   r.stage_ms.fusion = ms_since(t);
   const Fusion::Stats& fs = fusion.stats();
   r.fusion_clips = fs.clips;
@@ -386,6 +397,16 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.fusion_known_covers = fs.known_covers;
   r.fusion_tried.assign(fs.tried.begin(), fs.tried.end());
   r.fusion_survived.assign(fs.survived.begin(), fs.survived.end());
+  r.fusion_voxel_pruned = fs.voxel_pruned;
+  if (voxels) {  // the second opinion: every vertex of an exact fused object lies in marked voxels
+    r.voxels_marked = voxels->marked_count();
+    for (const FusedObject& o : fused) {
+      if (o.cover) continue;  // a cover may reach beyond (it skipped sensors)
+      bool inside = true;
+      for (const Vec3& v : o.polytope.vertices()) inside = inside && voxels->marked(v);
+      r.voxel_misses += !inside;
+    }
+  }
   r.fused = static_cast<int>(fused.size());
   r.fused_objects = fused.items();
   r.safety_zones = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());

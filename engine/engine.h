@@ -63,6 +63,9 @@ struct EngineConfig {
   int threads = 0;             // worker threads for the per-sensor stage; 0: all cores
 
   Fusion::Config fusion;
+  // The voxel layer (VoxelOccupancy): edge length in metres, 0 turns it off. Fusion prunes with
+  // it and tightens its covers; the report's self-check counts fused vertices outside it.
+  double voxel_size = 0.05;
   VelocityLimit::Config velocity;
   // Metres by which a point may lie outside the known space and still count as explained: known
   // volumes and the robot's own fused pieces share faces, so exact containment fails by rounding.

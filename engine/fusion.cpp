@@ -14,12 +14,14 @@ Fusion::Fusion(const Config& config) : config_(config) {
 }
 
 Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
-                  ReusableList<FusedObject>& out, KnownSpace* known, int link_filter) {
+                  ReusableList<FusedObject>& out, KnownSpace* known, int link_filter,
+                                   const VoxelOccupancy* voxels) {
   out.clear();
+  voxels_ = voxels;
   known_ = known && !known->empty() ? known : nullptr;
   link_filter_ = link_filter;
   const int n = static_cast<int>(hulls.size());
-  stats_.clips = stats_.covers = stats_.known_covers = stats_.pruned = stats_.explained = 0;
+  stats_.clips = stats_.covers = stats_.known_covers = stats_.pruned = stats_.explained = stats_.voxel_pruned = 0;
   stats_.tried.assign(n, 0);
   stats_.survived.assign(n, 0);
   if (n == 0) {
@@ -79,6 +81,10 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
       continue;
     }
     if (level + 1 < n) {
+      if (voxels_ && level >= 1 && !voxels_->any_marked(here.bounds())) {
+        ++stats_.voxel_pruned;
+        continue;
+      }
       int left_here = allowance - 1;
       // A mixed partial tuple the known space already explains: so is every completion (each
       // would be skipped as the robot itself), so its subtree is dropped. The test costs a unit
@@ -111,6 +117,10 @@ int Fusion::cover(int level, int budget, bool all_known, ReusableList<FusedObjec
   const int n = static_cast<int>(order_.size());
   cover_ = level == 0 ? *space_ : level_[level - 1];
   int spent = 0;
+  if (voxels_ && budget > 0) {  // every completion lies in voxels marked by every sensor
+    ++spent;
+    if (!clipper_.clip(cover_, voxels_->marked_bounds(cover_.bounds()))) return spent;
+  }
   // Every completion lies, for each remaining sensor, in one of its hulls that meets the partial
   // tuple: clip to the box around those (while the budget lasts); none at all: no completion.
   for (int l = level; l < n; ++l) {

@@ -24,6 +24,7 @@
 #include "engine/fused_object.h"
 #include "engine/known_space.h"
 #include "engine/shadow_hull.h"
+#include "engine/voxel_occupancy.h"
 #include "kernels/intersect.h"
 #include "kernels/reusable_list.h"
 
@@ -44,6 +45,7 @@ class Fusion {
     int known_covers = 0;      // of which all-known partial tuples (the robot may show as an obstacle)
     int pruned = 0;            // partial tuples dropped as explained (all-known and near the bodies)
     int explained = 0;         // mixed partial tuples dropped as wholly explained by the known space
+    int voxel_pruned = 0;      // partial tuples dropped: no voxel marked by every sensor in their box
     std::vector<int> tried, survived;
     std::vector<int> order;    // the search order: sensors by ascending hull count
   };
@@ -56,8 +58,13 @@ class Fusion {
   // hulls[i] lists sensor i's hulls; `space` is the surveilled space S (every result is clipped
   // to it). With `known`, explained known-body tuples are dropped (counted in stats().pruned);
   // with link_filter >= -1 only hulls of that link take part. Replaces `out`'s content.
+  // With `voxels` (marked from these hulls, combined), partial tuples whose box holds no voxel
+  // marked by every sensor are dropped (no completion can be non-empty; counted in
+  // stats().voxel_pruned, a test of at most the box's voxel rows, not charged) and covers are
+  // clipped to the box around the marked voxels they meet.
   Status fuse(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
-            ReusableList<FusedObject>& out, KnownSpace* known = nullptr, int link_filter = kAllLinks);
+              ReusableList<FusedObject>& out, KnownSpace* known = nullptr, int link_filter = kAllLinks,
+              const VoxelOccupancy* voxels = nullptr);
   static constexpr int kAllLinks = -1000;
   const Stats& stats() const { return stats_; }
   // Partial tuples the last fuse() dropped as explained.
@@ -82,6 +89,7 @@ class Fusion {
   ConvexPolytope cover_;
   const ConvexPolytope* space_ = nullptr;
   KnownSpace* known_ = nullptr;
+  const VoxelOccupancy* voxels_ = nullptr;
   int link_filter_ = kAllLinks;
   Stats stats_;
 };

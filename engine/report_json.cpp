@@ -54,8 +54,10 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
                  {"robot_pieces", r.robot_pieces},  {"known", r.known},
                  {"zones", r.zones},                {"hidden_pixels", r.hidden_pixels},
                  {"robot_pixels", r.robot_pixels},  {"speck_pixels", r.speck_pixels}};
-  j["fusion"] = {{"clips", r.fusion_clips}, {"covers", r.fusion_covers}, {"known_covers", r.fusion_known_covers},
-                 {"tried", r.fusion_tried}, {"survived", r.fusion_survived}};
+  j["fusion"] = {{"clips", r.fusion_clips},           {"covers", r.fusion_covers},
+                 {"known_covers", r.fusion_known_covers}, {"voxel_pruned", r.fusion_voxel_pruned},
+                 {"tried", r.fusion_tried},           {"survived", r.fusion_survived}};
+  j["voxels"] = {{"marked", r.voxels_marked}, {"misses", r.voxel_misses}};
   j["stage_ms"] = {{"sensors", r.stage_ms.sensors}, {"fusion", r.stage_ms.fusion}, {"known", r.stage_ms.known},
                    {"distance", r.stage_ms.distance}, {"total", r.stage_ms.total}};
   for (const ReportExtra& e : extra) j[e.key] = number_or_null(e.value);
@@ -64,6 +66,7 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
     for (const FusedObject& o : r.fused_objects) {
       json m = mesh(o.polytope);
       m["tuple"] = o.tuple;
+      m["cover"] = o.cover;
       const size_t k = fused.size();
       m["robot_piece"] = k < r.robot_piece.size() && r.robot_piece[k];
       fused.push_back(std::move(m));

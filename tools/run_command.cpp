@@ -101,7 +101,8 @@ void run(const RunArgs& a) {
   std::vector<double> engine_ms, sim_ms, stage_sensors, stage_known, stage_fusion, stage_distance, distances;
   std::vector<double> fused_counts, robot_piece_counts, pseudo_counts, clip_counts;
   int cover_cycles = 0, known_cover_cycles = 0;
-  long covers = 0;
+  long covers = 0, voxel_misses = 0;
+  double voxel_pruned = 0, voxels_marked = 0;
   std::vector<std::string> object_names;
   for (const SceneObject& o : sc.cell.objects) object_names.push_back(o.name());
   FusionProvenance provenance(std::move(object_names));
@@ -155,6 +156,9 @@ void run(const RunArgs& a) {
     covers += r.fusion_covers;
     cover_cycles += r.fusion_covers > 0;
     known_cover_cycles += r.fusion_known_covers > 0;
+    voxel_misses += r.voxel_misses;
+    voxel_pruned += r.fusion_voxel_pruned;
+    voxels_marked += static_cast<double>(r.voxels_marked);
     if (r.safe) {
       ++safe;
       if (std::isfinite(r.min_distance)) distances.push_back(r.min_distance);
@@ -218,6 +222,11 @@ void run(const RunArgs& a) {
               "%ld in %d cycles, all-known in %d\n",
               mean(clip_counts), quantile(clip_counts, 0.99), quantile(clip_counts, 1.0), sc.engine.fusion.max_clips,
               covers, cover_cycles, known_cover_cycles);
+  if (sc.engine.voxel_size > 0)
+    std::printf("voxels       %.0f marked by every sensor per cycle (%.3g m); %.1f partial tuples pruned per cycle; "
+                "self-check: %ld fused objects with a vertex outside them\n",
+                voxels_marked / std::max(frames, 1), sc.engine.voxel_size, voxel_pruned / std::max(frames, 1),
+                voxel_misses);
   if (ground_truth) {
     std::printf("pseudo       %.2f pseudo-objects per cycle (no true object inside), in %d of %d cycles (%.1f %%)\n",
                 mean(pseudo_counts), cycles_with_pseudo, frames, 100.0 * cycles_with_pseudo / std::max(frames, 1));

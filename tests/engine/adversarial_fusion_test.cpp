@@ -9,6 +9,7 @@
 
 #include "engine/fusion.h"
 #include "engine/sensor_stage.h"
+#include "engine/voxel_occupancy.h"
 #include "sensors/surveilled_space.h"
 #include "tests/engine/scene_support.h"
 #include "tests/support/property.h"
@@ -69,17 +70,24 @@ TEST(AdversarialFusion, ShatteredImagesKeepTheClipBudgetAndStayConservative) {
     std::vector<SensorStage::Output> outputs(cell.sensors.size());
     std::vector<std::span<const ShadowHull>> views;
     size_t fewest = SIZE_MAX;
+    // Every other scene with the voxel layer (it prunes tuples and tightens the covers).
+    const bool with_voxels = iter % 2 == 1;
+    VoxelOccupancy grid({.voxel = 0.05});
+    grid.reset(space.bounds(), static_cast<int>(cell.sensors.size()));
     for (size_t i = 0; i < cell.sensors.size(); ++i) {
       stages.push_back(std::make_unique<SensorStage>(cell.sensors[i], static_cast<int>(i), space.bounds(), config));
       ASSERT_EQ(stages[i]->run({cell.depth[i].pixels, {}, {}}, outputs[i]), SensorStage::Status::ok);
       views.push_back(outputs[i].hulls.items());
       fewest = std::min(fewest, outputs[i].hulls.size());
+      grid.mark(static_cast<int>(i), views.back());
     }
+    grid.combine();
     shattered += fewest >= 100;
     const int budget = 500 + static_cast<int>(3000 * u(rng));
     Fusion fusion({.max_clips = budget});
     ReusableList<FusedObject> fused;
-    ASSERT_EQ(fusion.fuse(views, space.polytope(), fused), Fusion::Status::ok);
+    ASSERT_EQ(fusion.fuse(views, space.polytope(), fused, nullptr, Fusion::kAllLinks, with_voxels ? &grid : nullptr),
+              Fusion::Status::ok);
     ASSERT_LE(fusion.stats().clips, budget) << "scene " << iter;
     ASSERT_LE(static_cast<int>(fused.size()), budget + 1) << "scene " << iter;
     with_covers += fusion.stats().covers > 0;

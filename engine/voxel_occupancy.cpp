@@ -1,0 +1,177 @@
+#include "engine/voxel_occupancy.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "sensors/config_error.h"
+#include "sensors/number_text.h"
+
+namespace cellwatch {
+
+namespace {
+
+// Slack for marking: hull vertices and clipped fused objects may lie this far outside a plane.
+constexpr double kSlack = 1e-7;
+
+// Sets bits i0..i1 (inclusive) of a row.
+void set_run(std::uint64_t* row, int i0, int i1) {
+  for (int w = i0 >> 6; w <= i1 >> 6; ++w) {
+    const int a = std::max(i0, w << 6) & 63, b = std::min(i1, (w << 6) + 63) & 63;
+    const std::uint64_t upper = b == 63 ? ~0ull : (2ull << b) - 1;
+    row[w] |= upper & ~((1ull << a) - 1);
+  }
+}
+
+bool any_in_run(const std::uint64_t* row, int i0, int i1) {
+  for (int w = i0 >> 6; w <= i1 >> 6; ++w) {
+    const int a = std::max(i0, w << 6) & 63, b = std::min(i1, (w << 6) + 63) & 63;
+    const std::uint64_t upper = b == 63 ? ~0ull : (2ull << b) - 1;
+    if (row[w] & upper & ~((1ull << a) - 1)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+VoxelOccupancy::VoxelOccupancy(const Config& config) : config_(config) {
+  if (!(config_.voxel > 0) || !std::isfinite(config_.voxel))
+    throw ConfigError("voxels: the voxel size must be > 0, got " + number_text(config_.voxel));
+}
+
+void VoxelOccupancy::reset(const Aabb& bounds, int sensors) {
+  const double v = config_.voxel;
+  origin_ = bounds.min;
+  const Vec3 size = bounds.size();
+  nx_ = std::max(1, static_cast<int>(std::ceil(size.x / v)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(size.y / v)));
+  nz_ = std::max(1, static_cast<int>(std::ceil(size.z / v)));
+  words_ = (nx_ + 63) / 64;
+  const std::size_t total = static_cast<std::size_t>(words_) * ny_ * nz_;
+  sensor_bits_.resize(sensors);
+  for (auto& bits : sensor_bits_) bits.assign(total, 0);
+  all_.assign(total, 0);
+}
+
+bool VoxelOccupancy::index_range(const Aabb& box, int lo[3], int hi[3]) const {
+  if (box.empty()) return false;
+  const double v = config_.voxel;
+  const double mins[3] = {box.min.x - origin_.x, box.min.y - origin_.y, box.min.z - origin_.z};
+  const double maxs[3] = {box.max.x - origin_.x, box.max.y - origin_.y, box.max.z - origin_.z};
+  const int n[3] = {nx_, ny_, nz_};
+  for (int a = 0; a < 3; ++a) {
+    const double l = std::floor((mins[a] - kSlack) / v), h = std::floor((maxs[a] + kSlack) / v);
+    if (!(h >= 0) || !(l < n[a])) return false;
+    lo[a] = static_cast<int>(std::max(0.0, l));
+    hi[a] = static_cast<int>(std::min<double>(n[a] - 1, h));
+  }
+  return true;
+}
+
+void VoxelOccupancy::clear() {
+  for (auto& bits : sensor_bits_) std::fill(bits.begin(), bits.end(), 0);
+  std::fill(all_.begin(), all_.end(), 0);
+}
+
+void VoxelOccupancy::mark(int sensor, std::span<const ShadowHull> hulls) {
+  std::uint64_t* bits = sensor_bits_[sensor].data();
+  const double v = config_.voxel, e = v / 2;
+  for (const ShadowHull& h : hulls) {
+    int lo[3], hi[3];
+    if (!index_range(h.polytope.bounds(), lo, hi)) continue;
+    const auto planes = h.polytope.planes();
+    for (int k = lo[2]; k <= hi[2]; ++k) {
+      const double zc = origin_.z + (k + 0.5) * v;
+      for (int j = lo[1]; j <= hi[1]; ++j) {
+        const double yc = origin_.y + (j + 0.5) * v;
+        // Voxel centres x whose voxel is not wholly outside any plane: n.c - e |n|_1 <= d.
+        double x_lo = -INFINITY, x_hi = INFINITY;
+        bool empty = false;
+        for (const Plane& p : planes) {
+          const Vec3& n = p.normal;
+          const double r = p.offset + kSlack + e * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z)) - n.y * yc - n.z * zc;
+          if (std::fabs(n.x) < 1e-12) {
+            empty = r < 0;
+          } else if (n.x > 0) {
+            x_hi = std::min(x_hi, r / n.x);
+          } else {
+            x_lo = std::max(x_lo, r / n.x);
+          }
+          if (empty || x_lo > x_hi) break;
+        }
+        if (empty || x_lo > x_hi) continue;
+        const double i0 = std::ceil((x_lo - origin_.x) / v - 0.5), i1 = std::floor((x_hi - origin_.x) / v - 0.5);
+        const int a = static_cast<int>(std::max<double>(lo[0], i0)), b = static_cast<int>(std::min<double>(hi[0], i1));
+        if (a <= b) set_run(bits + row(j, k), a, b);
+      }
+    }
+  }
+}
+
+void VoxelOccupancy::combine() {
+  if (sensor_bits_.empty()) return;
+  std::copy(sensor_bits_[0].begin(), sensor_bits_[0].end(), all_.begin());
+  for (std::size_t s = 1; s < sensor_bits_.size(); ++s) {
+    const std::uint64_t* b = sensor_bits_[s].data();
+    std::uint64_t* a = all_.data();
+    for (std::size_t w = 0; w < all_.size(); ++w) a[w] &= b[w];  // vectorised by the compiler
+  }
+}
+
+bool VoxelOccupancy::any_marked(const Aabb& box) const {
+  int lo[3], hi[3];
+  if (!index_range(box, lo, hi)) return false;
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      if (any_in_run(all_.data() + row(j, k), lo[0], hi[0])) return true;
+  return false;
+}
+
+Aabb VoxelOccupancy::marked_bounds(const Aabb& box) const {
+  Aabb out;
+  int lo[3], hi[3];
+  if (!index_range(box, lo, hi)) return out;
+  const double v = config_.voxel;
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j) {
+      const std::uint64_t* r = all_.data() + row(j, k);
+      if (!any_in_run(r, lo[0], hi[0])) continue;
+      int first = lo[0], last = hi[0];
+      while (!((r[first >> 6] >> (first & 63)) & 1)) ++first;
+      while (!((r[last >> 6] >> (last & 63)) & 1)) --last;
+      out.extend(origin_ + Vec3{first * v, j * v, k * v});
+      out.extend(origin_ + Vec3{(last + 1) * v, (j + 1) * v, (k + 1) * v});
+    }
+  return out;
+}
+
+bool VoxelOccupancy::voxel_of(const Vec3& p, int& i, int& j, int& k) const {
+  // Points within the slack of the grid's faces count as in its outer voxels.
+  const double v = config_.voxel;
+  const double c[3] = {p.x - origin_.x, p.y - origin_.y, p.z - origin_.z};
+  const int n[3] = {nx_, ny_, nz_};
+  int* out[3] = {&i, &j, &k};
+  for (int a = 0; a < 3; ++a) {
+    if (!(c[a] >= -kSlack && c[a] <= n[a] * v + kSlack)) return false;
+    *out[a] = std::clamp(static_cast<int>(std::floor(c[a] / v)), 0, n[a] - 1);
+  }
+  return true;
+}
+
+bool VoxelOccupancy::marked(const Vec3& p) const {
+  int i, j, k;
+  return voxel_of(p, i, j, k) && ((all_[row(j, k) + (i >> 6)] >> (i & 63)) & 1);
+}
+
+bool VoxelOccupancy::marked(int sensor, const Vec3& p) const {
+  int i, j, k;
+  return voxel_of(p, i, j, k) && ((sensor_bits_[sensor][row(j, k) + (i >> 6)] >> (i & 63)) & 1);
+}
+
+long VoxelOccupancy::marked_count() const {
+  long c = 0;
+  for (const std::uint64_t w : all_) c += std::popcount(w);
+  return c;
+}
+
+}  // namespace cellwatch
