@@ -1,6 +1,7 @@
 add_library(cellwatch_engine
   velocity_limit.cpp
   fusion.cpp
+  fragment_groups.cpp
   voxel_occupancy.cpp
   collision_check.cpp
   known_space.cpp

@@ -62,6 +62,7 @@ struct CycleReport {
   int fusion_clips = 0, fusion_covers = 0, fusion_known_covers = 0;
   std::vector<int> fusion_tried, fusion_survived;  // per level of the search: intersections taken, non-empty
   int fusion_voxel_pruned = 0;  // partial tuples the voxel layer dropped
+  int fusion_grouped = 0;       // fused pieces merged into a group's superset (FragmentGroups)
   // The voxel layer: voxels marked by every sensor, and (self-check, should be 0) fused objects
   // other than covers with a vertex in a voxel not marked by every sensor.
   long voxels_marked = 0;

@@ -97,6 +97,7 @@ struct Engine::Impl {
 
   Fusion fusion, known_fusion;
   KnownSpace known_space;
+  FragmentGroups groups;
   std::unique_ptr<VoxelOccupancy> voxels;
   CollisionCheck collision;
   VelocityLimit velocity;
@@ -122,6 +123,7 @@ struct Engine::Impl {
         space(sensors, config.clip_box),
         fusion(config.fusion),
         known_fusion(config.fusion),
+        groups(config.fragment_groups),
         known_space({.tolerance = config.known_tolerance}),
         collision(),
         velocity(config.velocity),
@@ -283,6 +285,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.speck_pixels.assign(n, 0);
   r.fused = r.robot_pieces = r.known = r.zones = 0;
   r.fusion_clips = r.fusion_covers = r.fusion_known_covers = r.fusion_voxel_pruned = r.voxel_misses = 0;
+  r.fusion_grouped = 0;
   r.voxels_marked = 0;
   r.fusion_tried.clear();
   r.fusion_survived.clear();
@@ -398,10 +401,11 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.fusion_tried.assign(fs.tried.begin(), fs.tried.end());
   r.fusion_survived.assign(fs.survived.begin(), fs.survived.end());
   r.fusion_voxel_pruned = fs.voxel_pruned;
+  r.fusion_grouped = groups.merge(hull_views, space.polytope(), fused, with_known ? &known_space : nullptr);
   if (voxels) {  // the second opinion: every vertex of an exact fused object lies in marked voxels
     r.voxels_marked = voxels->marked_count();
     for (const FusedObject& o : fused) {
-      if (o.cover) continue;  // a cover may reach beyond (it skipped sensors)
+      if (o.cover || o.group) continue;  // these may reach beyond (they skip sensors)
       bool inside = true;
       for (const Vec3& v : o.polytope.vertices()) inside = inside && voxels->marked(v);
       r.voxel_misses += !inside;

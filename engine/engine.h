@@ -15,6 +15,7 @@
 
 #include "engine/collision_check.h"
 #include "engine/cycle_report.h"
+#include "engine/fragment_groups.h"
 #include "engine/fusion.h"
 #include "engine/sensor_stage.h"
 #include "engine/velocity_limit.h"
@@ -66,6 +67,9 @@ struct EngineConfig {
   // The voxel layer (VoxelOccupancy): edge length in metres, 0 turns it off. Fusion prunes with
   // it and tightens its covers; the report's self-check counts fused vertices outside it.
   double voxel_size = 0.05;
+  // Fragment control after fusion: pieces of one unknown object that differ only in their known
+  // members are fused as one (FragmentGroups; conservative, the robot stays recognised).
+  FragmentGroups::Config fragment_groups;
   VelocityLimit::Config velocity;
   // Metres by which a point may lie outside the known space and still count as explained: known
   // volumes and the robot's own fused pieces share faces, so exact containment fails by rounding.

@@ -15,6 +15,9 @@ struct FusedObject {
   // Fusion's bounded-work fallback: the partial intersection over the sensors whose tuple entry
   // is >= 0, clipped to boxes around the other sensors' hulls (a superset of its completions).
   bool cover = false;
+  // FragmentGroups: the superset of a group of pieces with the same unknown members (the tuple's
+  // entries >= 0); -1 where the pieces had known members.
+  bool group = false;
 };
 
 }  // namespace cellwatch

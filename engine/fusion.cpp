@@ -105,7 +105,7 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
     FusedObject& o = out.push();
     o.polytope = here;  // copy-assign reuses o's buffers
     o.tuple.assign(chosen_.begin(), chosen_.end());
-    o.cover = false;
+    o.cover = o.group = false;
     o.all_known = true;
     for (int s = 0; s < n; ++s) o.all_known = o.all_known && hulls_[s][chosen_[s]].link >= 0;
   }
@@ -136,6 +136,7 @@ int Fusion::cover(int level, int budget, bool all_known, ReusableList<FusedObjec
   o.polytope = cover_;
   o.tuple.assign(chosen_.begin(), chosen_.end());  // -1 for the sensors not intersected
   o.cover = true;
+  o.group = false;
   o.all_known = false;  // not every sensor's hull is in it: nothing is explained by construction
   ++stats_.covers;
   stats_.known_covers += all_known && level > 0;

@@ -55,7 +55,7 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
                  {"zones", r.zones},                {"hidden_pixels", r.hidden_pixels},
                  {"robot_pixels", r.robot_pixels},  {"speck_pixels", r.speck_pixels}};
   j["fusion"] = {{"clips", r.fusion_clips},           {"covers", r.fusion_covers},
-                 {"known_covers", r.fusion_known_covers}, {"voxel_pruned", r.fusion_voxel_pruned},
+                 {"known_covers", r.fusion_known_covers}, {"voxel_pruned", r.fusion_voxel_pruned}, {"grouped", r.fusion_grouped},
                  {"tried", r.fusion_tried},           {"survived", r.fusion_survived}};
   j["voxels"] = {{"marked", r.voxels_marked}, {"misses", r.voxel_misses}};
   j["stage_ms"] = {{"sensors", r.stage_ms.sensors}, {"fusion", r.stage_ms.fusion}, {"known", r.stage_ms.known},
@@ -67,6 +67,7 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
       json m = mesh(o.polytope);
       m["tuple"] = o.tuple;
       m["cover"] = o.cover;
+      m["group"] = o.group;
       const size_t k = fused.size();
       m["robot_piece"] = k < r.robot_piece.size() && r.robot_piece[k];
       fused.push_back(std::move(m));

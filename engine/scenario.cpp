@@ -56,7 +56,7 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   e.check_keys({"noise_sigmas", "noise_margin", "match_sigmas", "calibration_error", "known_margin", "filters",
                 "segmentation", "footprint", "reduce_points", "invalid_pixels", "max_frame_age", "max_clips",
                 "threads", "known_tolerance", "velocity", "known_objects", "static_link_zones", "known_extent",
-                "voxel_size"});
+                "voxel_size", "merge_fragments"});
   EngineConfig c;
   for (const Sensor& s : cell.sensors) c.sensors.push_back(s.config());
   c.clip_box = cell.clip_box;
@@ -116,6 +116,7 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   c.max_frame_age = e.has("max_frame_age") ? e["max_frame_age"].as_positive() : c.max_frame_age;
   c.fusion.max_clips = e.get("max_clips", c.fusion.max_clips);
   if (e.has("voxel_size")) c.voxel_size = e["voxel_size"].as_non_negative();
+  c.fragment_groups.merge = e.get("merge_fragments", c.fragment_groups.merge);
   if (c.fusion.max_clips < 1) e["max_clips"].fail("expected an integer >= 1");
   c.threads = e.get("threads", 0);
   if (c.threads < 0) e["threads"].fail("expected an integer >= 0");

@@ -13,6 +13,7 @@
 //   reduce_points: true
 //   invalid_pixels: occupied       # occupied | empty (empty is UNSAFE: dropouts hide objects)
 //   max_frame_age: 0.1             # s
+//   merge_fragments: true          # pieces of one unknown object differing only in known members: one object
 //   voxel_size: 0.05               # m, the voxel layer beside the hulls (0: off)
 //   max_clips: 20000               # fusion's work bound per cycle (clip operations; covers beyond)
 //   threads: 0                     # 0: every core

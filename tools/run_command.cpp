@@ -102,7 +102,7 @@ void run(const RunArgs& a) {
   std::vector<double> fused_counts, robot_piece_counts, pseudo_counts, clip_counts;
   int cover_cycles = 0, known_cover_cycles = 0;
   long covers = 0, voxel_misses = 0;
-  double voxel_pruned = 0, voxels_marked = 0;
+  double voxel_pruned = 0, voxels_marked = 0, grouped = 0;
   std::vector<std::string> object_names;
   for (const SceneObject& o : sc.cell.objects) object_names.push_back(o.name());
   FusionProvenance provenance(std::move(object_names));
@@ -157,6 +157,7 @@ void run(const RunArgs& a) {
     cover_cycles += r.fusion_covers > 0;
     known_cover_cycles += r.fusion_known_covers > 0;
     voxel_misses += r.voxel_misses;
+    grouped += r.fusion_grouped;
     voxel_pruned += r.fusion_voxel_pruned;
     voxels_marked += static_cast<double>(r.voxels_marked);
     if (r.safe) {
@@ -219,9 +220,9 @@ void run(const RunArgs& a) {
               "explained by the known volumes were dropped\n",
               mean(fused_counts), mean(robot_piece_counts));
   std::printf("fusion       clips per cycle: mean %.0f, p99 %.0f, max %.0f (budget %d); covers (bounded-work fallback) "
-              "%ld in %d cycles, all-known in %d\n",
+              "%ld in %d cycles, all-known in %d; %.1f pieces per cycle merged into fragment groups\n",
               mean(clip_counts), quantile(clip_counts, 0.99), quantile(clip_counts, 1.0), sc.engine.fusion.max_clips,
-              covers, cover_cycles, known_cover_cycles);
+              covers, cover_cycles, known_cover_cycles, grouped / std::max(frames, 1));
   if (sc.engine.voxel_size > 0)
     std::printf("voxels       %.0f marked by every sensor per cycle (%.3g m); %.1f partial tuples pruned per cycle; "
                 "self-check: %ld fused objects with a vertex outside them\n",

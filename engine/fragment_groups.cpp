@@ -1,0 +1,86 @@
+#include "engine/fragment_groups.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace cellwatch {
+
+bool FragmentGroups::groupable(std::span<const std::span<const ShadowHull>> hulls, const FusedObject& o) const {
+  if (o.cover || o.all_known || o.group) return false;
+  for (size_t i = 0; i < hulls.size(); ++i)
+    if (o.tuple[i] >= 0 && hulls[i][o.tuple[i]].link >= 0) return true;  // some known member to vary
+  return false;
+}
+
+int FragmentGroups::merge(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
+                          ReusableList<FusedObject>& objects, KnownSpace* known) {
+  if (!config_.merge) return 0;
+  const int n = static_cast<int>(hulls.size());
+  const int m = static_cast<int>(objects.size());
+  if (static_cast<int>(key_.size()) < m) key_.resize(m);
+  order_.clear();
+  drop_.assign(m, 0);
+  explained_.assign(m, 0);
+  for (int j = 0; j < m; ++j) {
+    const FusedObject& o = objects[j];
+    if (!groupable(hulls, o)) continue;
+    key_[j].assign(o.tuple.begin(), o.tuple.end());
+    bool unknown = false;
+    for (int i = 0; i < n; ++i) {
+      if (key_[j][i] >= 0 && hulls[i][key_[j][i]].link >= 0) key_[j][i] = -1;
+      unknown = unknown || key_[j][i] >= 0;
+    }
+    if (unknown) order_.push_back(j);
+  }
+  std::sort(order_.begin(), order_.end(), [&](int a, int b) { return key_[a] < key_[b] || (key_[a] == key_[b] && a < b); });
+  int merged = 0;
+  for (size_t g = 0; g < order_.size();) {
+    size_t end = g + 1;
+    while (end < order_.size() && key_[order_[end]] == key_[order_[g]]) ++end;
+    // The group's pieces the known space does not explain (explained ones stay: the robot itself).
+    int first = -1, count = 0;
+    Aabb box;
+    for (size_t k = g; k < end; ++k) {
+      const int j = order_[k];
+      explained_[j] = known && end - g > 1 && known->explains(objects[j].polytope);
+      if (explained_[j]) continue;
+      if (first < 0) first = j;
+      ++count;
+      box.extend(objects[j].polytope.bounds());
+    }
+    if (count >= 2) {
+      acc_ = space;
+      bool nonempty = clipper_.clip(acc_, box);
+      const std::vector<int>& key = key_[first];
+      for (int i = 0; i < n && nonempty; ++i) {
+        if (key[i] < 0) continue;
+        nonempty = clipper_.intersect(acc_, hulls[i][key[i]].polytope, next_);
+        std::swap(acc_, next_);
+      }
+      if (nonempty) {  // (cannot be empty: the pieces lie in it)
+        for (size_t k = g; k < end; ++k) {
+          const int j = order_[k];
+          if (j == first || explained_[j]) continue;
+          drop_[j] = 1;
+          ++merged;
+        }
+        FusedObject& o = objects[first];
+        std::swap(o.polytope, acc_);
+        o.tuple.assign(key.begin(), key.end());
+        o.group = true;
+      }
+    }
+    g = end;
+  }
+  // Compact, keeping the order (swaps keep every element's buffers).
+  int out = 0;
+  for (int j = 0; j < m; ++j) {
+    if (drop_[j]) continue;
+    if (out != j) std::swap(objects[out], objects[j]);
+    ++out;
+  }
+  while (static_cast<int>(objects.size()) > out) objects.pop();
+  return merged;
+}
+
+}  // namespace cellwatch

@@ -1,0 +1,48 @@
+// Fragment control after fusion (README "Fusion at scale"). Most fused objects of a cell with many
+// sensors are pieces of one unknown object standing on or beside a known body: the sensors that see
+// the object give it the same unknown segments, and only the known fragments chosen from the other
+// sensors (where the object is inside a known body's shadow) differ. Such a group — same unknown
+// member in every sensor where any member is unknown — is replaced by one convex superset: the
+// intersection of S with those unknown hulls, clipped to the box around the group's pieces. It
+// contains every piece (conservative) and lies in the object's own shadows, but it also fills the
+// gaps between the pieces (space a known-fragment sensor may see as free). Pieces the known space
+// explains (the robot itself) stay apart, so the robot is still recognised; all-known tuples and
+// covers pass unchanged.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "engine/fused_object.h"
+#include "engine/known_space.h"
+#include "engine/shadow_hull.h"
+#include "kernels/intersect.h"
+#include "kernels/reusable_list.h"
+
+namespace cellwatch {
+
+class FragmentGroups {
+ public:
+  struct Config {
+    bool merge = true;
+  };
+  explicit FragmentGroups(const Config& config) : config_(config) {}
+
+  // Replaces each group of two or more pieces in `objects` by its superset (FusedObject::group;
+  // its tuple keeps the unknown members, -1 elsewhere). Returns the pieces merged away.
+  int merge(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
+            ReusableList<FusedObject>& objects, KnownSpace* known);
+
+ private:
+  bool groupable(std::span<const std::span<const ShadowHull>> hulls, const FusedObject& o) const;
+
+  Config config_;
+  PolytopeClipper clipper_;
+  std::vector<int> order_;                // groupable objects, sorted by key
+  std::vector<unsigned char> drop_;       // per object: merged into another
+  std::vector<unsigned char> explained_;  // per object of a group: the known space explains it
+  std::vector<std::vector<int>> key_;     // per object: unknown members, -1 for known ones
+  ConvexPolytope acc_, next_;
+};
+
+}  // namespace cellwatch

@@ -1,0 +1,105 @@
+#include "engine/fragment_groups.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/fusion.h"
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+const ConvexPolytope kSpace = ConvexPolytope::box(Aabb::from_min_max({-10, -10, -10}, {10, 10, 10}));
+
+ShadowHull hull(int sensor, int segment, const Aabb& box, int link) {
+  ShadowHull h;
+  h.polytope = ConvexPolytope::box(box);
+  h.sensor = sensor;
+  h.segment = segment;
+  h.link = link;
+  return h;
+}
+
+TEST(FragmentGroups, PiecesDifferingOnlyInKnownFragmentsBecomeOne) {
+  // Sensor 0 sees an unknown object (one hull); sensor 1 sees that space inside three known
+  // fragments of one body. Fusion gives three pieces; the group is one object holding them all,
+  // inside the unknown hull.
+  const std::vector<ShadowHull> s0 = {hull(0, 0, Aabb::from_min_max({0, 0, 0}, {3, 1, 1}), -1)};
+  const std::vector<ShadowHull> s1 = {hull(1, 0, Aabb::from_min_max({-1, -1, -1}, {0.9, 2, 2}), 2),
+                                      hull(1, 1, Aabb::from_min_max({1.1, -1, -1}, {1.9, 2, 2}), 2),
+                                      hull(1, 2, Aabb::from_min_max({2.1, -1, -1}, {4, 2, 2}), 2)};
+  const std::span<const ShadowHull> hulls[] = {s0, s1};
+  Fusion fusion({});
+  ReusableList<FusedObject> out;
+  fusion.fuse(hulls, kSpace, out);
+  ASSERT_EQ(out.size(), 3u);
+  std::vector<ConvexPolytope> pieces;
+  for (const FusedObject& o : out) pieces.push_back(o.polytope);
+  FragmentGroups groups({});
+  EXPECT_EQ(groups.merge(hulls, kSpace, out, nullptr), 2);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_TRUE(out[0].group);
+  EXPECT_EQ(out[0].tuple, (std::vector<int>{0, -1}));
+  for (const ConvexPolytope& p : pieces)
+    for (const Vec3& v : p.vertices()) EXPECT_TRUE(out[0].polytope.contains(v, 1e-9));
+  EXPECT_NEAR(out[0].polytope.volume(), 3.0, 1e-9);  // the box around the pieces, within the unknown hull
+  FragmentGroups off({.merge = false});
+  fusion.fuse(hulls, kSpace, out);
+  EXPECT_EQ(off.merge(hulls, kSpace, out, nullptr), 0);
+  EXPECT_EQ(out.size(), 3u);
+}
+
+TEST(FragmentGroups, EveryPieceStaysCoveredAndExplainedPiecesStayApart) {
+  // Random boxes over three sensors, half of them a known body's, with a known space: after the
+  // merge every point of every unexplained piece is in an output object, groups lie in their
+  // unknown hulls, and explained pieces are unchanged.
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> c(-2, 2), s(0.3, 2.5);
+  int merged = 0;
+  for (int iter = 0; iter < testing::property_cases(200); ++iter) {
+    std::vector<std::vector<ShadowHull>> per(3), virt(3);
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 6; ++k) {
+        const Vec3 lo{c(rng), c(rng), c(rng)};
+        const Aabb box = Aabb::from_min_max(lo, lo + Vec3{s(rng), s(rng), s(rng)});
+        per[i].push_back(hull(i, k, box, k % 2 ? 1 : -1));
+        if (k % 2) virt[i].push_back(hull(i, k, box.inflated(0.1), 1));
+      }
+    std::vector<std::span<const ShadowHull>> hulls(per.begin(), per.end()), virtual_hulls(virt.begin(), virt.end());
+    const std::vector<ConvexPolytope> bodies = {ConvexPolytope::box(Aabb::from_min_max({-1, -1, -1}, {1, 1, 1}))};
+    KnownSpace known;
+    known.set(virtual_hulls, bodies);
+    Fusion fusion({});
+    ReusableList<FusedObject> out;
+    fusion.fuse(hulls, kSpace, out);
+    std::vector<FusedObject> before(out.begin(), out.end());
+    FragmentGroups groups({});
+    merged += groups.merge(hulls, kSpace, out, &known);
+    ASSERT_LE(out.size(), before.size());
+    for (const FusedObject& o : out) {
+      if (!o.group) continue;
+      for (int i = 0; i < 3; ++i) {
+        if (o.tuple[i] < 0) continue;
+        ASSERT_EQ(per[i][o.tuple[i]].link, -1);
+        for (const Vec3& v : o.polytope.vertices()) EXPECT_LE(per[i][o.tuple[i]].polytope.max_plane_distance(v), 1e-7);
+      }
+    }
+    for (const FusedObject& b : before) {
+      const bool explained = known.explains(b.polytope);
+      bool found = false;
+      for (const FusedObject& o : out) {
+        if (explained) {
+          found = found || (!o.group && o.tuple == b.tuple);
+          continue;
+        }
+        bool all = true;
+        for (const Vec3& v : b.polytope.vertices()) all = all && o.polytope.contains(v, 1e-7);
+        found = found || all;
+      }
+      ASSERT_TRUE(found) << "iteration " << iter << (explained ? ": an explained piece was merged" : ": a piece was lost");
+    }
+  }
+  EXPECT_GT(merged, 0);
+}
+
+}  // namespace
+}  // namespace cellwatch
