@@ -25,12 +25,12 @@ int FragmentGroups::merge(std::span<const std::span<const ShadowHull>> hulls, co
     const FusedObject& o = objects[j];
     if (!groupable(hulls, o)) continue;
     key_[j].assign(o.tuple.begin(), o.tuple.end());
-    bool unknown = false;
+    int unknown = 0;
     for (int i = 0; i < n; ++i) {
       if (key_[j][i] >= 0 && hulls[i][key_[j][i]].link >= 0) key_[j][i] = -1;
-      unknown = unknown || key_[j][i] >= 0;
+      unknown += key_[j][i] >= 0;
     }
-    if (unknown) order_.push_back(j);
+    if (unknown >= std::max(1, config_.min_unknown)) order_.push_back(j);
   }
   std::sort(order_.begin(), order_.end(), [&](int a, int b) { return key_[a] < key_[b] || (key_[a] == key_[b] && a < b); });
   int merged = 0;

@@ -5,7 +5,8 @@
 // member in every sensor where any member is unknown — is replaced by one convex superset: the
 // intersection of S with those unknown hulls, clipped to the box around the group's pieces. It
 // contains every piece (conservative) and lies in the object's own shadows, but it also fills the
-// gaps between the pieces (space a known-fragment sensor may see as free). Pieces the known space
+// gaps between the pieces (space a known-fragment sensor may see as free), so a group needs at
+// least Config::min_unknown unknown members. Pieces the known space
 // explains (the robot itself) stay apart, so the robot is still recognised; all-known tuples and
 // covers pass unchanged.
 #pragma once
@@ -25,6 +26,10 @@ class FragmentGroups {
  public:
   struct Config {
     bool merge = true;
+    // Unknown members a group needs: its superset is bounded by that many of the object's own
+    // shadows. With one, a group is a single sensor's shadow cut to a box — measured on the paper
+    // cell (two sensors): 17 more collision cycles of 1500.
+    int min_unknown = 2;
   };
   explicit FragmentGroups(const Config& config) : config_(config) {}
 

@@ -34,7 +34,10 @@ TEST(FragmentGroups, PiecesDifferingOnlyInKnownFragmentsBecomeOne) {
   ASSERT_EQ(out.size(), 3u);
   std::vector<ConvexPolytope> pieces;
   for (const FusedObject& o : out) pieces.push_back(o.polytope);
-  FragmentGroups groups({});
+  FragmentGroups two({});  // by default a group needs two unknown members: these have one
+  EXPECT_EQ(two.merge(hulls, kSpace, out, nullptr), 0);
+  ASSERT_EQ(out.size(), 3u);
+  FragmentGroups groups({.min_unknown = 1});
   EXPECT_EQ(groups.merge(hulls, kSpace, out, nullptr), 2);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_TRUE(out[0].group);
