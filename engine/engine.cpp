@@ -97,6 +97,8 @@ struct Engine::Impl {
 
   Fusion fusion, known_fusion;
   KnownSpace known_space;
+  FragmentGroups groups;
+  std::unique_ptr<VoxelOccupancy> voxels;
   CollisionCheck collision;
   VelocityLimit velocity;
   ReusableList<FusedObject> fused, known, known_one;  // known: per-body known volumes, for the report
@@ -121,6 +123,7 @@ struct Engine::Impl {
         space(sensors, config.clip_box),
         fusion(config.fusion),
         known_fusion(config.fusion),
+        groups(config.fragment_groups),
         known_space({.tolerance = config.known_tolerance}),
         collision(),
         velocity(config.velocity),
@@ -155,6 +158,12 @@ struct Engine::Impl {
     real_ms.resize(n);
     known_ms.resize(n);
     hull_views.resize(n);
+    if (config.voxel_size > 0) {
+      voxels = std::make_unique<VoxelOccupancy>(VoxelOccupancy::Config{.voxel = config.voxel_size});
+      voxels->reset(space.bounds(), n);
+    } else if (!(config.voxel_size == 0)) {
+      throw ConfigError("engine: voxel_size must be >= 0 (0: off), got " + number_text(config.voxel_size));
+    }
     known_views.resize(n);
     if (!(config.max_frame_age > 0))
       throw ConfigError("engine: max_frame_age must be > 0, got " + number_text(config.max_frame_age));
@@ -200,7 +209,9 @@ struct Engine::Impl {
     }
     virtual_depth.resize(n);
     virtual_links.resize(n);
-    for (auto* v : {&report.segments, &report.hidden_pixels, &report.robot_pixels, &report.speck_pixels}) v->reserve(n);
+    for (auto* v : {&report.segments, &report.hidden_pixels, &report.robot_pixels, &report.speck_pixels,
+                    &report.fusion_tried, &report.fusion_survived})
+      v->reserve(n);
     report.reason_text.reserve(256);
   }
 
@@ -273,6 +284,11 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.robot_pixels.assign(n, 0);
   r.speck_pixels.assign(n, 0);
   r.fused = r.robot_pieces = r.known = r.zones = 0;
+  r.fusion_clips = r.fusion_covers = r.fusion_known_covers = r.fusion_voxel_pruned = r.voxel_misses = 0;
+  r.fusion_grouped = 0;
+  r.voxels_marked = 0;
+  r.fusion_tried.clear();
+  r.fusion_survived.clear();
   r.stage_ms = {};
   r.fused_objects = {};
   r.robot_piece = {};
@@ -343,6 +359,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
       known_ms[i] = ms_since(t0);
       const auto t1 = Clock::now();
       status[i] = stages[i]->run(input, outputs[i]);
+      if (voxels) voxels->mark(i, outputs[i].hulls.items());
       real_ms[i] = ms_since(t1);
     });
   });
@@ -373,10 +390,27 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.known_volumes = known.items();
   r.stage_ms.known += ms_since(t);
   t = Clock::now();
-  if (fusion.fuse(hull_views, space.polytope(), fused, with_known ? &known_space : nullptr) != Fusion::Status::ok)
-    return unsafe(UnsafeReason::fusion_overflow, -1,
-                  "more than " + number_text(config.fusion.max_objects) + " fused objects");
+  if (voxels) voxels->combine();
+  fusion.fuse(hull_views, space.polytope(), fused, with_known ? &known_space : nullptr, Fusion::kAllLinks,
+              voxels.get());
   r.stage_ms.fusion = ms_since(t);
+  const Fusion::Stats& fs = fusion.stats();
+  r.fusion_clips = fs.clips;
+  r.fusion_covers = fs.covers;
+  r.fusion_known_covers = fs.known_covers;
+  r.fusion_tried.assign(fs.tried.begin(), fs.tried.end());
+  r.fusion_survived.assign(fs.survived.begin(), fs.survived.end());
+  r.fusion_voxel_pruned = fs.voxel_pruned;
+  r.fusion_grouped = groups.merge(hull_views, space.polytope(), fused, with_known ? &known_space : nullptr);
+  if (voxels) {  // the second opinion: every vertex of an exact fused object lies in marked voxels
+    r.voxels_marked = voxels->marked_count();
+    for (const FusedObject& o : fused) {
+      if (o.cover || o.group) continue;  // these may reach beyond (they skip sensors)
+      bool inside = true;
+      for (const Vec3& v : o.polytope.vertices()) inside = inside && voxels->marked(v);
+      r.voxel_misses += !inside;
+    }
+  }
   r.fused = static_cast<int>(fused.size());
   r.fused_objects = fused.items();
   r.safety_zones = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
@@ -391,7 +425,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.closest_object = c.closest_object;
   r.closest_point_zone = c.closest_point_zone;
   r.closest_point_object = c.closest_point_object;
-  r.robot_pieces = c.skipped_known + fusion.pruned();
+  r.robot_pieces = c.skipped_known + fs.pruned + fs.explained;
   r.robot_piece = collision.inside_known();
   if (!c.ok) {
     char text[160];
