@@ -123,8 +123,8 @@ struct Engine::Impl {
         space(sensors, config.clip_box),
         fusion(config.fusion),
         known_fusion(config.fusion),
-        groups(config.fragment_groups),
         known_space({.tolerance = config.known_tolerance}),
+        groups(config.fragment_groups),
         collision(),
         velocity(config.velocity),
         arena(config.threads > 0 ? config.threads : tbb::task_arena::automatic) {

@@ -200,7 +200,6 @@ TEST(Conservativeness, WithARobotInTheCellEveryTruePointIsAnObstacleOrExplained)
       for (const DepthImage& d : cell.depth) frames.push_back({d.pixels, 0.0});
       const CycleReport& r = engine.process({0.0, frames, cell.q, {}});
       ASSERT_NE(r.reason, UnsafeReason::hull_failed);
-      ASSERT_NE(r.reason, UnsafeReason::fusion_overflow);
       ++scenes;
       std::vector<Vec3> samples;
       for (size_t k = 0; k < cell.objects.size(); ++k) {

@@ -45,10 +45,16 @@ TEST(VoxelOccupancy, MarksEveryVoxelAHullMeetsAndNoFarOne) {
         inside = inside || h.polytope.contains(p, 0);
         d = std::min(d, h.polytope.max_plane_distance(c));
       }
-      if (inside) EXPECT_TRUE(grid.marked(p)) << iter;
-      if (d <= 0) EXPECT_TRUE(grid.marked(c)) << iter;
+      if (inside) {
+        EXPECT_TRUE(grid.marked(p)) << iter;
+      }
+      if (d <= 0) {
+        EXPECT_TRUE(grid.marked(c)) << iter;
+      }
       // A plane farther from the centre than the half diagonal has the whole voxel outside.
-      if (d > std::sqrt(3.0) * v / 2 + 1e-6) EXPECT_FALSE(grid.marked(c)) << iter;
+      if (d > std::sqrt(3.0) * v / 2 + 1e-6) {
+        EXPECT_FALSE(grid.marked(c)) << iter;
+      }
     }
   }
 }
