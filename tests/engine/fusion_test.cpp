@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <map>
 
 #include "kernels/intersect.h"
@@ -195,7 +197,9 @@ TEST(Fusion, DroppingExplainedSubtreesLosesNoUnexplainedPoint) {
   auto rng = testing::test_rng();
   std::uniform_real_distribution<double> c(-2, 2), big(1.5, 4), small(0.2, 1), shrink(0, 0.3);
   int dropped = 0;
-  for (int iter = 0; iter < testing::property_cases(200); ++iter) {
+  // The mixed-subtree rule fires in a few per cent of the cases: at least 200 in every build.
+  const int cases = std::max(200, testing::property_cases(200));
+  for (int iter = 0; iter < cases; ++iter) {
     const int n = 3;
     std::vector<std::vector<ShadowHull>> real(n), virt(n);
     std::vector<ConvexPolytope> bodies;
