@@ -1,5 +1,5 @@
-# Every third-party library, found as ../shared/DEPENDENCIES.md lists it (Debian 12 packages;
-# scripts/setup installs them). Nothing is vendored.
+# Every third-party library, found as Debian 12 packages (scripts/setup lists them;
+# it installs them). Nothing is vendored.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Qhull REQUIRED)
 find_package(ccd REQUIRED)

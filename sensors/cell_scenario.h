@@ -1,5 +1,5 @@
 // Scenario files: one YAML file describes a cell run end to end (format: README "Scenario files"
-// and ../shared/DESIGN.md). This loader reads the cell, sensors, objects and run sections and
+// section). This loader reads the cell, sensors, objects and run sections and
 // keeps the robot and engine sections as ConfigNodes for robot/ and engine/ to parse.
 // Every error names the file, the key path and the bad value.
 #pragma once
