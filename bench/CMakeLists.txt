@@ -5,4 +5,7 @@ cellwatch_bench(cellwatch_robot_bench SOURCES robot_bench.cpp LIBS cellwatch_rob
 cellwatch_bench(cellwatch_kernels_bench
   SOURCES kernels_bench.cpp ${PROJECT_SOURCE_DIR}/tests/kernels/random_polytopes.cpp
   LIBS cellwatch_kernels)
-cellwatch_bench(cellwatch_cycle_bench SOURCES cycle_bench.cpp LIBS cellwatch_engine)
+# The cycle bench counts allocations with the tests' counter (one counter for tests and benches).
+cellwatch_bench(cellwatch_cycle_bench
+  SOURCES cycle_bench.cpp ${PROJECT_SOURCE_DIR}/tests/kernels/allocation_counter.cpp
+  LIBS cellwatch_engine)

@@ -1,12 +1,15 @@
 // The surveillance cycle, timed: the paper's configuration (2 sensors 160x120) with 0 to 6 unknown
 // objects, 1 to 8 sensors (the shape of the paper's Fig. 3), and a modern one (4 sensors
-// 640x480). Frames are simulated (with noise) before timing; only Engine::process is timed. Each
-// benchmark reports the mean stage times, the median and p99 cycle, and the heap allocations per
-// cycle after warm-up (counted by interposing malloc and friends in this binary).
+// 640x480). Frames are simulated (with noise) before timing; only Engine::process is timed, over
+// CELLWATCH_BENCH_CYCLES cycles (default 200) after warm-up. Each benchmark reports the median
+// and p99 cycle, the mean of every stage (wall-clock shares of the cycle), the heap allocations
+// per cycle (tests/kernels/allocation_counter: every malloc), and the pixel floor: the median
+// time of one pass that reads every input pixel of the cycle and writes one byte per pixel,
+// measured beside every cycle, with the cycle's ratio to it.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -19,42 +22,7 @@
 #include "engine/scenario.h"
 #include "robot/simulated_robot.h"
 #include "sensors/cell_simulation.h"
-
-// --- heap allocation counter (glibc) ---
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-void __libc_free(void*);
-}
-namespace {
-std::atomic<long> g_allocations{0};
-}
-extern "C" {
-void* malloc(size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(size_t a, size_t b) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-void* memalign(size_t a, size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(a, n);
-}
-void* aligned_alloc(size_t a, size_t n) { return memalign(a, n); }
-int posix_memalign(void** out, size_t a, size_t n) {
-  *out = memalign(a, n);
-  return *out ? 0 : 12;
-}
-void free(void* p) { __libc_free(p); }
-}
+#include "tests/kernels/allocation_counter.h"
 
 namespace cellwatch {
 namespace {
@@ -128,6 +96,25 @@ std::unique_ptr<Setup> make_setup(int sensors, int objects, int width, int heigh
   return s;
 }
 
+// The pixel floor: reads every input pixel of the cycle, writes one byte per pixel.
+void pixel_floor(std::span<const SensorFrame> frames, std::vector<unsigned char>& out) {
+  size_t k = 0;
+  for (const SensorFrame& f : frames)
+    for (const float d : f.depth) out[k++] = d > 0;
+  benchmark::DoNotOptimize(out.data());
+}
+
+double median(std::vector<double>& v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+int bench_cycles() {
+  const char* text = std::getenv("CELLWATCH_BENCH_CYCLES");
+  const int n = text ? std::atoi(text) : 0;
+  return n > 0 ? n : 200;
+}
+
 void run_cycles(benchmark::State& state, int sensors, int objects, int width, int height, int threads) {
   auto setup = make_setup(sensors, objects, width, height, threads);
   Setup& s = *setup;
@@ -141,49 +128,57 @@ void run_cycles(benchmark::State& state, int sensors, int objects, int width, in
   };
   long k = 0;
   for (; k < 2 * n; ++k) cycle(k);  // warm-up: every buffer at its working size
-  double sensors_ms = 0, known_ms = 0, fusion_ms = 0, distance_ms = 0, total_ms = 0, fused = 0, safe = 0;
+  StageTimes sum;
+  double fused = 0, safe = 0;
   long cycles = 0;
-  std::vector<double> totals;
+  std::vector<double> totals, floors;
+  std::vector<unsigned char> floor_out(static_cast<size_t>(sensors) * static_cast<size_t>(width) * height);
   totals.reserve(1 << 16);  // before counting: the timed loop must not allocate
-  const long allocations0 = g_allocations.load();
+  floors.reserve(1 << 16);
+  const auto allocations0 = testing::allocation_count();
   for (auto _ : state) {
     const CycleReport& r = cycle(k++);
-    sensors_ms += r.stage_ms.sensors;
-    known_ms += r.stage_ms.known;
-    fusion_ms += r.stage_ms.fusion;
-    distance_ms += r.stage_ms.distance;
-    total_ms += r.stage_ms.total;
+    for (const StageTimes::Step& step : StageTimes::steps) sum.*step.ms += r.stage_ms.*step.ms;
+    sum.total += r.stage_ms.total;
     if (totals.size() < totals.capacity()) totals.push_back(r.stage_ms.total);
     fused += r.fused;
     safe += r.safe;
     ++cycles;
+    state.PauseTiming();
+    const auto t0 = std::chrono::steady_clock::now();
+    pixel_floor(inputs, floor_out);
+    const double floor_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (floors.size() < floors.capacity()) floors.push_back(floor_ms);
+    state.ResumeTiming();
   }
+  const auto allocations = testing::allocation_count() - allocations0;
   const double c = static_cast<double>(std::max(cycles, 1L));
-  state.counters["sensors_ms"] = sensors_ms / c;
-  state.counters["known_ms"] = known_ms / c;
-  state.counters["fusion_ms"] = fusion_ms / c;
-  state.counters["distance_ms"] = distance_ms / c;
-  state.counters["total_ms"] = total_ms / c;
+  for (const StageTimes::Step& step : StageTimes::steps) state.counters[std::string(step.name) + "_ms"] = sum.*step.ms / c;
+  state.counters["total_ms"] = sum.total / c;
   state.counters["fused"] = fused / c;
   state.counters["safe"] = safe / c;
-  state.counters["allocs_per_cycle"] = static_cast<double>(g_allocations.load() - allocations0) / c;
+  state.counters["allocs_per_cycle"] = static_cast<double>(allocations) / c;
   // The mean hides the tail that matters beside a robot: median and 99th percentile of the cycle.
+  const double floor = median(floors);
+  const double mid = median(totals);
   if (!totals.empty()) {
-    std::sort(totals.begin(), totals.end());
-    state.counters["median_ms"] = totals[totals.size() / 2];
+    state.counters["median_ms"] = mid;
     state.counters["p99_ms"] = totals[std::min(totals.size() - 1, totals.size() * 99 / 100)];
   }
+  state.counters["floor_ms"] = floor;
+  state.counters["cycle_per_floor"] = floor > 0 ? mid / floor : 0;
+  state.counters["ns_per_pixel"] = mid * 1e6 / (static_cast<double>(sensors) * width * height);
 }
 
 // The paper's Fig. 3, left: 2 sensors 160x120, 0..6 unknown objects.
 void BM_PaperObjects(benchmark::State& state) { run_cycles(state, 2, static_cast<int>(state.range(0)), 160, 120, 0); }
-BENCHMARK(BM_PaperObjects)->DenseRange(0, 6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperObjects)->DenseRange(0, 6)->Unit(benchmark::kMillisecond)->Iterations(bench_cycles());
 // Fig. 3, right: 1..8 sensors 160x120, 3 unknown objects.
 void BM_PaperSensors(benchmark::State& state) { run_cycles(state, static_cast<int>(state.range(0)), 3, 160, 120, 0); }
-BENCHMARK(BM_PaperSensors)->DenseRange(1, 8)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperSensors)->DenseRange(1, 8)->Unit(benchmark::kMillisecond)->Iterations(bench_cycles());
 // A modern cell: 4 sensors 640x480, 3 unknown objects, on 1 and on all (2) cores.
 void BM_Modern(benchmark::State& state) { run_cycles(state, 4, 3, 640, 480, static_cast<int>(state.range(0))); }
-BENCHMARK(BM_Modern)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Modern)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(bench_cycles());
 
 }  // namespace
 }  // namespace cellwatch

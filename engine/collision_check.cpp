@@ -12,22 +12,30 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
   r = Result{};
   r.min_distance = std::numeric_limits<double>::infinity();
   known_object_.assign(objects.size(), 0);
-  rest_ready_.assign(objects.size(), 0);
-  if (rests_.size() < objects.size()) rests_.resize(objects.size());
+  deferred_.clear();
   for (size_t j = 0; j < objects.size(); ++j) {
     if (known.explains(objects[j].polytope)) {
       known_object_[j] = 1;
       ++r.skipped_known;
     }
   }
+  const auto fail = [&](int n, int j) -> const Result& {
+    r.ok = false;
+    r.failed_zone = n;
+    r.failed_object = j;
+    r.min_distance = 0;
+    return r;
+  };
 
+  // Pass 1, in lookahead order: collisions, and every distance that needs no rest.
   for (int n = 0; n < static_cast<int>(zones.size()); ++n) {
     const ConvexPolytope& zone = zones[n];
     for (int j = 0; j < static_cast<int>(objects.size()); ++j) {
       if (known_object_[j]) continue;
       const ConvexPolytope& object = objects[j].polytope;
       if (zone.bounds().distance(object.bounds()) > r.min_distance) continue;
-      DistanceResult d = distance(zone, object);
+      const DistanceResult d = distance(zone, object);
+      if (d.status == DistanceStatus::failed) return fail(n, j);
       if (d.status == DistanceStatus::overlapping) {
         // The paper's test: the overlap is no collision when the known space explains it.
         const bool overlaps = clipper_.intersect(zone, object, overlap_);
@@ -43,42 +51,62 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
           return r;
         }
         ++r.explained_overlaps;
-        d = distance_to_rest(zone, j, objects[j].polytope, std::min(r.min_distance, config_.horizon), known);
-      } else if (d.status == DistanceStatus::separated && d.distance < r.min_distance && known.may_explain(object)) {
+        deferred_.push_back({0.0, n, j});  // what counts is the distance to the rest
+      } else if (d.distance < r.min_distance && known.may_explain(object)) {
         // The nearest part may be explained (a tuple of the robot's shadows reaching beyond
         // known_extent elsewhere): what counts is the distance to the unexplained rest.
-        d = distance_to_rest(zone, j, objects[j].polytope, std::min(r.min_distance, config_.horizon), known);
-      }
-      if (d.status == DistanceStatus::failed) {
-        r.ok = false;
-        r.failed_zone = n;
-        r.failed_object = j;
-        r.min_distance = 0;
-        return r;
-      }
-      if (d.distance < r.min_distance) {
-        r.min_distance = d.distance;
-        r.closest_zone = n;
-        r.closest_object = j;
-        r.closest_point_zone = d.point_a;
-        r.closest_point_object = d.point_b;
+        deferred_.push_back({d.distance, n, j});
+      } else {
+        offer(d, n, j);
       }
     }
+  }
+
+  // Pass 2, nearest lower bound first: the rests.
+  std::sort(deferred_.begin(), deferred_.end(), [](const Deferred& a, const Deferred& b) {
+    return a.lower < b.lower || (a.lower == b.lower && (a.zone < b.zone || (a.zone == b.zone && a.object < b.object)));
+  });
+  for (const Deferred& p : deferred_) {
+    if (p.lower >= r.min_distance) break;
+    const DistanceResult d = distance_to_rest(zones[p.zone], objects[p.object].polytope, p.lower,
+                                              std::min(r.min_distance, config_.horizon), known);
+    if (d.status == DistanceStatus::failed) return fail(p.zone, p.object);
+    offer(d, p.zone, p.object);
   }
   return r;
 }
 
-DistanceResult CollisionCheck::distance_to_rest(const ConvexPolytope& zone, int j, const ConvexPolytope& object,
-                                                double reach, KnownSpace& known) {
-  // The rest is decomposed once per object and cycle, then serves every zone.
-  ReusableList<ConvexPolytope>& rest = rests_[j];
-  if (!rest_ready_[j]) {
-    rest.clear();
-    known.unexplained(object, rest);
-    rest_ready_[j] = 1;
+void CollisionCheck::offer(const DistanceResult& d, int n, int j) {
+  Result& r = result_;
+  if (!(d.distance < r.min_distance)) return;
+  r.min_distance = d.distance;
+  r.closest_zone = n;
+  r.closest_object = j;
+  r.closest_point_zone = d.point_a;
+  r.closest_point_object = d.point_b;
+}
+
+DistanceResult CollisionCheck::distance_to_rest(const ConvexPolytope& zone, const ConvexPolytope& object,
+                                                double lower, double reach, KnownSpace& known) {
+  // The searched region grows from just beyond the lower bound: a near rest is found in a small
+  // region, where the decomposition is cheap, and each step that finds nothing proves the rest
+  // at least that far.
+  for (double r = std::max(2 * lower, config_.first_reach);; r *= 2) {
+    r = std::min(r, reach);
+    const DistanceResult d = rest_within(zone, object, r, known);
+    if (d.status == DistanceStatus::failed || d.distance < r || r >= reach) return d;
   }
+}
+
+DistanceResult CollisionCheck::rest_within(const ConvexPolytope& zone, const ConvexPolytope& object, double reach,
+                                           KnownSpace& known) {
   DistanceResult d{DistanceStatus::separated, reach, {}, {}};
-  for (const ConvexPolytope& piece : rest) {
+  // Every point nearer to the zone than `reach` lies in the zone's box grown by reach.
+  near_part_ = object;  // copy-assignment reuses the capacity
+  if (!clipper_.clip(near_part_, zone.bounds().inflated(reach))) return d;
+  rest_.clear();
+  known.unexplained(near_part_, rest_);
+  for (const ConvexPolytope& piece : rest_) {
     if (zone.bounds().distance(piece.bounds()) >= d.distance) continue;
     const DistanceResult e = distance(zone, piece);
     if (e.status == DistanceStatus::failed || e.distance < d.distance) d = e;

@@ -8,8 +8,13 @@
 //  - likewise an object that is partly explained (it meets a known body's grown box) counts by
 //    its unexplained rest: the robot's own shadows, intersected over sensors, may reach beyond
 //    known_extent somewhere and lie right beside a zone elsewhere.
-// Zones are checked in lookahead order, so the first collision found is at the earliest
-// configuration; the search stops there. A GJK that fails makes the result unsafe.
+// Two passes. The first checks zones in lookahead order, so the first collision found is at the
+// earliest configuration (the search stops there), and takes every exact distance. Pairs whose
+// distance is that of an unexplained rest are deferred with the object's own distance, a lower
+// bound of the rest's; the second pass resolves them nearest first and stops at the first bound
+// beyond the best distance. Decomposing a rest is the expensive step (convex differences against
+// every virtual hull), so it is done only for the region a nearer distance could come from: the
+// zone's box grown by the best distance so far. A GJK that fails makes the result unsafe.
 #pragma once
 
 #include <span>
@@ -30,6 +35,9 @@ class CollisionCheck {
     // Metres: distances to the unexplained rest of an object whose zone overlap is explained are
     // resolved up to this far; farther rests count as this far (an underestimate: safe).
     double horizon = 2.0;
+    // Metres: the first region searched for a rest reaches this far beyond the zone (then 2x, 4x
+    // ...): the nearest rest is usually near, and a small region decomposes cheaply.
+    double first_reach = 0.05;
   };
 
   struct Result {
@@ -54,17 +62,27 @@ class CollisionCheck {
   std::span<const unsigned char> inside_known() const { return known_object_; }
 
  private:
-  // Distance from the zone to the part of object j the known space does not explain, resolved up
-  // to `reach` (farther: `reach`, an underestimate).
-  DistanceResult distance_to_rest(const ConvexPolytope& zone, int j, const ConvexPolytope& object, double reach,
-                                  KnownSpace& known);
+  // A (zone, object) pair whose distance is the distance to the object's unexplained rest.
+  struct Deferred {
+    double lower;  // the distance to the whole object: a lower bound
+    int zone, object;
+  };
+  // Distance from the zone to the part of the object the known space does not explain (at least
+  // `lower`), resolved up to `reach` (farther: `reach`, an underestimate).
+  DistanceResult distance_to_rest(const ConvexPolytope& zone, const ConvexPolytope& object, double lower,
+                                  double reach, KnownSpace& known);
+  // The same, searching only the zone's box grown by reach (one step of distance_to_rest).
+  DistanceResult rest_within(const ConvexPolytope& zone, const ConvexPolytope& object, double reach,
+                             KnownSpace& known);
+  // Records d for zone n and object j when it is the best so far.
+  void offer(const DistanceResult& d, int n, int j);
 
   Config config_;
   Result result_;
   PolytopeClipper clipper_;
-  ConvexPolytope overlap_;
-  std::vector<ReusableList<ConvexPolytope>> rests_;  // per object: pieces covering its unexplained rest
-  std::vector<unsigned char> rest_ready_;
+  ConvexPolytope overlap_, near_part_;
+  ReusableList<ConvexPolytope> rest_;  // pieces covering the near part's unexplained rest
+  std::vector<Deferred> deferred_;
   std::vector<unsigned char> known_object_;
 };
 

@@ -25,8 +25,27 @@ enum class UnsafeReason {
 };
 const char* to_string(UnsafeReason reason);
 
-struct StageTimes {  // milliseconds
-  double sensors = 0, fusion = 0, known = 0, distance = 0, total = 0;
+// Wall-clock milliseconds of the cycle's steps, in cycle order; they add up to `total` (up to the
+// few microseconds between the steps). Parallel steps count their wall time, not their CPU time.
+struct StageTimes {
+  double zones = 0;           // input checks, safety zones, the robot's pose (scene and known bodies)
+  double virtual_images = 0;  // virtual depth images of the known bodies (per sensor, in parallel)
+  double sensors = 0;         // the per-sensor stage (in parallel) and the voxel marks
+  double known = 0;           // the space the known bodies explain (and the reported known volumes)
+  double fusion = 0;          // fusion, fragment groups, the voxel self-check
+  double distance = 0;        // distance and collision check
+  double velocity = 0;        // the speed limit
+  double total = 0;
+
+  // The steps with their report names: one list for the JSON report, summaries and benches.
+  struct Step {
+    const char* name;
+    double StageTimes::*ms;
+  };
+  static constexpr Step steps[] = {{"zones", &StageTimes::zones},       {"virtual", &StageTimes::virtual_images},
+                                   {"sensors", &StageTimes::sensors},   {"known", &StageTimes::known},
+                                   {"fusion", &StageTimes::fusion},     {"distance", &StageTimes::distance},
+                                   {"velocity", &StageTimes::velocity}};
 };
 
 struct CycleReport {

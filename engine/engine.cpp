@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <string_view>
 
 #include "kernels/convex_hull.h"
 #include "robot/robot_model.h"
@@ -26,7 +27,6 @@ namespace cellwatch {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 bool all_finite(std::span<const double> v) {
   for (const double x : v)
@@ -83,7 +83,6 @@ struct Engine::Impl {
   std::vector<std::unique_ptr<SensorStage>> stages;
   std::vector<SensorStage::Output> outputs;
   std::vector<SensorStage::Status> status;
-  std::vector<double> real_ms, known_ms;
 
   std::unique_ptr<RobotScene> robot_scene;
   // Virtual images of the static known objects, rendered once (ids after the robot's links).
@@ -155,8 +154,6 @@ struct Engine::Impl {
     }
     outputs.resize(n);
     status.resize(n);
-    real_ms.resize(n);
-    known_ms.resize(n);
     hull_views.resize(n);
     if (config.voxel_size > 0) {
       voxels = std::make_unique<VoxelOccupancy>(VoxelOccupancy::Config{.voxel = config.voxel_size});
@@ -215,17 +212,47 @@ struct Engine::Impl {
     report.reason_text.reserve(256);
   }
 
-  const CycleReport& unsafe(UnsafeReason why, int sensor, const std::string& text) {
+  // The cycle's wall clock: each step's share is the time since the previous lap.
+  Clock::time_point cycle_start, lap_start;
+  double lap() {
+    const auto now = Clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - lap_start).count();
+    lap_start = now;
+    return ms;
+  }
+
+  // Marks the cycle unsafe with the reason; returns false (for `return fail(...)` in the steps).
+  // A view, so that the frequent reasons (collisions, written into a char buffer) allocate nothing.
+  bool fail(UnsafeReason why, int sensor, std::string_view text) {
     report.safe = false;
     report.reason = why;
     report.reason_sensor = sensor;
-    report.reason_text = text;
-    const auto limit = velocity.update(report.min_distance, 0, false);
-    report.velocity_scale = limit.scale;
-    report.log_scale = limit.log_scale;
-    report.ssm_speed_mps = limit.ssm_speed_mps;
-    return report;
+    report.reason_text.assign(text);
+    return false;
   }
+
+  // The speed limit (zero in an unsafe cycle) and the cycle's total time.
+  const CycleReport& finish(double dt) {
+    CycleReport& r = report;
+    const auto limit = velocity.update(r.min_distance, dt, r.safe);
+    r.velocity_scale = limit.scale;
+    r.log_scale = limit.log_scale;
+    r.ssm_speed_mps = limit.ssm_speed_mps;
+    r.stage_ms.velocity = lap();
+    r.stage_ms.total = std::chrono::duration<double, std::milli>(Clock::now() - cycle_start).count();
+    return r;
+  }
+
+  // The steps of the cycle, in order (DESIGN.md); each returns false when the cycle is unsafe.
+  void start_report(const CycleInput& in);
+  bool check_input(const CycleInput& in);
+  void place_robot(const CycleInput& in);
+  void render_virtual_images();
+  bool run_sensor_stages(const CycleInput& in);
+  void explain_known();
+  void fuse();
+  bool check_collisions();
+  bool with_known() const;  // known bodies to render: the robot or static known objects
 
   const CycleReport& process(const CycleInput& in);
 
@@ -266,7 +293,31 @@ struct Engine::Impl {
 };
 
 const CycleReport& Engine::Impl::process(const CycleInput& in) {
-  const auto t_start = Clock::now();
+  cycle_start = lap_start = Clock::now();
+  start_report(in);
+  const double dt = std::isfinite(last_time) ? in.time - last_time : 0.0;
+  last_time = in.time;
+  CycleReport& r = report;
+
+  const bool input_ok = check_input(in);
+  if (input_ok) place_robot(in);
+  r.stage_ms.zones = lap();
+  if (!input_ok) return finish(dt);
+  render_virtual_images();
+  r.stage_ms.virtual_images = lap();
+  const bool stages_ok = run_sensor_stages(in);
+  r.stage_ms.sensors = lap();
+  if (!stages_ok) return finish(dt);
+  explain_known();
+  r.stage_ms.known = lap();
+  fuse();
+  r.stage_ms.fusion = lap();
+  r.safe = check_collisions();
+  r.stage_ms.distance = lap();
+  return finish(dt);
+}
+
+void Engine::Impl::start_report(const CycleInput& in) {
   CycleReport& r = report;
   const int n = static_cast<int>(sensors.size());
   r.frame = frame++;
@@ -294,106 +345,116 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.robot_piece = {};
   r.known_volumes = {};
   r.safety_zones = {};
-  const double dt = std::isfinite(last_time) ? in.time - last_time : 0.0;
-  last_time = in.time;
+}
 
-  // Input validation: anything wrong makes the cycle unsafe, with the reason.
+// Anything wrong with the input makes the cycle unsafe, with the reason.
+bool Engine::Impl::check_input(const CycleInput& in) {
+  const int n = static_cast<int>(sensors.size());
   if (config.robot) {
     const size_t dof = static_cast<size_t>(config.robot->dof());
     if (in.q_now.size() != dof || !all_finite(in.q_now))
-      return unsafe(UnsafeReason::joint_state, -1,
-                    "joint state: expected " + number_text(dof) + " finite values, got " +
-                        number_text(in.q_now.size()));
+      return fail(UnsafeReason::joint_state, -1,
+                  "joint state: expected " + number_text(dof) + " finite values, got " + number_text(in.q_now.size()));
     if (in.lookahead.size() % dof != 0 || !all_finite(in.lookahead))
-      return unsafe(UnsafeReason::joint_state, -1,
-                    "lookahead: expected a multiple of " + number_text(dof) + " finite values, got " +
-                        number_text(in.lookahead.size()));
+      return fail(UnsafeReason::joint_state, -1,
+                  "lookahead: expected a multiple of " + number_text(dof) + " finite values, got " +
+                      number_text(in.lookahead.size()));
   }
   if (static_cast<int>(in.frames.size()) != n)
-    return unsafe(UnsafeReason::frame_missing, -1,
-                  "expected " + number_text(n) + " frames, got " + number_text(in.frames.size()));
+    return fail(UnsafeReason::frame_missing, -1,
+                "expected " + number_text(n) + " frames, got " + number_text(in.frames.size()));
   for (int i = 0; i < n; ++i) {
     const SensorFrame& f = in.frames[i];
     const std::string& name = sensors[i].name();
-    if (f.depth.empty()) return unsafe(UnsafeReason::frame_missing, i, "sensor " + name + ": no frame");
+    if (f.depth.empty()) return fail(UnsafeReason::frame_missing, i, "sensor " + name + ": no frame");
     if (static_cast<int>(f.depth.size()) != sensors[i].pixel_count())
-      return unsafe(UnsafeReason::frame_size, i,
-                    "sensor " + name + ": frame has " + number_text(f.depth.size()) + " pixels, expected " +
-                        number_text(sensors[i].pixel_count()));
+      return fail(UnsafeReason::frame_size, i,
+                  "sensor " + name + ": frame has " + number_text(f.depth.size()) + " pixels, expected " +
+                      number_text(sensors[i].pixel_count()));
     if (!std::isfinite(f.timestamp) || std::fabs(f.timestamp - in.time) > config.max_frame_age)
-      return unsafe(UnsafeReason::frame_stale, i,
-                    "sensor " + name + ": frame time " + number_text(f.timestamp) + " s is more than " +
-                        number_text(config.max_frame_age) + " s from the cycle time " + number_text(in.time));
+      return fail(UnsafeReason::frame_stale, i,
+                  "sensor " + name + ": frame time " + number_text(f.timestamp) + " s is more than " +
+                      number_text(config.max_frame_age) + " s from the cycle time " + number_text(in.time));
   }
+  return true;
+}
 
-  // Safety zones at q_now (configuration 0) and every lookahead configuration.
-  if (config.robot) {
-    const int dof = config.robot->dof();
-    const int k = 1 + static_cast<int>(in.lookahead.size()) / dof;
-    configurations.resize(k, dof);
-    std::copy(in.q_now.begin(), in.q_now.end(), configurations[0].begin());
-    for (int c = 1; c < k; ++c)
-      std::copy_n(in.lookahead.begin() + static_cast<std::ptrdiff_t>(c - 1) * dof, dof, configurations[c].begin());
-    zone_generator->generate(configurations, config.X_WB, zones);
-    r.zones = zones.size();
-    robot_scene->set_configuration(in.q_now);
-    if (!body_links.empty()) {
-      config.robot->link_poses(in.q_now, config.X_WB, X_WL);
-      for (size_t b = 0; b < body_links.size(); ++b) {
-        bodies[b] = link_bodies_L[b];  // copy-assignment reuses the capacity
-        bodies[b].transform(X_WL[body_links[b]]);
-      }
-    }
+// Safety zones at q_now (configuration 0) and every lookahead configuration; the robot's scene
+// and its known bodies at q_now.
+void Engine::Impl::place_robot(const CycleInput& in) {
+  if (!config.robot) return;
+  const int dof = config.robot->dof();
+  const int k = 1 + static_cast<int>(in.lookahead.size()) / dof;
+  configurations.resize(k, dof);
+  std::copy(in.q_now.begin(), in.q_now.end(), configurations[0].begin());
+  for (int c = 1; c < k; ++c)
+    std::copy_n(in.lookahead.begin() + static_cast<std::ptrdiff_t>(c - 1) * dof, dof, configurations[c].begin());
+  zone_generator->generate(configurations, config.X_WB, zones);
+  report.zones = zones.size();
+  robot_scene->set_configuration(in.q_now);
+  if (body_links.empty()) return;
+  config.robot->link_poses(in.q_now, config.X_WB, X_WL);
+  for (size_t b = 0; b < body_links.size(); ++b) {
+    bodies[b] = link_bodies_L[b];  // copy-assignment reuses the capacity
+    bodies[b].transform(X_WL[body_links[b]]);
   }
+}
 
-  // A and B per sensor, in parallel: virtual image of the robot, then both passes of the stage.
+bool Engine::Impl::with_known() const { return robot_scene || !static_depth.empty(); }
+
+void Engine::Impl::render_virtual_images() {
+  if (!with_known()) return;
+  const int n = static_cast<int>(sensors.size());
+  arena.execute([&] { tbb::parallel_for(0, n, [&](int i) { render_known(i); }); });
+}
+
+// A and B per sensor, in parallel: both passes of the sensor stage, then the voxel marks.
+bool Engine::Impl::run_sensor_stages(const CycleInput& in) {
+  CycleReport& r = report;
+  const int n = static_cast<int>(sensors.size());
   arena.execute([&] {
     tbb::parallel_for(0, n, [&](int i) {
-      const auto t0 = Clock::now();
       SensorStage::Input input{in.frames[i].depth, {}, {}};
-      if (robot_scene || !static_depth.empty()) {
-        render_known(i);
+      if (with_known()) {
         input.virtual_depth = virtual_depth[i].pixels;
         input.virtual_links = virtual_links[i].pixels;
       }
-      known_ms[i] = ms_since(t0);
-      const auto t1 = Clock::now();
       status[i] = stages[i]->run(input, outputs[i]);
       if (voxels) voxels->mark(i, outputs[i].hulls.items());
-      real_ms[i] = ms_since(t1);
     });
   });
   for (int i = 0; i < n; ++i) {
-    r.stage_ms.sensors = std::max(r.stage_ms.sensors, real_ms[i]);
-    r.stage_ms.known = std::max(r.stage_ms.known, known_ms[i]);
     r.segments[i] = static_cast<int>(outputs[i].hulls.size());
     r.hidden_pixels[i] = outputs[i].hidden_pixels;
     r.robot_pixels[i] = outputs[i].robot_pixels;
     r.speck_pixels[i] = outputs[i].speck_pixels;
     if (status[i] == SensorStage::Status::frame_size)
-      return unsafe(UnsafeReason::frame_size, i, "sensor " + sensors[i].name() + ": image size mismatch");
+      return fail(UnsafeReason::frame_size, i, "sensor " + sensors[i].name() + ": image size mismatch");
     if (status[i] == SensorStage::Status::hull_failed)
-      return unsafe(UnsafeReason::hull_failed, i, "sensor " + sensors[i].name() + ": a shadow hull failed");
+      return fail(UnsafeReason::hull_failed, i, "sensor " + sensors[i].name() + ": a shadow hull failed");
     hull_views[i] = outputs[i].hulls.items();
     known_views[i] = outputs[i].known_hulls.items();
   }
+  return true;
+}
 
-  // B: the space the known bodies explain; A4: fusion of the real hulls (explained known-body
-  // tuples dropped on the way).
-  auto t = Clock::now();
-  const bool with_known = robot_scene || !static_depth.empty();
-  known_space.set(with_known ? std::span<const std::span<const ShadowHull>>(known_views)
-                             : std::span<const std::span<const ShadowHull>>(),
+// B: the space the known bodies explain.
+void Engine::Impl::explain_known() {
+  known_space.set(with_known() ? std::span<const std::span<const ShadowHull>>(known_views)
+                               : std::span<const std::span<const ShadowHull>>(),
                   bodies);
-  if (with_known && config.report_known_volumes) report_known_volumes();
-  r.known = static_cast<int>(known.size());
-  r.known_volumes = known.items();
-  r.stage_ms.known += ms_since(t);
-  t = Clock::now();
+  if (with_known() && config.report_known_volumes) report_known_volumes();
+  report.known = static_cast<int>(known.size());
+  report.known_volumes = known.items();
+}
+
+// A4: fusion of the real hulls (explained known-body tuples dropped on the way), the fragment
+// groups, and the voxel layer's second opinion.
+void Engine::Impl::fuse() {
+  CycleReport& r = report;
+  KnownSpace* explained = with_known() ? &known_space : nullptr;
   if (voxels) voxels->combine();
-  fusion.fuse(hull_views, space.polytope(), fused, with_known ? &known_space : nullptr, Fusion::kAllLinks,
-              voxels.get());
-  r.stage_ms.fusion = ms_since(t);
+  fusion.fuse(hull_views, space.polytope(), fused, explained, Fusion::kAllLinks, voxels.get());
   const Fusion::Stats& fs = fusion.stats();
   r.fusion_clips = fs.clips;
   r.fusion_covers = fs.covers;
@@ -401,7 +462,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.fusion_tried.assign(fs.tried.begin(), fs.tried.end());
   r.fusion_survived.assign(fs.survived.begin(), fs.survived.end());
   r.fusion_voxel_pruned = fs.voxel_pruned;
-  r.fusion_grouped = groups.merge(hull_views, space.polytope(), fused, with_known ? &known_space : nullptr);
+  r.fusion_grouped = groups.merge(hull_views, space.polytope(), fused, explained);
   if (voxels) {  // the second opinion: every vertex of an exact fused object lies in marked voxels
     r.voxels_marked = voxels->marked_count();
     for (const FusedObject& o : fused) {
@@ -414,25 +475,25 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.fused = static_cast<int>(fused.size());
   r.fused_objects = fused.items();
   r.safety_zones = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
+}
 
-  // C: distance and collision.
-  t = Clock::now();
+// C: distance and collision.
+bool Engine::Impl::check_collisions() {
+  CycleReport& r = report;
   const auto zone_polytopes = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
   const auto& c = collision.check(zone_polytopes, zones.sources, fused.items(), known_space);
-  r.stage_ms.distance = ms_since(t);
   r.min_distance = c.min_distance;
   r.closest_zone = c.closest_zone;
   r.closest_object = c.closest_object;
   r.closest_point_zone = c.closest_point_zone;
   r.closest_point_object = c.closest_point_object;
-  r.robot_pieces = c.skipped_known + fs.pruned + fs.explained;
+  r.robot_pieces = c.skipped_known + fusion.stats().pruned + fusion.stats().explained;
   r.robot_piece = collision.inside_known();
   if (!c.ok) {
     char text[160];
     std::snprintf(text, sizeof text, "distance computation failed for zone %d and object %d", c.failed_zone,
                   c.failed_object);
-    r.stage_ms.total = ms_since(t_start);
-    return unsafe(UnsafeReason::distance_failed, -1, text);
+    return fail(UnsafeReason::distance_failed, -1, text);
   }
   if (c.collision) {
     r.collision = true;
@@ -442,17 +503,9 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
     char text[160];
     std::snprintf(text, sizeof text, "collision at configuration %d: zone %d (link %d) meets object %d",
                   c.collision_config, c.collision_zone, zones.sources[c.collision_zone].link, c.collision_object);
-    r.stage_ms.total = ms_since(t_start);
-    return unsafe(UnsafeReason::collision, -1, text);
+    return fail(UnsafeReason::collision, -1, text);
   }
-
-  r.safe = true;
-  const auto limit = velocity.update(r.min_distance, dt, true);
-  r.velocity_scale = limit.scale;
-  r.log_scale = limit.log_scale;
-  r.ssm_speed_mps = limit.ssm_speed_mps;
-  r.stage_ms.total = ms_since(t_start);
-  return r;
+  return true;
 }
 
 Engine::Engine(EngineConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}

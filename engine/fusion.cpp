@@ -32,7 +32,10 @@ Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, 
   space_ = &space;
   order_.resize(n);
   std::iota(order_.begin(), order_.end(), 0);
-  std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) { return hulls[a].size() < hulls[b].size(); });
+  // Ties by index: a stable order without stable_sort's temporary buffer (an allocation per cycle).
+  std::sort(order_.begin(), order_.end(), [&](int a, int b) {
+    return hulls[a].size() < hulls[b].size() || (hulls[a].size() == hulls[b].size() && a < b);
+  });
   stats_.order.assign(order_.begin(), order_.end());
   chosen_.assign(n, -1);
   if (static_cast<int>(level_.size()) < n + 1) level_.resize(n + 1);

@@ -1,6 +1,7 @@
 #include "engine/known_space.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace cellwatch {
 
@@ -56,16 +57,21 @@ bool KnownSpace::inside(const ConvexPolytope& p, const ConvexPolytope& c) const 
 
 void KnownSpace::difference(const ConvexPolytope& p, const ConvexPolytope& c, ReusableList<ConvexPolytope>& out) {
   out.clear();
-  const auto planes = c.planes();
-  for (size_t i = 0; i < planes.size(); ++i) {
+  // Piece i = p beyond face i of c and inside the faces before it (so the pieces do not repeat
+  // each other): the part of p inside the faces before i is kept as `inner_`, cut once per face.
+  inner_ = p;  // copy-assignment reuses the capacity
+  for (const Plane& plane : c.planes()) {
+    // Nothing of inner_ lies beyond the face by more than the tolerance: no piece, no cut (a
+    // cut within the tolerance would only make inner_, hence later pieces, smaller).
+    double beyond = -std::numeric_limits<double>::infinity();
+    for (const Vec3& v : inner_.vertices()) beyond = std::max(beyond, dot(plane.normal, v) - plane.offset);
+    if (beyond <= config_.tolerance) continue;
     ConvexPolytope& piece = out.push();
-    piece = p;
-    // Beyond face i by more than the tolerance that counts as inside (clipped with tolerance 0,
-    // so a boundary shared with c does not come back) ...
-    bool nonempty = clipper_.clip(piece, Plane{-planes[i].normal, -planes[i].offset - config_.tolerance}, 0);
-    // ... and inside the faces before it, so the pieces do not repeat each other.
-    for (size_t j = 0; j < i && nonempty; ++j) nonempty = clipper_.clip(piece, planes[j]);
-    if (!nonempty) out.pop();
+    piece = inner_;
+    // Beyond the face by more than the tolerance that counts as inside (clipped with tolerance 0,
+    // so a boundary shared with c does not come back).
+    if (!clipper_.clip(piece, Plane{-plane.normal, -plane.offset - config_.tolerance}, 0)) out.pop();
+    if (!clipper_.clip(inner_, plane)) break;  // nothing of p is left inside the faces so far
   }
 }
 

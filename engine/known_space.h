@@ -72,6 +72,7 @@ class KnownSpace {
   int budget_ = 0;  // differences left in the current query
   int limit_ = 0;   // differences the current query started with
   std::vector<ReusableList<ConvexPolytope>> pieces_;  // per recursion depth
+  ConvexPolytope inner_;                              // difference(): p inside the faces so far
   PolytopeClipper clipper_;
 };
 

@@ -58,8 +58,9 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
                  {"known_covers", r.fusion_known_covers}, {"voxel_pruned", r.fusion_voxel_pruned}, {"grouped", r.fusion_grouped},
                  {"tried", r.fusion_tried},           {"survived", r.fusion_survived}};
   j["voxels"] = {{"marked", r.voxels_marked}, {"misses", r.voxel_misses}};
-  j["stage_ms"] = {{"sensors", r.stage_ms.sensors}, {"fusion", r.stage_ms.fusion}, {"known", r.stage_ms.known},
-                   {"distance", r.stage_ms.distance}, {"total", r.stage_ms.total}};
+  json& stages = j["stage_ms"];
+  for (const StageTimes::Step& s : StageTimes::steps) stages[s.name] = r.stage_ms.*s.ms;
+  stages["total"] = r.stage_ms.total;
   for (const ReportExtra& e : extra) j[e.key] = number_or_null(e.value);
   if (dump) {
     json fused = json::array(), known = json::array(), zones = json::array();

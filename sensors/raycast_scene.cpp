@@ -203,32 +203,22 @@ struct RaycastScene::Impl {
   struct Part {
     int id = 0;
     Primitive primitive{};  // user data of analytic parts (address must stay stable)
-    RTCScene child = nullptr;
-    RTCGeometry instance = nullptr;
+    RTCScene child = nullptr;  // the part's geometry in its own frame, committed once
     Pose X_WP;
     bool enabled = true;
     Aabb bounds_P;
   };
 
   RTCDevice device = nullptr;
-  RTCScene top = nullptr;
   std::vector<std::unique_ptr<Part>> parts;
   bool dirty = false;
 
   Impl() {
     device = rtcNewDevice(nullptr);
     if (!device) throw std::runtime_error("RaycastScene: cannot create an Embree device");
-    top = rtcNewScene(device);
-    // A handful of instances, moved every cycle: fast rebuilds beat BVH quality here.
-    rtcSetSceneFlags(top, RTC_SCENE_FLAG_DYNAMIC);
-    rtcSetSceneBuildQuality(top, RTC_BUILD_QUALITY_LOW);
   }
   ~Impl() {
-    for (auto& p : parts) {
-      rtcReleaseGeometry(p->instance);
-      rtcReleaseScene(p->child);
-    }
-    if (top) rtcReleaseScene(top);
+    for (auto& p : parts) rtcReleaseScene(p->child);
     if (device) rtcReleaseDevice(device);
   }
 
@@ -241,26 +231,11 @@ struct RaycastScene::Impl {
     return *parts.back();
   }
 
-  // Commits the part's child scene and attaches its instance to the top scene under the part index.
+  // Commits the part's scene; the part index is its place in `parts`.
   int finish_part(Part& p) {
     rtcCommitScene(p.child);
-    p.instance = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
-    rtcSetGeometryInstancedScene(p.instance, p.child);
-    rtcSetGeometryTimeStepCount(p.instance, 1);
-    write_transform(p);
-    const unsigned index = static_cast<unsigned>(parts.size() - 1);
-    rtcAttachGeometryByID(top, p.instance, index);
     dirty = true;
-    return static_cast<int>(index);
-  }
-
-  static void write_transform(Part& p) {
-    const Mat3& R = p.X_WP.R;
-    const float xfm[12] = {float(R.m[0][0]), float(R.m[1][0]),  float(R.m[2][0]),  float(R.m[0][1]),
-                           float(R.m[1][1]), float(R.m[2][1]),  float(R.m[0][2]),  float(R.m[1][2]),
-                           float(R.m[2][2]), float(p.X_WP.t.x), float(p.X_WP.t.y), float(p.X_WP.t.z)};
-    rtcSetGeometryTransform(p.instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
-    rtcCommitGeometry(p.instance);
+    return static_cast<int>(parts.size() - 1);
   }
 
   int add_primitive(const Primitive& prim, int id) {
@@ -361,9 +336,7 @@ int RaycastScene::add_capsule(double radius, double length, int id) {
 bool RaycastScene::set_pose(int part, const Pose& X_WP) {
   const Impl::Part* found = impl_->find(part);
   if (!found || !is_finite(X_WP.t) || !(X_WP.R.orthonormality_error() <= Sensor::kMaxOrthonormalityError)) return false;
-  Impl::Part& p = *impl_->parts[static_cast<size_t>(part)];
-  p.X_WP = X_WP;
-  Impl::write_transform(p);
+  impl_->parts[static_cast<size_t>(part)]->X_WP = X_WP;
   impl_->dirty = true;
   return true;
 }
@@ -373,18 +346,11 @@ bool RaycastScene::set_enabled(int part, bool enabled) {
   Impl::Part& p = *impl_->parts[static_cast<size_t>(part)];
   if (p.enabled == enabled) return true;
   p.enabled = enabled;
-  if (enabled)
-    rtcEnableGeometry(p.instance);
-  else
-    rtcDisableGeometry(p.instance);
   impl_->dirty = true;
   return true;
 }
 
-void RaycastScene::commit() {
-  rtcCommitScene(impl_->top);
-  impl_->dirty = false;
-}
+void RaycastScene::commit() { impl_->dirty = false; }
 
 int RaycastScene::part_count() const { return static_cast<int>(impl_->parts.size()); }
 int RaycastScene::part_id(int part) const { return impl_->parts.at(static_cast<size_t>(part))->id; }
@@ -403,46 +369,72 @@ bool RaycastScene::render(const Sensor& sensor, DepthImage& depth, IdImage& ids,
   ids.resize(w, h, kNoId);
   if (impl_->dirty) return false;
 
-  // Tiles to trace: those overlapping the projected bounding rectangle of an enabled part.
+  // Per tile, the enabled parts whose projected bounding rectangle overlaps it (flattened lists:
+  // tile t's parts are tile_parts[tile_begin[t] .. tile_begin[t + 1])).
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-  thread_local std::vector<unsigned char> tile_mask;
-  tile_mask.assign(static_cast<size_t>(tiles_x) * static_cast<size_t>(tiles_y), options.restrict_to_parts ? 0 : 1);
-  auto mark = [&](int u0, int v0, int u1, int v1) {
-    for (int ty = v0 / kTile; ty <= v1 / kTile; ++ty)
-      for (int tx = u0 / kTile; tx <= u1 / kTile; ++tx) tile_mask[static_cast<size_t>(ty) * tiles_x + tx] = 1;
+  const size_t tiles = static_cast<size_t>(tiles_x) * static_cast<size_t>(tiles_y);
+  struct Rect {
+    int part, tx0, ty0, tx1, ty1;
+    float near;  // the part's nearest possible hit: the distance from the sensor to its box
   };
-  if (options.restrict_to_parts) {
-    for (int i = 0; i < part_count(); ++i) {
-      if (!impl_->parts[static_cast<size_t>(i)]->enabled) continue;
-      const Aabb b = part_bounds_W(i);
-      // Beyond the largest range any ray of this sensor can reach: invisible.
-      if (b.distance(Aabb{sensor.origin_W(), sensor.origin_W()}) > sensor.max_ray_range()) continue;
-      double u_lo = kInf, v_lo = kInf, u_hi = -kInf, v_hi = -kInf;
-      int in_front = 0;
-      for (int c = 0; c < 8; ++c) {
-        const Vec3 p{(c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y, (c & 4) ? b.max.z : b.min.z};
-        double u, v, d;
-        if (!sensor.project(p, u, v, d)) continue;
-        ++in_front;
-        u_lo = std::min(u_lo, u);
-        u_hi = std::max(u_hi, u);
-        v_lo = std::min(v_lo, v);
-        v_hi = std::max(v_hi, v);
-      }
-      if (in_front == 0) continue;  // wholly behind the sensor plane
-      if (in_front < 8) {           // straddles the sensor plane: its projection is unbounded
-        mark(0, 0, w - 1, h - 1);
-        continue;
-      }
-      // Pixels whose centre lies in [u_lo, u_hi] x [v_lo, v_hi], one pixel of slack for rounding.
-      const int u0 = static_cast<int>(std::clamp(std::floor(u_lo) - 1, 0.0, double(w)));
-      const int u1 = static_cast<int>(std::clamp(std::ceil(u_hi) + 1, -1.0, double(w - 1)));
-      const int v0 = static_cast<int>(std::clamp(std::floor(v_lo) - 1, 0.0, double(h)));
-      const int v1 = static_cast<int>(std::clamp(std::ceil(v_hi) + 1, -1.0, double(h - 1)));
-      if (u0 <= u1 && v0 <= v1) mark(u0, v0, u1, v1);
+  thread_local std::vector<Rect> rects;
+  thread_local std::vector<int> tile_begin, tile_parts;
+  rects.clear();
+  for (int i = 0; i < part_count(); ++i) {
+    if (!impl_->parts[static_cast<size_t>(i)]->enabled) continue;
+    const Aabb b = part_bounds_W(i);
+    const double near = b.distance(Aabb{sensor.origin_W(), sensor.origin_W()});
+    const Rect all{i, 0, 0, tiles_x - 1, tiles_y - 1, static_cast<float>(near)};
+    if (!options.restrict_to_parts) {
+      rects.push_back(all);
+      continue;
     }
+    // Beyond the largest range any ray of this sensor can reach: invisible.
+    if (near > sensor.max_ray_range()) continue;
+    double u_lo = kInf, v_lo = kInf, u_hi = -kInf, v_hi = -kInf;
+    int in_front = 0;
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 p{(c & 1) ? b.max.x : b.min.x, (c & 2) ? b.max.y : b.min.y, (c & 4) ? b.max.z : b.min.z};
+      double u, v, d;
+      if (!sensor.project(p, u, v, d)) continue;
+      ++in_front;
+      u_lo = std::min(u_lo, u);
+      u_hi = std::max(u_hi, u);
+      v_lo = std::min(v_lo, v);
+      v_hi = std::max(v_hi, v);
+    }
+    if (in_front == 0) continue;  // wholly behind the sensor plane
+    if (in_front < 8) {           // straddles the sensor plane: its projection is unbounded
+      rects.push_back(all);
+      continue;
+    }
+    // Pixels whose centre lies in [u_lo, u_hi] x [v_lo, v_hi], one pixel of slack for rounding.
+    const int u0 = static_cast<int>(std::clamp(std::floor(u_lo) - 1, 0.0, double(w)));
+    const int u1 = static_cast<int>(std::clamp(std::ceil(u_hi) + 1, -1.0, double(w - 1)));
+    const int v0 = static_cast<int>(std::clamp(std::floor(v_lo) - 1, 0.0, double(h)));
+    const int v1 = static_cast<int>(std::clamp(std::ceil(v_hi) + 1, -1.0, double(h - 1)));
+    if (u0 <= u1 && v0 <= v1) rects.push_back({i, u0 / kTile, v0 / kTile, u1 / kTile, v1 / kTile, all.near});
   }
+  // Nearest first (the tiles' lists keep this order): a lane stops at the first part that starts
+  // beyond its hit so far.
+  std::sort(rects.begin(), rects.end(), [](const Rect& a, const Rect& b) { return a.near < b.near || (a.near == b.near && a.part < b.part); });
+  thread_local std::vector<float> part_near;
+  part_near.resize(impl_->parts.size());
+  for (const Rect& r : rects) part_near[static_cast<size_t>(r.part)] = r.near;
+  tile_begin.assign(tiles + 1, 0);
+  for (const Rect& r : rects)
+    for (int ty = r.ty0; ty <= r.ty1; ++ty)
+      for (int tx = r.tx0; tx <= r.tx1; ++tx) ++tile_begin[static_cast<size_t>(ty) * tiles_x + tx + 1];
+  for (size_t t = 0; t < tiles; ++t) tile_begin[t + 1] += tile_begin[t];
+  tile_parts.resize(static_cast<size_t>(tile_begin[tiles]));
+  for (const Rect& r : rects)  // tile_begin[t] runs ahead while filling, then is shifted back
+    for (int ty = r.ty0; ty <= r.ty1; ++ty)
+      for (int tx = r.tx0; tx <= r.tx1; ++tx) tile_parts[static_cast<size_t>(tile_begin[static_cast<size_t>(ty) * tiles_x + tx]++)] = r.part;
+  for (size_t t = tiles; t > 0; --t) tile_begin[t] = tile_begin[t - 1];
+  tile_begin[0] = 0;
 
+  // Each part is traced in its own frame (its scene never changes; moving a part costs nothing),
+  // the nearest hit over the tile's parts wins.
   FlushDenormals flush;
   const RayGrid& rays = sensor.center_rays();
   const Vec3& o = sensor.origin_W();
@@ -452,44 +444,67 @@ bool RaycastScene::render(const Sensor& sensor, DepthImage& depth, IdImage& ids,
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) RTCRayHit16 packet;
-  alignas(64) int valid[16];
+  alignas(64) int valid[16], tile_valid[16];
+  float best[16];
+  int best_part[16];
   for (int ty = 0; ty < tiles_y; ++ty) {
     for (int tx = 0; tx < tiles_x; ++tx) {
-      if (!tile_mask[static_cast<size_t>(ty) * tiles_x + tx]) continue;
+      const size_t t = static_cast<size_t>(ty) * tiles_x + tx;
+      if (tile_begin[t] == tile_begin[t + 1]) continue;
       for (int l = 0; l < 16; ++l) {
         const int u = tx * kTile + l % kTile, v = ty * kTile + l / kTile;
-        if (u >= w || v >= h) {
-          valid[l] = 0;
-          continue;
-        }
-        valid[l] = -1;
-        const size_t k = rays.index(u, v);
-        packet.ray.org_x[l] = static_cast<float>(o.x);
-        packet.ray.org_y[l] = static_cast<float>(o.y);
-        packet.ray.org_z[l] = static_cast<float>(o.z);
-        packet.ray.dir_x[l] = rays.x_W[k];
-        packet.ray.dir_y[l] = rays.y_W[k];
-        packet.ray.dir_z[l] = rays.z_W[k];
-        packet.ray.tnear[l] = 0;
-        packet.ray.tfar[l] = max_range * rays.range_factor[k];
-        packet.ray.time[l] = 0;
-        packet.ray.mask[l] = 0xFFFFFFFFu;
-        packet.ray.id[l] = static_cast<unsigned>(l);
-        packet.ray.flags[l] = 0;
-        packet.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
-        packet.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+        tile_valid[l] = u < w && v < h ? -1 : 0;
+        best[l] = tile_valid[l] ? max_range * rays.range_factor[rays.index(u, v)] : 0;
+        best_part[l] = -1;
       }
-      rtcIntersect16(valid, impl_->top, &context, &packet);
+      for (int k = tile_begin[t]; k < tile_begin[t + 1]; ++k) {
+        const int part = tile_parts[static_cast<size_t>(k)];
+        const Impl::Part& p = *impl_->parts[static_cast<size_t>(part)];
+        const Mat3 Rt = p.X_WP.R.transposed();  // rays into the part frame: x_P = R^T (x_W - t)
+        const Vec3 o_P = Rt * (o - p.X_WP.t);
+        const float near = part_near[static_cast<size_t>(part)];
+        int lanes = 0;
+        for (int l = 0; l < 16; ++l) {
+          valid[l] = tile_valid[l] && near <= best[l] ? -1 : 0;
+          if (!valid[l]) continue;
+          ++lanes;
+          const int u = tx * kTile + l % kTile, v = ty * kTile + l / kTile;
+          const size_t i = rays.index(u, v);
+          const Vec3 d_W{rays.x_W[i], rays.y_W[i], rays.z_W[i]};
+          const Vec3 d_P = Rt * d_W;
+          packet.ray.org_x[l] = static_cast<float>(o_P.x);
+          packet.ray.org_y[l] = static_cast<float>(o_P.y);
+          packet.ray.org_z[l] = static_cast<float>(o_P.z);
+          packet.ray.dir_x[l] = static_cast<float>(d_P.x);
+          packet.ray.dir_y[l] = static_cast<float>(d_P.y);
+          packet.ray.dir_z[l] = static_cast<float>(d_P.z);
+          packet.ray.tnear[l] = 0;
+          packet.ray.tfar[l] = best[l];
+          packet.ray.time[l] = 0;
+          packet.ray.mask[l] = 0xFFFFFFFFu;
+          packet.ray.id[l] = static_cast<unsigned>(l);
+          packet.ray.flags[l] = 0;
+          packet.hit.geomID[l] = RTC_INVALID_GEOMETRY_ID;
+          packet.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+        }
+        if (lanes == 0) break;  // every later part starts farther still
+        rtcIntersect16(valid, p.child, &context, &packet);
+        for (int l = 0; l < 16; ++l) {
+          if (!valid[l] || packet.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
+          best[l] = packet.ray.tfar[l];
+          best_part[l] = part;
+        }
+      }
       for (int l = 0; l < 16; ++l) {
-        if (!valid[l] || packet.hit.geomID[l] == RTC_INVALID_GEOMETRY_ID) continue;
+        if (best_part[l] < 0) continue;
         const int u = tx * kTile + l % kTile, v = ty * kTile + l / kTile;
         const size_t k = rays.index(u, v);
-        const float range = packet.ray.tfar[l];
+        const float range = best[l];
         const float factor = rays.range_factor[k];
         const float d = range / factor;
         if (!(d >= min_range && d <= max_range)) continue;
         depth.pixels[k] = std::max(range - pull, 0.0f) / factor;
-        ids.pixels[k] = impl_->parts[packet.hit.instID[0][l]]->id;
+        ids.pixels[k] = impl_->parts[static_cast<size_t>(best_part[l])]->id;
       }
     }
   }

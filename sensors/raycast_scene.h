@@ -2,11 +2,13 @@
 // renders its scene objects with it, and robot/ renders the robot's links into virtual depth
 // images. Embree stays behind the pimpl.
 //
-// A part is a rigid body with a caller-chosen int id (written to the id image). Each part sits in
-// its own Embree instance, so moving it (set_pose + commit) updates one instance transform and the
-// small top-level BVH: microseconds, no geometry rebuild. Analytic primitives (box, sphere,
-// cylinder, capsule) are intersected exactly (double-precision ray intervals in Embree user
-// geometry); meshes are Embree triangle geometry.
+// A part is a rigid body with a caller-chosen int id (written to the id image). Each part's
+// geometry sits in its own Embree scene in the part frame, built once; rendering traces each
+// pixel's ray, transformed into the frame of every part whose projected bounds cover the pixel,
+// and keeps the nearest hit. So moving a part (set_pose + commit) rebuilds nothing and allocates
+// nothing (a top-level BVH over instances would be rebuilt, with allocations, on every commit).
+// Analytic primitives (box, sphere, cylinder, capsule) are intersected exactly (double-precision
+// ray intervals in Embree user geometry); meshes are Embree triangle geometry.
 //
 // Part frames P (all centred at the origin of P):
 // - box(size): the box [-size/2, size/2].
@@ -18,8 +20,7 @@
 //
 // Threading: add_*, set_pose, set_enabled and commit must not run concurrently with anything else;
 // after commit(), render() may be called concurrently from several threads (for different output
-// images). Allocation: render() and set_pose() allocate nothing once warmed up; commit() makes one
-// small allocation inside Embree per call (measured; Embree's scene build).
+// images). Allocation: render(), set_pose() and commit() allocate nothing once warmed up.
 #pragma once
 
 #include <array>

@@ -98,7 +98,8 @@ void run(const RunArgs& a) {
   std::vector<SensorFrame> inputs(n);
   JointConfigurations lookahead;
   std::vector<GroundTruth::Kind> kinds;
-  std::vector<double> engine_ms, sim_ms, stage_sensors, stage_known, stage_fusion, stage_distance, distances;
+  std::vector<double> engine_ms, sim_ms, distances;
+  StageTimes stage_sum;
   std::vector<double> fused_counts, robot_piece_counts, pseudo_counts, clip_counts;
   int cover_cycles = 0, known_cover_cycles = 0;
   long covers = 0, voxel_misses = 0;
@@ -132,10 +133,7 @@ void run(const RunArgs& a) {
     const auto s2 = Clock::now();
     sim_ms.push_back(ms_between(s0, s1));
     engine_ms.push_back(ms_between(s1, s2));
-    stage_sensors.push_back(r.stage_ms.sensors);
-    stage_known.push_back(r.stage_ms.known);
-    stage_fusion.push_back(r.stage_ms.fusion);
-    stage_distance.push_back(r.stage_ms.distance);
+    for (const StageTimes::Step& step : StageTimes::steps) stage_sum.*step.ms += r.stage_ms.*step.ms;
 
     int pseudo = -1;
     double true_distance = NAN;
@@ -202,8 +200,10 @@ void run(const RunArgs& a) {
               " simulation %.2f ms per frame\n",
               frames, wall_s, mean(engine_ms), quantile(engine_ms, 0.5), quantile(engine_ms, 0.99),
               quantile(engine_ms, 1.0), frames / std::max(engine_total_s, 1e-9), mean(sim_ms));
-  std::printf("stages       mean ms: sensors %.2f, known %.2f, fusion %.2f, distance %.2f\n", mean(stage_sensors),
-              mean(stage_known), mean(stage_fusion), mean(stage_distance));
+  std::printf("stages       mean ms:");
+  for (const StageTimes::Step& step : StageTimes::steps)
+    std::printf("%s %s %.2f", &step == StageTimes::steps ? "" : ",", step.name, stage_sum.*step.ms / std::max(frames, 1));
+  std::printf("\n");
   std::printf("safe         %d of %d cycles (%.1f %%)", safe, frames, 100.0 * safe / std::max(frames, 1));
   for (const auto& [why, count] : unsafe_reasons) std::printf("; %s %d", why.c_str(), count);
   std::printf("\n");

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "tests/support/property.h"
 
@@ -100,24 +101,34 @@ TEST(CollisionCheck, ExplainedOverlapStillMeasuresTheUnexplainedRest) {
   EXPECT_EQ(both.skipped_known, 1);
 }
 
-TEST(CollisionCheck, MatchesBruteForceWithoutKnownVolumes) {
-  auto rng = testing::test_rng();
-  std::uniform_real_distribution<double> c(-3, 3), s(0.1, 1.5);
-  std::uniform_int_distribution<int> nz(1, 6), no(0, 6);
-  for (int iter = 0; iter < testing::property_cases(500); ++iter) {
-    std::vector<ConvexPolytope> zones;
-    std::vector<ZoneSource> refs;
-    const int z = nz(rng);
+// A random scene: z rotated boxes as zones (two per configuration) and no objects as boxes, with
+// corners in [-extent, extent]^3.
+struct RandomScene {
+  std::vector<ConvexPolytope> zones;
+  std::vector<ZoneSource> refs;
+  std::vector<FusedObject> objects;
+  RandomScene(std::mt19937_64& rng, double extent, int z, int no) {
+    std::uniform_real_distribution<double> c(-extent, extent), s(0.1, 1.5);
     for (int n = 0; n < z; ++n) {
       const Vec3 lo{c(rng), c(rng), c(rng)};
       zones.push_back(ConvexPolytope::box(Pose::from_rpy(lo, {c(rng), c(rng), c(rng)}), {s(rng), s(rng), s(rng)}));
       refs.push_back({n / 2, n % 2});
     }
-    std::vector<FusedObject> objects(no(rng));
+    objects.resize(no);
     for (auto& o : objects) {
       const Vec3 lo{c(rng), c(rng), c(rng)};
       o.polytope = box(lo, lo + Vec3{s(rng), s(rng), s(rng)});
     }
+  }
+};
+
+TEST(CollisionCheck, MatchesBruteForceWithoutKnownVolumes) {
+  auto rng = testing::test_rng();
+  std::uniform_int_distribution<int> nz(1, 6), no(0, 6);
+  for (int iter = 0; iter < testing::property_cases(500); ++iter) {
+    const int z = nz(rng);
+    const RandomScene scene(rng, 3, z, no(rng));
+    const auto& [zones, refs, objects] = scene;
     CollisionCheck check;
     Known none({});
     const auto& r = check.check(zones, refs, objects, none.space);
@@ -140,6 +151,66 @@ TEST(CollisionCheck, MatchesBruteForceWithoutKnownVolumes) {
       }
     }
   }
+}
+
+
+// Partly explained objects: the check (two passes, rests decomposed only near the zone) against
+// brute force over every pair, each object's whole rest decomposed.
+TEST(CollisionCheck, MatchesBruteForceWithPartlyExplainedObjects) {
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> s(0.1, 1.5), u(0, 1);
+  std::uniform_int_distribution<int> nz(1, 8), no(1, 5), nk(1, 4);
+  int deferred_cases = 0;
+  for (int iter = 0; iter < testing::property_cases(1000); ++iter) {
+    const int z = nz(rng);
+    const RandomScene scene(rng, 2, z, no(rng));
+    const auto& [zones, refs, objects] = scene;
+    std::vector<FusedObject> known_boxes(nk(rng));
+    for (auto& k : known_boxes) {  // each overlaps some object, so objects are partly explained
+      const Aabb& b = objects[static_cast<size_t>(u(rng) * objects.size()) % objects.size()].polytope.bounds();
+      const Vec3 size = b.size();
+      const Vec3 lo = b.min + Vec3{u(rng) * size.x, u(rng) * size.y, u(rng) * size.z} - Vec3{0.5, 0.5, 0.5} * u(rng);
+      k = object(lo, lo + Vec3{s(rng), s(rng), s(rng)});
+    }
+    Known known(known_boxes);
+    CollisionCheck check;
+    const auto r = check.check(zones, refs, objects, known.space);
+    ASSERT_TRUE(r.ok);
+
+    const double horizon = CollisionCheck::Config{}.horizon;
+    double best = INFINITY;
+    int first_collision_config = -1;
+    PolytopeClipper clipper;
+    ConvexPolytope overlap;
+    for (int n = 0; n < z; ++n)
+      for (const auto& o : objects) {
+        if (known.space.explains(o.polytope)) continue;
+        const DistanceResult d = distance(zones[n], o.polytope);
+        if (d.status == DistanceStatus::overlapping &&
+            (!clipper.intersect(zones[n], o.polytope, overlap) || !known.space.explains(overlap))) {
+          if (first_collision_config < 0) first_collision_config = refs[n].config;
+          continue;
+        }
+        if (d.status == DistanceStatus::separated && !known.space.may_explain(o.polytope)) {
+          best = std::min(best, d.distance);
+          continue;
+        }
+        ++deferred_cases;
+        ReusableList<ConvexPolytope> rest;
+        known.space.unexplained(o.polytope, rest);
+        double to_rest = horizon;
+        for (const ConvexPolytope& piece : rest) to_rest = std::min(to_rest, distance(zones[n], piece).distance);
+        best = std::min(best, to_rest);
+      }
+    EXPECT_EQ(r.collision, first_collision_config >= 0) << "case " << iter;
+    EXPECT_EQ(r.collision_config, first_collision_config) << "case " << iter;
+    if (r.collision) continue;
+    EXPECT_LE(r.min_distance, best + 1e-9) << "case " << iter;  // never above the truth
+    if (best < horizon) {
+      EXPECT_NEAR(r.min_distance, best, 1e-6) << "case " << iter;
+    }
+  }
+  EXPECT_GT(deferred_cases, testing::property_cases(1000) / 4);  // the rests were exercised
 }
 
 }  // namespace

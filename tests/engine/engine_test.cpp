@@ -23,6 +23,7 @@
 #include "sensors/surveilled_space.h"
 #include "tests/engine/scenario_rig.h"
 #include "tests/engine/scene_support.h"
+#include "tests/kernels/allocation_counter.h"
 #include "tests/support/property.h"
 
 namespace cellwatch {
@@ -86,6 +87,43 @@ TEST(Engine, InvalidInputMakesTheCycleUnsafeWithItsReason) {
   // And the engine recovers with good input.
   frames = good;
   EXPECT_TRUE(rig.engine.process(in).safe);
+}
+
+// The per-cycle path allocates nothing once warmed up: every buffer keeps its capacity (TBB,
+// Embree and the report included; in Release every malloc counts, under a sanitizer operator new).
+TEST(Engine, NoHeapAllocationOnceWarmedUp) {
+  Rig rig("scenarios/paper_cell.yaml");
+  struct Frame {
+    double t;
+    std::vector<std::vector<float>> depth;
+    std::vector<double> q, lookahead;
+  };
+  std::vector<Frame> frames;  // the worker walks in at 20 s: collisions and pseudo-objects too
+  for (int f = 0; f < 450; f += 30) {
+    const CycleInput in = rig.input(f, true);
+    Frame& fr = frames.emplace_back(Frame{in.time, {}, {in.q_now.begin(), in.q_now.end()},
+                                          {in.lookahead.begin(), in.lookahead.end()}});
+    for (const SensorFrame& s : in.frames) fr.depth.emplace_back(s.depth.begin(), s.depth.end());
+  }
+  std::vector<SensorFrame> inputs(frames[0].depth.size());
+  double t = 0;
+  int safe = 0, unsafe = 0;
+  auto pass = [&] {
+    for (const Frame& fr : frames) {
+      t += 1.0 / 15;  // time runs on; frames repeat
+      for (size_t i = 0; i < inputs.size(); ++i) inputs[i] = {fr.depth[i], t};
+      const CycleReport& r = rig.engine.process({t, inputs, fr.q, fr.lookahead});
+      (r.safe ? safe : unsafe) += 1;
+    }
+  };
+  pass();
+  pass();
+  safe = unsafe = 0;
+  const auto before = testing::allocation_count();
+  pass();
+  EXPECT_EQ(testing::allocation_count() - before, 0u) << (testing::counts_every_malloc() ? "malloc" : "operator new");
+  EXPECT_GT(safe, 0);
+  EXPECT_GT(unsafe, 0);  // the unsafe path (collisions) is allocation-free too
 }
 
 TEST(Engine, TheRobotAloneIsNeverAnObstacle) {

@@ -58,8 +58,15 @@ TEST(RunCommand, ReportAndDumpFollowTheDesign) {
     EXPECT_EQ(j["safe"].get<bool>(), j["reason"].is_null());
     for (const char* key : {"segments", "fused", "known", "zones"}) EXPECT_TRUE(j["counts"].contains(key)) << key;
     EXPECT_EQ(j["counts"]["segments"].size(), 2u);
-    for (const char* key : {"sensors", "fusion", "known", "distance", "total"})
+    double steps = 0;
+    for (const char* key : {"zones", "virtual", "sensors", "known", "fusion", "distance", "velocity"}) {
       EXPECT_TRUE(j["stage_ms"].contains(key)) << key;
+      steps += j["stage_ms"][key].get<double>();
+    }
+    // Wall-clock shares: they add up to the cycle (the gaps between steps are microseconds).
+    const double total = j["stage_ms"]["total"].get<double>();
+    EXPECT_LE(steps, total * 1.0001);
+    EXPECT_GE(steps, total * 0.95 - 0.05);
     EXPECT_EQ(j["counts"]["zones"].get<int>(), 66);  // 6 moving links x (q_now + 10 lookahead)
     ASSERT_EQ(j["safety_zones"].size(), 66u);
     for (const auto& z : j["safety_zones"]) expect_mesh(z);
