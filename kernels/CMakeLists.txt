@@ -20,7 +20,7 @@ add_library(cellwatch_kernels
 )
 cellwatch_defaults(cellwatch_kernels)
 target_link_libraries(cellwatch_kernels PUBLIC cellwatch_flags
-  PRIVATE Eigen3::Eigen Qhull::qhull_r ccd fcl hwy::hwy)
+  PRIVATE Qhull::qhull_r ccd hwy::hwy)
 # SIMD kernels and their scalar references must round alike, and the exact predicates' error-free
 # transformations need plain products: no fused multiply-add contraction.
 set_source_files_properties(

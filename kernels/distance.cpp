@@ -1,9 +1,7 @@
-// FCL and Eigen stay inside this translation unit (see DEPENDENCIES.md: with AVX-512 flags Eigen's
-// alignment would differ from libfcl's; cellwatch builds without -march flags).
+// libccd stays inside this translation unit.
 #include "kernels/distance.h"
 
 #include <ccd/ccd.h>
-#include <fcl/narrowphase/detail/convexity_based_algorithm/gjk_libccd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -31,10 +29,6 @@ const char* to_string(OverlapStatus status) {
 namespace {
 
 constexpr unsigned kMaxIterations = 200;
-// FCL's GJK stops once an iteration improves the distance by less than this; the result is then
-// checked against a separating-plane lower bound (below), so this only trades speed for how often
-// the lower bound has to be reported instead.
-constexpr double kGjkTolerance = 1e-12;
 constexpr double kMprTolerance = 1e-10;
 
 // A polytope as libccd sees it: its vertices, and their mean (an interior point, for MPR).
@@ -154,11 +148,12 @@ bool usable(const ConvexPolytope& p) {
   return true;
 }
 
-// --- cellwatch's own GJK: the fallback when FCL's stops early ---
-// FCL's GJK distance ends when a new support point is as far from the origin as the current
-// closest point, which symmetric configurations (aligned boxes) satisfy long before convergence.
-// This one uses Gilbert's test (the gap between |v| and the support plane along v) and finds the
-// closest point of each simplex by trying every sub-simplex, which is robust for these sizes.
+// --- cellwatch's own GJK ---
+// Gilbert's termination test (the gap between |v| and the support plane along v, certified by
+// gap_along) and the closest point of each simplex found by trying every sub-simplex, which is
+// robust for these sizes. (FCL's GJK distance ends when a new support point is as far from the
+// origin as the current closest point, which symmetric configurations such as aligned boxes
+// satisfy long before convergence.)
 
 struct SimplexVertex {
   Vec3 w, a, b;  // w = a - b, a vertex of the Minkowski difference and the vertices it comes from
@@ -247,9 +242,8 @@ bool reduce_simplex(SimplexVertex* s, int& n, Vec3& v, Vec3& pa, Vec3& pb) {
   return true;
 }
 
-// FCL's libccd-based GJK distance. `upper` is |point_b - point_a| (both points lie on their
-// polytopes, so this bounds the distance from above); `lower` is the gap along their direction,
-// polished when it falls short.
+// A GJK distance run. `upper` is |point_b - point_a| (both points lie on their polytopes, so this
+// bounds the distance from above); `lower` is the best certified gap along a search direction.
 struct GjkDistance {
   bool converged = false;
   double upper = 0, lower = -Aabb::kInf;
@@ -291,40 +285,14 @@ GjkDistance own_gjk(const Shape& a, const Shape& b, Vec3 v) {
   return r;
 }
 
-// FCL's run alone: witnesses and their separation, no certificate.
-GjkDistance run_fcl(const Shape& a, const Shape& b) {
-  GjkDistance r;
-  double dist = -1;
-  Eigen::Vector3d pa, pb;
-  const bool separated = fcl::detail::GJKDistance<double>(const_cast<Shape*>(&a), support, const_cast<Shape*>(&b),
-                                                          support, kMaxIterations, kGjkTolerance, &dist, &pa, &pb);
-  if (!separated || !std::isfinite(dist)) return r;  // in contact, or no convergence
-  r.converged = true;
-  r.point_a = {pa.x(), pa.y(), pa.z()};
-  r.point_b = {pb.x(), pb.y(), pb.z()};
-  r.upper = norm(r.point_b - r.point_a);
-  return r;
-}
-
+// The distance run: the own GJK from the centres' difference, its bound polished where the
+// closest features are parallel (measured: FCL's GJK in front of it, as before, changed nothing
+// on the oracle suites and was no faster).
 GjkDistance gjk_distance(const Shape& a, const Shape& b) {
-  GjkDistance r = run_fcl(a, b);
-  if (!r.converged) return r;
-  if (r.upper > 0) {
+  GjkDistance r = own_gjk(a, b, a.centre - b.centre);
+  if (r.converged && r.upper > 0 && r.upper - r.lower > kDistanceTolerance) {
     const Vec3 u = (r.point_b - r.point_a) / r.upper;
-    r.lower = gap_along(a, b, u);
-    if (r.upper - r.lower > kDistanceTolerance) r.lower = std::max(r.lower, polished_gap(a, b, u, 2 * (r.upper - r.lower)));
-  }
-  if (r.upper - r.lower > kDistanceTolerance) {
-    // FCL stopped early: continue with the own GJK from its closest points.
-    const GjkDistance own = own_gjk(a, b, r.point_a - r.point_b);
-    if (own.converged) {
-      r.lower = std::max(r.lower, own.lower);
-      if (own.upper < r.upper) {
-        r.upper = own.upper;
-        r.point_a = own.point_a;
-        r.point_b = own.point_b;
-      }
-    }
+    r.lower = std::max(r.lower, polished_gap(a, b, u, 2 * (r.upper - r.lower)));
   }
   return r;
 }
@@ -369,8 +337,8 @@ Classification classify(const Shape& a, const Shape& b) {
     c.status = OverlapStatus::disjoint;
     c.lower = c.gjk.lower;
     c.axis = (c.gjk.point_b - c.gjk.point_a) / c.gjk.upper;
-  } else if (c.gjk.upper <= kDistanceTolerance) {
-    c.status = OverlapStatus::overlapping;  // touching within the tolerance
+  } else if (c.gjk.upper <= kDistanceTolerance || c.gjk.upper - c.gjk.lower <= kDistanceTolerance) {
+    c.status = OverlapStatus::overlapping;  // touching within the tolerance (certified within 2x it)
   } else {
     c.status = OverlapStatus::failed;  // GJK claims a distance it cannot back with a separating axis
   }
@@ -401,8 +369,9 @@ DistanceResult distance(const ConvexPolytope& a, const ConvexPolytope& b) {
   double lower = std::max(c.lower, c.gjk.lower), upper = c.gjk.upper;
   r.point_a = c.gjk.point_a;
   r.point_b = c.gjk.point_b;
-  // GJK's closest points when they are certified to within the tolerance, else the lower bound.
-  r.distance = upper - lower <= kDistanceTolerance ? upper : lower;
+  // GJK's closest points when they are certified to within the tolerance, else the lower bound
+  // (also when round-off puts the witnesses' separation below the certified bound).
+  r.distance = upper - lower <= kDistanceTolerance ? std::max(upper, lower) : lower;
   return r;
 }
 
@@ -419,12 +388,6 @@ DistanceResult as_result(const GjkDistance& g) {
   return r;
 }
 }  // namespace
-
-DistanceResult fcl_gjk(const ConvexPolytope& a, const ConvexPolytope& b) {
-  if (!usable(a) || !usable(b)) return {};
-  const Shape sa(a), sb(b);
-  return as_result(run_fcl(sa, sb));
-}
 
 DistanceResult own_gjk(const ConvexPolytope& a, const ConvexPolytope& b) {
   if (!usable(a) || !usable(b)) return {};

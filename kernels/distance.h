@@ -1,6 +1,6 @@
-// Distance and overlap between convex polytopes: libccd GJK/MPR for overlap and penetration, FCL's
-// libccd-based GJK for separation distance with witness points. A routine that does not converge
-// reports `failed`, which callers treat as unsafe (never as far).
+// Distance and overlap between convex polytopes: libccd GJK/MPR for overlap and penetration, an
+// own GJK (Gilbert's termination test) for the separation distance with witness points. A routine
+// that does not converge reports `failed`, which callers treat as unsafe (never as far).
 //
 // What is guaranteed. All three functions share one overlap decision, so they always agree:
 // "separated"/"disjoint" is reported only with a certificate, a separating axis u along which the
@@ -10,11 +10,11 @@
 // little further apart: libccd's GJK reports contact when unnormalised squared products fall below
 // DBL_EPSILON, i.e. within about 1.5e-8 m / l of the origin, l being the length of a Minkowski-
 // difference edge (about the polytopes' size in metres), unless its last search direction
-// separates them by more than kDistanceTolerance. The reported distance is GJK's
-// |point_b - point_a| when it is within kDistanceTolerance of the certified lower bound (FCL's GJK,
-// refined by cellwatch's own where FCL stops early); otherwise (GJK stalled) the lower bound
-// itself. So distance <= true distance + kDistanceTolerance always, and distance >
-// kDistanceTolerance whenever separated.
+// separates them by more than kDistanceTolerance, and so do polytopes whose GJK distance is
+// certified to within kDistanceTolerance but whose bound does not exceed it. The reported distance
+// is GJK's |point_b - point_a| when it is within kDistanceTolerance of the certified lower bound;
+// otherwise (GJK stalled) the lower bound itself. So distance <= true distance +
+// kDistanceTolerance always, and distance > kDistanceTolerance whenever separated.
 #pragma once
 
 #include "kernels/convex_polytope.h"
@@ -51,7 +51,7 @@ enum class OverlapStatus {
 const char* to_string(OverlapStatus status);
 
 // GJK intersection test (libccd's ccdGJKIntersect; its "no intersection" is checked against the
-// separating axis it stopped on, and FCL's GJK distance decides when that axis does not certify).
+// separating axis it stopped on, and the GJK distance decides when that axis does not certify).
 OverlapStatus overlap(const ConvexPolytope& a, const ConvexPolytope& b);
 
 struct Penetration {
@@ -61,12 +61,9 @@ struct Penetration {
   Vec3 position;     // a point in the overlap
 };
 namespace detail {
-// The two GJK distance runs distance() builds on, for validation tests: FCL's libccd-based GJK,
-// and cellwatch's own (Gilbert's termination test, exhaustive sub-simplex search), which
-// distance() runs only when FCL's result is not certified (FCL stops early in symmetric
-// configurations such as aligned boxes). Status separated with `distance` = |point_b - point_a|
-// when the run finished; failed otherwise (contact, no convergence, unusable input).
-DistanceResult fcl_gjk(const ConvexPolytope& a, const ConvexPolytope& b);
+// The GJK distance run distance() builds on, for validation tests (against FCL's GJK and the
+// exact distance): status separated with `distance` = |point_b - point_a| when the run finished;
+// failed otherwise (contact, no convergence, unusable input).
 DistanceResult own_gjk(const ConvexPolytope& a, const ConvexPolytope& b);
 }  // namespace detail
 

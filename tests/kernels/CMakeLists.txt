@@ -1,8 +1,11 @@
 # Oracles (qhull's C interface, exhaustive feature searches) and random shapes for the property
 # suites. Never Qhull::qhullcpp: it replaces qh_fprintf process-wide (see kernels/convex_hull.cpp).
-add_library(cellwatch_kernels_test_support STATIC random_polytopes.cpp polytope_oracles.cpp qhull_oracle.cpp hull_checks.cpp)
+# FCL's GJK is a second opinion for the distance suites (fcl_oracle.cpp; not in the product).
+add_library(cellwatch_kernels_test_support STATIC random_polytopes.cpp polytope_oracles.cpp qhull_oracle.cpp hull_checks.cpp
+  fcl_oracle.cpp)
 cellwatch_defaults(cellwatch_kernels_test_support)
-target_link_libraries(cellwatch_kernels_test_support PUBLIC cellwatch_kernels PRIVATE Qhull::qhull_r GTest::gtest)
+target_link_libraries(cellwatch_kernels_test_support PUBLIC cellwatch_kernels
+  PRIVATE Qhull::qhull_r GTest::gtest Eigen3::Eigen ccd fcl)
 
 cellwatch_test(cellwatch_kernels_tests
   SOURCES pose_test.cpp convex_polytope_test.cpp convex_hull_test.cpp quick_hull_test.cpp intersect_test.cpp distance_test.cpp allocation_counter.cpp

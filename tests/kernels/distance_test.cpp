@@ -7,6 +7,7 @@
 
 #include "kernels/intersect.h"
 #include "tests/kernels/allocation_counter.h"
+#include "tests/kernels/fcl_oracle.h"
 #include "tests/kernels/polytope_oracles.h"
 #include "tests/kernels/random_polytopes.h"
 #include "tests/support/property.h"
@@ -252,8 +253,8 @@ TEST(Distance, AlignedGridBoxesAgainstExactOracle) {
 }
 
 TEST(Distance, OwnGjkAgreesWithFclAndTheExactDistance) {
-  // The fallback GJK is validated against FCL's wherever FCL is right, and against the exact
-  // distance everywhere (including where FCL stops early).
+  // The GJK is validated against FCL's wherever FCL is right, and against the exact distance
+  // everywhere (including where FCL stops early).
   auto rng = testing::test_rng();
   int compared = 0, fcl_early = 0;
   for (int i = 0; i < testing::property_cases(2000); ++i) {
@@ -266,9 +267,10 @@ TEST(Distance, OwnGjkAgreesWithFclAndTheExactDistance) {
     }
     const double exact = testing::exact_distance(a, b);
     if (exact < 1e-6) continue;
-    const DistanceResult own = detail::own_gjk(a, b), fcl = detail::fcl_gjk(a, b);
+    const DistanceResult own = detail::own_gjk(a, b);
+    const testing::FclDistance fcl = testing::fcl_gjk_distance(a, b);
     ASSERT_EQ(own.status, DistanceStatus::separated);
-    ASSERT_EQ(fcl.status, DistanceStatus::separated);
+    ASSERT_TRUE(fcl.separated);
     ++compared;
     EXPECT_NEAR(own.distance, exact, kTol + 1e-12 * exact);
     EXPECT_NEAR(norm(own.point_b - own.point_a), own.distance, 1e-15);
