@@ -4,6 +4,7 @@ add_library(cellwatch_engine
   fragment_groups.cpp
   voxel_occupancy.cpp
   collision_check.cpp
+  object_attribution.cpp
   known_space.cpp
   shadow_hull_builder.cpp
   report_json.cpp

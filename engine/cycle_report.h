@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/fused_object.h"
+#include "engine/object_attribution.h"
 #include "kernels/convex_polytope.h"
 #include "kernels/vec3.h"
 
@@ -43,6 +44,10 @@ struct CycleReport {
 
   bool collision = false;
   int collision_config = -1, collision_zone = -1, collision_object = -1;
+  int collision_link = -1;  // the robot link of collision_zone
+  // Why the colliding and the closest object exist: per sensor, the segment of its tuple, its
+  // kind, pixel counts by cause and pixel box (ObjectAttribution). Empty when there is none.
+  std::vector<SegmentExplanation> collision_explain, closest_explain;
 
   double velocity_scale = 0;  // the applied limit, fraction of max speed
   double log_scale = 0;       // the paper's logarithmic map (after its rate limit)

@@ -100,6 +100,8 @@ struct Engine::Impl {
   FragmentGroups groups;
   std::unique_ptr<VoxelOccupancy> voxels;
   CollisionCheck collision;
+  ObjectAttribution attribution;
+  std::vector<ObjectAttribution::SensorView> attribution_views;
   VelocityLimit velocity;
   ReusableList<FusedObject> fused, known, known_one;  // known: per-body known volumes, for the report
   std::vector<int> known_ids;
@@ -146,7 +148,7 @@ struct Engine::Impl {
         const double far = farthest_range(sensors[i], space.bounds(), config.robot.get(), config.X_WB);
         const double known_far = sc.known_margin + sc.known_margin_per_m * far;
         if (!(config.safety_margin > known_far))
-          throw ConfigError("engine: safety_margin " + number_text(config.safety_margin) + " m must exceed sensor " +
+          throw ConfigError("robot.safety_margin " + number_text(config.safety_margin) + " m must exceed sensor " +
                             name + "'s known margin, " + number_text(known_far, 3) + " m at " + number_text(far, 3) +
                             " m, the farthest the robot can be (the zones must reach beyond what the known volumes "
                             "may hide)");
@@ -212,6 +214,8 @@ struct Engine::Impl {
     for (auto* v : {&report.segments, &report.hidden_pixels, &report.robot_pixels, &report.speck_pixels,
                     &report.fusion_tried, &report.fusion_survived})
       v->reserve(n);
+    report.collision_explain.reserve(n);
+    report.closest_explain.reserve(n);
     report.reason_text.reserve(256);
   }
 
@@ -228,6 +232,22 @@ struct Engine::Impl {
   }
 
   const CycleReport& process(const CycleInput& in);
+
+  // The report's explanations of the colliding and the closest fused object.
+  void explain_objects(const CycleInput& in) {
+    attribution_views.resize(sensors.size());
+    for (size_t i = 0; i < sensors.size(); ++i) {
+      const SensorStage::Config& sc = config.sensor_stages.size() == 1 ? config.sensor_stages[0] : config.sensor_stages[i];
+      const ShadowIntervals& iv = stages[i]->intervals();
+      attribution_views[i] = {&sensors[i], in.frames[i].depth, stages[i]->labels(), outputs[i].hulls.items(), iv.cls,
+                              iv.t_near, iv.t_far, stages[i]->near_depth(), sc.noise_margin, sc.noise_margin_per_m};
+    }
+    const auto objects = fused.items();
+    if (report.collision_object >= 0 && report.collision_object < static_cast<int>(objects.size()))
+      attribution.explain(objects[report.collision_object], attribution_views, report.collision_explain);
+    if (report.closest_object >= 0 && report.closest_object < static_cast<int>(objects.size()))
+      attribution.explain(objects[report.closest_object], attribution_views, report.closest_explain);
+  }
 
   // For the report: per known body, the intersection over sensors of its virtual hulls.
   void report_known_volumes() {
@@ -278,7 +298,9 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.min_distance = 0;
   r.closest_zone = r.closest_object = -1;
   r.collision = false;
-  r.collision_config = r.collision_zone = r.collision_object = -1;
+  r.collision_config = r.collision_zone = r.collision_object = r.collision_link = -1;
+  r.collision_explain.clear();
+  r.closest_explain.clear();
   r.segments.assign(n, 0);
   r.hidden_pixels.assign(n, 0);
   r.robot_pixels.assign(n, 0);
@@ -439,6 +461,8 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
     r.collision_config = c.collision_config;
     r.collision_zone = c.collision_zone;
     r.collision_object = c.collision_object;
+    r.collision_link = zones.sources[c.collision_zone].link;
+    explain_objects(in);
     char text[160];
     std::snprintf(text, sizeof text, "collision at configuration %d: zone %d (link %d) meets object %d",
                   c.collision_config, c.collision_zone, zones.sources[c.collision_zone].link, c.collision_object);
@@ -446,6 +470,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
     return unsafe(UnsafeReason::collision, -1, text);
   }
 
+  explain_objects(in);
   r.safe = true;
   const auto limit = velocity.update(r.min_distance, dt, true);
   r.velocity_scale = limit.scale;

@@ -19,6 +19,23 @@ json mesh(const ConvexPolytope& p) {
   return {{"vertices", std::move(vertices)}, {"faces", std::move(faces)}};
 }
 
+json explain(const std::vector<SegmentExplanation>& segments, const char* truth) {
+  json out = json::array();
+  for (const SegmentExplanation& e : segments) {
+    json s = {{"sensor", e.sensor}, {"segment", e.segment}, {"kind", to_string(e.kind)}, {"pixels", e.pixels}};
+    if (e.pixels > 0) {
+      s["box"] = {e.u_min, e.v_min, e.u_max, e.v_max};
+      s["at_border"] = e.at_border;
+      s["causes"] = {{"surface", e.surface},       {"boundary_band", e.boundary},
+                     {"no_reading", e.no_reading}, {"beyond_range", e.beyond_range},
+                     {"nearer_than_min", e.nearer_than_min}, {"in_front_of_box", e.in_front}};
+    }
+    out.push_back(std::move(s));
+  }
+  if (truth) return {{"segments", std::move(out)}, {"truth", truth}};
+  return {{"segments", std::move(out)}};
+}
+
 }  // namespace
 
 const char* to_string(UnsafeReason r) {
@@ -35,7 +52,7 @@ const char* to_string(UnsafeReason r) {
   return "unknown";
 }
 
-std::string to_json_line(const CycleReport& r, bool dump, std::span<const ReportExtra> extra) {
+std::string to_json_line(const CycleReport& r, bool dump, std::span<const ReportExtra> extra, const ReportTruth* truth) {
   json j;
   j["frame"] = r.frame;
   j["time"] = r.time;
@@ -44,9 +61,13 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
   j["reason_code"] = to_string(r.reason);
   j["min_distance"] = number_or_null(r.min_distance);
   j["closest"] = r.closest_zone >= 0 ? json{{"zone", r.closest_zone}, {"object", r.closest_object}} : json(nullptr);
+  if (r.closest_zone >= 0 && !r.closest_explain.empty())
+    j["closest"]["explain"] = explain(r.closest_explain, truth ? truth->closest : nullptr);
   j["collision"] = r.collision ? json{{"config", r.collision_config}, {"zone", r.collision_zone},
-                                      {"object", r.collision_object}}
+                                      {"object", r.collision_object}, {"link", r.collision_link}}
                                : json(nullptr);
+  if (r.collision && !r.collision_explain.empty())
+    j["collision"]["explain"] = explain(r.collision_explain, truth ? truth->collision : nullptr);
   j["velocity_scale"] = r.velocity_scale;
   j["log_scale"] = r.log_scale;
   j["ssm_speed_mps"] = r.ssm_speed_mps;

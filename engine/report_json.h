@@ -13,9 +13,18 @@ struct ReportExtra {
   double value;  // written as null when not finite
 };
 
-// One line (no trailing newline). With `dump`, also every fused object, known volume and safety
+// Ground truth of the explained objects (simulation): "object", "pseudo" or "robot"; null: unknown.
+struct ReportTruth {
+  const char* collision = nullptr;
+  const char* closest = nullptr;
+};
+
+// One line (no trailing newline). `collision` and `closest` carry `explain`: per sensor the
+// segment behind the object, its kind, pixel counts by cause and pixel box, and with `truth` what
+// the object holds. With `dump`, also every fused object, known volume and safety
 // zone as {"vertices": [[x,y,z],...], "faces": [[i,j,k],...]} in the world frame. `extra` adds
 // top-level numbers (e.g. ground-truth statistics of a simulation).
-std::string to_json_line(const CycleReport& report, bool dump, std::span<const ReportExtra> extra = {});
+std::string to_json_line(const CycleReport& report, bool dump, std::span<const ReportExtra> extra = {},
+                         const ReportTruth* truth = nullptr);
 
 }  // namespace cellwatch

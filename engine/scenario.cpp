@@ -150,10 +150,14 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
 }
 
 Scenario load_scenario(const std::string& path) {
-  CellScenario cell = load_cell_scenario(path);
+  // Every section is read even when an earlier one failed, and every problem is reported at once.
+  ConfigErrors errors;
+  CellScenario cell = parse_cell_scenario(ConfigNode::load_file(path), errors);
   std::optional<RobotConfig> robot;
-  if (cell.robot.exists()) robot.emplace(load_robot_config(cell.robot));
-  EngineConfig engine = make_engine_config(cell, robot);
+  if (cell.robot.exists()) errors.collect([&] { robot.emplace(load_robot_config(cell.robot)); });
+  EngineConfig engine;
+  errors.collect([&] { engine = make_engine_config(cell, robot); });
+  errors.throw_if_any();
   return {std::move(cell), std::move(robot), std::move(engine)};
 }
 

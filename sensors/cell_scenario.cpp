@@ -209,38 +209,53 @@ SceneObject read_object(const ConfigNode& o, int id) {
 
 }  // namespace
 
-CellScenario parse_cell_scenario(const ConfigNode& root) {
-  root.check_keys({"cell", "sensors", "robot", "objects", "run", "engine"});
+CellScenario parse_cell_scenario(const ConfigNode& root, ConfigErrors& errors) {
   CellScenario sc(root);
   sc.path = root.file();
-  sc.clip_box = read_clip_box(root["cell"]);
+  // Independent parts are read one by one so that every problem is reported, not the first only.
+  errors.collect([&] { root.check_keys({"cell", "sensors", "robot", "objects", "run", "engine"}); });
+  errors.collect([&] { sc.clip_box = read_clip_box(root["cell"]); });
 
   const ConfigNode sensors = root["sensors"];
-  if (!sensors.is_sequence() || sensors.size() == 0)
-    sensors.fail("expected a list of at least one sensor, got " + sensors.text());
+  errors.collect([&] {
+    if (!sensors.is_sequence() || sensors.size() == 0)
+      sensors.fail("expected a list of at least one sensor, got " + sensors.text());
+  });
   std::set<std::string> names;
-  for (size_t i = 0; i < sensors.size(); ++i) {
-    NoiseConfig noise;
-    sc.sensors.push_back(read_sensor(sensors[i], noise));
-    sc.noise.push_back(noise);
-    if (!names.insert(sc.sensors.back().name()).second)
-      sensors[i]["name"].fail("duplicate sensor name '" + sc.sensors.back().name() + "'");
-  }
+  for (size_t i = 0; i < (sensors.is_sequence() ? sensors.size() : 0); ++i)
+    errors.collect([&] {
+      NoiseConfig noise;
+      Sensor s = read_sensor(sensors[i], noise);
+      if (!names.insert(s.name()).second) sensors[i]["name"].fail("duplicate sensor name '" + s.name() + "'");
+      sc.sensors.push_back(std::move(s));
+      sc.noise.push_back(noise);
+    });
 
   const ConfigNode objects = root["objects"];
-  if (objects.exists() && !objects.is_sequence()) objects.fail("expected a list of objects, got " + objects.text());
+  errors.collect([&] {
+    if (objects.exists() && !objects.is_sequence()) objects.fail("expected a list of objects, got " + objects.text());
+  });
   names.clear();
-  for (size_t i = 0; i < objects.size(); ++i) {
-    sc.objects.push_back(read_object(objects[i], static_cast<int>(i)));
-    if (!names.insert(sc.objects.back().name()).second)
-      objects[i]["name"].fail("duplicate object name '" + sc.objects.back().name() + "'");
-  }
+  for (size_t i = 0; i < (objects.is_sequence() ? objects.size() : 0); ++i)
+    errors.collect([&] {
+      // Ids stay file order: a bad object is reported and the rest keep their numbers.
+      SceneObject o = read_object(objects[i], static_cast<int>(sc.objects.size()));
+      if (!names.insert(o.name()).second) objects[i]["name"].fail("duplicate object name '" + o.name() + "'");
+      sc.objects.push_back(std::move(o));
+    });
 
   const ConfigNode run = root["run"];
-  run.check_keys({"frames", "rate_hz", "seed"});
-  if (run.has("frames")) sc.run.frames = read_count(run["frames"], 1, 100000000);
-  if (run.has("rate_hz")) sc.run.rate_hz = run["rate_hz"].as_positive();
-  if (run.has("seed")) sc.run.seed = static_cast<uint64_t>(read_count(run["seed"], 0, 2147483647));
+  errors.collect([&] { run.check_keys({"frames", "rate_hz", "seed"}); });
+  errors.collect([&] { if (run.has("frames")) sc.run.frames = read_count(run["frames"], 1, 100000000); });
+  errors.collect([&] { if (run.has("rate_hz")) sc.run.rate_hz = run["rate_hz"].as_positive(); });
+  errors.collect([&] { if (run.has("seed")) sc.run.seed = static_cast<uint64_t>(read_count(run["seed"], 0, 2147483647)); });
+  return sc;
+}
+
+CellScenario parse_cell_scenario(const ConfigNode& root) {
+  ConfigErrors errors;
+  CellScenario sc = parse_cell_scenario(root, errors);
+  errors.throw_if_any();
   return sc;
 }
 

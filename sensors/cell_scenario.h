@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kernels/aabb.h"
+#include "sensors/config_error.h"
 #include "sensors/config_node.h"
 #include "sensors/noise_model.h"
 #include "sensors/scene_object.h"
@@ -42,5 +43,8 @@ struct CellScenario {
 // Throws ConfigError naming the file, key and value.
 CellScenario load_cell_scenario(const std::string& path);
 CellScenario parse_cell_scenario(const ConfigNode& root);
+// The same, keeping every problem in `errors` and returning what could be read (for loaders that
+// go on to the other sections and report everything at once).
+CellScenario parse_cell_scenario(const ConfigNode& root, ConfigErrors& errors);
 
 }  // namespace cellwatch

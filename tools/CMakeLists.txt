@@ -7,6 +7,10 @@ add_executable(cellwatch
   render_command.cpp
   version_command.cpp
   robot_command.cpp
+  check_command.cpp
+  cell_check.cpp
+  stop_cause.cpp
+  reading_causes.cpp
 )
 cellwatch_defaults(cellwatch)
 target_include_directories(cellwatch SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})

@@ -8,6 +8,7 @@ void add_picture_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_version_command(CLI::App& app);
 void add_robot_command(CLI::App& app);
+void add_check_command(CLI::App& app);
 
 const AddCommand kCommands[] = {
     add_run_command,
@@ -15,6 +16,7 @@ const AddCommand kCommands[] = {
     add_render_command,
     add_version_command,
     add_robot_command,
+    add_check_command,
 };
 const int kCommandCount = sizeof(kCommands) / sizeof(kCommands[0]);
 

@@ -20,7 +20,11 @@
 #include "robot/simulated_robot.h"
 #include "sensors/cell_simulation.h"
 #include "sensors/config_error.h"
+#include "tools/cell_check.h"
 #include "tools/fusion_provenance.h"
+#include "tools/reading_causes.h"
+#include "tools/stop_cause.h"
+#include "tools/text_format.h"
 
 namespace cellwatch::tools {
 
@@ -55,6 +59,17 @@ double mean(const std::vector<double>& v) {
   for (const double x : v) s += x;
   return v.empty() ? NAN : s / static_cast<double>(v.size());
 }
+
+const char* truth_name(GroundTruth::Kind k) {
+  return k == GroundTruth::Kind::object ? "object" : k == GroundTruth::Kind::pseudo ? "pseudo" : "robot";
+}
+
+// Unsafe cycles grouped by cause: how many, the first one's explanation and its fix.
+struct CauseTally {
+  int cycles = 0;
+  long first_frame = -1;
+  StopExplanation first;
+};
 
 // One row of the timeline: a stretch of simulated time.
 struct Bucket {
@@ -92,6 +107,14 @@ void run(const RunArgs& a) {
   for (const Sensor& s : sc.cell.sensors) std::printf(" %s %dx%d", s.name().c_str(), s.width(), s.height());
   std::printf(", robot %s, %zu objects%s\n", sc.robot ? sc.robot->model->name().c_str() : "none",
               sc.cell.objects.size(), a.no_noise ? ", no noise" : "");
+  {
+    // The commissioning warnings of `cellwatch check` (without its timed cycles).
+    CellCheck check(sc, *engine, CellCheck::Options{.timed_cycles = 0});
+    check.print_warnings(stdout);
+  }
+  ReadingCauses reading_causes(sc.cell.sensors);
+  std::vector<CauseTally> causes(static_cast<size_t>(StopCause::cause_count));
+  std::vector<SegmentExplanation> refined;
 
   std::vector<DepthImage> depth;
   std::vector<IdImage> ids;
@@ -187,10 +210,35 @@ void run(const RunArgs& a) {
     if (r.safe) b.min_distance = std::min(b.min_distance, r.min_distance);
     if (!r.safe) b.min_distance = std::min(b.min_distance, 0.0);
 
+    // Why it stopped: the colliding object's segments, their no-reading pixels named by the
+    // simulation (beyond range, nearer than the minimum), ground truth where there is one.
+    ReportTruth report_truth;
+    if (ground_truth) {
+      if (r.collision && r.collision_object < static_cast<int>(kinds.size())) report_truth.collision = truth_name(kinds[r.collision_object]);
+      if (r.closest_object >= 0 && r.closest_object < static_cast<int>(kinds.size())) report_truth.closest = truth_name(kinds[r.closest_object]);
+    }
+    const CycleReport* line = &r;
+    CycleReport explained;
+    if (!r.safe) {
+      if (r.collision) {
+        explained = r;
+        reading_causes.render(sim.world().scene());
+        for (SegmentExplanation& e : explained.collision_explain)
+          if (e.segment >= 0) reading_causes.refine(e, engine->labels(e.sensor), depth[static_cast<size_t>(e.sensor)].pixels);
+        line = &explained;
+      }
+      StopExplanation why = explain_stop(*line, sc.cell.sensors, report_truth.collision);
+      CauseTally& tally = causes[static_cast<size_t>(why.cause)];
+      if (tally.cycles++ == 0) {
+        tally.first_frame = k;
+        tally.first = std::move(why);
+      }
+    }
     if (report.is_open()) {
       const ReportExtra extra[] = {{"pseudo_objects", static_cast<double>(pseudo)},
                                    {"true_distance", true_distance}};
-      report << to_json_line(r, a.dump, ground_truth ? std::span<const ReportExtra>(extra) : std::span<const ReportExtra>())
+      report << to_json_line(*line, a.dump, ground_truth ? std::span<const ReportExtra>(extra) : std::span<const ReportExtra>(),
+                             ground_truth ? &report_truth : nullptr)
              << '\n';
     }
   }
@@ -212,6 +260,23 @@ void run(const RunArgs& a) {
                 sc.cell.run.frame_time(static_cast<int>(first_collision)), first_collision_text.c_str());
   else
     std::printf("collisions   none\n");
+  if (safe < frames) {
+    // Stops grouped by cause, most frequent first, with the first stop of each explained.
+    std::vector<int> order;
+    for (int c = 0; c < static_cast<int>(causes.size()); ++c)
+      if (causes[c].cycles > 0) order.push_back(c);
+    std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return causes[x].cycles > causes[y].cycles; });
+    const CauseTally& main_cause = causes[order.front()];
+    std::printf("main cause   %s: %s of %s unsafe cycles (%s)\n", to_string(static_cast<StopCause>(order.front())),
+                count_text(main_cause.cycles).c_str(), count_text(frames - safe).c_str(),
+                percent_text(main_cause.cycles, frames - safe).c_str());
+    std::printf("stops by cause:\n");
+    for (const int c : order) {
+      const CauseTally& t = causes[c];
+      std::printf("  %6s  %s; first at frame %ld: %s\n          fix: %s\n", count_text(t.cycles).c_str(),
+                  to_string(static_cast<StopCause>(c)), t.first_frame, t.first.text.c_str(), t.first.fix.c_str());
+    }
+  }
   if (!distances.empty())
     std::printf("min distance safe cycles: min %.3f m, 10%% %.3f m, median %.3f m, max %.3f m\n",
                 quantile(distances, 0.0), quantile(distances, 0.1), quantile(distances, 0.5), quantile(distances, 1.0));

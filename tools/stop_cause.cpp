@@ -1,0 +1,210 @@
+#include "tools/stop_cause.h"
+
+#include <cstring>
+
+#include "tools/text_format.h"
+
+namespace cellwatch::tools {
+
+namespace {
+
+std::string key_of(int sensor) { return "sensors[" + std::to_string(sensor) + "]"; }
+
+// What a segment shows, in words with its numbers.
+std::string segment_words(const SegmentExplanation& e, const Sensor& s) {
+  const std::string px = count_text(e.pixels) + " pixels";
+  switch (e.kind) {
+    case SegmentKind::beyond_range:
+      return px + " without a reading, beyond the " + metres_text(s.max_range()) + " range";
+    case SegmentKind::nearer_than_min:
+      return px + " without a reading, nearer than the minimum range of " + metres_text(s.min_range());
+    case SegmentKind::no_reading: return px + " without a reading (dropout or no return)";
+    case SegmentKind::in_front_of_box: return px + " seeing a surface in front of the clip box";
+    case SegmentKind::boundary_band:
+      return px + " of surface within the noise band of the clip box's boundary (" + count_text(e.boundary) +
+             " of them)";
+    case SegmentKind::near_known: return "a surface of " + px + " next to a known body's pixels";
+    case SegmentKind::known: return px + " of a known body";
+    case SegmentKind::surface: return "a surface of " + px;
+    case SegmentKind::not_intersected: return "not intersected (a cover)";
+  }
+  return px;
+}
+
+int hidden_rank(SegmentKind k) {  // which hidden kind names the cause when several sensors have one
+  switch (k) {
+    case SegmentKind::beyond_range: return 4;
+    case SegmentKind::nearer_than_min: return 3;
+    case SegmentKind::in_front_of_box: return 2;
+    case SegmentKind::no_reading: return 1;
+    default: return 0;
+  }
+}
+
+}  // namespace
+
+const char* to_string(StopCause c) {
+  switch (c) {
+    case StopCause::true_object: return "true object";
+    case StopCause::beyond_range: return "pixels beyond range";
+    case StopCause::nearer_than_min: return "pixels nearer than minimum range";
+    case StopCause::no_reading: return "pixels without a reading (dropout, no return)";
+    case StopCause::in_front_of_box: return "occluder in front of the clip box";
+    case StopCause::boundary_specks: return "specks at the clip box boundary";
+    case StopCause::robot_adjacent: return "robot-adjacent leftover";
+    case StopCause::pseudo_object: return "pseudo-object (space no sensor sees)";
+    case StopCause::unknown_object: return "unknown object (real or pseudo-object)";
+    case StopCause::frame: return "frame missing, stale or mis-sized";
+    case StopCause::joint_state: return "bad joint state";
+    case StopCause::failure: return "hull or distance failure";
+    case StopCause::cause_count: break;
+  }
+  return "unknown";
+}
+
+const char* advice(StopCause c) {
+  switch (c) {
+    case StopCause::true_object: return "an object is in the robot's path: nothing to change in the cell's setup";
+    case StopCause::beyond_range:
+      return "raise the sensor's range (sensors[i].range), aim it so that every pixel sees a surface within range, "
+             "or put a backdrop or ceiling within range and list it in engine.known_objects";
+    case StopCause::nearer_than_min:
+      return "move the sensor away from the near surface, or lower sensors[i].range[0] if the camera measures that close";
+    case StopCause::no_reading:
+      return "dropouts and open sky occupy whole rays: add a backdrop or ceiling (engine.known_objects), or another "
+             "sensor that sees that space";
+    case StopCause::in_front_of_box:
+      return "something outside the clip box blocks the view into it: move it, make it a known object "
+             "(engine.known_objects), or grow cell.clip_box to contain it";
+    case StopCause::boundary_specks:
+      return "move cell.clip_box's face away from the floor or wall by more than the sensor's noise margin";
+    case StopCause::robot_adjacent:
+      return "pixels next to the robot were not recognised as it: check the calibration (engine.calibration_error, "
+             "engine.match_sigmas) and the robot model";
+    case StopCause::pseudo_object:
+      return "space every sensor's view is blocked from: add a sensor that sees behind the objects, or move them";
+    case StopCause::unknown_object:
+      return "run with ground truth (a simulation) or `cellwatch picture` to tell a real object from a pseudo-object";
+    case StopCause::frame: return "check the sensors' frame delivery and engine.max_frame_age";
+    case StopCause::joint_state: return "check the joint state given to the engine";
+    case StopCause::failure: return "report it: a geometric computation failed (the cycle stopped safely)";
+    case StopCause::cause_count: break;
+  }
+  return "";
+}
+
+std::string image_region(const SegmentExplanation& e, const Sensor& s) {
+  if (e.u_max < e.u_min) return "nowhere";
+  const double cu = 0.5 * (e.u_min + e.u_max) / std::max(1, s.width() - 1);
+  const double cv = 0.5 * (e.v_min + e.v_max) / std::max(1, s.height() - 1);
+  const char* row = cv < 1.0 / 3 ? "top" : cv > 2.0 / 3 ? "bottom" : "";
+  const char* col = cu < 1.0 / 3 ? "left" : cu > 2.0 / 3 ? "right" : "";
+  std::string where;
+  if (*row && *col) where = std::string("the ") + row + "-" + col + (e.at_border ? " corner" : " part");
+  else if (*row || *col) where = std::string("the ") + (*row ? row : col) + (e.at_border ? " edge" : " part");
+  else where = "the centre";
+  return where + " (pixels " + std::to_string(e.u_min) + "-" + std::to_string(e.u_max) + " x " +
+         std::to_string(e.v_min) + "-" + std::to_string(e.v_max) + ")";
+}
+
+StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> sensors, const char* truth) {
+  StopExplanation out;
+  out.text = r.reason_text;
+  switch (r.reason) {
+    case UnsafeReason::frame_missing:
+    case UnsafeReason::frame_stale:
+    case UnsafeReason::frame_size:
+      out.cause = StopCause::frame;
+      out.sensor = r.reason_sensor;
+      out.fix = advice(out.cause);
+      return out;
+    case UnsafeReason::joint_state:
+      out.cause = StopCause::joint_state;
+      out.fix = advice(out.cause);
+      return out;
+    case UnsafeReason::hull_failed:
+    case UnsafeReason::distance_failed:
+      out.cause = StopCause::failure;
+      out.sensor = r.reason_sensor;
+      out.fix = advice(out.cause);
+      return out;
+    default: break;
+  }
+  // A collision: what the colliding object is made of.
+  const auto& ex = r.collision_explain;
+  std::string text = "fused object " + std::to_string(r.collision_object) + " meets zone " +
+                     std::to_string(r.collision_zone) + " (link " + std::to_string(r.collision_link) +
+                     ", configuration " + std::to_string(r.collision_config) + ")";
+  int hidden = -1, band = -1, near_known = -1;
+  for (size_t k = 0; k < ex.size(); ++k) {
+    const SegmentExplanation& e = ex[k];
+    if (e.sensor < 0 || e.sensor >= static_cast<int>(sensors.size())) continue;
+    const Sensor& s = sensors[static_cast<size_t>(e.sensor)];
+    text += (k == 0 ? ": it is " : ", intersected with ") + s.name() + "'s ";
+    text += e.segment < 0 ? std::string("image (not intersected: a cover)")
+                          : "segment " + std::to_string(e.segment) + " — " + segment_words(e, s) + ", in " +
+                                image_region(e, s);
+    const int rank = hidden_rank(e.kind);
+    if (rank > 0 && (hidden < 0 || rank > hidden_rank(ex[static_cast<size_t>(hidden)].kind) ||
+                     (rank == hidden_rank(ex[static_cast<size_t>(hidden)].kind) && e.pixels > ex[static_cast<size_t>(hidden)].pixels)))
+      hidden = static_cast<int>(k);
+    if (e.kind == SegmentKind::boundary_band && band < 0) band = static_cast<int>(k);
+    if (e.kind == SegmentKind::near_known && near_known < 0) near_known = static_cast<int>(k);
+  }
+  if (truth) text += std::string("; ground truth: ") + (std::strcmp(truth, "object") == 0 ? "a real object" : std::strcmp(truth, "pseudo") == 0 ? "no object (a pseudo-object)" : "the robot only");
+  out.text = text;
+
+  const bool is_true = truth && std::strcmp(truth, "object") == 0;
+  if (is_true) {
+    out.cause = StopCause::true_object;
+  } else if (hidden >= 0) {
+    const SegmentExplanation& e = ex[static_cast<size_t>(hidden)];
+    out.sensor = e.sensor;
+    out.cause = e.kind == SegmentKind::beyond_range      ? StopCause::beyond_range
+                : e.kind == SegmentKind::nearer_than_min ? StopCause::nearer_than_min
+                : e.kind == SegmentKind::in_front_of_box ? StopCause::in_front_of_box
+                                                         : StopCause::no_reading;
+  } else if (band >= 0) {
+    out.cause = StopCause::boundary_specks;
+    out.sensor = ex[static_cast<size_t>(band)].sensor;
+  } else if (near_known >= 0 && (!truth || std::strcmp(truth, "object") != 0)) {
+    out.cause = StopCause::robot_adjacent;
+    out.sensor = ex[static_cast<size_t>(near_known)].sensor;
+  } else if (truth && std::strcmp(truth, "robot") == 0) {
+    out.cause = StopCause::robot_adjacent;
+  } else if (truth) {
+    out.cause = StopCause::pseudo_object;
+  } else {
+    out.cause = StopCause::unknown_object;
+  }
+
+  // The fix, with the sensor's key and numbers where there is one.
+  if (out.sensor >= 0 && out.sensor < static_cast<int>(sensors.size())) {
+    const Sensor& s = sensors[static_cast<size_t>(out.sensor)];
+    const std::string key = key_of(out.sensor);
+    switch (out.cause) {
+      case StopCause::beyond_range:
+        out.fix = s.name() + " sees beyond its " + metres_text(s.max_range()) + " range: raise " + key +
+                  ".range[1], aim it so that every pixel sees a surface within range, or put a backdrop or "
+                  "ceiling within range and list it in engine.known_objects";
+        break;
+      case StopCause::nearer_than_min:
+        out.fix = s.name() + " sees a surface nearer than its " + metres_text(s.min_range()) +
+                  " minimum range: move it away from that surface, or lower " + key +
+                  ".range[0] if the camera measures that close";
+        break;
+      case StopCause::boundary_specks:
+        out.fix = s.name() + " measures a floor or wall within its noise band of the clip box's boundary: " +
+                  advice(out.cause) + " (`cellwatch check` gives the numbers)";
+        break;
+      default:
+        out.fix = s.name() + ": " + advice(out.cause);
+        break;
+    }
+  } else {
+    out.fix = advice(out.cause);
+  }
+  return out;
+}
+
+}  // namespace cellwatch::tools
