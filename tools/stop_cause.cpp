@@ -197,6 +197,16 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
         out.fix = s.name() + " measures a floor or wall within its noise band of the clip box's boundary: " +
                   advice(out.cause) + " (`cellwatch check` gives the numbers)";
         break;
+      case StopCause::no_reading: {
+        const SegmentExplanation& e = ex[static_cast<size_t>(hidden)];
+        // A few pixels at the border: dropouts there are kept (what lies beyond the border is
+        // unseen), and each occupies its whole ray.
+        out.fix = e.at_border && e.pixels < 50
+                      ? s.name() + ": dropouts at the image border occupy their whole rays (a sliver along the edge of "
+                                   "S); a sensor with fewer dropouts, or another sensor that sees that edge of S, removes them"
+                      : s.name() + ": " + advice(out.cause);
+        break;
+      }
       default:
         out.fix = s.name() + ": " + advice(out.cause);
         break;

@@ -1,0 +1,148 @@
+// ObjectAttribution: the report's explanation of an object agrees with a brute-force recount of
+// the engine's own labels and the frame, on random synthetic images and on a real stop (the
+// paper's person crossing, whose colliding object is the person).
+#include "engine/object_attribution.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "engine/ground_truth.h"
+#include "kernels/shadow_interval.h"
+#include "sensors/look_at.h"
+#include "tests/engine/scenario_rig.h"
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+// The recount: per pixel of the segment, the frame's value decides the cause.
+void expect_matches_recount(const SegmentExplanation& e, const ObjectAttribution::SensorView& v, int segment) {
+  ASSERT_EQ(e.segment, segment);
+  const int w = v.sensor->width();
+  int pixels = 0, u0 = w, v0 = v.sensor->height(), u1 = -1, v1 = -1, invalid = 0, beyond = 0, nearer = 0;
+  for (size_t p = 0; p < v.labels.size(); ++p) {
+    if (v.labels[p] != segment + 1) continue;
+    ++pixels;
+    const int u = static_cast<int>(p % w), y = static_cast<int>(p / w);
+    u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, y), v1 = std::max(v1, y);
+    const float d = v.depth[p];
+    if (!(d > 0 && std::isfinite(d))) ++invalid;
+    else if (d > v.sensor->max_range()) ++beyond;
+    else if (d < v.sensor->min_range()) ++nearer;
+  }
+  EXPECT_EQ(e.pixels, pixels);
+  if (pixels == 0) return;
+  EXPECT_EQ(e.u_min, u0);
+  EXPECT_EQ(e.u_max, u1);
+  EXPECT_EQ(e.v_min, v0);
+  EXPECT_EQ(e.v_max, v1);
+  EXPECT_EQ(e.no_reading, invalid);
+  EXPECT_EQ(e.beyond_range, beyond);
+  EXPECT_EQ(e.nearer_than_min, nearer);
+  EXPECT_EQ(e.surface + e.boundary + e.no_reading + e.beyond_range + e.nearer_than_min + e.in_front, pixels);
+}
+
+TEST(ObjectAttribution, CountsBoxesAndKindsMatchABruteForceRecount) {
+  Sensor::Config c;
+  c.name = "cam";
+  c.width = 24;
+  c.height = 18;
+  c.intrinsics = Intrinsics::from_fov(24, 18, 50, 38);
+  c.depth_kind = DepthKind::radial;
+  c.min_range = 0.5;
+  c.max_range = 5;
+  c.X_WS = look_at({0, 0, 3}, {1, 1, 0});
+  const Sensor sensor(c);
+  const size_t n = static_cast<size_t>(sensor.pixel_count());
+  const int cases = testing::property_cases(300);
+  for (int k = 0; k < cases; ++k) {
+    auto rng = testing::case_rng(k);
+    std::uniform_int_distribution<int> segs(1, 6), pick(0, 9);
+    const int hull_count = segs(rng);
+    std::vector<ShadowHull> hulls(static_cast<size_t>(hull_count));
+    for (int h = 0; h < hull_count; ++h) hulls[static_cast<size_t>(h)].link = pick(rng) < 3 ? 0 : -1;
+    std::vector<std::int32_t> labels(n);
+    std::vector<float> depth(n), near(n), t_near(n), t_far(n);
+    std::vector<std::uint8_t> cls(n);
+    for (size_t p = 0; p < n; ++p) {
+      labels[p] = std::uniform_int_distribution<int>(0, hull_count)(rng);
+      const int v = pick(rng);
+      depth[p] = v == 0 ? NAN : v == 1 ? 0.0f : v == 2 ? 7.0f : v == 3 ? 0.2f : 1.0f + 0.3f * static_cast<float>(v);
+      cls[p] = static_cast<std::uint8_t>(v <= 3 || v == 4 ? PixelClass::kHidden : PixelClass::kSurface);
+      t_near[p] = 1.0f;
+      t_far[p] = v == 5 ? 1.01f : 3.0f;  // one value in the boundary band of a 3 cm margin
+      near[p] = cls[p] == static_cast<std::uint8_t>(PixelClass::kHidden) ? 0.0f : t_near[p];
+    }
+    const ObjectAttribution::SensorView view{&sensor, depth, labels, hulls, cls, t_near, t_far, near, 0.03f, 0.0f};
+    const int h = std::uniform_int_distribution<int>(0, hull_count - 1)(rng);
+    FusedObject o;
+    o.tuple = {h};
+    std::vector<SegmentExplanation> out;
+    ObjectAttribution().explain(o, std::span<const ObjectAttribution::SensorView>(&view, 1), out);
+    ASSERT_EQ(out.size(), 1u);
+    const SegmentExplanation& e = out[0];
+    expect_matches_recount(e, view, h);
+    if (e.pixels == 0) continue;
+    EXPECT_EQ(e.in_front, [&] {
+      int f = 0;
+      for (size_t p = 0; p < n; ++p)  // a valid reading on a hidden ray: a surface in front of the box
+        f += labels[p] == h + 1 && depth[p] > 0.5f && depth[p] < 5.0f && cls[p] == static_cast<std::uint8_t>(PixelClass::kHidden);
+      return f;
+    }()) << testing::case_label(k);
+    if (hulls[static_cast<size_t>(h)].link >= 0) EXPECT_EQ(e.kind, SegmentKind::known);
+    else EXPECT_TRUE(is_hidden(e.kind)) << to_string(e.kind);  // every random segment holds a hidden ray
+    if (is_hidden(e.kind)) {
+      EXPECT_EQ(e.kind, hidden_kind(e));
+    }
+  }
+  // A cover's missing sensor is reported as not intersected.
+  FusedObject cover;
+  cover.tuple = {-1};
+  std::vector<SegmentExplanation> out;
+  const ObjectAttribution::SensorView empty{&sensor, {}, {}, {}, {}, {}, {}, {}, 0, 0};
+  ObjectAttribution().explain(cover, std::span<const ObjectAttribution::SensorView>(&empty, 1), out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].kind, SegmentKind::not_intersected);
+}
+
+TEST(ObjectAttribution, APersonsCollisionIsExplainedByMeasuredSegments) {
+  testing::ScenarioRig rig("tests/engine/data/person_crossing.yaml");
+  GroundTruth truth(rig.sc.cell, &*rig.sc.robot, rig.sc.engine.known_objects, rig.engine.surveilled_space());
+  for (int k = 0; k < rig.sc.cell.run.frames; ++k) {
+    const CycleReport& r = rig.cycle(k, false);
+    if (!r.collision) {
+      if (r.closest_zone >= 0) {
+        EXPECT_EQ(r.closest_explain.size(), rig.engine.sensors().size());
+      }
+      continue;
+    }
+    const FusedObject& o = r.fused_objects[static_cast<size_t>(r.collision_object)];
+    ASSERT_EQ(r.collision_explain.size(), rig.engine.sensors().size());
+    int measured = 0;
+    for (size_t i = 0; i < r.collision_explain.size(); ++i) {
+      const SegmentExplanation& e = r.collision_explain[i];
+      EXPECT_EQ(e.sensor, static_cast<int>(i));
+      ASSERT_EQ(e.segment, o.tuple[i]);
+      EXPECT_EQ(e.pixels, rig.engine.hulls(static_cast<int>(i))[static_cast<size_t>(e.segment)].pixels);
+      const ObjectAttribution::SensorView v{&rig.engine.sensors()[i], rig.depth[i].pixels, rig.engine.labels(static_cast<int>(i)),
+                                            rig.engine.hulls(static_cast<int>(i)), {}, {}, {}, {}, 0, 0};
+      expect_matches_recount(e, v, e.segment);
+      measured += e.kind == SegmentKind::surface || e.kind == SegmentKind::near_known || e.kind == SegmentKind::boundary_band;
+      EXPECT_FALSE(is_hidden(e.kind)) << to_string(e.kind);
+    }
+    // Noise-free, the person is seen: a measured surface in some sensor (the other may see that
+    // space behind the robot, a known segment), nothing hidden, and the object is real.
+    EXPECT_GE(measured, 1);
+    truth.set_time(r.time, rig.robot->q());
+    std::vector<GroundTruth::Kind> kinds;
+    truth.classify(r.fused_objects, kinds);
+    EXPECT_EQ(kinds[static_cast<size_t>(r.collision_object)], GroundTruth::Kind::object);
+    return;
+  }
+  FAIL() << "no collision as the person walks by";
+}
+
+}  // namespace
+}  // namespace cellwatch
