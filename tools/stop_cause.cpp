@@ -13,13 +13,17 @@ std::string key_of(int sensor) { return "sensors[" + std::to_string(sensor) + "]
 // What a segment shows, in words with its numbers.
 std::string segment_words(const SegmentExplanation& e, const Sensor& s) {
   const std::string px = count_text(e.pixels) + " pixels";
+  // Hidden segments: the pixels without a reading, and the measured neighbours the footprint
+  // dilation took in (their rays are occupied too).
+  const std::string occupied = px + " with whole rays occupied, ";
   switch (e.kind) {
     case SegmentKind::beyond_range:
-      return px + " without a reading, beyond the " + metres_text(s.max_range()) + " range";
+      return occupied + count_text(e.beyond_range) + " without a reading, beyond the " + metres_text(s.max_range()) + " range";
     case SegmentKind::nearer_than_min:
-      return px + " without a reading, nearer than the minimum range of " + metres_text(s.min_range());
-    case SegmentKind::no_reading: return px + " without a reading (dropout or no return)";
-    case SegmentKind::in_front_of_box: return px + " seeing a surface in front of the clip box";
+      return occupied + count_text(e.nearer_than_min) + " without a reading, nearer than the minimum range of " +
+             metres_text(s.min_range());
+    case SegmentKind::no_reading: return occupied + count_text(e.no_reading) + " without a reading (dropout or no return)";
+    case SegmentKind::in_front_of_box: return occupied + count_text(e.in_front) + " seeing a surface in front of the clip box";
     case SegmentKind::boundary_band:
       return px + " of surface within the noise band of the clip box's boundary (" + count_text(e.boundary) +
              " of them)";

@@ -164,8 +164,10 @@ TEST(CellScenario, ErrorsNameFileKeyAndValue) {
       {{"name: cam0", "name: cam0\n    fps: 30"},
        "cell.yaml: sensors[0].fps: unknown key 'fps' (allowed here: name, resolution, fov_deg, intrinsics, depth, "
        "range, pose, noise)"},
+      // Both problems at once: the loader reads on after the first.
       {{"sensors:\n", "sensors: []\nx:\n"},
-       "cell.yaml: x: unknown key 'x' (allowed here: cell, sensors, robot, objects, run, engine)"},
+       "cell.yaml: x: unknown key 'x' (allowed here: cell, sensors, robot, objects, run, engine)\n"
+       "cell.yaml: sensors: expected a list of at least one sensor, got []"},
       {{"size: [1, 1, 0.8]", "size: [1, 0, 0.8]"},
        "cell.yaml: objects[0].box.size: expected 3 positive edge lengths, got [1, 0, 0.8]"},
       {{"box: {center: [2, 2, 0.4]", "sphere: {radius: 1}, box: {center: [2, 2, 0.4]"},
@@ -192,6 +194,19 @@ TEST(CellScenario, ErrorsNameFileKeyAndValue) {
       {{"seed: 3", "seed: -3"}, "cell.yaml: run.seed: expected an integer in [0, 2147483647], got -3"},
   };
   for (const auto& [edit, message] : cases) EXPECT_EQ(error_with(edit.first, edit.second), message) << edit.second;
+  // Independent mistakes in a sensor, an object and the run section: all of them, in file order.
+  {
+    std::string text = kBase;
+    for (const auto& [from, to] : {std::pair<std::string, std::string>{"dropout: 0.001", "dropout: 2"},
+                                   {"size: [1, 1, 0.8]", "size: [1, 0, 0.8]"}, {"rate_hz: 15", "rate_hz: -15"}}) {
+      ASSERT_NE(text.find(from), std::string::npos) << from;
+      text.replace(text.find(from), from.size(), to);
+    }
+    EXPECT_EQ(error_of([&] { parse_cell_scenario(ConfigNode::parse(text, "cell.yaml")); }),
+              "cell.yaml: sensors[0].noise: sensor 'cam0': noise dropout must be in [0, 1], got 2\n"
+              "cell.yaml: objects[0].box.size: expected 3 positive edge lengths, got [1, 0, 0.8]\n"
+              "cell.yaml: run.rate_hz: expected a positive number, got -15");
+  }
   // A second sensor with the same name.
   std::string two = kBase;
   const size_t s0 = two.find("  - name: cam0"), s1 = two.find("objects:");
