@@ -191,8 +191,8 @@ struct Engine::Impl {
       throw ConfigError("engine: known_extent must be > 0, got " + number_text(config.known_extent));
     if (std::isfinite(config.known_extent)) {
       if (config.robot && !(config.known_extent > config.safety_margin))
-        throw ConfigError("engine: known_extent " + number_text(config.known_extent) + " m must exceed safety_margin " +
-                          number_text(config.safety_margin) +
+        throw ConfigError("engine.known_extent " + number_text(config.known_extent) +
+                          " m must exceed robot.safety_margin " + number_text(config.safety_margin) +
                           " m, or the robot's own unexplained shadow touches its zones");
       if (config.robot) {
         const RobotModel& m = *config.robot;

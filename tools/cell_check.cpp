@@ -286,6 +286,18 @@ void CellCheck::check_pixels() {
                              " times longer one way, so the detection capability follows the coarser direction",
                          "check sensors[" + std::to_string(i) + "].fov_deg (a single number gives square pixels) or intrinsics"});
   }
+  // Simulated dropouts: inside the image a lone one is a speck and removed; at the border it is
+  // kept (what lies beyond is unseen) and occupies its whole ray.
+  for (size_t i = 0; i < sensors.size(); ++i) {
+    const double p = sc_.cell.noise[i].dropout;
+    if (!(p > 0)) continue;
+    const int w = sensors[i].width(), h = sensors[i].height();
+    const double border = 2.0 * (w + h) - 4;
+    notes_.push_back(sensors[i].name() + ": sensors[" + std::to_string(i) + "].noise.dropout " + number_text(p, 3) +
+                     " gives about " + number_text(p * w * h, 3) + " dropouts per frame, " + number_text(p * border, 2) +
+                     " of them on the image border, where each is kept and occupies its whole ray (a sliver along the "
+                     "edge of S)");
+  }
   // The safety margin each sensor needs (the engine checks it at load; here the numbers).
   if (!sc_.robot || working_.empty()) return;
   for (size_t i = 0; i < sensors.size(); ++i) {

@@ -186,6 +186,20 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
   if (out.sensor >= 0 && out.sensor < static_cast<int>(sensors.size())) {
     const Sensor& s = sensors[static_cast<size_t>(out.sensor)];
     const std::string key = key_of(out.sensor);
+    // A few such pixels at the image border: isolated dropouts or outliers (noise). Inside the
+    // image they would be specks and removed; at the border they are kept (what lies beyond is
+    // unseen), each occupying its whole ray.
+    if (hidden >= 0) {
+      const SegmentExplanation& e = ex[static_cast<size_t>(hidden)];
+      const int own = e.no_reading + e.beyond_range + e.nearer_than_min + e.in_front;
+      if (e.at_border && own <= 4) {
+        out.fix = s.name() + ": " + count_text(own) +
+                  " noisy pixel(s) at the image border (a dropout or an outlier) occupy their whole rays, a sliver along "
+                  "the edge of S; a sensor with fewer dropouts and outliers, or another sensor that sees that edge of S, "
+                  "removes them";
+        return out;
+      }
+    }
     switch (out.cause) {
       case StopCause::beyond_range:
         out.fix = s.name() + " sees beyond its " + metres_text(s.max_range()) + " range: raise " + key +
@@ -201,16 +215,6 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
         out.fix = s.name() + " measures a floor or wall within its noise band of the clip box's boundary: " +
                   advice(out.cause) + " (`cellwatch check` gives the numbers)";
         break;
-      case StopCause::no_reading: {
-        const SegmentExplanation& e = ex[static_cast<size_t>(hidden)];
-        // A few pixels at the border: dropouts there are kept (what lies beyond the border is
-        // unseen), and each occupies its whole ray.
-        out.fix = e.at_border && e.pixels < 50
-                      ? s.name() + ": dropouts at the image border occupy their whole rays (a sliver along the edge of "
-                                   "S); a sensor with fewer dropouts, or another sensor that sees that edge of S, removes them"
-                      : s.name() + ": " + advice(out.cause);
-        break;
-      }
       default:
         out.fix = s.name() + ": " + advice(out.cause);
         break;
