@@ -79,7 +79,8 @@ void ObjectAttribution::explain(const FusedObject& object, std::span<const Senso
         else if (v.classes[p] == kSurface &&
                  v.t_far[p] - v.t_near[p] < config_.band_margins * (v.noise_margin + v.noise_margin_per_m * v.t_near[p]))
           ++e.boundary;
-        else ++e.surface;
+        else if (v.classes[p] == kSurface) ++e.surface;
+        else ++e.beyond_box;
         if (!touches_known && hull.link < 0)
           touches_known = (x > 0 && known_label(p - 1)) || (x + 1 < w && known_label(p + 1)) ||
                           (y > 0 && known_label(p - w)) || (y + 1 < rows && known_label(p + w));
@@ -93,10 +94,10 @@ void ObjectAttribution::explain(const FusedObject& object, std::span<const Senso
       e.kind = SegmentKind::known;
     } else if (hidden) {
       e.kind = hidden_kind(e);
-    } else if (touches_known) {
-      e.kind = SegmentKind::near_known;
+    } else if (e.boundary > 0 && 2 * e.boundary >= e.surface + e.boundary) {
+      e.kind = SegmentKind::boundary_band;  // also beside a known body: the layer is what matters
     } else {
-      e.kind = 2 * e.boundary >= e.surface + e.boundary ? SegmentKind::boundary_band : SegmentKind::surface;
+      e.kind = touches_known ? SegmentKind::near_known : SegmentKind::surface;
     }
   }
 }

@@ -38,7 +38,8 @@ struct SegmentExplanation {
   SegmentKind kind = SegmentKind::not_intersected;
   int pixels = 0;    // pixels of the segment (after footprint dilation)
   // The segment's pixels by what the frame shows there (dilated-in pixels count by their own value).
-  int surface = 0, boundary = 0, no_reading = 0, beyond_range = 0, nearer_than_min = 0, in_front = 0;
+  // beyond_box: readings that saw through the box, taken in by the footprint dilation.
+  int surface = 0, boundary = 0, beyond_box = 0, no_reading = 0, beyond_range = 0, nearer_than_min = 0, in_front = 0;
   int u_min = 0, v_min = 0, u_max = -1, v_max = -1;  // pixel box (inclusive); empty when u_max < u_min
   bool at_border = false;  // the segment touches the image border
 };

@@ -26,7 +26,7 @@ json explain(const std::vector<SegmentExplanation>& segments, const char* truth)
     if (e.pixels > 0) {
       s["box"] = {e.u_min, e.v_min, e.u_max, e.v_max};
       s["at_border"] = e.at_border;
-      s["causes"] = {{"surface", e.surface},       {"boundary_band", e.boundary},
+      s["causes"] = {{"surface", e.surface},       {"boundary_band", e.boundary}, {"beyond_box", e.beyond_box},
                      {"no_reading", e.no_reading}, {"beyond_range", e.beyond_range},
                      {"nearer_than_min", e.nearer_than_min}, {"in_front_of_box", e.in_front}};
     }

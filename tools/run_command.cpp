@@ -114,7 +114,9 @@ void run(const RunArgs& a) {
   }
   ReadingCauses reading_causes(sc.cell.sensors);
   std::vector<CauseTally> causes(static_cast<size_t>(StopCause::cause_count));
-  std::vector<SegmentExplanation> refined;
+  std::vector<std::string> link_names;
+  if (sc.robot)
+    for (int l = 0; l < sc.robot->model->link_count(); ++l) link_names.push_back(sc.robot->model->link(l).name);
 
   std::vector<DepthImage> depth;
   std::vector<IdImage> ids;
@@ -227,7 +229,7 @@ void run(const RunArgs& a) {
           if (e.segment >= 0) reading_causes.refine(e, engine->labels(e.sensor), depth[static_cast<size_t>(e.sensor)].pixels);
         line = &explained;
       }
-      StopExplanation why = explain_stop(*line, sc.cell.sensors, report_truth.collision);
+      StopExplanation why = explain_stop(*line, sc.cell.sensors, report_truth.collision, link_names);
       CauseTally& tally = causes[static_cast<size_t>(why.cause)];
       if (tally.cycles++ == 0) {
         tally.first_frame = k;

@@ -111,7 +111,8 @@ std::string image_region(const SegmentExplanation& e, const Sensor& s) {
          std::to_string(e.v_min) + "-" + std::to_string(e.v_max) + ")";
 }
 
-StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> sensors, const char* truth) {
+StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> sensors, const char* truth,
+                             std::span<const std::string> link_names) {
   StopExplanation out;
   out.text = r.reason_text;
   switch (r.reason) {
@@ -137,7 +138,10 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
   // A collision: what the colliding object is made of.
   const auto& ex = r.collision_explain;
   std::string text = "fused object " + std::to_string(r.collision_object) + " meets zone " +
-                     std::to_string(r.collision_zone) + " (link " + std::to_string(r.collision_link) +
+                     std::to_string(r.collision_zone) + " (" +
+                     (r.collision_link >= 0 && r.collision_link < static_cast<int>(link_names.size())
+                          ? link_names[static_cast<size_t>(r.collision_link)]
+                          : "link " + std::to_string(r.collision_link)) +
                      ", configuration " + std::to_string(r.collision_config) + ")";
   int hidden = -1, band = -1, near_known = -1;
   for (size_t k = 0; k < ex.size(); ++k) {
@@ -158,8 +162,13 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
   if (truth) text += std::string("; ground truth: ") + (std::strcmp(truth, "object") == 0 ? "a real object" : std::strcmp(truth, "pseudo") == 0 ? "no object (a pseudo-object)" : "the robot only");
   out.text = text;
 
+  // A member whose shadow is a thin layer at the box's far side (a floor or wall inside the noise
+  // band) names the cause even when ground truth finds the floor in the object: the layer touches it.
   const bool is_true = truth && std::strcmp(truth, "object") == 0;
-  if (is_true) {
+  if (band >= 0) {
+    out.cause = StopCause::boundary_specks;
+    out.sensor = ex[static_cast<size_t>(band)].sensor;
+  } else if (is_true) {
     out.cause = StopCause::true_object;
   } else if (hidden >= 0) {
     const SegmentExplanation& e = ex[static_cast<size_t>(hidden)];
@@ -168,9 +177,6 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
                 : e.kind == SegmentKind::nearer_than_min ? StopCause::nearer_than_min
                 : e.kind == SegmentKind::in_front_of_box ? StopCause::in_front_of_box
                                                          : StopCause::no_reading;
-  } else if (band >= 0) {
-    out.cause = StopCause::boundary_specks;
-    out.sensor = ex[static_cast<size_t>(band)].sensor;
   } else if (near_known >= 0 && (!truth || std::strcmp(truth, "object") != 0)) {
     out.cause = StopCause::robot_adjacent;
     out.sensor = ex[static_cast<size_t>(near_known)].sensor;

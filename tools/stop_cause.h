@@ -40,7 +40,9 @@ struct StopExplanation {
 
 // `truth`: what the colliding object holds in simulation ("object", "pseudo", "robot"), or null.
 // Call only for unsafe cycles.
-StopExplanation explain_stop(const CycleReport& report, std::span<const Sensor> sensors, const char* truth);
+// `link_names`: the robot's links by index (may be empty: the text gives indices).
+StopExplanation explain_stop(const CycleReport& report, std::span<const Sensor> sensors, const char* truth,
+                             std::span<const std::string> link_names = {});
 
 // Where a pixel box lies in the image, in words ("the top-left corner", "the bottom edge", "the centre").
 std::string image_region(const SegmentExplanation& segment, const Sensor& sensor);

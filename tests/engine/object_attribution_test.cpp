@@ -41,7 +41,7 @@ void expect_matches_recount(const SegmentExplanation& e, const ObjectAttribution
   EXPECT_EQ(e.no_reading, invalid);
   EXPECT_EQ(e.beyond_range, beyond);
   EXPECT_EQ(e.nearer_than_min, nearer);
-  EXPECT_EQ(e.surface + e.boundary + e.no_reading + e.beyond_range + e.nearer_than_min + e.in_front, pixels);
+  EXPECT_EQ(e.surface + e.boundary + e.beyond_box + e.no_reading + e.beyond_range + e.nearer_than_min + e.in_front, pixels);
 }
 
 TEST(ObjectAttribution, CountsBoxesAndKindsMatchABruteForceRecount) {

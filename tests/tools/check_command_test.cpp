@@ -150,5 +150,24 @@ TEST(RunCommand, StopsByPixelsBeyondRangeAreExplainedInTheSummaryAndTheReport) {
   std::filesystem::remove(report);
 }
 
+TEST(RunCommand, StopsByAFloorInTheNoiseBandAreExplainedAsSpecksAtTheBoundary) {
+  // Two cameras over a floor that lies exactly at the clip box's floor, 2 cm noise: half the floor
+  // readings fall inside the box every cycle, a layer the robot's base zone meets.
+  std::string text = cell("[0.2, 10]", "0.0", "{sigma: 0.02}", "{position: [1, 1, 2.4], look_at: [2, 2, 0]}", "", 2);
+  const std::string second =
+      "  - {name: cam1, resolution: [64, 48], fov_deg: 60, depth: radial, range: [0.2, 10],\n"
+      "     pose: {position: [3, 3, 2.4], look_at: [2, 2, 0]}, noise: {sigma: 0.02}}\n";
+  text.insert(text.find("robot:"), second);
+  const auto path = write_cell("band_run", text);
+  int status = 0;
+  const std::string out = command("run " + path.string(), status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("warning [noise_band] cam0:"), std::string::npos) << out;
+  EXPECT_NE(out.find("main cause   specks at the clip box boundary: 2 of 2 unsafe cycles"), std::string::npos) << out;
+  EXPECT_NE(out.find("pixels of surface within the noise band of the clip box's boundary"), std::string::npos) << out;
+  EXPECT_NE(out.find("fix: cam0 measures a floor or wall within its noise band"), std::string::npos) << out;
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace cellwatch
