@@ -12,6 +12,7 @@
 #include "kernels/shadow_interval.h"
 #include "sensors/look_at.h"
 #include "tests/engine/scenario_rig.h"
+#include "tests/kernels/allocation_counter.h"
 #include "tests/support/property.h"
 
 namespace cellwatch {
@@ -96,6 +97,10 @@ TEST(ObjectAttribution, CountsBoxesAndKindsMatchABruteForceRecount) {
     if (is_hidden(e.kind)) {
       EXPECT_EQ(e.kind, hidden_kind(e));
     }
+    // Once `out` has its capacity, explaining allocates nothing (it runs in every cycle).
+    const auto before = testing::allocation_count();
+    ObjectAttribution().explain(o, std::span<const ObjectAttribution::SensorView>(&view, 1), out);
+    EXPECT_EQ(testing::allocation_count(), before);
   }
   // A cover's missing sensor is reported as not intersected.
   FusedObject cover;
