@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/fused_object.h"
+#include "engine/object_attribution.h"
 #include "kernels/convex_polytope.h"
 #include "kernels/vec3.h"
 
@@ -34,6 +35,7 @@ struct StageTimes {
   double known = 0;           // the space the known bodies explain (and the reported known volumes)
   double fusion = 0;          // fusion, fragment groups, the voxel self-check
   double distance = 0;        // distance and collision check
+  double explain = 0;         // the report's explanation of the colliding and the closest object
   double velocity = 0;        // the speed limit
   double total = 0;
 
@@ -45,7 +47,7 @@ struct StageTimes {
   static constexpr Step steps[] = {{"zones", &StageTimes::zones},       {"virtual", &StageTimes::virtual_images},
                                    {"sensors", &StageTimes::sensors},   {"known", &StageTimes::known},
                                    {"fusion", &StageTimes::fusion},     {"distance", &StageTimes::distance},
-                                   {"velocity", &StageTimes::velocity}};
+                                   {"explain", &StageTimes::explain},   {"velocity", &StageTimes::velocity}};
 };
 
 struct CycleReport {
@@ -62,6 +64,10 @@ struct CycleReport {
 
   bool collision = false;
   int collision_config = -1, collision_zone = -1, collision_object = -1;
+  int collision_link = -1;  // the robot link of collision_zone
+  // Why the colliding and the closest object exist: per sensor, the segment of its tuple, its
+  // kind, pixel counts by cause and pixel box (ObjectAttribution). Empty when there is none.
+  std::vector<SegmentExplanation> collision_explain, closest_explain;
 
   double velocity_scale = 0;  // the applied limit, fraction of max speed
   double log_scale = 0;       // the paper's logarithmic map (after its rate limit)

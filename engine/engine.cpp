@@ -99,6 +99,8 @@ struct Engine::Impl {
   FragmentGroups groups;
   std::unique_ptr<VoxelOccupancy> voxels;
   CollisionCheck collision;
+  ObjectAttribution attribution;
+  std::vector<ObjectAttribution::SensorView> attribution_views;
   VelocityLimit velocity;
   ReusableList<FusedObject> fused, known, known_one;  // known: per-body known volumes, for the report
   std::vector<int> known_ids;
@@ -145,7 +147,7 @@ struct Engine::Impl {
         const double far = farthest_range(sensors[i], space.bounds(), config.robot.get(), config.X_WB);
         const double known_far = sc.known_margin + sc.known_margin_per_m * far;
         if (!(config.safety_margin > known_far))
-          throw ConfigError("engine: safety_margin " + number_text(config.safety_margin) + " m must exceed sensor " +
+          throw ConfigError("robot.safety_margin " + number_text(config.safety_margin) + " m must exceed sensor " +
                             name + "'s known margin, " + number_text(known_far, 3) + " m at " + number_text(far, 3) +
                             " m, the farthest the robot can be (the zones must reach beyond what the known volumes "
                             "may hide)");
@@ -186,8 +188,8 @@ struct Engine::Impl {
       throw ConfigError("engine: known_extent must be > 0, got " + number_text(config.known_extent));
     if (std::isfinite(config.known_extent)) {
       if (config.robot && !(config.known_extent > config.safety_margin))
-        throw ConfigError("engine: known_extent " + number_text(config.known_extent) + " m must exceed safety_margin " +
-                          number_text(config.safety_margin) +
+        throw ConfigError("engine.known_extent " + number_text(config.known_extent) +
+                          " m must exceed robot.safety_margin " + number_text(config.safety_margin) +
                           " m, or the robot's own unexplained shadow touches its zones");
       if (config.robot) {
         const RobotModel& m = *config.robot;
@@ -209,6 +211,8 @@ struct Engine::Impl {
     for (auto* v : {&report.segments, &report.hidden_pixels, &report.robot_pixels, &report.speck_pixels,
                     &report.fusion_tried, &report.fusion_survived})
       v->reserve(n);
+    report.collision_explain.reserve(n);
+    report.closest_explain.reserve(n);
     report.reason_text.reserve(256);
   }
 
@@ -255,6 +259,22 @@ struct Engine::Impl {
   bool with_known() const;  // known bodies to render: the robot or static known objects
 
   const CycleReport& process(const CycleInput& in);
+
+  // The report's explanations of the colliding and the closest fused object.
+  void explain_objects(const CycleInput& in) {
+    attribution_views.resize(sensors.size());
+    for (size_t i = 0; i < sensors.size(); ++i) {
+      const SensorStage::Config& sc = config.sensor_stages.size() == 1 ? config.sensor_stages[0] : config.sensor_stages[i];
+      const ShadowIntervals& iv = stages[i]->intervals();
+      attribution_views[i] = {&sensors[i], in.frames[i].depth, stages[i]->labels(), outputs[i].hulls.items(), iv.cls,
+                              iv.t_near, iv.t_far, stages[i]->near_depth(), sc.noise_margin, sc.noise_margin_per_m};
+    }
+    const auto objects = fused.items();
+    if (report.collision_object >= 0 && report.collision_object < static_cast<int>(objects.size()))
+      attribution.explain(objects[report.collision_object], attribution_views, report.collision_explain);
+    if (report.closest_object >= 0 && report.closest_object < static_cast<int>(objects.size()))
+      attribution.explain(objects[report.closest_object], attribution_views, report.closest_explain);
+  }
 
   // For the report: per known body, the intersection over sensors of its virtual hulls.
   void report_known_volumes() {
@@ -314,6 +334,8 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.stage_ms.fusion = lap();
   r.safe = check_collisions();
   r.stage_ms.distance = lap();
+  if (r.safe || r.collision) explain_objects(in);
+  r.stage_ms.explain = lap();
   return finish(dt);
 }
 
@@ -329,7 +351,9 @@ void Engine::Impl::start_report(const CycleInput& in) {
   r.min_distance = 0;
   r.closest_zone = r.closest_object = -1;
   r.collision = false;
-  r.collision_config = r.collision_zone = r.collision_object = -1;
+  r.collision_config = r.collision_zone = r.collision_object = r.collision_link = -1;
+  r.collision_explain.clear();
+  r.closest_explain.clear();
   r.segments.assign(n, 0);
   r.hidden_pixels.assign(n, 0);
   r.robot_pixels.assign(n, 0);
@@ -500,6 +524,7 @@ bool Engine::Impl::check_collisions() {
     r.collision_config = c.collision_config;
     r.collision_zone = c.collision_zone;
     r.collision_object = c.collision_object;
+    r.collision_link = zones.sources[c.collision_zone].link;
     char text[160];
     std::snprintf(text, sizeof text, "collision at configuration %d: zone %d (link %d) meets object %d",
                   c.collision_config, c.collision_zone, zones.sources[c.collision_zone].link, c.collision_object);
