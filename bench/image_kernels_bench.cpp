@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "kernels/depth_filters.h"
+#include "kernels/footprint_dilation.h"
 #include "kernels/mask_morphology.h"
 #include "kernels/segment_labels.h"
 #include "kernels/shadow_interval.h"
@@ -36,6 +37,7 @@ struct Scene {
   RayBoxClip clip;
   ShadowIntervals shadow;
   std::vector<std::uint8_t> mask;
+  std::vector<std::int32_t> keys;  // a link id per pixel (the table's, else -1)
 
   PixelRays rays() const { return {dx, dy, dz, factor}; }
 };
@@ -73,6 +75,7 @@ const Scene& scene(int width, int height) {
                         s.shadow))
     std::abort();
   for (std::uint8_t c : s.shadow.cls) s.mask.push_back(c != 0);
+  for (std::size_t p = 0; p < s.depth.size(); ++p) s.keys.push_back(s.shadow.t_near[p] < 2.5f ? 1 : -1);
   return s;
 }
 
@@ -113,6 +116,24 @@ std::vector<std::pair<std::string, Kernel>> kernels() {
          const ShadowConfig config{0.03f, 0.2f, 7.5f, false};
          const bool ok = ref ? reference::shadow_intervals(s.rays(), s.origin, s.box, s.depth, config, out)
                              : shadow_intervals(s.clip, s.factor, s.depth, config, out);
+         benchmark::DoNotOptimize(ok);
+       }},
+      {"footprint_dilation",
+       [out = std::vector<float>()](const Scene& s, bool ref) mutable {
+         const bool ok = ref ? reference::dilate_footprints(s.shadow.near_depth, s.shape, out)
+                             : dilate_footprints(s.shadow.near_depth, s.shape, out);
+         benchmark::DoNotOptimize(ok);
+       }},
+      {"footprint_dilation_keyed",
+       [out = std::vector<float>(), keys_out = std::vector<std::int32_t>()](const Scene& s, bool ref) mutable {
+         const bool ok = ref ? reference::dilate_footprints(s.shadow.near_depth, s.keys, s.shape, out, keys_out)
+                             : dilate_footprints(s.shadow.near_depth, s.keys, s.shape, out, keys_out);
+         benchmark::DoNotOptimize(ok);
+       }},
+      {"classify_near_depths",
+       [out = std::vector<std::uint8_t>()](const Scene& s, bool ref) mutable {
+         const bool ok = ref ? reference::classify_near_depths(s.shadow.near_depth, out)
+                             : classify_near_depths(s.shadow.near_depth, out);
          benchmark::DoNotOptimize(ok);
        }},
       {"clip_rays_to_box",

@@ -34,25 +34,21 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
                               .noise_margin_per_m = config.noise_margin_per_m,
                               .min_range = static_cast<float>(sensor.min_range()),
                               .max_range = static_cast<float>(sensor.max_range()),
-                              .invalid_is_empty = config.invalid_is_empty};
+                              .invalid_is_empty = config.invalid_is_empty,
+                              .near_keep = near_keep()};
   // Virtual images: pulled by the known margin, nothing hidden where the robot is absent, and any
   // depth is valid (a robot nearer than min_range still blocks the view).
   virtual_shadow_ = ShadowConfig{.noise_margin = config.known_margin,
                                  .noise_margin_per_m = config.known_margin_per_m,
                                  .min_range = 0,
                                  .max_range = std::numeric_limits<float>::infinity(),
-                                 .invalid_is_empty = true};
+                                 .invalid_is_empty = true,
+                                 .near_keep = near_keep()};
 }
 
-void SensorStage::near_depths(const ShadowIntervals& iv, std::vector<float>& near) const {
-  // A hidden ray is occupied from where it enters the box, and its footprint pyramid may enter the
-  // box nearer than the centre ray does: its hull starts at the optical centre (fusion clips
-  // every result to the surveilled space).
-  const std::span<const float> factor = sensor_.center_rays().range_factor;
-  const float keep = static_cast<float>(std::max(0.0, 1.0 - config_.footprint_slope / focal_));
-  near.resize(iv.cls.size());
-  for (size_t p = 0; p < near.size(); ++p)
-    near[p] = iv.cls[p] == kSurface ? keep * (iv.t_near[p] / factor[p]) : (iv.cls[p] == kHidden ? 0.0f : kInf);
+float SensorStage::near_keep() const {
+  // The footprint slope pulls every near depth towards the sensor by that many footprint widths.
+  return static_cast<float>(std::max(0.0, 1.0 - config_.footprint_slope / focal_));
 }
 
 void SensorStage::resolve_flying_pixels(std::span<const float> depth, std::vector<float>& rejected) const {
@@ -89,7 +85,7 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   }
   const std::span<const float> depth = filter_real(in.depth);
   shadow_intervals(clip_, sensor_.center_rays().range_factor, depth, real_shadow_, real_);
-  near_depths(real_, near_);
+  near_.swap(real_.near_depth);  // the stage edits its copy (specks); no copy pass
   if (config_.speck_pixels > 0) {
     remove_specks(depth, with_robot, out);
     if (with_robot) join_known_holes(out);
@@ -113,7 +109,7 @@ SensorStage::Status SensorStage::virtual_pass(const Input& in, Output& out) {
     vdepth = filtered_b_;
   }
   shadow_intervals(clip_, sensor_.center_rays().range_factor, vdepth, virtual_shadow_, virtual_);
-  near_depths(virtual_, virtual_near0_);
+  virtual_near0_.swap(virtual_.near_depth);
   virtual_links0_.assign(in.virtual_links.begin(), in.virtual_links.end());
   for (size_t p = 0; p < virtual_links0_.size(); ++p)
     if (virtual_links0_[p] < 0 || virtual_near0_[p] == kInf) {
@@ -235,14 +231,8 @@ void SensorStage::join_known_holes(Output& out) {
 SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, std::span<const std::int32_t> key,
                                                   const ReusableList<ShadowHull>* key_hulls,
                                                   ReusableList<ShadowHull>& hulls) {
-  const size_t n = near.size();
-  mask_.resize(n);
-  classes_.resize(n);
-  for (size_t p = 0; p < n; ++p) {
-    mask_[p] = near[p] < kInf;
-    classes_[p] = near[p] == 0 ? kHidden : (near[p] < kInf ? kSurface : kEmpty);
-  }
-  const LabelInputs inputs{shape_, mask_, near, classes_, key};
+  classify_near_depths(near, classes_);
+  const LabelInputs inputs{shape_, classes_, near, classes_, key};  // a class is nonzero in a segment
   labeller_.label(inputs, labels_);
   const auto segments = labeller_.segments();
   for (size_t s = 0; s < segments.size(); ++s) {
@@ -252,7 +242,7 @@ SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, s
     h.segment = static_cast<int>(hulls.size()) - 1;
     h.link = seg.key < 0 ? -1 : (key_hulls ? (*key_hulls)[static_cast<size_t>(seg.key) - 1].link : seg.key);
     h.pixels = seg.pixels;
-    const HullStatus hs = builder_.build(labels_.data(), near.data(), static_cast<std::int32_t>(s + 1),
+    const HullStatus hs = builder_.build(labeller_.runs(static_cast<std::int32_t>(s + 1)), near.data(),
                                          PixelBox{seg.x_min, seg.y_min, seg.x_max, seg.y_max}, h.polytope);
     if (hs != HullStatus::ok && hs != HullStatus::thickened) return Status::hull_failed;
   }

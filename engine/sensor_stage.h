@@ -119,8 +119,8 @@ class SensorStage {
   void key_real_pixels(bool with_robot, Output& out);
   // Gives every pixel the flying-pixel filter rejected the depth of its farthest valid neighbour.
   void resolve_flying_pixels(std::span<const float> depth, std::vector<float>& rejected) const;
-  // Near depth values (sensor convention; 0 = from the optical centre, +inf = empty) of a pass.
-  void near_depths(const ShadowIntervals& iv, std::vector<float>& near) const;
+  // The factor that pulls near depths by footprint_slope (ShadowConfig::near_keep).
+  float near_keep() const;
   // Segments the occupied pixels of `near` split by `key` and builds one hull per segment. A hull's
   // link is its key (>= 0), or with key_hulls the link of key_hulls[key - 1].
   Status segment_and_hull(std::span<const float> near, std::span<const std::int32_t> key,

@@ -29,25 +29,33 @@ bool ray_box(const Vec3& o, const Vec3& d, const Aabb& box, double& t_in, double
 
 double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
+int block_side(const ShadowHullBuilder::Config& c, int width) {
+  if (c.block > 0) return c.block;
+  if (c.auto_block_columns <= 0) return 1;
+  return std::max(1, static_cast<int>(std::lround(static_cast<double>(width) / c.auto_block_columns)));
+}
+
 }  // namespace
 
 ShadowHullBuilder::ShadowHullBuilder(const Sensor& sensor, const Aabb& clip_box, const Config& config)
-    : sensor_(sensor), clip_box_(clip_box), config_(config) {
-  const int w = sensor.width(), h = sensor.height();
-  corner_columns_ = w + 1;
-  const size_t corners = static_cast<size_t>(w + 1) * (h + 1);
+    : sensor_(sensor), clip_box_(clip_box), config_(config), block_(block_side(config, sensor.width())) {
+  const int w = sensor.width(), h = sensor.height(), k = block_;
+  const int columns = (w + k - 1) / k, rows = (h + k - 1) / k;
+  corner_columns_ = columns + 1;
+  const size_t corners = static_cast<size_t>(columns + 1) * (rows + 1);
   corner_dir_S_.resize(corners);
   corner_factor_.resize(corners);
   corner_exit_depth_.resize(corners);
   const Vec3 o = sensor.origin_W();
-  for (int j = 0; j <= h; ++j) {
-    for (int i = 0; i <= w; ++i) {
-      const size_t k = static_cast<size_t>(j) * corner_columns_ + i;
-      corner_dir_S_[k] = sensor.ray_S(i - 0.5, j - 0.5);
-      corner_factor_[k] = sensor.range_factor(i - 0.5, j - 0.5);
+  for (int j = 0; j <= rows; ++j) {
+    for (int i = 0; i <= columns; ++i) {
+      const size_t c = static_cast<size_t>(j) * corner_columns_ + i;
+      const double x = std::min(i * k, w) - 0.5, y = std::min(j * k, h) - 0.5;
+      corner_dir_S_[c] = sensor.ray_S(x, y);
+      corner_factor_[c] = sensor.range_factor(x, y);
       double t_in, t_out;
-      const bool hit = ray_box(o, sensor.X_WS().rotate(corner_dir_S_[k]), clip_box, t_in, t_out);
-      corner_exit_depth_[k] = hit ? t_out / corner_factor_[k] : std::numeric_limits<double>::quiet_NaN();
+      const bool hit = ray_box(o, sensor.X_WS().rotate(corner_dir_S_[c]), clip_box, t_in, t_out);
+      corner_exit_depth_[c] = hit ? t_out / corner_factor_[c] : std::numeric_limits<double>::quiet_NaN();
     }
   }
   box_polytope_ = ConvexPolytope::box(clip_box);
@@ -58,30 +66,72 @@ ShadowHullBuilder::ShadowHullBuilder(const Sensor& sensor, const Aabb& clip_box,
     back_facing_[f] = box_polytope_.plane(f).signed_distance(o) <= 1e-9;
 }
 
+bool ShadowHullBuilder::pool(std::span<const PixelRun> runs, const float* near_depth, const PixelBox& box) {
+  const int w = sensor_.width(), k = block_;
+  const int bw = box_.u1 - box_.u0 + 1;
+  block_depth_.assign(static_cast<size_t>(bw) * (box_.v1 - box_.v0 + 1), kInf);
+  row_lo_.assign(static_cast<size_t>(box.v1 - box.v0 + 1), -1);
+  row_hi_.assign(row_lo_.size(), -1);
+  for (const PixelRun& run : runs) {
+    const float* depth = near_depth + static_cast<size_t>(run.y) * w;
+    double* blocks = block_depth_.data() + static_cast<size_t>(run.y / k - box_.v0) * bw - box_.u0;
+    for (int b = run.x0 / k; b <= run.x1 / k; ++b) {
+      double m = blocks[b];
+      for (int u = std::max(run.x0, b * k), end = std::min(run.x1, b * k + k - 1); u <= end; ++u) {
+        const double d = depth[u];
+        m = std::min(m, d > 0 ? d : 0.0);  // at or behind the centre (or NaN): from the centre
+      }
+      blocks[b] = m;
+    }
+    int& lo = row_lo_[static_cast<size_t>(run.y - box.v0)];
+    int& hi = row_hi_[static_cast<size_t>(run.y - box.v0)];
+    lo = lo < 0 ? run.x0 : std::min(lo, run.x0);
+    hi = std::max(hi, run.x1);
+  }
+  bool origin_point = false;
+  for (const double d : block_depth_) origin_point = origin_point || d == 0;
+  return origin_point;
+}
+
 HullStatus ShadowHullBuilder::build(const std::int32_t* labels, const float* near_depth, std::int32_t label,
                                     const PixelBox& box, ConvexPolytope& out) {
   const int w = sensor_.width();
-  const int bw = box.u1 - box.u0 + 1, bh = box.v1 - box.v0 + 1;
-  points_.clear();
-  if (bw <= 0 || bh <= 0) return hull_of_points(out);
-  const int cw = bw + 1;  // corners per row of the segment box
-  corner_depth_.assign(static_cast<size_t>(cw) * (bh + 1), kInf);
-
-  // Smallest depth value per footprint corner over the segment pixels sharing it.
-  bool origin_point = false;
+  runs_.clear();
   for (int v = box.v0; v <= box.v1; ++v) {
+    const std::int32_t* row = labels + static_cast<size_t>(v) * w;
     for (int u = box.u0; u <= box.u1; ++u) {
-      const size_t p = static_cast<size_t>(v) * w + u;
-      if (labels[p] != label) continue;
-      const double depth = std::max(0.0, static_cast<double>(near_depth[p]));
-      origin_point = origin_point || depth == 0;
-      const size_t c = static_cast<size_t>(v - box.v0) * cw + (u - box.u0);
-      for (const size_t k : {c, c + 1, c + cw, c + cw + 1}) corner_depth_[k] = std::min(corner_depth_[k], depth);
+      if (row[u] != label) continue;
+      if (!runs_.empty() && runs_.back().y == v && runs_.back().x1 == u - 1) {
+        runs_.back().x1 = u;
+      } else {
+        runs_.push_back({v, u, u});
+      }
     }
   }
+  return build(runs_, near_depth, box, out);
+}
 
-  box_ = box;
+HullStatus ShadowHullBuilder::build(std::span<const PixelRun> runs, const float* near_depth, const PixelBox& box,
+                                    ConvexPolytope& out) {
+  const int k = block_;
+  points_.clear();
+  if (box.u1 < box.u0 || box.v1 < box.v0) return hull_of_points(out);
+  box_ = PixelBox{box.u0 / k, box.v0 / k, box.u1 / k, box.v1 / k};
+  const int bw = box_.u1 - box_.u0 + 1, bh = box_.v1 - box_.v0 + 1;
+  const int cw = bw + 1;  // block corners per row of the segment box
   box_corner_columns_ = cw;
+  const bool origin_point = pool(runs, near_depth, box);
+
+  // Smallest depth value per block corner over the (up to 4) blocks sharing it.
+  corner_depth_.assign(static_cast<size_t>(cw) * (bh + 1), kInf);
+  for (int j = 0; j < bh; ++j)
+    for (int i = 0; i < bw; ++i) {
+      const double d = block_depth_[static_cast<size_t>(j) * bw + i];
+      if (d == kInf) continue;
+      const size_t c = static_cast<size_t>(j) * cw + i;
+      for (const size_t q : {c, c + 1, c + cw, c + cw + 1}) corner_depth_[q] = std::min(corner_depth_[q], d);
+    }
+
   keep_.assign(corner_depth_.size(), 0);
   near_S_.resize(corner_depth_.size());
   near_before_reduction_ = 0;
@@ -90,8 +140,8 @@ HullStatus ShadowHullBuilder::build(const std::int32_t* labels, const float* nea
       const size_t local = static_cast<size_t>(j) * cw + i;
       // Depth 0 puts the corner at the optical centre: one point stands for all of them.
       if (!(corner_depth_[local] > 0 && corner_depth_[local] < kInf)) continue;
-      const size_t k = static_cast<size_t>(box.v0 + j) * corner_columns_ + (box.u0 + i);
-      near_S_[local] = corner_dir_S_[k] * (corner_depth_[local] * corner_factor_[k]);
+      const size_t c = static_cast<size_t>(box_.v0 + j) * corner_columns_ + (box_.u0 + i);
+      near_S_[local] = corner_dir_S_[c] * (corner_depth_[local] * corner_factor_[c]);
       keep_[local] = 1;
       ++near_before_reduction_;
     }
@@ -105,7 +155,7 @@ HullStatus ShadowHullBuilder::build(const std::int32_t* labels, const float* nea
   for (size_t local = 0; local < keep_.size(); ++local)
     if (keep_[local]) points_.push_back(X_WS * near_S_[local]);
   if (origin_point) points_.push_back(sensor_.origin_W());
-  add_far_points(box, labels, label);
+  add_far_points(box);
   return hull_of_points(out);
 }
 
@@ -159,63 +209,41 @@ void ShadowHullBuilder::reduce_line(bool along_rows, int fixed, int count) {
   }
 }
 
-void ShadowHullBuilder::add_far_points(const PixelBox& box, const std::int32_t* labels, std::int32_t label) {
-  // 2D convex hull (monotone chain) of the footprint corners of each row's outermost pixels.
-  const int w = sensor_.width();
-  footprint_x_.clear();
-  footprint_y_.clear();
-  for (int v = box.v0; v <= box.v1; ++v) {
+void ShadowHullBuilder::add_far_points(const PixelBox& box) {
+  // The footprint's outline, two points per corner row (the extremes of the pixel rows above and
+  // below it), comes sorted by (y, x): its 2-D hull is one linear monotone chain.
+  footprint_.clear();
+  const int rows = box.v1 - box.v0 + 1;
+  for (int r = 0; r <= rows; ++r) {
     int lo = -1, hi = -1;
-    for (int u = box.u0; u <= box.u1; ++u) {
-      if (labels[static_cast<size_t>(v) * w + u] != label) continue;
-      if (lo < 0) lo = u;
-      hi = u;
+    for (const int q : {r - 1, r}) {
+      if (q < 0 || q >= rows || row_lo_[q] < 0) continue;
+      lo = lo < 0 ? row_lo_[q] : std::min(lo, row_lo_[q]);
+      hi = std::max(hi, row_hi_[q]);
     }
     if (lo < 0) continue;
-    for (const double x : {lo - 0.5, hi + 0.5}) {
-      for (const double y : {v - 0.5, v + 0.5}) {
-        footprint_x_.push_back(x);
-        footprint_y_.push_back(y);
-      }
-    }
+    const double y = box.v0 + r - 0.5;
+    footprint_.push_back({lo - 0.5, y});
+    footprint_.push_back({hi + 0.5, y});
   }
-  const int n = static_cast<int>(footprint_x_.size());
-  hull2d_.resize(n);
-  for (int k = 0; k < n; ++k) hull2d_[k] = k;
-  std::sort(hull2d_.begin(), hull2d_.end(), [&](int a, int b) {
-    return footprint_x_[a] < footprint_x_[b] || (footprint_x_[a] == footprint_x_[b] && footprint_y_[a] < footprint_y_[b]);
-  });
-  auto turn = [&](int o, int a, int b) {
-    return cross2(footprint_x_[a] - footprint_x_[o], footprint_y_[a] - footprint_y_[o], footprint_x_[b] - footprint_x_[o],
-                  footprint_y_[b] - footprint_y_[o]);
-  };
-  chain_.clear();
-  for (int pass = 0; pass < 2; ++pass) {  // lower then upper chain
-    const size_t start = chain_.size();
-    for (int s = 0; s < n; ++s) {
-      const int k = hull2d_[pass == 0 ? s : n - 1 - s];
-      while (chain_.size() >= start + 2 && turn(static_cast<int>(chain_[chain_.size() - 2]), static_cast<int>(chain_.back()), k) <= 0)
-        chain_.pop_back();
-      chain_.push_back(static_cast<size_t>(k));
-    }
-    chain_.pop_back();  // the last point starts the other chain
-  }
+  convex_hull_2d_sorted(footprint_, hull2d_);
 
   // Cone over that polygon, clipped to the box; the vertices of its back-facing box faces bound
   // every exit point.
   cone_box_ = box_polytope_;
-  const int m = static_cast<int>(chain_.size());
+  const int m = static_cast<int>(hull2d_.size());
   double mx = 0, my = 0;
-  for (const size_t k : chain_) {
-    mx += footprint_x_[k] / m;
-    my += footprint_y_[k] / m;
+  for (const int k : hull2d_) {
+    mx += footprint_[k].x / m;
+    my += footprint_[k].y / m;
   }
   const Vec3 inner = sensor_.ray_S(mx, my);
   const Pose& X_WS = sensor_.X_WS();
   bool nonempty = m >= 3;
   for (int e = 0; e < m && nonempty; ++e) {
-    const size_t a = chain_[e], b = chain_[(e + 1) % m];
-    Vec3 n_S = cross(sensor_.ray_S(footprint_x_[a], footprint_y_[a]), sensor_.ray_S(footprint_x_[b], footprint_y_[b]));
+    const Point2& a = footprint_[hull2d_[e]];
+    const Point2& b = footprint_[hull2d_[(e + 1) % m]];
+    Vec3 n_S = cross(sensor_.ray_S(a.x, a.y), sensor_.ray_S(b.x, b.y));
     if (dot(n_S, inner) > 0) n_S = -n_S;
     const Vec3 n_W = normalized(X_WS.rotate(n_S));
     nonempty = clipper_.clip(cone_box_, Plane{n_W, dot(n_W, sensor_.origin_W())});

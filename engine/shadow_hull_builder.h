@@ -18,6 +18,16 @@
 // keeps only the near-side convex chains: flat and concave surfaces shrink to their outline.
 // Points are dropped only when their ray meets the box and they lie before its exit (the premise of
 // the argument). Slack: a point within `reduction_epsilon` in front of a chord counts as on it.
+//
+// Min-pooled blocks (high-resolution sensors): the image is tiled into k x k pixel blocks, aligned
+// to the image; a block stands for its segment pixels as one large pixel whose near depth is the
+// smallest of theirs and whose footprint is the block's (the union of its pixels' footprints). Each
+// pixel's footprint pyramid beyond its depth lies in its block's pyramid beyond the block's
+// depth, so the near points at block corners make a superset hull, with k^2 times fewer points
+// than at pixel corners. The far points stay at pixel resolution (the cone over the pixels'
+// footprint outline). The cost: near caps reach up to k - 1 pixels past the segment's outline and
+// start at the block's nearest pixel. Segmentation, speck removal and footprint dilation keep the
+// full resolution, so pooling changes no pixel's detection, only how tight its hull is.
 #pragma once
 
 #include <cstdint>
@@ -26,9 +36,11 @@
 
 #include "kernels/aabb.h"
 #include "kernels/convex_hull.h"
+#include "kernels/convex_hull_2d.h"
 #include "kernels/convex_polytope.h"
 #include "kernels/intersect.h"
 #include "kernels/quick_hull.h"
+#include "kernels/segment_labels.h"
 #include "sensors/sensor.h"
 
 namespace cellwatch {
@@ -43,6 +55,10 @@ class ShadowHullBuilder {
   struct Config {
     bool reduce_points = true;
     double reduction_epsilon = 1e-7;  // metres, see above
+    // Block side k in pixels; 0: automatic, k = round(width / auto_block_columns), at least 1
+    // (160x120: 1, 640x480: 4), so that a hull costs about as much at any resolution.
+    int block = 0;
+    int auto_block_columns = 160;
   };
 
   // Precomputes corner rays (double precision) and their exits from `clip_box`.
@@ -54,6 +70,9 @@ class ShadowHullBuilder {
   // at the optical centre). Reuses `out`.
   HullStatus build(const std::int32_t* labels, const float* near_depth, std::int32_t label, const PixelBox& box,
                    ConvexPolytope& out);
+  // The same from the segment's pixel runs (Labeller::runs: by row, left to right), which spares
+  // the scan of its bounding box.
+  HullStatus build(std::span<const PixelRun> runs, const float* near_depth, const PixelBox& box, ConvexPolytope& out);
 
   // Points given to the hull by the last build() (after reduction), for tests and statistics.
   int last_point_count() const { return static_cast<int>(points_.size()); }
@@ -61,19 +80,25 @@ class ShadowHullBuilder {
   // Builds whose own hull (kernels/quick_hull.h) failed and qhull (convex_hull) stood in.
   long qhull_fallbacks() const { return qhull_fallbacks_; }
   int last_near_count_before_reduction() const { return near_before_reduction_; }
+  int block() const { return block_; }
 
  private:
+  // Smallest near depth per block of the segment box (block_depth_), each pixel row's extent (row_lo_,
+  // row_hi_) and whether a pixel starts at the optical centre: the one pass over the pixels.
+  bool pool(std::span<const PixelRun> runs, const float* near_depth, const PixelBox& box);
   // One monotone-chain pass over the kept near points of one corner row (or column) of the
   // current segment box.
   void reduce_line(bool along_rows, int fixed, int count);
   bool removable(size_t local) const;
-  void add_far_points(const PixelBox& box, const std::int32_t* labels, std::int32_t label);
+  void add_far_points(const PixelBox& box);
   HullStatus hull_of_points(ConvexPolytope& out);
 
   const Sensor& sensor_;
   Aabb clip_box_;
   Config config_;
-  int corner_columns_ = 0;
+  int block_ = 1;           // pixels per block side
+  int corner_columns_ = 0;  // block corners per image row
+  // Per block corner (pixel corner (min(k i, width), min(k j, height))):
   std::vector<Vec3> corner_dir_S_;         // unit corner rays, sensor frame (double precision)
   std::vector<double> corner_factor_;      // range per metre of depth, per corner
   std::vector<double> corner_exit_depth_;  // depth value where the corner ray leaves the box; NaN: misses
@@ -81,15 +106,18 @@ class ShadowHullBuilder {
   std::vector<bool> back_facing_;          // per box face (ConvexPolytope::box order): rays exit here
 
   // Scratch, reused per build.
-  std::vector<double> corner_depth_;       // over the segment box's corners; +inf unused
+  std::vector<double> block_depth_;        // over the segment box's blocks; +inf: no segment pixel
+  std::vector<int> row_lo_, row_hi_;       // per pixel row of the segment box; -1: none
+  std::vector<PixelRun> runs_;             // build() from labels: the segment's runs
+  std::vector<double> corner_depth_;       // over the segment box's block corners; +inf unused
   std::vector<unsigned char> keep_;        // per corner of the segment box
   std::vector<Vec3> near_S_;               // near point per corner of the segment box, sensor frame
-  PixelBox box_;                           // the segment box of the current build
+  PixelBox box_;                           // the segment box of the current build, in blocks
   int box_corner_columns_ = 0;
   std::vector<size_t> chain_;
   std::vector<Vec3> points_;
-  std::vector<double> footprint_x_, footprint_y_;  // 2D hull of the footprint, image coordinates
-  std::vector<int> hull2d_;
+  std::vector<Point2> footprint_;          // footprint outline per corner row, image coordinates
+  std::vector<int> hull2d_;                // its 2-D hull
   std::vector<unsigned char> far_mark_;   // per vertex of the clipped cone: already a far point
   ConvexPolytope cone_box_;
   PolytopeClipper clipper_;

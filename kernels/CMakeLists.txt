@@ -2,12 +2,14 @@ add_library(cellwatch_kernels
   pose.cpp
   convex_polytope.cpp
   convex_hull.cpp
+  convex_hull_2d.cpp
   degenerate_hull.cpp
   quick_hull.cpp
   exact_predicates.cpp
   intersect.cpp
   distance.cpp
   footprint_dilation.cpp
+  footprint_dilation_reference.cpp
   # Image kernels (SIMD via Highway runtime dispatch, scalar references alongside).
   simd_targets.cpp
   depth_filters.cpp

@@ -61,29 +61,6 @@ HullFrame fit_frame(std::span<const Vec3> points, double thickness) {
   return f;
 }
 
-double cross2(const Vec3& o, const Vec3& a, const Vec3& b) {
-  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-}
-
-// Andrew's monotone chain on (x, y) (z ignored): `pts` becomes its hull, counter-clockwise,
-// collinear points dropped.
-void hull_2d(std::vector<Vec3>& pts, std::vector<Vec3>& chain) {
-  std::sort(pts.begin(), pts.end(), [](const Vec3& a, const Vec3& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  const size_t n = pts.size();
-  if (n < 3) return;
-  chain.resize(2 * n);
-  size_t k = 0;
-  for (size_t i = 0; i < n; ++i) {
-    while (k >= 2 && cross2(chain[k - 2], chain[k - 1], pts[i]) <= 0) --k;
-    chain[k++] = pts[i];
-  }
-  for (size_t i = n - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross2(chain[k - 2], chain[k - 1], pts[i]) <= 0) --k;
-    chain[k++] = pts[i];
-  }
-  pts.assign(chain.begin(), chain.begin() + static_cast<std::ptrdiff_t>(k - 1));
-}
-
 // Degenerate input: the prism over the points' 2-d hull in the frame's (e0, e1) plane (a rectangle
 // of their extents for rank < 2), spanning their extent along e2; every axis the points do not
 // span is grown by `thickness` on both sides. Offsets get a round-off margin for the frame change
@@ -103,17 +80,20 @@ void thickened_hull(std::span<const Vec3> points, const HullFrame& f, double thi
   for (int k = f.rank; k < 3; ++k) lo[k] -= thickness, hi[k] += thickness;
   const double margin = 16 * std::numeric_limits<double>::epsilon() * (scale + hi[0] - lo[0]);
 
-  std::vector<Vec3>& poly = s.plane_points;
+  std::vector<Point2>& poly = s.poly;
   poly.clear();
   if (f.rank == 2) {
+    s.plane_points.clear();
     for (const Vec3& p : points) {
       const Vec3 r = p - f.origin;
-      poly.push_back({dot(r, f.e[0]), dot(r, f.e[1]), 0});
+      s.plane_points.push_back({dot(r, f.e[0]), dot(r, f.e[1])});
     }
-    hull_2d(poly, s.chain);
+    convex_hull_2d(s.plane_points, s.hull);
+    if (s.hull.size() >= 3)
+      for (const int i : s.hull) poly.push_back(s.plane_points[i]);
   }
   if (poly.size() < 3) {
-    poly.assign({{lo[0], lo[1], 0}, {hi[0], lo[1], 0}, {hi[0], hi[1], 0}, {lo[0], hi[1], 0}});
+    poly.assign({{lo[0], lo[1]}, {hi[0], lo[1]}, {hi[0], hi[1]}, {lo[0], hi[1]}});
   }
 
   const int m = static_cast<int>(poly.size());
@@ -121,7 +101,7 @@ void thickened_hull(std::span<const Vec3> points, const HullFrame& f, double thi
   out.reserve(2 * m, m + 2, 6 * m);
   for (int level = 0; level < 2; ++level) {
     const double z = level == 0 ? lo[2] : hi[2];
-    for (const Vec3& q : poly) out.add_vertex(f.origin + q.x * f.e[0] + q.y * f.e[1] + z * f.e[2]);
+    for (const Point2& q : poly) out.add_vertex(f.origin + q.x * f.e[0] + q.y * f.e[1] + z * f.e[2]);
   }
   const auto v = out.vertices();
   auto add = [&](const Vec3& n) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "kernels/convex_hull.h"
+#include "kernels/convex_hull_2d.h"
 #include "kernels/convex_polytope.h"
 #include "kernels/vec3.h"
 
@@ -24,8 +25,9 @@ struct HullFrame {
 
 // Buffers of the thickened hull, kept by the caller so that repeated calls do not allocate.
 struct DegenerateHullScratch {
-  std::vector<Vec3> plane_points;  // 2-d hull in the frame's (e0, e1) plane
-  std::vector<Vec3> chain;         // monotone-chain work space
+  std::vector<Point2> plane_points;  // the points in the frame's (e0, e1) plane
+  std::vector<Point2> poly;          // their 2-d hull
+  std::vector<int> hull;             // its vertices' indices into plane_points
   std::vector<int> face;
 };
 

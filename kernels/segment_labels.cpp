@@ -78,7 +78,13 @@ bool Labeller::label(const LabelInputs& in, std::vector<std::int32_t>& labels) {
   if (parent_.size() != n) {
     parent_.resize(n);
     segments_.reserve(n);  // every pixel can be its own segment; pages stay untouched until used
+    raster_runs_.reserve(n);
+    run_label_.reserve(n);
+    runs_.reserve(n);
+    run_begin_.reserve(n + 2);
   }
+  raster_runs_.clear();
+  run_label_.clear();
   labels.resize(n);
 
   const float a = config_.jump_abs;
@@ -100,6 +106,8 @@ bool Labeller::label(const LabelInputs& in, std::vector<std::int32_t>& labels) {
   // are added per run of equal labels within a row.
   const auto add_run = [&](std::int32_t label, int x_first, int x_last, int y) {
     if (label == 0) return;
+    raster_runs_.push_back({y, x_first, x_last});
+    run_label_.push_back(label);
     Segment& s = segments_[label - 1];
     s.pixels += x_last - x_first + 1;
     s.x_min = std::min(s.x_min, x_first);
@@ -131,6 +139,14 @@ bool Labeller::label(const LabelInputs& in, std::vector<std::int32_t>& labels) {
     }
     add_run(run_label, run_first, w - 1, y);
   }
+  // Counting sort of the runs by segment (stable: raster order within each). Afterwards
+  // run_begin_[l] is where segment l's runs end and segment l + 1's begin.
+  run_begin_.assign(segments_.size() + 2, 0);
+  for (const std::int32_t l : run_label_) ++run_begin_[static_cast<std::size_t>(l) + 1];
+  for (std::size_t s = 1; s < run_begin_.size(); ++s) run_begin_[s] += run_begin_[s - 1];
+  runs_.resize(raster_runs_.size());
+  for (std::size_t r = 0; r < raster_runs_.size(); ++r)
+    runs_[static_cast<std::size_t>(run_begin_[static_cast<std::size_t>(run_label_[r])]++)] = raster_runs_[r];
   return true;
 }
 

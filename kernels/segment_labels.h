@@ -28,6 +28,11 @@ struct LabelInputs {
   std::span<const std::int32_t> key;   // split key per pixel; empty: one key for all
 };
 
+// A horizontal run of one segment's pixels: row y, columns x0 .. x1 (inclusive).
+struct PixelRun {
+  int y = 0, x0 = 0, x1 = -1;
+};
+
 struct Segment {
   std::int32_t pixels = 0;
   int x_min = 0, y_min = 0, x_max = 0, y_max = 0;  // pixel bounding box, inclusive
@@ -50,6 +55,13 @@ class Labeller {
   bool label(const LabelInputs& in, std::vector<std::int32_t>& labels);
 
   std::span<const Segment> segments() const { return segments_; }
+  // The runs of segment `label` (1-based) of the last label() call, row by row, each row's runs
+  // left to right: a segment's pixels without scanning its bounding box.
+  std::span<const PixelRun> runs(std::int32_t label) const {
+    const auto s = static_cast<std::size_t>(label);
+    return std::span<const PixelRun>(runs_).subspan(static_cast<std::size_t>(run_begin_[s - 1]),
+                                                     static_cast<std::size_t>(run_begin_[s] - run_begin_[s - 1]));
+  }
   const Config& config() const { return config_; }
 
  private:
@@ -59,6 +71,8 @@ class Labeller {
   Config config_;
   std::vector<std::int32_t> parent_;  // union-find forest; a root is its set's smallest index
   std::vector<Segment> segments_;
+  std::vector<PixelRun> raster_runs_, runs_;  // in raster order; grouped by segment
+  std::vector<std::int32_t> run_label_, run_begin_;
 };
 
 }  // namespace cellwatch

@@ -4,6 +4,7 @@
 #define HWY_TARGET_INCLUDE "kernels/shadow_interval.cpp"
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 #include "hwy/highway.h"
+#include "kernels/image_shape.h"
 #include "kernels/shadow_interval.h"
 
 #include <array>
@@ -37,7 +38,7 @@ HWY_INLINE void ForEachBlock(DF d, std::size_t n, const std::array<const float*,
   if (i == n) return;
   const std::size_t rest = n - i;
   HWY_ALIGN float in_copy[kIn][HWY_LANES(float)] = {};
-  HWY_ALIGN float out_copy[kOut][HWY_LANES(float)];
+  HWY_ALIGN float out_copy[kOut > 0 ? kOut : 1][HWY_LANES(float)];  // no zero-size array
   HWY_ALIGN std::uint8_t cls_copy[HWY_LANES(float)];
   std::array<const float*, kIn> block_in;
   std::array<float*, kOut> block_out;
@@ -77,14 +78,15 @@ HWY_INLINE void ClipToBox(DF d, const detail::SlabSetup& slab, const float* dx, 
 
 // The classification table of shadow_interval.h for one block.
 HWY_INLINE void Classify(DF d, const ShadowConfig& config, VF t_in, VF t_out, const float* depth,
-                         const float* range_factor, float* t_near, float* t_far,
+                         const float* range_factor, float* t_near, float* t_far, float* near_depth,
                          std::uint8_t* cls) {
   const auto inf = hn::Set(d, std::numeric_limits<float>::infinity());
   const auto dv = hn::LoadU(d, depth);
   const auto valid = hn::And(
       hn::And(hn::Gt(dv, hn::Zero(d)), hn::Lt(dv, inf)),
       hn::And(hn::Ge(dv, hn::Set(d, config.min_range)), hn::Le(dv, hn::Set(d, config.max_range))));
-  const auto r = hn::Mul(dv, hn::LoadU(d, range_factor));
+  const auto factor = hn::LoadU(d, range_factor);
+  const auto r = hn::Mul(dv, factor);
   const auto margin = hn::Add(hn::Set(d, config.noise_margin), hn::Mul(hn::Set(d, config.noise_margin_per_m), r));
   const auto s = hn::Sub(r, margin);
   const auto hit = hn::Le(t_in, t_out);
@@ -93,6 +95,8 @@ HWY_INLINE void Classify(DF d, const ShadowConfig& config, VF t_in, VF t_out, co
   const auto surface = hn::And(hn::And(hit, valid), hn::And(hn::Gt(s, t_in), hn::Lt(s, t_out)));
   hn::StoreU(hn::IfThenElse(hidden, t_in, hn::IfThenElse(surface, s, inf)), d, t_near);
   hn::StoreU(hn::IfThenElse(hn::Or(hidden, surface), t_out, hn::Neg(inf)), d, t_far);
+  const auto near = hn::Mul(hn::Set(d, config.near_keep), hn::Div(s, factor));
+  hn::StoreU(hn::IfThenElse(hidden, hn::Zero(d), hn::IfThenElse(surface, near, inf)), d, near_depth);
 
   const hn::RebindToSigned<DF> di;
   const hn::Rebind<std::uint8_t, DF> du8;
@@ -119,25 +123,41 @@ void ClipRays(const detail::SlabSetup& slab, const float* dx, const float* dy, c
 
 void ClassifyClipped(const ShadowConfig& config, const float* t_in, const float* t_out,
                      const float* range_factor, const float* depth, std::size_t n, float* t_near,
-                     float* t_far, std::uint8_t* cls) {
+                     float* t_far, float* near_depth, std::uint8_t* cls) {
   const DF d;
-  ForEachBlock<4, 2>(d, n, {t_in, t_out, range_factor, depth}, {t_near, t_far}, cls,
+  ForEachBlock<4, 3>(d, n, {t_in, t_out, range_factor, depth}, {t_near, t_far, near_depth}, cls,
                      [&](const auto& in, const auto& out, std::uint8_t* c) {
                        Classify(d, config, hn::LoadU(d, in[0]), hn::LoadU(d, in[1]), in[3], in[2],
-                                out[0], out[1], c);
+                                out[0], out[1], out[2], c);
                      });
 }
 
 void ShadowFused(const detail::SlabSetup& slab, const ShadowConfig& config, const float* dx,
                  const float* dy, const float* dz, const float* range_factor, const float* depth,
-                 std::size_t n, float* t_near, float* t_far, std::uint8_t* cls) {
+                 std::size_t n, float* t_near, float* t_far, float* near_depth, std::uint8_t* cls) {
   const DF d;
-  ForEachBlock<5, 2>(d, n, {dx, dy, dz, range_factor, depth}, {t_near, t_far}, cls,
+  ForEachBlock<5, 3>(d, n, {dx, dy, dz, range_factor, depth}, {t_near, t_far, near_depth}, cls,
                      [&](const auto& in, const auto& out, std::uint8_t* c) {
                        VF lo, hi;
                        ClipToBox(d, slab, in[0], in[1], in[2], lo, hi);
-                       Classify(d, config, lo, hi, in[4], in[3], out[0], out[1], c);
+                       Classify(d, config, lo, hi, in[4], in[3], out[0], out[1], out[2], c);
                      });
+}
+
+void ClassifyNear(const float* near, std::size_t n, std::uint8_t* cls) {
+  const DF d;
+  const hn::RebindToSigned<DF> di;
+  const hn::Rebind<std::uint8_t, DF> du8;
+  const auto inf = hn::Set(d, std::numeric_limits<float>::infinity());
+  ForEachBlock<1, 0>(d, n, {near}, {}, cls, [&](const auto& in, const auto&, std::uint8_t* c) {
+    const auto v = hn::LoadU(d, in[0]);
+    const auto hidden = hn::Eq(v, hn::Zero(d));
+    const auto surface = hn::And(hn::Not(hidden), hn::Lt(v, inf));
+    const auto cls_i = hn::IfThenElse(
+        hn::RebindMask(di, hidden), hn::Set(di, static_cast<std::int32_t>(PixelClass::kHidden)),
+        hn::IfThenElseZero(hn::RebindMask(di, surface), hn::Set(di, static_cast<std::int32_t>(PixelClass::kSurface))));
+    hn::StoreU(hn::DemoteTo(du8, cls_i), du8, c);
+  });
 }
 
 }  // namespace HWY_NAMESPACE
@@ -150,6 +170,14 @@ namespace cellwatch {
 HWY_EXPORT(ClipRays);
 HWY_EXPORT(ClassifyClipped);
 HWY_EXPORT(ShadowFused);
+HWY_EXPORT(ClassifyNear);
+
+bool classify_near_depths(std::span<const float> near_depth, std::vector<std::uint8_t>& cls) {
+  if (overlaps(near_depth, std::span<const std::uint8_t>(cls.data(), cls.capacity()))) return false;
+  cls.resize(near_depth.size());
+  HWY_DYNAMIC_DISPATCH(ClassifyNear)(near_depth.data(), near_depth.size(), cls.data());
+  return true;
+}
 
 namespace detail {
 namespace {
@@ -200,6 +228,7 @@ bool prepare_shadow(std::span<const float> range_factor, std::span<const float> 
   if (range_factor.size() != pixels || depth.size() != pixels) return false;
   out.t_near.resize(pixels);
   out.t_far.resize(pixels);
+  out.near_depth.resize(pixels);
   out.cls.resize(pixels);
   return true;
 }
@@ -227,7 +256,7 @@ bool shadow_intervals(const RayBoxClip& clip, std::span<const float> range_facto
   if (clip.t_out.size() != n || !detail::prepare_shadow(range_factor, depth, n, out)) return false;
   HWY_DYNAMIC_DISPATCH(ClassifyClipped)(config, clip.t_in.data(), clip.t_out.data(),
                                         range_factor.data(), depth.data(), n, out.t_near.data(),
-                                        out.t_far.data(), out.cls.data());
+                                        out.t_far.data(), out.near_depth.data(), out.cls.data());
   return true;
 }
 
@@ -238,7 +267,8 @@ bool shadow_intervals(const PixelRays& rays, const Vec3& origin_W, const Aabb& b
   HWY_DYNAMIC_DISPATCH(ShadowFused)(detail::make_slab_setup(origin_W, box_W), config,
                                     rays.dx.data(), rays.dy.data(), rays.dz.data(),
                                     rays.range_factor.data(), depth.data(), depth.size(),
-                                    out.t_near.data(), out.t_far.data(), out.cls.data());
+                                    out.t_near.data(), out.t_far.data(), out.near_depth.data(),
+                                    out.cls.data());
   return true;
 }
 

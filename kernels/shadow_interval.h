@@ -12,7 +12,10 @@
 //   s >= t_out  (the ray saw through the box)                  -> kEmpty
 //   otherwise   (surface inside the box)                       -> kSurface, [s, t_out]
 // and a ray that misses the box is kEmpty. Empty pixels have t_near = +inf, t_far = -inf (an
-// empty interval, like an empty Aabb); the outputs never hold NaN. Range limits apply to the depth
+// empty interval, like an empty Aabb); the outputs never hold NaN. The same pass writes the
+// interval's start as a depth value (the image's convention), pulled by a factor near_keep <= 1:
+// near_depth = near_keep * (t_near / range_factor) for kSurface, 0 (the optical centre) for
+// kHidden, +inf for kEmpty — what the shadow hulls are built from. Range limits apply to the depth
 // value as stored in the image (z for planar sensors, range for radial ones).
 //
 // Axis-parallel rays: 1/dir = +-inf (also for |dir| below ~3e-39, whose slab crossing lies beyond
@@ -58,10 +61,12 @@ struct ShadowConfig {
   // UNSAFE: invalid pixels become kEmpty instead of occupying their whole in-box ray. Only for
   // analysis of what dropouts cost; a safety configuration never sets it.
   bool invalid_is_empty = false;
+  float near_keep = 1;  // in (0, 1]: see near_depth above
 };
 
 struct ShadowIntervals {
   std::vector<float> t_near, t_far;
+  std::vector<float> near_depth;
   std::vector<std::uint8_t> cls;  // PixelClass values
 };
 
@@ -78,7 +83,13 @@ bool shadow_intervals(const PixelRays& rays, const Vec3& origin_W, const Aabb& b
                       std::span<const float> depth, const ShadowConfig& config,
                       ShadowIntervals& out);
 
+// The PixelClass of near depth values as the stage edits them (after speck removal and footprint
+// dilation): 0 -> kHidden, finite -> kSurface, +inf (or NaN) -> kEmpty. Nonzero = in some segment,
+// so the classes double as the labeller's mask.
+bool classify_near_depths(std::span<const float> near_depth, std::vector<std::uint8_t>& cls);
+
 namespace reference {
+bool classify_near_depths(std::span<const float> near_depth, std::vector<std::uint8_t>& cls);
 bool clip_rays_to_box(const PixelRays& rays, const Vec3& origin_W, const Aabb& box_W,
                       RayBoxClip& out);
 bool shadow_intervals(const PixelRays& rays, const Vec3& origin_W, const Aabb& box_W,

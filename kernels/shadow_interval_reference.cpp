@@ -2,6 +2,7 @@
 // the SIMD kernels in the same order.
 #include <cmath>
 
+#include "kernels/image_shape.h"
 #include "kernels/shadow_interval.h"
 
 namespace cellwatch::reference {
@@ -39,6 +40,16 @@ Clip clip_ray(const detail::SlabSetup& slab, float dx, float dy, float dz) {
 }
 
 }  // namespace
+
+bool classify_near_depths(std::span<const float> near_depth, std::vector<std::uint8_t>& cls) {
+  if (overlaps(near_depth, std::span<const std::uint8_t>(cls.data(), cls.capacity()))) return false;
+  cls.resize(near_depth.size());
+  for (std::size_t i = 0; i < near_depth.size(); ++i) {
+    const float v = near_depth[i];
+    cls[i] = static_cast<std::uint8_t>(v == 0 ? PixelClass::kHidden : v < kInf ? PixelClass::kSurface : PixelClass::kEmpty);
+  }
+  return true;
+}
 
 bool clip_rays_to_box(const PixelRays& rays, const Vec3& origin_W, const Aabb& box_W,
                       RayBoxClip& out) {
@@ -78,6 +89,9 @@ bool shadow_intervals(const PixelRays& rays, const Vec3& origin_W, const Aabb& b
     out.cls[i] = static_cast<std::uint8_t>(cls);
     out.t_near[i] = cls == PixelClass::kHidden ? c.t_in : cls == PixelClass::kSurface ? s : kInf;
     out.t_far[i] = cls == PixelClass::kEmpty ? -kInf : c.t_out;
+    out.near_depth[i] = cls == PixelClass::kHidden    ? 0.0f
+                        : cls == PixelClass::kSurface ? config.near_keep * (s / rays.range_factor[i])
+                                                      : kInf;
   }
   return true;
 }

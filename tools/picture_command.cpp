@@ -16,6 +16,7 @@
 #include "engine/ground_truth.h"
 #include "engine/occupancy_map.h"
 #include "engine/scenario.h"
+#include "kernels/convex_hull_2d.h"
 #include "robot/simulated_robot.h"
 #include "sensors/cell_simulation.h"
 #include "sensors/config_error.h"
@@ -85,25 +86,16 @@ class Canvas {
  private:
   using P2 = std::pair<double, double>;
   std::vector<P2> hull(std::span<const Vec3> points) const {
-    std::vector<P2> p;
-    for (const Vec3& v : points) p.push_back(px(v));
-    std::sort(p.begin(), p.end());
-    if (p.size() < 3) return p;
-    std::vector<P2> h(2 * p.size());
-    size_t k = 0;
-    auto cross = [](const P2& o, const P2& a, const P2& b) {
-      return (a.first - o.first) * (b.second - o.second) - (a.second - o.second) * (b.first - o.first);
-    };
-    for (size_t i = 0; i < p.size(); ++i) {
-      while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-      h[k++] = p[i];
+    std::vector<Point2> p;
+    for (const Vec3& v : points) {
+      const auto [x, y] = px(v);
+      p.push_back({x, y});
     }
-    for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-      while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-      h[k++] = p[i - 1];
-    }
-    h.resize(k - 1);
-    return h;
+    std::vector<int> h;
+    convex_hull_2d(p, h);
+    std::vector<P2> poly;
+    for (const int i : h) poly.push_back({p[i].x, p[i].y});
+    return poly;
   }
   void line(P2 a, P2 b, const Rgb& c) {
     const int steps = static_cast<int>(std::max(std::fabs(b.first - a.first), std::fabs(b.second - a.second))) + 1;

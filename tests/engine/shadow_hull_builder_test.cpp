@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 
+#include "kernels/intersect.h"
 #include "sensors/look_at.h"
 #include "tests/engine/scenario_rig.h"
 #include "tests/kernels/allocation_counter.h"
@@ -246,46 +247,113 @@ TEST(ShadowHullBuilder, OwnHullMatchesQhullOnRandomSegments) {
   }
 }
 
-// Real segments: the paper cell's frames (noisy) through the engine; every segment of every
-// sensor rebuilt from the engine's labels and near depths, compared with the engine's own hull and
-// with qhull on the same points.
-TEST(ShadowHullBuilder, OwnHullMatchesQhullOnPaperCellSegments) {
+// The pixel box of each of `count` segments of a label image.
+std::vector<PixelBox> segment_boxes(const Sensor& sensor, std::span<const std::int32_t> labels, size_t count) {
+  std::vector<PixelBox> boxes(count, PixelBox{sensor.width(), sensor.height(), -1, -1});
+  for (int v = 0; v < sensor.height(); ++v)
+    for (int u = 0; u < sensor.width(); ++u) {
+      const int l = labels[static_cast<size_t>(v) * sensor.width() + u];
+      if (l < 1 || l > static_cast<int>(count)) continue;
+      PixelBox& b = boxes[l - 1];
+      b = {std::min(b.u0, u), std::min(b.v0, v), std::max(b.u1, u), std::max(b.v1, v)};
+    }
+  return boxes;
+}
+
+// Every segment of every sensor in `frame_count` frames of the paper cell (noisy, through the
+// engine), rebuilt from the engine's labels and near depths by a builder with the engine's hull
+// configuration (with `block` when > 0): check(builder, engine's hull, rebuilt hull, status, sensor,
+// the bounds the engine clips hulls to).
+template <class Check>
+void for_each_paper_cell_segment(int frame_count, int block, const Check& check) {
   testing::ScenarioRig rig("scenarios/paper_cell.yaml");
   const Engine& engine = rig.engine;
   const int n = static_cast<int>(engine.sensors().size());
   std::vector<std::optional<ShadowHullBuilder>> builders(n);
   for (int i = 0; i < n; ++i) {
     const auto& stages = rig.sc.engine.sensor_stages;
+    ShadowHullBuilder::Config c = (stages.size() == 1 ? stages[0] : stages[i]).hull;
+    if (block > 0) c.block = block;
     // The engine's stages clip to S's bounding box.
-    builders[i].emplace(engine.sensors()[i], engine.surveilled_bounds(), (stages.size() == 1 ? stages[0] : stages[i]).hull);
+    builders[i].emplace(engine.sensors()[i], engine.surveilled_bounds(), c);
   }
-  OracleStats stats{"paper cell segments"};
-  const int frame_count = testing::property_cases(60);
   for (int k = 0; k < frame_count; ++k) {
     rig.cycle(k * (rig.sc.cell.run.frames / frame_count), true);
     for (int i = 0; i < n; ++i) {
-      const Sensor& sensor = engine.sensors()[i];
       const auto labels = engine.labels(i);
       const auto hulls = engine.hulls(i);
-      std::vector<PixelBox> boxes(hulls.size(), PixelBox{sensor.width(), sensor.height(), -1, -1});
-      for (int v = 0; v < sensor.height(); ++v)
-        for (int u = 0; u < sensor.width(); ++u) {
-          const int l = labels[static_cast<size_t>(v) * sensor.width() + u];
-          if (l < 1 || l > static_cast<int>(hulls.size())) continue;
-          PixelBox& b = boxes[l - 1];
-          b = {std::min(b.u0, u), std::min(b.v0, v), std::max(b.u1, u), std::max(b.v1, v)};
-        }
+      const std::vector<PixelBox> boxes = segment_boxes(engine.sensors()[i], labels, hulls.size());
       for (size_t h = 0; h < hulls.size(); ++h) {
         if (boxes[h].u1 < 0) continue;
         ConvexPolytope hull;
-        const HullStatus status = builders[i]->build(labels.data(), engine.near_depth(i).data(), static_cast<std::int32_t>(h + 1),
-                                                     boxes[h], hull);
-        EXPECT_NEAR(hull.volume(), hulls[h].polytope.volume(), 1e-12 * std::max(1.0, hull.volume())) << "sensor " << i;
-        expect_same_as_qhull(*builders[i], hull, status, stats);
+        const HullStatus status = builders[i]->build(labels.data(), engine.near_depth(i).data(),
+                                                     static_cast<std::int32_t>(h + 1), boxes[h], hull);
+        check(*builders[i], hulls[h].polytope, hull, status, i, engine.surveilled_bounds());
       }
     }
     if (::testing::Test::HasFailure()) break;
   }
+}
+
+// Real segments: the paper cell's frames (noisy) through the engine; every segment of every
+// sensor rebuilt from the engine's labels and near depths, compared with the engine's own hull and
+// with qhull on the same points.
+TEST(ShadowHullBuilder, OwnHullMatchesQhullOnPaperCellSegments) {
+  OracleStats stats{"paper cell segments"};
+  const int frame_count = testing::property_cases(60);
+  for_each_paper_cell_segment(frame_count, 0, [&](const ShadowHullBuilder& builder, const ConvexPolytope& engine_hull,
+                                                  const ConvexPolytope& hull, HullStatus status, int i, const Aabb&) {
+    EXPECT_NEAR(hull.volume(), engine_hull.volume(), 1e-12 * std::max(1.0, hull.volume())) << "sensor " << i;
+    expect_same_as_qhull(builder, hull, status, stats);
+  });
+  EXPECT_GT(stats.hulls, frame_count);
+}
+
+// Min-pooled blocks: the pooled hull holds every pixel's shadow and, inside the clip box (what
+// fusion keeps of a hull), the unpooled hull; its own hull agrees with qhull on its points.
+void expect_contains(const ConvexPolytope& outer, const ConvexPolytope& inner, const Aabb& box, const char* what) {
+  ConvexPolytope in_box;
+  if (!intersect(inner, ConvexPolytope::box(box), in_box)) return;
+  const double scale = std::max(1.0, std::max(norm(box.size()), norm(box.center())));
+  double outside = -1;
+  for (const Vec3& p : in_box.vertices()) outside = std::max(outside, outer.max_plane_distance(p));
+  EXPECT_LE(outside, 1e-9 * scale) << what;
+}
+
+TEST(ShadowHullBuilderPooled, ContainsEveryPixelShadowAndTheUnpooledHull) {
+  auto rng = testing::test_rng();
+  OracleStats stats{"pooled random segments"};
+  for (int iter = 0; iter < testing::property_cases(300); ++iter) {
+    const Scene s = random_scene(rng);
+    if (s.bbox.u1 < 0) continue;
+    ShadowHullBuilder exact(s.sensor, s.box, {.block = 1});
+    ConvexPolytope a;
+    const HullStatus sa = exact.build(s.labels.data(), s.near.data(), 1, s.bbox, a);
+    ASSERT_TRUE(sa == HullStatus::ok || sa == HullStatus::thickened) << to_string(sa);
+    for (const int k : {2, 3, 4}) {
+      ShadowHullBuilder pooled(s.sensor, s.box, {.block = k});
+      ASSERT_EQ(pooled.block(), k);
+      ConvexPolytope b;
+      const HullStatus sb = pooled.build(s.labels.data(), s.near.data(), 1, s.bbox, b);
+      ASSERT_TRUE(sb == HullStatus::ok || sb == HullStatus::thickened) << to_string(sb);
+      EXPECT_LE(pooled.last_near_count_before_reduction(), exact.last_near_count_before_reduction());
+      expect_shadows_inside(s, b, rng, 12);
+      expect_contains(b, a, s.box, "pooled hull misses a vertex of the exact one");
+      expect_same_as_qhull(pooled, b, sb, stats);
+    }
+    if (::testing::Test::HasFailure()) break;
+  }
+}
+
+TEST(ShadowHullBuilderPooled, ContainsTheUnpooledHullOnPaperCellSegments) {
+  OracleStats stats{"pooled paper cell segments"};
+  const int frame_count = testing::property_cases(30);
+  for_each_paper_cell_segment(frame_count, 4, [&](const ShadowHullBuilder& builder, const ConvexPolytope& engine_hull,
+                                                  const ConvexPolytope& hull, HullStatus status, int,
+                                                  const Aabb& bounds) {
+    expect_contains(hull, engine_hull, bounds, "pooled hull misses a vertex of the engine's");
+    expect_same_as_qhull(builder, hull, status, stats);
+  });
   EXPECT_GT(stats.hulls, frame_count);
 }
 

@@ -166,6 +166,26 @@ TEST(Labeller, MatchesFloodFillOnRandomImages) {
       ASSERT_TRUE(a.pixels == b.pixels && a.x_min == b.x_min && a.y_min == b.y_min &&
                   a.x_max == b.x_max && a.y_max == b.y_max && a.key == b.key)
           << "segment " << i + 1;
+      // Its runs: maximal, row by row and left to right, and together exactly its pixels.
+      int pixels = 0;
+      const PixelRun* last = nullptr;
+      for (const PixelRun& r : labeller.runs(i + 1)) {
+        ASSERT_LE(r.x0, r.x1);
+        if (last) {
+          ASSERT_TRUE(r.y > last->y || (r.y == last->y && r.x0 > last->x1 + 1)) << "segment " << i + 1;
+        }
+        for (int x = r.x0; x <= r.x1; ++x) ASSERT_EQ(expected[static_cast<std::size_t>(r.y) * shape.width + x], i + 1);
+        const std::size_t row = static_cast<std::size_t>(r.y) * shape.width;
+        if (r.x0 > 0) {
+          ASSERT_NE(expected[row + r.x0 - 1], i + 1);
+        }
+        if (r.x1 + 1 < shape.width) {
+          ASSERT_NE(expected[row + r.x1 + 1], i + 1);
+        }
+        pixels += r.x1 - r.x0 + 1;
+        last = &r;
+      }
+      ASSERT_EQ(pixels, a.pixels) << "segment " << i + 1;
     }
   }
   EXPECT_GT(segments_seen, 1000);

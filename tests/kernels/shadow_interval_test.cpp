@@ -53,6 +53,7 @@ ShadowIntervals run_all(const Rays& rays, const Vec3& origin, const Aabb& box,
   for (const ShadowIntervals* s : {&fused, &split}) {
     EXPECT_TRUE(same_bits(ref.t_near, s->t_near, w)) << (s == &fused ? "fused" : "split");
     EXPECT_TRUE(same_bits(ref.t_far, s->t_far, w)) << (s == &fused ? "fused" : "split");
+    EXPECT_TRUE(same_bits(ref.near_depth, s->near_depth, w)) << (s == &fused ? "fused" : "split");
     EXPECT_TRUE(same_values<std::uint8_t>(ref.cls, s->cls, w)) << (s == &fused ? "fused" : "split");
   }
   return ref;
@@ -196,6 +197,7 @@ TEST_P(ShadowInterval, MatchesDoubleOracleAndReferenceOnRandomScenes) {
     config.min_range = static_cast<float>(u(rng) * 0.5);
     config.max_range = u(rng) < 0.2 ? kInf : static_cast<float>(4 + u(rng) * 6);
     config.invalid_is_empty = u(rng) < 0.2;
+    config.near_keep = u(rng) < 0.3 ? 1.0f : static_cast<float>(0.9 + 0.1 * u(rng));
     const std::size_t n = 1 + static_cast<std::size_t>(u(rng) * 300);
     rays = {};
     depth.clear();
@@ -236,7 +238,15 @@ TEST_P(ShadowInterval, MatchesDoubleOracleAndReferenceOnRandomScenes) {
       }
       ASSERT_EQ(out.cls[i], expected) << "scene " << scene << " pixel " << i;
       ++counts[expected];
-      if (expected == kEmpty) continue;
+      if (expected == kEmpty) {
+        ASSERT_EQ(out.near_depth[i], kInf);
+        continue;
+      }
+      if (expected == kHidden) {
+        ASSERT_EQ(out.near_depth[i], 0.0f);
+      } else {
+        ASSERT_NEAR(out.near_depth[i], config.near_keep * s / rays.factor[i], tol);
+      }
       const double t_near = expected == kHidden ? c.t_in : s;
       ASSERT_NEAR(out.t_near[i], t_near, tol) << "scene " << scene << " pixel " << i;
       ASSERT_NEAR(out.t_far[i], c.t_out, tol) << "scene " << scene << " pixel " << i;
@@ -268,6 +278,35 @@ TEST_P(ShadowInterval, RejectBadBuffersAndDoNotAllocateAfterWarmUp) {
   ASSERT_TRUE(shadow_intervals(clip, rays.factor, depth, {}, out));
   ASSERT_TRUE(shadow_intervals(rays.view(), {}, box, depth, {}, out));
   EXPECT_EQ(testing::allocation_count(), allocations);
+}
+
+}  // namespace
+}  // namespace cellwatch
+
+namespace cellwatch {
+namespace {
+
+TEST_P(ShadowInterval, ClassifyNearDepthsMatchesTheReference) {
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> u(0, 1);
+  const float values[] = {0.0f, -0.0f, kInf, std::numeric_limits<float>::quiet_NaN(), 1e-30f, 2.5f, 1e30f};
+  std::vector<std::uint8_t> cls, ref;
+  for (int iter = 0; iter < testing::property_cases(200); ++iter) {
+    std::vector<float> near(static_cast<std::size_t>(u(rng) * 300));
+    for (float& v : near) v = u(rng) < 0.5 ? values[static_cast<int>(u(rng) * 7)] : static_cast<float>(u(rng) * 9);
+    ASSERT_TRUE(classify_near_depths(near, cls));
+    ASSERT_TRUE(reference::classify_near_depths(near, ref));
+    ASSERT_TRUE(same_values<std::uint8_t>(ref, cls, static_cast<int>(std::max<std::size_t>(near.size(), 1))));
+    for (std::size_t i = 0; i < near.size(); ++i) {
+      const std::uint8_t expected = near[i] == 0 ? kHidden : near[i] < kInf ? kSurface : kEmpty;
+      ASSERT_EQ(cls[i], expected) << near[i];
+    }
+  }
+  const std::vector<float> near(100, 1.0f);
+  ASSERT_TRUE(classify_near_depths(near, cls));
+  const auto before = testing::allocation_count();
+  ASSERT_TRUE(classify_near_depths(near, cls));
+  EXPECT_EQ(testing::allocation_count(), before);
 }
 
 }  // namespace
