@@ -56,9 +56,10 @@ class ShadowHullBuilder {
     bool reduce_points = true;
     double reduction_epsilon = 1e-7;  // metres, see above
     // Block side k in pixels; 0: automatic, k = round(width / auto_block_columns), at least 1
-    // (160x120: 1, 640x480: 4), so that a hull costs about as much at any resolution.
+    // (160x120: 1, 640x480: 2). k = 4 at 640x480 costs about 20 % less CPU than k = 2 but made one
+    // more cycle of 60 unsafe in the paper cell at 640x480 (README "Performance"); k = 2 none.
     int block = 0;
-    int auto_block_columns = 160;
+    int auto_block_columns = 320;
   };
 
   // Precomputes corner rays (double precision) and their exits from `clip_box`.
