@@ -63,12 +63,18 @@ GroundTruth::GroundTruth(const CellScenario& cell, const RobotConfig* robot, std
 }
 
 void GroundTruth::set_time(double t, std::span<const double> q) {
+  std::vector<TrueObject> scene;
+  for (const SceneObject& o : cell_.objects) scene.push_back({o.name(), o.primitives(t)});
+  set_scene(scene, q);
+}
+
+void GroundTruth::set_scene(std::span<const TrueObject> objects, std::span<const double> q) {
   objects_.clear();
   counts_.clear();
   std::vector<Vec3> points;
-  for (const SceneObject& o : cell_.objects) {
-    const bool known = std::find(known_.begin(), known_.end(), o.name()) != known_.end();
-    for (const PlacedShape& s : o.primitives(t)) {
+  for (const TrueObject& o : objects) {
+    const bool known = std::find(known_.begin(), known_.end(), o.name) != known_.end();
+    for (const PlacedShape& s : o.parts) {
       objects_.push_back(make_true_part(s));
       points.clear();
       append_conservative_points(s.shape, s.X_WP, points);

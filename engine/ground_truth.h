@@ -41,8 +41,16 @@ class GroundTruth {
   GroundTruth(const CellScenario& cell, const RobotConfig* robot, std::span<const KnownObject> known,
               const ConvexPolytope& space);
 
-  // The true scene at time t with the robot at q.
+  // An object of the true scene with its parts placed (a recording's ground truth).
+  struct TrueObject {
+    std::string name;
+    std::vector<PlacedShape> parts;
+  };
+
+  // The true scene at time t (the cell's objects) with the robot at q.
   void set_time(double t, std::span<const double> q);
+  // The true scene given directly (known objects recognised by name) with the robot at q.
+  void set_scene(std::span<const TrueObject> objects, std::span<const double> q);
   // Kind per object (an object touching a real object and the robot counts as object).
   void classify(std::span<const FusedObject> objects, std::vector<Kind>& out) const;
   // Smallest distance (lower bound, see above) from the zones to any unknown object wholly in S.

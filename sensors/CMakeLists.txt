@@ -6,6 +6,8 @@ add_library(cellwatch_sensors
   depth_picture.cpp
   frame_set.cpp
   image_io.cpp
+  joint_log.cpp
+  truth_log.cpp
   linear_motion.cpp
   look_at.cpp
   mesh_file.cpp

@@ -26,10 +26,18 @@ std::string join(const std::string& dir, const std::string& name) { return (fs::
 
 }  // namespace
 
-std::string frame_file_name(int frame) {
+std::string frame_file_name(int frame, DepthFileFormat format) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%06d.png", frame);
+  std::snprintf(buf, sizeof buf, "%06d.%s", frame, to_string(format));
   return buf;
+}
+
+const char* to_string(DepthFileFormat f) { return f == DepthFileFormat::npy ? "npy" : "png"; }
+
+DepthFileFormat parse_depth_file_format(const std::string& text, const std::string& what) {
+  if (text == "png") return DepthFileFormat::png;
+  if (text == "npy") return DepthFileFormat::npy;
+  throw ConfigError(what + ": expected png or npy, got " + text);
 }
 
 const char* to_string(FrameStatus s) {
@@ -46,7 +54,9 @@ const char* to_string(FrameStatus s) {
   return "?";
 }
 
-FrameSetWriter::FrameSetWriter(const std::string& dir, std::span<const Sensor> sensors, bool overwrite) : dir_(dir) {
+FrameSetWriter::FrameSetWriter(const std::string& dir, std::span<const Sensor> sensors, bool overwrite,
+                               DepthFileFormat format)
+    : dir_(dir), format_(format) {
   if (sensors.empty()) throw ConfigError(dir + ": a frame set needs at least one sensor");
   std::set<std::string> seen;
   for (const Sensor& s : sensors) {
@@ -68,10 +78,13 @@ FrameSetWriter::FrameSetWriter(const std::string& dir, std::span<const Sensor> s
   }
   std::ofstream out(index, std::ios::trunc);
   out << "format: " << kFormat << "\n";
-  out << "# depth: <sensor>/NNNNNN.png, 16-bit PNG in millimetres, 0 = invalid; calibration: <sensor>.yaml\n";
+  if (format == DepthFileFormat::png)
+    out << "# depth: <sensor>/NNNNNN.png, 16-bit PNG in millimetres, 0 = invalid; calibration: <sensor>.yaml\n";
+  else
+    out << "# depth: <sensor>/NNNNNN.npy, float32 metres (height, width), NaN = invalid; calibration: <sensor>.yaml\n";
   out << "sensors: [";
   for (size_t i = 0; i < names_.size(); ++i) out << (i ? ", " : "") << names_[i];
-  out << "]\nframes:\n";
+  out << "]\ndepth: " << to_string(format) << "\nframes:\n";
   if (!out) throw ConfigError(index + ": write failed");
 }
 
@@ -91,7 +104,11 @@ void FrameSetWriter::write(int frame, double time, std::span<const DepthImage> d
       throw ConfigError(index + ": frame " + std::to_string(frame) + ": image of sensor '" + names_[i] + "' is " +
                         std::to_string(depth[i].width) + "x" + std::to_string(depth[i].height) + ", expected " +
                         std::to_string(widths_[i]) + "x" + std::to_string(heights_[i]));
-    write_depth_png(join(join(dir_, names_[i]), frame_file_name(frame)), depth[i]);
+    const std::string path = join(join(dir_, names_[i]), frame_file_name(frame, format_));
+    if (format_ == DepthFileFormat::npy)
+      write_depth_npy(path, depth[i]);
+    else
+      write_depth_png(path, depth[i]);
   }
   // The index line last: a frame is listed only once all its images exist.
   std::ofstream out(index, std::ios::app);
@@ -105,7 +122,7 @@ FrameSet FrameSet::open(const std::string& dir) {
   FrameSet fset;
   fset.dir_ = dir;
   const ConfigNode root = ConfigNode::load_file(join(dir, kIndex));
-  root.check_keys({"format", "sensors", "frames"});
+  root.check_keys({"format", "sensors", "depth", "frames"});
   const ConfigNode format = root["format"];
   if (format.as_string() != kFormat) format.fail(std::string("expected ") + kFormat + ", got " + format.text());
   const ConfigNode names = root["sensors"];
@@ -116,11 +133,33 @@ FrameSet FrameSet::open(const std::string& dir) {
     if (fset.sensors_.back().name() != name)
       names[i].fail("calibration file " + name + ".yaml names camera '" + fset.sensors_.back().name() + "'");
   }
+  if (root.has("depth")) {
+    const ConfigNode d = root["depth"];
+    try {
+      fset.format_ = parse_depth_file_format(d.as_string(), "depth");
+    } catch (const ConfigError&) {
+      d.fail("expected png or npy, got " + d.text());
+    }
+  }
+  const size_t n = fset.sensors_.size();
   const ConfigNode frames = root["frames"];
   if (frames.exists() && !frames.is_sequence()) frames.fail("expected a list of {frame, time}, got " + frames.text());
   for (size_t k = 0; k < frames.size(); ++k) {
     const ConfigNode f = frames[k];
-    f.check_keys({"frame", "time"});
+    f.check_keys({"frame", "time", "sensors"});
+    const ConfigNode subset = f["sensors"];
+    if (!subset.exists()) {
+      fset.holds_.insert(fset.holds_.end(), n, 1);
+    } else {
+      if (!subset.is_sequence() || subset.size() == 0)
+        subset.fail("expected a non-empty list of sensor names, got " + subset.text());
+      fset.holds_.insert(fset.holds_.end(), n, 0);
+      for (size_t j = 0; j < subset.size(); ++j) {
+        const int i = fset.sensor_index(subset[j].as_string());
+        if (i < 0) subset[j].fail("no sensor named '" + subset[j].as_string() + "' in sensors");
+        fset.holds_[k * n + static_cast<size_t>(i)] = 1;
+      }
+    }
     const int number = f["frame"].as_int();
     const double t = f["time"].as_double();
     if (!fset.frames_.empty() && number <= fset.frames_.back())
@@ -134,8 +173,14 @@ FrameSet FrameSet::open(const std::string& dir) {
   return fset;
 }
 
+int FrameSet::sensor_index(const std::string& name) const {
+  for (size_t i = 0; i < sensors_.size(); ++i)
+    if (sensors_[i].name() == name) return static_cast<int>(i);
+  return -1;
+}
+
 std::string FrameSet::depth_path(int k, int sensor) const {
-  return join(join(dir_, sensors_[static_cast<size_t>(sensor)].name()), frame_file_name(frame_number(k)));
+  return join(join(dir_, sensors_[static_cast<size_t>(sensor)].name()), frame_file_name(frame_number(k), format_));
 }
 
 FrameStatus FrameSet::read(int k, int sensor, DepthImage& depth, std::string* message) const {
@@ -146,10 +191,14 @@ FrameStatus FrameSet::read(int k, int sensor, DepthImage& depth, std::string* me
     if (message) *message = path + ": " + why;
     return status;
   };
+  if (!holds(k, sensor)) return invalid(FrameStatus::missing, "not in this frame (frames.yaml lists a subset)");
   std::error_code ec;
   if (!fs::exists(path, ec)) return invalid(FrameStatus::missing, "missing");
   try {
-    read_depth_png(path, depth);
+    if (format_ == DepthFileFormat::npy)
+      read_depth_npy(path, depth);
+    else
+      read_depth_png(path, depth);
   } catch (const ConfigError& e) {
     std::string what = e.what();
     if (what.rfind(path + ": ", 0) == 0) what.erase(0, path.size() + 2);  // the path is prefixed below

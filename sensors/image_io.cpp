@@ -229,6 +229,15 @@ void read_depth_npy(const std::string& path, DepthImage& depth) {
   int h = 0, w = 0;
   if (s == std::string::npos || std::sscanf(header.c_str() + s, "'shape': (%d, %d)", &h, &w) != 2 || h < 1 || w < 1)
     fail(path, "expected a 2-dimensional shape, header " + header);
+  // The data must be all there before anything is allocated for it: a damaged header is an error,
+  // not an allocation of its claimed size.
+  const std::streamoff data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff data_bytes = in.tellg() - data_start;
+  in.seekg(data_start);
+  if (data_bytes < 0 || static_cast<unsigned long long>(data_bytes) / 4 / static_cast<unsigned long long>(w) <
+                            static_cast<unsigned long long>(h))
+    fail(path, "truncated .npy data");
   depth.resize(w, h, kInvalidDepth);
   if (!in.read(reinterpret_cast<char*>(depth.pixels.data()), static_cast<std::streamsize>(depth.size() * 4)))
     fail(path, "truncated .npy data");

@@ -2,6 +2,9 @@ add_executable(cellwatch
   main.cpp
   commands.cpp
   run_command.cpp
+  cycle_log.cpp
+  record_command.cpp
+  replay_command.cpp
   fusion_provenance.cpp
   picture_command.cpp
   render_command.cpp

@@ -8,6 +8,8 @@ void add_picture_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_version_command(CLI::App& app);
 void add_robot_command(CLI::App& app);
+void add_record_command(CLI::App& app);
+void add_replay_command(CLI::App& app);
 
 const AddCommand kCommands[] = {
     add_run_command,
@@ -15,6 +17,8 @@ const AddCommand kCommands[] = {
     add_render_command,
     add_version_command,
     add_robot_command,
+    add_record_command,
+    add_replay_command,
 };
 const int kCommandCount = sizeof(kCommands) / sizeof(kCommands[0]);
 

@@ -2,12 +2,7 @@
 // JSON Lines report and print a summary a person can read.
 #include <CLI/CLI.hpp>
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,11 +10,11 @@
 
 #include "engine/engine.h"
 #include "engine/ground_truth.h"
-#include "engine/report_json.h"
 #include "engine/scenario.h"
 #include "robot/simulated_robot.h"
 #include "sensors/cell_simulation.h"
 #include "sensors/config_error.h"
+#include "tools/cycle_log.h"
 #include "tools/fusion_provenance.h"
 
 namespace cellwatch::tools {
@@ -38,32 +33,6 @@ struct RunArgs {
   int threads = -1;
 };
 
-using Clock = std::chrono::steady_clock;
-double ms_between(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (const double x : v) s += x;
-  return v.empty() ? NAN : s / static_cast<double>(v.size());
-}
-
-// One row of the timeline: a stretch of simulated time.
-struct Bucket {
-  double t0 = 0, t1 = 0;
-  double min_distance = INFINITY;
-  int cycles = 0, collisions = 0, unsafe = 0, pseudo = 0;
-  double scale = 0;
-};
-
 void run(const RunArgs& a) {
   Scenario sc = load_scenario(a.scenario);
   if (a.threads >= 0) sc.engine.threads = a.threads;
@@ -78,14 +47,10 @@ void run(const RunArgs& a) {
   std::optional<SimulatedRobot> robot;
   if (sc.robot) robot.emplace(sim, *sc.robot);
   GroundTruth truth(sc.cell, sc.robot ? &*sc.robot : nullptr, sc.engine.known_objects, engine->surveilled_space());
-  const bool ground_truth = !a.no_ground_truth;
 
-  std::ofstream report;
-  if (!a.report.empty()) {
-    report.open(a.report);
-    if (!report) throw ConfigError(a.report + ": cannot write the report");
-  }
   const int frames = a.frames >= 0 ? a.frames : sc.cell.run.frames;
+  const bool ground_truth = !a.no_ground_truth;
+  CycleLog log({frames, ground_truth, sc.engine.fusion.max_clips, sc.engine.voxel_size, a.report, a.dump, "simulation"});
   const int n = static_cast<int>(sc.cell.sensors.size());
   std::printf("cellwatch run %s: %d frames at %.4g Hz, %d sensor%s", a.scenario.c_str(), frames,
               sc.cell.run.rate_hz, n, n == 1 ? "" : "s");
@@ -98,21 +63,9 @@ void run(const RunArgs& a) {
   std::vector<SensorFrame> inputs(n);
   JointConfigurations lookahead;
   std::vector<GroundTruth::Kind> kinds;
-  std::vector<double> engine_ms, sim_ms, stage_sensors, stage_known, stage_fusion, stage_distance, distances;
-  std::vector<double> fused_counts, robot_piece_counts, pseudo_counts, clip_counts;
-  int cover_cycles = 0, known_cover_cycles = 0;
-  long covers = 0, voxel_misses = 0;
-  double voxel_pruned = 0, voxels_marked = 0, grouped = 0;
   std::vector<std::string> object_names;
   for (const SceneObject& o : sc.cell.objects) object_names.push_back(o.name());
   FusionProvenance provenance(std::move(object_names));
-  std::map<std::string, int> unsafe_reasons;
-  int safe = 0, collisions = 0, cycles_with_pseudo = 0, unsound = 0;
-  long first_collision = -1;
-  std::string first_collision_text;
-  double scale_sum = 0;
-  const int bucket_count = std::clamp(frames / 15, 1, 12);
-  std::vector<Bucket> buckets(bucket_count);
   const auto wall0 = Clock::now();
 
   for (int k = a.start; k < a.start + frames; ++k) {
@@ -130,118 +83,18 @@ void run(const RunArgs& a) {
     }
     const CycleReport& r = engine->process(in);
     const auto s2 = Clock::now();
-    sim_ms.push_back(ms_between(s0, s1));
-    engine_ms.push_back(ms_between(s1, s2));
-    stage_sensors.push_back(r.stage_ms.sensors);
-    stage_known.push_back(r.stage_ms.known);
-    stage_fusion.push_back(r.stage_ms.fusion);
-    stage_distance.push_back(r.stage_ms.distance);
-
-    int pseudo = -1;
-    double true_distance = NAN;
+    TruthCheck check;
+    kinds.clear();
     if (ground_truth) {
       truth.set_time(t, in.q_now);
-      truth.classify(r.fused_objects, kinds);
-      pseudo = 0;
-      for (size_t j = 0; j < kinds.size(); ++j)
-        pseudo += kinds[j] == GroundTruth::Kind::pseudo && !(j < r.robot_piece.size() && r.robot_piece[j]);
-      pseudo_counts.push_back(pseudo);
-      cycles_with_pseudo += pseudo > 0;
-      true_distance = truth.object_distance(r.safety_zones);
-      // The reported distance must never exceed the true one (noise aside: margins are statistical).
-      if (r.safe && std::isfinite(r.min_distance) && r.min_distance > true_distance + 1e-6) ++unsound;
+      check = check_against_truth(truth, r, kinds);
     }
     if (a.fusion_stats) provenance.add(*engine, r, ids, kinds);
-    clip_counts.push_back(r.fusion_clips);
-    covers += r.fusion_covers;
-    cover_cycles += r.fusion_covers > 0;
-    known_cover_cycles += r.fusion_known_covers > 0;
-    voxel_misses += r.voxel_misses;
-    grouped += r.fusion_grouped;
-    voxel_pruned += r.fusion_voxel_pruned;
-    voxels_marked += static_cast<double>(r.voxels_marked);
-    if (r.safe) {
-      ++safe;
-      if (std::isfinite(r.min_distance)) distances.push_back(r.min_distance);
-    } else {
-      ++unsafe_reasons[to_string(r.reason)];
-    }
-    if (r.collision) {
-      ++collisions;
-      if (first_collision < 0) {
-        first_collision = k;
-        first_collision_text = r.reason_text;
-      }
-    }
-    fused_counts.push_back(r.fused);
-    robot_piece_counts.push_back(r.robot_pieces);
-    scale_sum += r.velocity_scale;
-    Bucket& b = buckets[std::min(bucket_count - 1, (k - a.start) * bucket_count / std::max(frames, 1))];
-    if (b.cycles == 0) b.t0 = t;
-    b.t1 = t;
-    ++b.cycles;
-    b.collisions += r.collision;
-    b.unsafe += !r.safe;
-    b.pseudo += std::max(pseudo, 0);
-    b.scale += r.velocity_scale;
-    if (r.safe) b.min_distance = std::min(b.min_distance, r.min_distance);
-    if (!r.safe) b.min_distance = std::min(b.min_distance, 0.0);
-
-    if (report.is_open()) {
-      const ReportExtra extra[] = {{"pseudo_objects", static_cast<double>(pseudo)},
-                                   {"true_distance", true_distance}};
-      report << to_json_line(r, a.dump, ground_truth ? std::span<const ReportExtra>(extra) : std::span<const ReportExtra>())
-             << '\n';
-    }
+    log.add(r, k, t, ms_between(s0, s1), ms_between(s1, s2), check);
   }
-  const double wall_s = ms_between(wall0, Clock::now()) / 1000;
-
-  // The summary.
-  const double engine_total_s = mean(engine_ms) * frames / 1000;
-  std::printf("\ncycles       %d in %.1f s wall; engine %.2f ms per cycle (median %.2f, p99 %.2f, max %.2f) = %.0f cycles/s;"
-              " simulation %.2f ms per frame\n",
-              frames, wall_s, mean(engine_ms), quantile(engine_ms, 0.5), quantile(engine_ms, 0.99),
-              quantile(engine_ms, 1.0), frames / std::max(engine_total_s, 1e-9), mean(sim_ms));
-  std::printf("stages       mean ms: sensors %.2f, known %.2f, fusion %.2f, distance %.2f\n", mean(stage_sensors),
-              mean(stage_known), mean(stage_fusion), mean(stage_distance));
-  std::printf("safe         %d of %d cycles (%.1f %%)", safe, frames, 100.0 * safe / std::max(frames, 1));
-  for (const auto& [why, count] : unsafe_reasons) std::printf("; %s %d", why.c_str(), count);
-  std::printf("\n");
-  if (first_collision >= 0)
-    std::printf("collisions   %d cycles; first at frame %ld (t = %.2f s): %s\n", collisions, first_collision,
-                sc.cell.run.frame_time(static_cast<int>(first_collision)), first_collision_text.c_str());
-  else
-    std::printf("collisions   none\n");
-  if (!distances.empty())
-    std::printf("min distance safe cycles: min %.3f m, 10%% %.3f m, median %.3f m, max %.3f m\n",
-                quantile(distances, 0.0), quantile(distances, 0.1), quantile(distances, 0.5), quantile(distances, 1.0));
-  std::printf("speed        mean velocity scale %.2f\n", scale_sum / std::max(frames, 1));
-  std::printf("obstacles    per cycle: %.1f fused objects (obstacles, pseudo-objects included), after %.1f robot pieces "
-              "explained by the known volumes were dropped\n",
-              mean(fused_counts), mean(robot_piece_counts));
-  std::printf("fusion       clips per cycle: mean %.0f, p99 %.0f, max %.0f (budget %d); covers (bounded-work fallback) "
-              "%ld in %d cycles, all-known in %d; %.1f pieces per cycle merged into fragment groups\n",
-              mean(clip_counts), quantile(clip_counts, 0.99), quantile(clip_counts, 1.0), sc.engine.fusion.max_clips,
-              covers, cover_cycles, known_cover_cycles, grouped / std::max(frames, 1));
-  if (sc.engine.voxel_size > 0)
-    std::printf("voxels       %.0f marked by every sensor per cycle (%.3g m); %.1f partial tuples pruned per cycle; "
-                "self-check: %ld fused objects with a vertex outside them\n",
-                voxels_marked / std::max(frames, 1), sc.engine.voxel_size, voxel_pruned / std::max(frames, 1),
-                voxel_misses);
-  if (ground_truth) {
-    std::printf("pseudo       %.2f pseudo-objects per cycle (no true object inside), in %d of %d cycles (%.1f %%)\n",
-                mean(pseudo_counts), cycles_with_pseudo, frames, 100.0 * cycles_with_pseudo / std::max(frames, 1));
-    std::printf("soundness    %d safe cycles reported a distance above the true one\n", unsound);
-  }
-  std::printf("\n  time span        min distance  speed  unsafe  collisions  pseudo-objects\n");
-  for (const Bucket& b : buckets) {
-    if (b.cycles == 0) continue;
-    std::printf("  %6.1f-%6.1f s  %10s    %4.2f  %6d  %10d  %14d\n", b.t0, b.t1,
-                std::isfinite(b.min_distance) ? (std::to_string(b.min_distance).substr(0, 5) + " m").c_str() : "none",
-                b.scale / b.cycles, b.unsafe, b.collisions, b.pseudo);
-  }
+  log.print_summary(ms_between(wall0, Clock::now()) / 1000, stdout);
   if (a.fusion_stats) provenance.print(stdout);
-  if (report.is_open()) std::printf("\nreport: %s (%d lines%s)\n", a.report.c_str(), frames, a.dump ? ", with geometry" : "");
+  if (!a.report.empty()) std::printf("\nreport: %s (%d lines%s)\n", a.report.c_str(), frames, a.dump ? ", with geometry" : "");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@ cellwatch_test(cellwatch_sensors_tests
     depth_picture_test.cpp
     frame_set_test.cpp
     image_io_test.cpp
+    joint_log_test.cpp
     noise_model_test.cpp
     raycast_scene_test.cpp
     scene_object_test.cpp

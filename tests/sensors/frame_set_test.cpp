@@ -116,5 +116,84 @@ TEST(FrameSet, IndexErrorsNameFileAndKey) {
       dir + "/frames.yaml: frames[1].frame: frame numbers must increase, got 2 after 3");
 }
 
+TEST(FrameSet, NpyKeepsFloatDepthExactly) {
+  auto rng = testing::test_rng();
+  const std::string dir = testing::temp_dir() + "/npy";
+  const std::vector<Sensor> sensors = {testing::random_sensor(rng, DepthKind::planar, 12, 9)};
+  std::vector<DepthImage> frames;
+  {
+    FrameSetWriter w(dir, sensors, false, DepthFileFormat::npy);
+    for (int f = 0; f < 3; ++f) {
+      DepthImage d(12, 9, kInvalidDepth);
+      for (float& x : d.pixels)
+        if (testing::uniform(rng, 0, 1) > 0.2) x = static_cast<float>(testing::uniform(rng, 1e-4, 70.0));
+      w.write(f, f * 0.05, std::vector<DepthImage>{d});
+      frames.push_back(d);
+    }
+  }
+  const FrameSet fs = FrameSet::open(dir);
+  EXPECT_EQ(fs.depth_format(), DepthFileFormat::npy);
+  EXPECT_EQ(fs.depth_path(2, 0), dir + "/" + sensors[0].name() + "/000002.npy");
+  DepthImage d;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(fs.read(k, 0, d), FrameStatus::ok);
+    for (size_t p = 0; p < d.size(); ++p) {
+      const float ref = frames[static_cast<size_t>(k)].pixels[p];
+      if (std::isnan(ref))
+        EXPECT_TRUE(std::isnan(d.pixels[p]));
+      else
+        EXPECT_EQ(d.pixels[p], ref);  // bit for bit, beyond what a PNG could store (above 65.535 m too)
+    }
+  }
+  // A truncated or lying header is unreadable, never an allocation of its claimed size.
+  {
+    std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (100000, 100000), }";
+    while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+    header += '\n';
+    std::string bytes = "\x93NUMPY";
+    bytes += {'\x01', '\x00', static_cast<char>(header.size()), '\x00'};
+    std::ofstream(fs.depth_path(1, 0), std::ios::binary | std::ios::trunc) << bytes << header << "0123";
+  }
+  std::string why;
+  EXPECT_EQ(fs.read(1, 0, d, &why), FrameStatus::unreadable);
+  EXPECT_EQ(why, fs.depth_path(1, 0) + ": truncated .npy data");
+}
+
+TEST(FrameSet, FramesMayHoldASubsetOfTheSensors) {
+  auto rng = testing::test_rng();
+  const std::string dir = testing::temp_dir();
+  Sensor::Config a = testing::random_sensor(rng, DepthKind::radial, 8, 6).config();
+  a.name = "a";
+  Sensor::Config b = a;
+  b.name = "b";
+  const std::vector<Sensor> sensors = {Sensor(a), Sensor(b)};
+  { FrameSetWriter w(dir, sensors); }
+  write_depth_png(dir + "/a/000000.png", DepthImage(8, 6, 1.0f));
+  write_depth_png(dir + "/b/000001.png", DepthImage(8, 6, 2.0f));
+  std::ofstream(dir + "/frames.yaml") << "format: cellwatch-frames-1\nsensors: [a, b]\nframes:\n"
+                                         "  - {frame: 0, time: 0.0, sensors: [a]}\n"
+                                         "  - {frame: 1, time: 0.01, sensors: [b]}\n";
+  const FrameSet fs = FrameSet::open(dir);
+  EXPECT_EQ(fs.depth_format(), DepthFileFormat::png);
+  EXPECT_EQ(fs.sensor_index("b"), 1);
+  EXPECT_EQ(fs.sensor_index("c"), -1);
+  EXPECT_TRUE(fs.holds(0, 0));
+  EXPECT_FALSE(fs.holds(0, 1));
+  EXPECT_FALSE(fs.holds(1, 0));
+  EXPECT_TRUE(fs.holds(1, 1));
+  DepthImage d;
+  std::string why;
+  EXPECT_EQ(fs.read(1, 1, d, &why), FrameStatus::ok);
+  EXPECT_FLOAT_EQ(d.pixels[0], 2.0f);
+  EXPECT_EQ(fs.read(1, 0, d, &why), FrameStatus::missing);
+  EXPECT_EQ(why, fs.depth_path(1, 0) + ": not in this frame (frames.yaml lists a subset)");
+  std::ofstream(dir + "/frames.yaml") << "format: cellwatch-frames-1\nsensors: [a, b]\nframes:\n"
+                                         "  - {frame: 0, time: 0.0, sensors: [c]}\n";
+  EXPECT_EQ(error_of([&] { FrameSet::open(dir); }),
+            dir + "/frames.yaml: frames[0].sensors[0]: no sensor named 'c' in sensors");
+  std::ofstream(dir + "/frames.yaml") << "format: cellwatch-frames-1\nsensors: [a, b]\ndepth: tiff\n";
+  EXPECT_EQ(error_of([&] { FrameSet::open(dir); }), dir + "/frames.yaml: depth: expected png or npy, got tiff");
+}
+
 }  // namespace
 }  // namespace cellwatch

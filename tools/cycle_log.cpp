@@ -1,0 +1,164 @@
+#include "tools/cycle_log.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/report_json.h"
+#include "sensors/config_error.h"
+
+namespace cellwatch::tools {
+
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (const double x : v) s += x;
+  return v.empty() ? NAN : s / static_cast<double>(v.size());
+}
+
+}  // namespace
+
+TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds) {
+  TruthCheck c;
+  truth.classify(r.fused_objects, kinds);
+  c.pseudo = 0;
+  for (size_t j = 0; j < kinds.size(); ++j)
+    c.pseudo += kinds[j] == GroundTruth::Kind::pseudo && !(j < r.robot_piece.size() && r.robot_piece[j]);
+  c.true_distance = truth.object_distance(r.safety_zones);
+  return c;
+}
+
+CycleLog::CycleLog(Config config) : config_(std::move(config)) {
+  buckets_.resize(static_cast<size_t>(std::clamp(config_.cycles / 15, 1, 12)));
+  if (!config_.report.empty()) {
+    report_.open(config_.report);
+    if (!report_) throw ConfigError(config_.report + ": cannot write the report");
+  }
+}
+
+void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, double engine_ms, const TruthCheck& truth) {
+  // A cycle without a check (no truth for its frame) counts for nothing against ground truth.
+  const bool gt = config_.ground_truth && truth.pseudo >= 0;
+  input_ms_.push_back(input_ms);
+  engine_ms_.push_back(engine_ms);
+  stage_sensors_.push_back(r.stage_ms.sensors);
+  stage_known_.push_back(r.stage_ms.known);
+  stage_fusion_.push_back(r.stage_ms.fusion);
+  stage_distance_.push_back(r.stage_ms.distance);
+  const int pseudo = gt ? truth.pseudo : -1;
+  if (gt) {
+    pseudo_counts_.push_back(pseudo);
+    cycles_with_pseudo_ += pseudo > 0;
+    // The reported distance must never exceed the true one (noise aside: margins are statistical).
+    if (r.safe && std::isfinite(r.min_distance) && r.min_distance > truth.true_distance + 1e-6) ++unsound_;
+  }
+  clip_counts_.push_back(r.fusion_clips);
+  covers_ += r.fusion_covers;
+  cover_cycles_ += r.fusion_covers > 0;
+  known_cover_cycles_ += r.fusion_known_covers > 0;
+  voxel_misses_ += r.voxel_misses;
+  grouped_ += r.fusion_grouped;
+  voxel_pruned_ += r.fusion_voxel_pruned;
+  voxels_marked_ += static_cast<double>(r.voxels_marked);
+  if (r.safe) {
+    ++safe_;
+    if (std::isfinite(r.min_distance)) distances_.push_back(r.min_distance);
+  } else {
+    ++unsafe_reasons_[to_string(r.reason)];
+  }
+  if (r.collision) {
+    ++collisions_;
+    if (first_collision_ < 0) {
+      first_collision_ = frame;
+      first_collision_time_ = t;
+      first_collision_text_ = r.reason_text;
+    }
+  }
+  fused_counts_.push_back(r.fused);
+  robot_piece_counts_.push_back(r.robot_pieces);
+  scale_sum_ += r.velocity_scale;
+  const int bucket_count = static_cast<int>(buckets_.size());
+  Bucket& b = buckets_[static_cast<size_t>(std::min(bucket_count - 1, added_ * bucket_count / std::max(config_.cycles, 1)))];
+  if (b.cycles == 0) b.t0 = t;
+  b.t1 = t;
+  ++b.cycles;
+  b.collisions += r.collision;
+  b.unsafe += !r.safe;
+  b.pseudo += std::max(pseudo, 0);
+  b.scale += r.velocity_scale;
+  if (r.safe) b.min_distance = std::min(b.min_distance, r.min_distance);
+  if (!r.safe) b.min_distance = std::min(b.min_distance, 0.0);
+  ++added_;
+
+  if (report_.is_open()) {
+    const ReportExtra extra[] = {{"pseudo_objects", gt ? static_cast<double>(pseudo) : NAN},
+                                 {"true_distance", gt ? truth.true_distance : NAN}};
+    report_ << to_json_line(r, config_.dump,
+                            config_.ground_truth ? std::span<const ReportExtra>(extra) : std::span<const ReportExtra>())
+            << '\n';
+  }
+}
+
+void CycleLog::print_summary(double wall_s, std::FILE* out) const {
+  const int frames = added_;
+  const double engine_total_s = mean(engine_ms_) * frames / 1000;
+  std::fprintf(out,
+               "\ncycles       %d in %.1f s wall; engine %.2f ms per cycle (median %.2f, p99 %.2f, max %.2f) = %.0f "
+               "cycles/s; %s %.2f ms per frame\n",
+               frames, wall_s, mean(engine_ms_), quantile(engine_ms_, 0.5), quantile(engine_ms_, 0.99),
+               quantile(engine_ms_, 1.0), frames / std::max(engine_total_s, 1e-9), config_.input, mean(input_ms_));
+  std::fprintf(out, "stages       mean ms: sensors %.2f, known %.2f, fusion %.2f, distance %.2f\n", mean(stage_sensors_),
+               mean(stage_known_), mean(stage_fusion_), mean(stage_distance_));
+  std::fprintf(out, "safe         %d of %d cycles (%.1f %%)", safe_, frames, 100.0 * safe_ / std::max(frames, 1));
+  for (const auto& [why, count] : unsafe_reasons_) std::fprintf(out, "; %s %d", why.c_str(), count);
+  std::fprintf(out, "\n");
+  if (first_collision_ >= 0)
+    std::fprintf(out, "collisions   %d cycles; first at frame %ld (t = %.2f s): %s\n", collisions_, first_collision_,
+                 first_collision_time_, first_collision_text_.c_str());
+  else
+    std::fprintf(out, "collisions   none\n");
+  if (!distances_.empty())
+    std::fprintf(out, "min distance safe cycles: min %.3f m, 10%% %.3f m, median %.3f m, max %.3f m\n",
+                 quantile(distances_, 0.0), quantile(distances_, 0.1), quantile(distances_, 0.5),
+                 quantile(distances_, 1.0));
+  std::fprintf(out, "speed        mean velocity scale %.2f\n", scale_sum_ / std::max(frames, 1));
+  std::fprintf(out,
+               "obstacles    per cycle: %.1f fused objects (obstacles, pseudo-objects included), after %.1f robot "
+               "pieces explained by the known volumes were dropped\n",
+               mean(fused_counts_), mean(robot_piece_counts_));
+  std::fprintf(out,
+               "fusion       clips per cycle: mean %.0f, p99 %.0f, max %.0f (budget %d); covers (bounded-work "
+               "fallback) %ld in %d cycles, all-known in %d; %.1f pieces per cycle merged into fragment groups\n",
+               mean(clip_counts_), quantile(clip_counts_, 0.99), quantile(clip_counts_, 1.0), config_.max_clips, covers_,
+               cover_cycles_, known_cover_cycles_, grouped_ / std::max(frames, 1));
+  if (config_.voxel_size > 0)
+    std::fprintf(out,
+                 "voxels       %.0f marked by every sensor per cycle (%.3g m); %.1f partial tuples pruned per cycle; "
+                 "self-check: %ld fused objects with a vertex outside them\n",
+                 voxels_marked_ / std::max(frames, 1), config_.voxel_size, voxel_pruned_ / std::max(frames, 1),
+                 voxel_misses_);
+  if (config_.ground_truth) {
+    const int checked = static_cast<int>(pseudo_counts_.size());
+    std::fprintf(out, "pseudo       %.2f pseudo-objects per cycle (no true object inside), in %d of %d cycles (%.1f %%)",
+                 mean(pseudo_counts_), cycles_with_pseudo_, checked, 100.0 * cycles_with_pseudo_ / std::max(checked, 1));
+    if (checked < frames) std::fprintf(out, "; %d cycles without ground truth", frames - checked);
+    std::fprintf(out, "\n");
+    std::fprintf(out, "soundness    %d safe cycles reported a distance above the true one\n", unsound_);
+  }
+  std::fprintf(out, "\n  time span        min distance  speed  unsafe  collisions  pseudo-objects\n");
+  for (const Bucket& b : buckets_) {
+    if (b.cycles == 0) continue;
+    std::fprintf(out, "  %6.1f-%6.1f s  %10s    %4.2f  %6d  %10d  %14d\n", b.t0, b.t1,
+                 std::isfinite(b.min_distance) ? (std::to_string(b.min_distance).substr(0, 5) + " m").c_str() : "none",
+                 b.scale / b.cycles, b.unsafe, b.collisions, b.pseudo);
+  }
+}
+
+}  // namespace cellwatch::tools

@@ -1,0 +1,77 @@
+// What `cellwatch run` and `cellwatch replay` make of their cycles: the JSON Lines report, the
+// ground-truth check of each cycle, and the summary a person reads. One place, so that a
+// simulated run and a replay of its recording print and write the same things.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/cycle_report.h"
+#include "engine/ground_truth.h"
+
+namespace cellwatch::tools {
+
+using Clock = std::chrono::steady_clock;
+inline double ms_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// One cycle against ground truth (GroundTruth::set_time already called for the cycle).
+struct TruthCheck {
+  int pseudo = -1;             // pseudo-objects, the robot's own pieces not counted; -1: no truth
+  double true_distance = NAN;  // zones to the nearest unknown object wholly in S
+};
+TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds);
+
+class CycleLog {
+ public:
+  struct Config {
+    int cycles = 0;                 // planned, for the timeline's buckets
+    bool ground_truth = false;      // the summary's pseudo and soundness lines, the report's keys
+    int max_clips = 0;              // the fusion budget (printed beside the clips)
+    double voxel_size = 0;          // 0: no voxel line
+    std::string report;             // JSON Lines file ("" = none)
+    bool dump = false;              // geometry in the report
+    const char* input = "simulation";  // what the input time measures ("simulation", "reading")
+  };
+  // Opens the report; throws ConfigError when it cannot be written.
+  explicit CycleLog(Config config);
+
+  // One cycle: its report, its input's frame number and time, the ms spent producing its input and
+  // in the engine, and its ground-truth check (ignored unless Config::ground_truth).
+  void add(const CycleReport& r, long frame, double t, double input_ms, double engine_ms, const TruthCheck& truth);
+  // The summary (after the last cycle); wall_s: the whole loop's wall-clock time.
+  void print_summary(double wall_s, std::FILE* out) const;
+  int cycles() const { return added_; }
+
+ private:
+  struct Bucket {  // one row of the timeline: a stretch of time
+    double t0 = 0, t1 = 0;
+    double min_distance = INFINITY;
+    int cycles = 0, collisions = 0, unsafe = 0, pseudo = 0;
+    double scale = 0;
+  };
+  Config config_;
+  std::ofstream report_;
+  int added_ = 0;
+  std::vector<double> engine_ms_, input_ms_, stage_sensors_, stage_known_, stage_fusion_, stage_distance_, distances_;
+  std::vector<double> fused_counts_, robot_piece_counts_, pseudo_counts_, clip_counts_;
+  int cover_cycles_ = 0, known_cover_cycles_ = 0;
+  long covers_ = 0, voxel_misses_ = 0;
+  double voxel_pruned_ = 0, voxels_marked_ = 0, grouped_ = 0;
+  std::map<std::string, int> unsafe_reasons_;
+  int safe_ = 0, collisions_ = 0, cycles_with_pseudo_ = 0, unsound_ = 0;
+  long first_collision_ = -1;
+  double first_collision_time_ = 0;
+  std::string first_collision_text_;
+  double scale_sum_ = 0;
+  std::vector<Bucket> buckets_;
+};
+
+}  // namespace cellwatch::tools
