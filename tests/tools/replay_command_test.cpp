@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -58,28 +58,236 @@ std::vector<json> read_report(const std::string& path) {
 
 std::string paper_cell() { return testing::source_path("scenarios/paper_cell.yaml"); }
 
-// Frames 330-335 of the paper cell: the worker beside the robot (collisions, pseudo-objects, near
-// distances), so the comparison sees more than an empty cell.
-constexpr const char* kWindow = "--start 330 --frames 5";
+// Frames 332-336 of the paper cell: the worker beside the robot (a collision, pseudo-objects, a
+// distance of 16 mm), so the comparison sees more than an empty cell.
+constexpr const char* kWindow = "--start 332 --frames 5";
+
+void record(const std::string& args, const std::string& dir) {
+  int status = 0;
+  const std::string out = cellwatch("record " + paper_cell() + " " + args + " --out " + dir, status);
+  ASSERT_EQ(status, 0) << out;
+}
+
+std::vector<json> replay(const std::string& dir, const std::string& args = "", std::string* output = nullptr) {
+  int status = 0;
+  const std::string report = dir + "/replay.jsonl";
+  const std::string out = cellwatch("replay " + paper_cell() + " " + dir + " " + args + " --report " + report, status);
+  EXPECT_EQ(status, 0) << out;
+  if (output) *output = out;
+  return read_report(report);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::trunc) << text; }
+
+void replace_once(std::string& text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
 
 TEST(ReplayCommand, NpyRecordingReplaysToTheRunsReportsExactly) {
   const std::string dir = temp_dir();
   int status = 0;
-  std::string out = cellwatch("run " + paper_cell() + " " + kWindow + " --dump --no-ground-truth --report " + dir + "/run.jsonl", status);
-  ASSERT_EQ(status, 0) << out;
-  out = cellwatch("record " + paper_cell() + " " + kWindow + " --format npy --out " + dir + "/rec", status);
-  ASSERT_EQ(status, 0) << out;
-  out = cellwatch("replay " + paper_cell() + " " + dir + "/rec --dump --report " + dir + "/replay.jsonl", status);
-  ASSERT_EQ(status, 0) << out;
-  for (const char* line : {"cycles ", "stages ", "safe ", "collisions ", "obstacles ", "fusion "})
-    EXPECT_NE(out.find(line), std::string::npos) << "summary line '" << line << "' missing:\n" << out;
-  const auto run = read_report(dir + "/run.jsonl"), replay = read_report(dir + "/replay.jsonl");
-  ASSERT_EQ(run.size(), 5u);
-  ASSERT_EQ(replay.size(), run.size());
-  for (size_t k = 0; k < run.size(); ++k) {
-    EXPECT_FALSE(replay[k]["fused_objects"].empty()) << k;
-    EXPECT_EQ(replay[k], run[k]) << "cycle " << k << " differs (geometry included)";
+  const std::string ran = cellwatch("run " + paper_cell() + " " + kWindow + " --dump --report " + dir + "/run.jsonl", status);
+  ASSERT_EQ(status, 0) << ran;
+  record(std::string(kWindow) + " --format npy", dir + "/rec");
+  std::string out;
+  const auto replayed = replay(dir + "/rec", "--dump", &out);
+  // The same summary, line by line, but for the timings.
+  for (const char* line : {"safe ", "collisions ", "min distance", "speed ", "obstacles ", "fusion ", "voxels ", "pseudo ",
+                           "soundness "}) {
+    const auto pick = [&](const std::string& text) {
+      const size_t at = text.find(std::string("\n") + line);
+      return at == std::string::npos ? std::string("(none)") : text.substr(at, text.find('\n', at + 1) - at);
+    };
+    EXPECT_EQ(pick(out), pick(ran)) << out;
   }
+  const auto run = read_report(dir + "/run.jsonl");
+  ASSERT_EQ(run.size(), 5u);
+  ASSERT_EQ(replayed.size(), run.size());
+  int unsafe = 0;
+  for (size_t k = 0; k < run.size(); ++k) {
+    EXPECT_FALSE(replayed[k]["fused_objects"].empty()) << k;
+    EXPECT_TRUE(replayed[k].contains("pseudo_objects")) << "the recorded ground truth is used";
+    EXPECT_EQ(replayed[k], run[k]) << "cycle " << k << " differs (geometry and ground truth included)";
+    unsafe += !run[k]["safe"].get<bool>();
+  }
+  EXPECT_GT(unsafe, 0) << "the window should hold a collision";
+  // Without ground truth the report lacks exactly its keys.
+  const auto plain = replay(dir + "/rec", "--no-ground-truth");
+  ASSERT_EQ(plain.size(), run.size());
+  json expected = run[1];
+  expected.erase("pseudo_objects");
+  expected.erase("true_distance");
+  for (const char* key : {"fused_objects", "known_volumes", "safety_zones"}) expected.erase(key);
+  expected["counts"]["known"] = 0;  // known volumes are counted only when dumped
+  EXPECT_EQ(plain[1], expected);
+  fs::remove_all(dir);
+}
+
+// PNG stores whole millimetres: the verdicts stay, the geometry moves by the rounding.
+TEST(ReplayCommand, PngRecordingReplaysWithinTheMillimetreQuantisation) {
+  const std::string dir = temp_dir();
+  int status = 0;
+  const std::string ran = cellwatch("run " + paper_cell() + " " + kWindow + " --report " + dir + "/run.jsonl", status);
+  ASSERT_EQ(status, 0) << ran;
+  record(kWindow, dir + "/rec");
+  EXPECT_TRUE(fs::exists(dir + "/rec/cam0/000332.png"));
+  const auto replayed = replay(dir + "/rec");
+  const auto run = read_report(dir + "/run.jsonl");
+  ASSERT_EQ(replayed.size(), run.size());
+  for (size_t k = 0; k < run.size(); ++k) {
+    for (const char* key : {"safe", "reason_code", "collision"}) EXPECT_EQ(replayed[k][key], run[k][key]) << k << " " << key;
+    ASSERT_EQ(replayed[k]["min_distance"].is_null(), run[k]["min_distance"].is_null()) << k;
+    if (!run[k]["min_distance"].is_null()) {
+      EXPECT_NEAR(replayed[k]["min_distance"].get<double>(), run[k]["min_distance"].get<double>(), 0.5e-3) << k;
+    }
+    for (size_t s = 0; s < 2; ++s)
+      EXPECT_LE(std::abs(replayed[k]["counts"]["segments"][s].get<int>() - run[k]["counts"]["segments"][s].get<int>()), 1)
+          << k;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ReplayCommand, DamagedFilesMakeTheirCyclesUnsafeNamingTheFile) {
+  const std::string dir = temp_dir(), rec = dir + "/rec";
+  record("--frames 5 --format npy --no-ground-truth", rec);
+  const auto intact = replay(rec);
+  ASSERT_EQ(intact.size(), 5u);
+  fs::remove(rec + "/cam0/000001.npy");
+  write_text(rec + "/cam1/000002.npy", "garbage");
+  {
+    std::ifstream small(rec + "/cam0/000000.npy", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(small)), std::istreambuf_iterator<char>());
+    std::ofstream(rec + "/cam0/000003.npy", std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
+  }
+  const auto r = replay(rec);
+  ASSERT_EQ(r.size(), 5u) << "no cycle is skipped";
+  EXPECT_EQ(r[0], intact[0]);
+  EXPECT_EQ(r[4]["safe"], intact[4]["safe"]);
+  EXPECT_EQ(r[1]["safe"], false);
+  EXPECT_EQ(r[1]["reason_code"], "frame_missing");
+  EXPECT_EQ(r[1]["reason"], "sensor cam0: " + rec + "/cam0/000001.npy: missing");
+  EXPECT_EQ(r[2]["reason_code"], "frame_missing");
+  EXPECT_EQ(r[2]["reason"], "sensor cam1: " + rec + "/cam1/000002.npy: not a version 1 .npy file");
+  EXPECT_EQ(r[3]["reason"], "sensor cam0: " + rec + "/cam0/000003.npy: truncated .npy data");
+  for (int k = 1; k <= 3; ++k) EXPECT_EQ(r[static_cast<size_t>(k)]["velocity_scale"], 0.0) << k;
+  fs::remove_all(dir);
+}
+
+TEST(ReplayCommand, SensorsNeedNotShareTimesAndStaleFramesAreUnsafe) {
+  const std::string dir = temp_dir(), rec = dir + "/rec";
+  record("--frames 6 --format npy --no-ground-truth", rec);
+  const auto intact = replay(rec);
+  ASSERT_EQ(intact.size(), 6u);
+  // cam1 delivers frame 0 only, then again from frame 4: at 15 Hz frame 1 is 67 ms after its
+  // frame (within max_frame_age 0.1 s), frames 2 and 3 are stale.
+  std::string index = read_text(rec + "/frames.yaml");
+  for (int k = 1; k <= 3; ++k) {
+    const std::string line = "- {frame: " + std::to_string(k) + ",";
+    const size_t at = index.find(line);
+    ASSERT_NE(at, std::string::npos);
+    const size_t end = index.find('}', at);
+    index.insert(end, ", sensors: [cam0]");
+  }
+  write_text(rec + "/frames.yaml", index);
+  const auto r = replay(rec);
+  ASSERT_EQ(r.size(), 6u);
+  EXPECT_EQ(r[0], intact[0]);
+  EXPECT_EQ(r[1]["reason_code"], "none") << r[1]["reason"];
+  EXPECT_EQ(r[1]["counts"]["segments"][0], intact[1]["counts"]["segments"][0]);
+  for (size_t k : {2u, 3u}) {
+    EXPECT_EQ(r[k]["safe"], false);
+    EXPECT_EQ(r[k]["reason_code"], "frame_stale");
+    EXPECT_NE(r[k]["reason"].get<std::string>().find("sensor cam1: frame time 0 s is more than 0.1 s"), std::string::npos)
+        << r[k]["reason"];
+  }
+  EXPECT_EQ(r[4]["reason_code"], intact[4]["reason_code"]);
+  EXPECT_EQ(r[4]["counts"], intact[4]["counts"]);
+  // With --rate the cycles fall between frames too: each takes every sensor's latest frame before
+  // it (and the robot between its samples); at a frame's time it is that frame's cycle.
+  const auto between = replay(rec, "--rate 30");
+  ASSERT_EQ(between.size(), 11u);
+  EXPECT_NEAR(between[1]["time"].get<double>(), 1 / 30.0, 1e-12);
+  EXPECT_EQ(between[1]["reason_code"], "none") << between[1]["reason"];
+  EXPECT_EQ(between[2]["counts"], r[1]["counts"]);
+  EXPECT_EQ(between[4]["reason_code"], "frame_stale");
+  fs::remove_all(dir);
+}
+
+TEST(ReplayCommand, JointStatesComeFromTheLogByName) {
+  const std::string dir = temp_dir(), rec = dir + "/rec";
+  record("--frames 4 --format npy --no-ground-truth", rec);
+  const auto intact = replay(rec);
+  ASSERT_EQ(intact.size(), 4u);
+  // Columns in another order, an extra joint: the same cycles.
+  std::string csv = read_text(rec + "/joint_states.csv");
+  std::istringstream lines(csv);
+  std::string line, swapped;
+  while (std::getline(lines, line)) {
+    if (line[0] == '#') continue;
+    std::vector<std::string> c;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) c.push_back(cell);
+    ASSERT_EQ(c.size(), 7u);
+    std::swap(c[1], c[6]);
+    for (size_t i = 0; i < c.size(); ++i) swapped += c[i] + ",";
+    swapped += (c[0] == "time" ? "gripper" : "0.01");
+    swapped += "\n";
+  }
+  write_text(rec + "/joint_states.csv", swapped);
+  EXPECT_EQ(replay(rec), intact);
+  // The log ends after frame 1: frame 2 is 67 ms after it (held), frame 3 stale.
+  std::string two;
+  std::istringstream again(swapped);
+  for (int k = 0; k < 3 && std::getline(again, line); ++k) two += line + "\n";
+  write_text(rec + "/joint_states.csv", two);
+  const auto r = replay(rec);
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_EQ(r[1], intact[1]);
+  EXPECT_EQ(r[2]["reason_code"], intact[2]["reason_code"]);
+  EXPECT_EQ(r[3]["safe"], false);
+  EXPECT_EQ(r[3]["reason_code"], "joint_state");
+  EXPECT_EQ(r[3]["reason"], "joint state: latest sample at 0.06666666667 s is more than 0.1 s before the cycle time 0.2");
+  // A missing joint is a configuration error naming the file and the joint.
+  replace_once(two, "joint_2", "joint_x");
+  write_text(rec + "/joint_states.csv", two);
+  int status = 0;
+  const std::string out = cellwatch("replay " + paper_cell() + " " + rec, status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find(rec + "/joint_states.csv: no column for the robot's joint 'joint_2'"), std::string::npos) << out;
+  fs::remove_all(dir);
+}
+
+TEST(ReplayCommand, CalibrationMismatchIsAConfigurationErrorNamingBoth) {
+  const std::string dir = temp_dir(), rec = dir + "/rec";
+  record("--frames 1 --no-ground-truth", rec);
+  int status = 0;
+  std::string calibration = read_text(rec + "/cam1.yaml");
+  const std::string original = calibration;
+  replace_once(calibration, "image_width: 160", "image_width: 161");
+  write_text(rec + "/cam1.yaml", calibration);
+  std::string out = cellwatch("replay " + paper_cell() + " " + rec, status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find(rec + "/cam1.yaml: calibration of sensor 'cam1' does not match " + paper_cell() +
+                     " sensors[1]: image_width 161 (recorded) vs 160 (cell)"),
+            std::string::npos)
+      << out;
+  write_text(rec + "/cam1.yaml", original);
+  std::string index = read_text(rec + "/frames.yaml");
+  replace_once(index, "sensors: [cam0, cam1]", "sensors: [cam0]");
+  write_text(rec + "/frames.yaml", index);
+  out = cellwatch("replay " + paper_cell() + " " + rec, status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find(paper_cell() + ": sensors[1] 'cam1' is not in the recording " + rec + "/frames.yaml (sensors: cam0)"),
+            std::string::npos)
+      << out;
   fs::remove_all(dir);
 }
 
