@@ -5,7 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -88,6 +90,143 @@ void replace_once(std::string& text, const std::string& from, const std::string&
   const size_t at = text.find(from);
   ASSERT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
+}
+
+// ---- An independent writer: the frame set's conventions written from their description alone
+// (no cellwatch code): 16-bit big-endian greyscale PNG in millimetres with 0 = invalid (stored
+// deflate blocks, CRC-32 and Adler-32 by hand), a ROS camera_info calibration, frames.yaml and
+// joint_states.csv.
+
+uint32_t crc32(const std::string& bytes) {
+  uint32_t c = 0xFFFFFFFFu;
+  for (const unsigned char b : bytes) {
+    c ^= b;
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+  }
+  return c ^ 0xFFFFFFFFu;
+}
+
+std::string big_endian32(uint32_t v) {
+  return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8), static_cast<char>(v)};
+}
+
+std::string png_chunk(const std::string& type, const std::string& data) {
+  return big_endian32(static_cast<uint32_t>(data.size())) + type + data + big_endian32(crc32(type + data));
+}
+
+void write_png16(const std::string& path, int width, int height, const std::vector<uint16_t>& mm) {
+  std::string raw;  // filter byte 0 per row, then the samples big-endian
+  for (int v = 0; v < height; ++v) {
+    raw += '\0';
+    for (int u = 0; u < width; ++u) {
+      const uint16_t x = mm[static_cast<size_t>(v * width + u)];
+      raw += static_cast<char>(x >> 8);
+      raw += static_cast<char>(x & 0xFF);
+    }
+  }
+  std::string z = "\x78\x01";  // zlib stream of stored blocks
+  for (size_t at = 0; at < raw.size(); at += 65535) {
+    const size_t n = std::min<size_t>(65535, raw.size() - at);
+    z += static_cast<char>(at + n == raw.size() ? 1 : 0);
+    z += {static_cast<char>(n & 0xFF), static_cast<char>(n >> 8), static_cast<char>(~n & 0xFF), static_cast<char>((~n >> 8) & 0xFF)};
+    z += raw.substr(at, n);
+  }
+  uint32_t a = 1, b = 0;
+  for (const unsigned char c : raw) {
+    a = (a + c) % 65521;
+    b = (b + a) % 65521;
+  }
+  z += big_endian32((b << 16) | a);
+  const std::string header = big_endian32(static_cast<uint32_t>(width)) + big_endian32(static_cast<uint32_t>(height)) +
+                             std::string{16, 0, 0, 0, 0};  // bit depth 16, greyscale, deflate, no filter, no interlace
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      << "\x89PNG\r\n\x1a\n" << png_chunk("IHDR", header) << png_chunk("IDAT", z) << png_chunk("IEND", "");
+}
+
+// One planar camera 3 m above the floor looking straight down at a 0.6 x 0.4 x 0.5 m crate, the
+// robot beside the view: depth is 2.5 m on the crate's top, 3 m on the floor, nothing else.
+constexpr int kWidth = 64, kHeight = 48;
+constexpr double kF = 80, kCx = 31.5, kCy = 23.5;
+
+std::vector<uint16_t> crate_depth_mm() {
+  std::vector<uint16_t> mm;
+  for (int v = 0; v < kHeight; ++v)
+    for (int u = 0; u < kWidth; ++u) {
+      // The ray through pixel (u, v) meets the top (z_S = 2.5) inside the crate or the floor.
+      const double x = 2.5 * (u - kCx) / kF, y = 2.5 * (v - kCy) / kF;
+      mm.push_back(std::fabs(x) < 0.3 && std::fabs(y) < 0.2 ? 2500 : 3000);
+    }
+  return mm;
+}
+
+const char* kCrateCell = R"(cell:
+  clip_box: {min: [-1.5, -1.5, 0.05], max: [2.5, 1.5, 2.5]}
+sensors:
+  - name: top
+    resolution: [64, 48]
+    intrinsics: {fx: 80, fy: 80, cx: 31.5, cy: 23.5}
+    depth: planar
+    range: [0.2, 6]
+    pose: {matrix: [[1, 0, 0, 0], [0, -1, 0, 0], [0, 0, -1, 3], [0, 0, 0, 1]]}
+objects:
+  - {name: floor, box: {center: [0, 0, -0.05], size: [8, 8, 0.1]}}
+  - {name: crate, box: {center: [0, 0, 0.25], size: [0.6, 0.4, 0.5]}}
+robot:
+  model: builtin:rx130
+  base: {position: [2.0, 0, 0]}
+  trajectory: [{t: 0, q: [0, 0, 0, 0, 0, 0]}, {t: 1, q: [0.3, 0, 0, 0, 0, 0]}]
+  lookahead: {count: 2, dt: 0.1}
+run: {frames: 2, rate_hz: 10}
+)";
+
+
+TEST(ReplayCommand, AFrameSetFromAnIndependentWriterReplaysLikeTheSimulation) {
+  const std::string dir = temp_dir(), rec = dir + "/rec";
+  write_text(dir + "/cell.yaml", kCrateCell);
+  fs::create_directories(rec + "/top");
+  // ROS camera_info names; the pose as position + rpy (the cell file has the matrix).
+  write_text(rec + "/top.yaml", R"(image_width: 64
+image_height: 48
+camera_name: top
+camera_matrix: {rows: 3, cols: 3, data: [80, 0, 31.5, 0, 80, 23.5, 0, 0, 1]}
+distortion_model: plumb_bob
+distortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}
+rectification_matrix: {rows: 3, cols: 3, data: [1, 0, 0, 0, 1, 0, 0, 0, 1]}
+projection_matrix: {rows: 3, cols: 4, data: [80, 0, 31.5, 0, 0, 80, 23.5, 0, 0, 0, 1, 0]}
+depth: planar
+range: [0.2, 6]
+pose: {position: [0, 0, 3], rpy: [3.141592653589793, 0, 0]}
+)");
+  write_text(rec + "/frames.yaml",
+             "format: cellwatch-frames-1\nsensors: [top]\nframes:\n  - {frame: 0, time: 0}\n  - {frame: 1, time: 0.1}\n");
+  std::vector<uint16_t> mm = crate_depth_mm();
+  write_png16(rec + "/top/000000.png", kWidth, kHeight, mm);
+  // Frame 1: a 3x3 dropout (0 = invalid) where the floor is seen: unknown, so occupied.
+  for (int v = 5; v < 8; ++v)
+    for (int u = 5; u < 8; ++u) mm[static_cast<size_t>(v * kWidth + u)] = 0;
+  write_png16(rec + "/top/000001.png", kWidth, kHeight, mm);
+  write_text(rec + "/joint_states.csv",
+             "time,joint_1,joint_2,joint_3,joint_4,joint_5,joint_6\n0,0,0,0,0,0,0\n1,0.3,0,0,0,0,0\n");
+
+  int status = 0;
+  const std::string ran =
+      cellwatch("run " + dir + "/cell.yaml --no-noise --no-ground-truth --report " + dir + "/run.jsonl", status);
+  ASSERT_EQ(status, 0) << ran;
+  const std::string out = cellwatch("replay " + dir + "/cell.yaml " + rec + " --report " + dir + "/replay.jsonl", status);
+  ASSERT_EQ(status, 0) << out;
+  const auto run = read_report(dir + "/run.jsonl"), r = read_report(dir + "/replay.jsonl");
+  ASSERT_EQ(run.size(), 2u);
+  ASSERT_EQ(r.size(), 2u);
+  // Frame 0 is the simulated frame within the millimetre rounding.
+  EXPECT_EQ(run[0]["counts"]["segments"], json::array({1})) << "the simulation sees the crate";
+  for (const char* key : {"safe", "reason_code", "collision", "closest"}) EXPECT_EQ(r[0][key], run[0][key]) << key;
+  EXPECT_EQ(r[0]["counts"], run[0]["counts"]);
+  ASSERT_TRUE(run[0]["min_distance"].is_number());
+  EXPECT_NEAR(r[0]["min_distance"].get<double>(), run[0]["min_distance"].get<double>(), 0.5e-3);
+  // Frame 1: the dropout is one more obstacle, its rays occupied through the box.
+  EXPECT_EQ(r[1]["counts"]["segments"][0].get<int>(), run[1]["counts"]["segments"][0].get<int>() + 1);
+  EXPECT_GE(r[1]["counts"]["hidden_pixels"][0].get<int>(), run[1]["counts"]["hidden_pixels"][0].get<int>() + 9);
+  fs::remove_all(dir);
 }
 
 TEST(ReplayCommand, NpyRecordingReplaysToTheRunsReportsExactly) {
