@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "tests/support/property.h"
+#include "tests/tools/cellwatch_cli.h"
 
 namespace cellwatch {
 namespace {
@@ -25,15 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string cellwatch(const std::string& args, int& status) {
-  const std::string cmd = std::string(CELLWATCH_BINARY) + " " + args + " 2>&1";
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p)) out += buf;
-  status = p ? pclose(p) : -1;
-  return out;
-}
+std::string cellwatch(const std::string& args, int& status) { return testing::cellwatch_cli(args, status); }
 
 // A fresh directory per test.
 std::string temp_dir() {

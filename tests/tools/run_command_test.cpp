@@ -12,19 +12,12 @@
 #include <unistd.h>
 
 #include "tests/support/property.h"
+#include "tests/tools/cellwatch_cli.h"
 
 namespace cellwatch {
 namespace {
 
-std::string run(const std::string& args, int& status) {
-  const std::string cmd = std::string(CELLWATCH_BINARY) + " run " + args + " 2>&1";
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p)) out += buf;
-  status = p ? pclose(p) : -1;
-  return out;
-}
+std::string run(const std::string& args, int& status) { return testing::cellwatch_cli("run " + args, status); }
 
 void expect_mesh(const nlohmann::json& m) {
   ASSERT_TRUE(m.contains("vertices"));
