@@ -298,17 +298,28 @@ TEST(ReplayCommand, DamagedFilesMakeTheirCyclesUnsafeNamingTheFile) {
     std::string bytes((std::istreambuf_iterator<char>(small)), std::istreambuf_iterator<char>());
     std::ofstream(rec + "/cam0/000003.npy", std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
   }
+  // Frame 4 of cam1: a valid .npy of the wrong size.
+  {
+    std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (4, 4), }";
+    while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+    header += '\n';
+    std::string bytes = "\x93NUMPY";
+    bytes += {'\x01', '\x00', static_cast<char>(header.size()), '\x00'};
+    bytes += header + std::string(64, '\0');
+    std::ofstream(rec + "/cam1/000004.npy", std::ios::binary | std::ios::trunc) << bytes;
+  }
   const auto r = replay(rec);
   ASSERT_EQ(r.size(), 5u) << "no cycle is skipped";
   EXPECT_EQ(r[0], intact[0]);
-  EXPECT_EQ(r[4]["safe"], intact[4]["safe"]);
+  EXPECT_EQ(r[4]["reason_code"], "frame_size");
+  EXPECT_EQ(r[4]["reason"], "sensor cam1: " + rec + "/cam1/000004.npy: image is 4x4, sensor 'cam1' is 160x120");
   EXPECT_EQ(r[1]["safe"], false);
   EXPECT_EQ(r[1]["reason_code"], "frame_missing");
   EXPECT_EQ(r[1]["reason"], "sensor cam0: " + rec + "/cam0/000001.npy: missing");
   EXPECT_EQ(r[2]["reason_code"], "frame_missing");
   EXPECT_EQ(r[2]["reason"], "sensor cam1: " + rec + "/cam1/000002.npy: not a version 1 .npy file");
   EXPECT_EQ(r[3]["reason"], "sensor cam0: " + rec + "/cam0/000003.npy: truncated .npy data");
-  for (int k = 1; k <= 3; ++k) EXPECT_EQ(r[static_cast<size_t>(k)]["velocity_scale"], 0.0) << k;
+  for (int k = 1; k <= 4; ++k) EXPECT_EQ(r[static_cast<size_t>(k)]["velocity_scale"], 0.0) << k;
   fs::remove_all(dir);
 }
 
