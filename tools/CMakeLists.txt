@@ -5,6 +5,7 @@ add_executable(cellwatch
   cycle_log.cpp
   record_command.cpp
   replay_command.cpp
+  recorded_input.cpp
   fusion_provenance.cpp
   picture_command.cpp
   render_command.cpp

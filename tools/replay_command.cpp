@@ -22,6 +22,7 @@
 #include "sensors/number_text.h"
 #include "sensors/truth_log.h"
 #include "tools/cycle_log.h"
+#include "tools/recorded_input.h"
 #include "tools/recording.h"
 
 namespace cellwatch::tools {
@@ -114,12 +115,7 @@ void replay(const ReplayArgs& a) {
   const bool log_lookahead = a.lookahead == "log";
 
   std::optional<JointLog> joints;
-  std::vector<int> columns;
-  if (sc.robot) {
-    joints.emplace(JointLog::load(joint_log_path(a.dir)));
-    columns = joints->columns_for(robot_joint_names(*sc.robot->model));
-  }
-  const int dof = sc.robot ? sc.robot->model->dof() : 0;
+  if (sc.robot) joints.emplace(JointLog::load(joint_log_path(a.dir)));
   // Ground truth when the recording has it (a simulation's): the same analysis as `cellwatch run`.
   std::optional<TruthLog> truth_log;
   // With --rate a cycle is not at a recorded frame: no ground truth to compare with.
@@ -160,77 +156,17 @@ void replay(const ReplayArgs& a) {
               sc.robot ? sc.robot->model->name().c_str() : "none",
               sc.robot ? (log_lookahead ? ", lookahead from the joint log" : ", lookahead from the trajectory") : "");
 
-  std::vector<DepthImage> depth(static_cast<size_t>(n));
-  std::vector<FrameStatus> status(static_cast<size_t>(n), FrameStatus::missing);
-  std::vector<std::string> problem(static_cast<size_t>(n));
-  std::vector<int> latest(static_cast<size_t>(n), -1), loaded(static_cast<size_t>(n), -1);
-  std::vector<SensorFrame> inputs(static_cast<size_t>(n));
-  std::vector<double> q(static_cast<size_t>(dof));
-  JointConfigurations lookahead;
-  std::string joint_problem;
-  CycleReport patched;
-  int next_entry = 0;
+  RecordedInput input(set, joints ? &*joints : nullptr, sc.robot ? &*sc.robot : nullptr,
+                      {recorded, sc.engine.max_frame_age, log_lookahead});
   const auto wall0 = Clock::now();
 
   for (int c = 0; c < cycles; ++c) {
     const double t = cycle_time(c);
     const auto s0 = Clock::now();
-    // Every sensor's latest frame not newer than the cycle.
-    for (; next_entry < recorded_frames && set.time(next_entry) <= t; ++next_entry)
-      for (int i = 0; i < n; ++i)
-        if (set.holds(next_entry, recorded[static_cast<size_t>(i)])) latest[static_cast<size_t>(i)] = next_entry;
-    for (int i = 0; i < n; ++i) {
-      const size_t u = static_cast<size_t>(i);
-      if (latest[u] < 0) {
-        status[u] = FrameStatus::missing;
-        problem[u] = "sensor " + engine->sensors()[u].name() + ": no frame recorded at or before t = " + number_text(t) + " s";
-      } else if (latest[u] != loaded[u]) {
-        status[u] = set.read(latest[u], recorded[u], depth[u], &problem[u]);
-        if (status[u] != FrameStatus::ok) problem[u] = "sensor " + engine->sensors()[u].name() + ": " + problem[u];
-      }
-      loaded[u] = latest[u];
-      inputs[u] = status[u] == FrameStatus::ok ? SensorFrame{depth[u].pixels, set.time(latest[u])} : SensorFrame{};
-    }
-    CycleInput in{t, inputs, {}, {}};
-    joint_problem.clear();
-    if (sc.robot) {
-      const double sampled = joints->sample(t, columns, q);
-      if (std::isnan(sampled))
-        joint_problem = "joint state: " + joints->path() + " has no sample at or before t = " + number_text(t) + " s";
-      else if (t - sampled > sc.engine.max_frame_age)
-        joint_problem = "joint state: latest sample at " + number_text(sampled) + " s is more than " +
-                        number_text(sc.engine.max_frame_age) + " s before the cycle time " + number_text(t);
-      else
-        in.q_now = q;
-      if (log_lookahead) {
-        // Offline the future is known: the log's later samples (held after its last one).
-        const Lookahead& la = sc.robot->lookahead;
-        lookahead.resize(la.count, dof);
-        for (int k = 0; k < la.count; ++k)
-          if (std::isnan(joints->sample(t + (k + 1) * la.dt, columns, lookahead[k]))) std::copy(q.begin(), q.end(), lookahead[k].begin());
-      } else {
-        sc.robot->trajectory.lookahead(t, sc.robot->lookahead, lookahead);
-      }
-      if (lookahead.count() > 0)
-        in.lookahead = std::span<const double>(lookahead[0].data(), static_cast<size_t>(lookahead.count() * lookahead.dof()));
-    }
+    const CycleInput& in = input.at(t);
     const auto s1 = Clock::now();
-    const CycleReport* r = &engine->process(in);
+    const CycleReport& r = input.explain(engine->process(in));
     const auto s2 = Clock::now();
-    // The engine saw an empty frame or joint state; the reason names what the recording lacks.
-    const int bad = r->reason_sensor;
-    const bool frame_problem = r->reason == UnsafeReason::frame_missing && bad >= 0 && !problem[static_cast<size_t>(bad)].empty() &&
-                               status[static_cast<size_t>(bad)] != FrameStatus::ok;
-    if (frame_problem || (r->reason == UnsafeReason::joint_state && !joint_problem.empty())) {
-      patched = *r;
-      if (frame_problem) {
-        patched.reason_text = problem[static_cast<size_t>(bad)];
-        if (status[static_cast<size_t>(bad)] == FrameStatus::wrong_size) patched.reason = UnsafeReason::frame_size;
-      } else {
-        patched.reason_text = joint_problem;
-      }
-      r = &patched;
-    }
     // Ground truth of the frame the cycle is at (recorded frames only; the robot where the joint log says).
     TruthCheck check;
     if (truth_log) {
@@ -241,10 +177,10 @@ void replay(const ReplayArgs& a) {
         for (GroundTruth::TrueObject& o : true_scene)
           for (PlacedShape& part : o.parts) part.X_WP = poses[p++];
         truth.set_scene(true_scene, in.q_now);
-        check = check_against_truth(truth, *r, kinds);
+        check = check_against_truth(truth, r, kinds);
       }
     }
-    log.add(*r, cycle_frame(c), t, ms_between(s0, s1), ms_between(s1, s2), check);
+    log.add(r, cycle_frame(c), t, ms_between(s0, s1), ms_between(s1, s2), check);
   }
   log.print_summary(ms_between(wall0, Clock::now()) / 1000, stdout);
   if (!a.report.empty()) std::printf("\nreport: %s (%d lines%s)\n", a.report.c_str(), cycles, a.dump ? ", with geometry" : "");
