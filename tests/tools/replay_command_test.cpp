@@ -222,6 +222,42 @@ pose: {position: [0, 0, 3], rpy: [3.141592653589793, 0, 0]}
   fs::remove_all(dir);
 }
 
+// Offline the future is known: lookahead from the joint log's later samples equals the
+// trajectory's wherever the log covers it (the crate cell's robot moves linearly for 1 s).
+TEST(ReplayCommand, LookaheadFromTheLogMatchesTheTrajectoryItRecorded) {
+  const std::string dir = temp_dir(), rec = dir + "/rec";
+  std::string cell = kCrateCell;
+  replace_once(cell, "run: {frames: 2, rate_hz: 10}", "run: {frames: 6, rate_hz: 10}");
+  write_text(dir + "/cell.yaml", cell);
+  int status = 0;
+  std::string out = cellwatch("record " + dir + "/cell.yaml --format npy --no-noise --out " + rec, status);
+  ASSERT_EQ(status, 0) << out;
+  const std::string base = "replay " + dir + "/cell.yaml " + rec + " --dump --report ";
+  out = cellwatch(base + dir + "/trajectory.jsonl", status);
+  ASSERT_EQ(status, 0) << out;
+  out = cellwatch(base + dir + "/log.jsonl --lookahead log", status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("lookahead from the joint log"), std::string::npos) << out;
+  const auto trajectory = read_report(dir + "/trajectory.jsonl"), log = read_report(dir + "/log.jsonl");
+  ASSERT_EQ(trajectory.size(), 6u);
+  ASSERT_EQ(log.size(), 6u);
+  // Cycles 0-3: t + 2 x 0.1 s lies within the log (samples at 0 .. 0.5 s).
+  for (size_t k = 0; k < 4; ++k) {
+    ASSERT_EQ(log[k]["safety_zones"].size(), trajectory[k]["safety_zones"].size()) << k;
+    for (size_t z = 0; z < log[k]["safety_zones"].size(); ++z) {
+      const auto& a = log[k]["safety_zones"][z]["vertices"];
+      const auto& b = trajectory[k]["safety_zones"][z]["vertices"];
+      ASSERT_EQ(a.size(), b.size()) << k << " zone " << z;
+      for (size_t v = 0; v < a.size(); ++v)
+        for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(a[v][i].get<double>(), b[v][i].get<double>(), 1e-9) << k << " zone " << z;
+    }
+    EXPECT_NEAR(log[k]["min_distance"].get<double>(), trajectory[k]["min_distance"].get<double>(), 1e-9) << k;
+  }
+  // The last cycle looks beyond the log's end: the log's last sample is held, the trajectory goes on.
+  EXPECT_NE(log[5]["min_distance"], trajectory[5]["min_distance"]);
+  fs::remove_all(dir);
+}
+
 TEST(ReplayCommand, NpyRecordingReplaysToTheRunsReportsExactly) {
   const std::string dir = temp_dir();
   int status = 0;
