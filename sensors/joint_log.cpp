@@ -100,6 +100,18 @@ JointLog JointLog::load(const std::string& path) {
   return log;
 }
 
+JointLog::JointLog(std::string source, std::vector<std::string> joint_names)
+    : path_(std::move(source)), names_(std::move(joint_names)) {}
+
+bool JointLog::add(double t, std::span<const double> values) {
+  if (!std::isfinite(t) || (!times_.empty() && t <= times_.back()) || values.size() != names_.size()) return false;
+  for (const double v : values)
+    if (!std::isfinite(v)) return false;
+  times_.push_back(t);
+  values_.insert(values_.end(), values.begin(), values.end());
+  return true;
+}
+
 std::vector<int> JointLog::columns_for(std::span<const std::string> model_joints) const {
   std::vector<int> columns;
   for (const std::string& name : model_joints) {

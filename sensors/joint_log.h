@@ -33,6 +33,12 @@ class JointLog {
  public:
   // Reads and validates the file; throws ConfigError naming the file, line and value.
   static JointLog load(const std::string& path);
+  // An empty log with these columns, filled by add() (a live joint-state stream; `source` names it
+  // in messages, as path() does a file).
+  JointLog(std::string source, std::vector<std::string> joint_names);
+  // Appends a sample; false (nothing kept) when its time is not above the last one's, or not
+  // finite, or the value count differs.
+  bool add(double t, std::span<const double> values);
 
   const std::string& path() const { return path_; }
   const std::vector<std::string>& joint_names() const { return names_; }
@@ -50,6 +56,7 @@ class JointLog {
   double sample(double t, std::span<const int> columns, std::span<double> q) const;
 
  private:
+  JointLog() = default;
   std::string path_;
   std::vector<std::string> names_;
   std::vector<double> times_;

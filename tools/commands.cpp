@@ -10,6 +10,8 @@ void add_version_command(CLI::App& app);
 void add_robot_command(CLI::App& app);
 void add_record_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
+void add_serve_command(CLI::App& app);
+void add_publish_command(CLI::App& app);
 
 const AddCommand kCommands[] = {
     add_run_command,
@@ -19,6 +21,8 @@ const AddCommand kCommands[] = {
     add_robot_command,
     add_record_command,
     add_replay_command,
+    add_serve_command,
+    add_publish_command,
 };
 const int kCommandCount = sizeof(kCommands) / sizeof(kCommands[0]);
 

@@ -8,6 +8,19 @@
 
 namespace cellwatch::tools {
 
+bool joint_state_at(const JointLog& log, std::span<const int> columns, double t, double max_age, std::span<double> q,
+                    std::string& problem) {
+  const double sampled = log.sample(t, columns, q);
+  if (std::isnan(sampled))
+    problem = "joint state: " + log.path() + " has no sample at or before t = " + number_text(t) + " s";
+  else if (t - sampled > max_age)
+    problem = "joint state: latest sample at " + number_text(sampled) + " s is more than " + number_text(max_age) +
+              " s before the cycle time " + number_text(t);
+  else
+    return true;
+  return false;
+}
+
 RecordedInput::RecordedInput(const FrameSet& set, const JointLog* joints, const RobotConfig* robot, Config config)
     : set_(set), joints_(joints), robot_(robot), config_(std::move(config)) {
   const size_t n = config_.sensors.size();
@@ -44,14 +57,7 @@ const CycleInput& RecordedInput::at(double t) {
   joint_problem_.clear();
   if (!robot_) return input_;
 
-  const double sampled = joints_->sample(t, columns_, q_);
-  if (std::isnan(sampled))
-    joint_problem_ = "joint state: " + joints_->path() + " has no sample at or before t = " + number_text(t) + " s";
-  else if (t - sampled > config_.max_frame_age)
-    joint_problem_ = "joint state: latest sample at " + number_text(sampled) + " s is more than " +
-                     number_text(config_.max_frame_age) + " s before the cycle time " + number_text(t);
-  else
-    input_.q_now = q_;
+  if (joint_state_at(*joints_, columns_, t, config_.max_frame_age, q_, joint_problem_)) input_.q_now = q_;
   if (config_.log_lookahead) {
     // Offline the future is known: the log's later samples (held after its last one).
     const Lookahead& la = robot_->lookahead;
@@ -67,19 +73,25 @@ const CycleInput& RecordedInput::at(double t) {
   return input_;
 }
 
-const CycleReport& RecordedInput::explain(const CycleReport& r) {
+const CycleReport& explain_input(const CycleReport& r, std::span<const FrameStatus> status,
+                                 std::span<const std::string> problem, const std::string& joint_problem,
+                                 CycleReport& scratch) {
   const int bad = r.reason_sensor;
-  const bool frame = r.reason == UnsafeReason::frame_missing && bad >= 0 && status_[static_cast<size_t>(bad)] != FrameStatus::ok;
-  const bool joints = r.reason == UnsafeReason::joint_state && !joint_problem_.empty();
+  const bool frame = r.reason == UnsafeReason::frame_missing && bad >= 0 && status[static_cast<size_t>(bad)] != FrameStatus::ok;
+  const bool joints = r.reason == UnsafeReason::joint_state && !joint_problem.empty();
   if (!frame && !joints) return r;
-  explained_ = r;  // copy-assignment reuses the buffers of the last explained cycle
+  scratch = r;  // copy-assignment reuses the buffers of the last explained cycle
   if (frame) {
-    explained_.reason_text = problem_[static_cast<size_t>(bad)];
-    if (status_[static_cast<size_t>(bad)] == FrameStatus::wrong_size) explained_.reason = UnsafeReason::frame_size;
+    scratch.reason_text = problem[static_cast<size_t>(bad)];
+    if (status[static_cast<size_t>(bad)] == FrameStatus::wrong_size) scratch.reason = UnsafeReason::frame_size;
   } else {
-    explained_.reason_text = joint_problem_;
+    scratch.reason_text = joint_problem;
   }
-  return explained_;
+  return scratch;
+}
+
+const CycleReport& RecordedInput::explain(const CycleReport& r) {
+  return explain_input(r, status_, problem_, joint_problem_, explained_);
 }
 
 }  // namespace cellwatch::tools

@@ -17,6 +17,18 @@
 
 namespace cellwatch::tools {
 
+// What an input lacked, in the reason of the cycle it made unsafe: `r` itself, or `scratch` (a
+// copy of r) whose reason names the sensor's problem (status[i] not ok: the frame was empty for
+// the engine) or the joint state's (non-empty joint_problem: the joint state was empty).
+const CycleReport& explain_input(const CycleReport& r, std::span<const FrameStatus> status,
+                                 std::span<const std::string> problem, const std::string& joint_problem,
+                                 CycleReport& scratch);
+
+// The joint values at t from `log` (columns: JointLog::columns_for) into q; false, with `problem`
+// saying why, when the log has no sample at or before t or the latest is older than max_age.
+bool joint_state_at(const JointLog& log, std::span<const int> columns, double t, double max_age, std::span<double> q,
+                    std::string& problem);
+
 class RecordedInput {
  public:
   struct Config {

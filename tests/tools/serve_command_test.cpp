@@ -1,0 +1,189 @@
+// `cellwatch serve` with `cellwatch publish` as separate processes over DDS, loopback only (a
+// Cyclone configuration of its own, a domain per test run): the served reports are the offline
+// replay's of the same frames; a sensor that falls silent makes cycles unsafe (stale, naming it)
+// and safe again when it is back; a wrongly sized frame is an unsafe cycle; a camera_info that
+// differs from the cell's calibration is an error naming the sensor.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "tests/support/property.h"
+#include "tests/tools/cellwatch_cli.h"
+
+namespace cellwatch {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string paper_cell() { return testing::source_path("scenarios/paper_cell.yaml"); }
+
+std::string temp_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir = fs::temp_directory_path() / ("cellwatch_serve_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::vector<json> read_report(const std::string& path) {
+  std::vector<json> lines;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(json::parse(line));
+  return lines;
+}
+
+// Loopback only, no multicast: the test's processes find each other and nothing else. Set in
+// this process's environment, so that every cellwatch it starts inherits it.
+void use_loopback(const std::string& dir) {
+  const std::string path = dir + "/cyclonedds.xml";
+  std::ofstream(path) << R"(<?xml version="1.0" encoding="UTF-8" ?>
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain Id="any">
+    <General>
+      <Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces>
+      <AllowMulticast>false</AllowMulticast>
+    </General>
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>32</MaxAutoParticipantIndex>
+      <Peers><Peer address="127.0.0.1"/></Peers>
+    </Discovery>
+    <Internal><SocketReceiveBufferSize min="default" max="8MiB"/></Internal>
+  </Domain>
+</CycloneDDS>
+)";
+  ::setenv("CYCLONEDDS_URI", ("file://" + path).c_str(), 1);
+}
+
+// A domain of this test run's own (0..232 are valid ids).
+std::string domain() { return std::to_string(1 + ::getpid() % 200); }
+
+void record(const std::string& args, const std::string& rec) {
+  int status = 0;
+  const std::string out = testing::cellwatch_cli("record " + paper_cell() + " " + args + " --out " + rec, status);
+  ASSERT_EQ(status, 0) << out;
+}
+
+// serve in the background (at most `cycles` cycles, leaving when idle for 30 s) while publish
+// streams the recording slower than real time, so that the serving cycle keeps up with every frame
+// on a loaded machine (serve takes the newest frames: a cycle that falls behind skips frames).
+// Returns serve's output.
+std::string serve_while_publishing(const std::string& dir, const std::string& rec, int cycles, int& serve_status,
+                                   const std::string& serve_args = "") {
+  use_loopback(dir);
+  const std::string serve = "timeout 120 " + std::string(CELLWATCH_BINARY) + " serve " + paper_cell() + " --domain " +
+                            domain() + " --cycles " + std::to_string(cycles) + " --idle 30 --report " + dir +
+                            "/serve.jsonl " + serve_args + " > " + dir + "/serve.txt 2>&1";
+  FILE* server = popen(serve.c_str(), "r");
+  int status = 0;
+#ifdef NDEBUG
+  const char* speed = "0.25";
+#else
+  const char* speed = "0.02";  // a Debug (sanitizer) build's cycle takes up to seconds
+#endif
+  const std::string published =
+      testing::cellwatch_cli("publish " + rec + " --domain " + domain() + " --speed " + speed, status);
+  serve_status = server ? pclose(server) : -1;
+  return read_text(dir + "/serve.txt") + "\n--- publish:\n" + published;
+}
+
+// What a served cycle must share with the replayed one: everything but the timings, the time (the
+// message stamps keep nanoseconds) and the velocity scales, whose rise limit sees those times.
+void expect_same_cycle(const json& served, const json& replayed, size_t k) {
+  EXPECT_NEAR(served["time"].get<double>(), replayed["time"].get<double>(), 1e-9) << k;
+  for (const char* key : {"safe", "reason_code", "collision", "closest", "counts", "fusion", "voxels"})
+    EXPECT_EQ(served[key], replayed[key]) << "cycle " << k << " " << key;
+  ASSERT_EQ(served["min_distance"].is_null(), replayed["min_distance"].is_null()) << k;
+  if (!replayed["min_distance"].is_null()) {
+    EXPECT_NEAR(served["min_distance"].get<double>(), replayed["min_distance"].get<double>(), 1e-6) << k;
+  }
+}
+
+TEST(ServeCommand, ServedReportsAreTheReplaysOfTheSameFrames) {
+  const std::string dir = temp_dir(), rec = dir + "/rec";
+  record("--start 332 --frames 5 --format npy --no-ground-truth", rec);
+  int status = 0;
+  const std::string replayed_out = testing::cellwatch_cli("replay " + paper_cell() + " " + rec + " --report " + dir + "/replay.jsonl", status);
+  ASSERT_EQ(status, 0) << replayed_out;
+  const std::string out = serve_while_publishing(dir, rec, 5, status);
+  ASSERT_EQ(status, 0) << out;
+  const auto served = read_report(dir + "/serve.jsonl"), replayed = read_report(dir + "/replay.jsonl");
+  ASSERT_EQ(served.size(), 5u) << out;
+  ASSERT_EQ(replayed.size(), 5u);
+  for (size_t k = 0; k < served.size(); ++k) expect_same_cycle(served[k], replayed[k], k);
+  fs::remove_all(dir);
+}
+
+TEST(ServeCommand, ASilentSensorMakesCyclesStaleAndItsReturnSafe) {
+  const std::string dir = temp_dir(), rec = dir + "/rec";
+  record("--frames 6 --format npy --no-ground-truth", rec);
+  // cam1 sends frame 0, is silent for frames 1-3 (its node down), and is back from frame 4.
+  std::string index = read_text(rec + "/frames.yaml");
+  for (int k = 1; k <= 3; ++k) {
+    const size_t at = index.find("- {frame: " + std::to_string(k) + ",");
+    ASSERT_NE(at, std::string::npos);
+    index.insert(index.find('}', at), ", sensors: [cam0]");
+  }
+  std::ofstream(rec + "/frames.yaml", std::ios::trunc) << index;
+  // A wrongly sized frame of cam0 at frame 5.
+  {
+    std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (4, 4), }";
+    while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+    header += '\n';
+    std::string bytes = "\x93NUMPY";
+    bytes += {'\x01', '\x00', static_cast<char>(header.size()), '\x00'};
+    bytes += header + std::string(64, '\0');
+    std::ofstream(rec + "/cam0/000005.npy", std::ios::binary | std::ios::trunc) << bytes;
+  }
+  int status = 0;
+  const std::string out = serve_while_publishing(dir, rec, 6, status);
+  ASSERT_EQ(status, 0) << out;
+  const auto r = read_report(dir + "/serve.jsonl");
+  ASSERT_EQ(r.size(), 6u) << out;
+  EXPECT_EQ(r[0]["reason_code"], "none") << r[0]["reason"];
+  EXPECT_EQ(r[1]["reason_code"], "none") << "67 ms old is within max_frame_age: " << r[1]["reason"];
+  for (size_t k : {2u, 3u}) {
+    EXPECT_EQ(r[k]["safe"], false) << k;
+    EXPECT_EQ(r[k]["reason_code"], "frame_stale") << k;
+    EXPECT_NE(r[k]["reason"].get<std::string>().find("sensor cam1: frame time 0 s"), std::string::npos) << r[k]["reason"];
+  }
+  EXPECT_EQ(r[4]["reason_code"], "none") << "cam1 is back: " << r[4]["reason"];
+  EXPECT_EQ(r[5]["reason_code"], "frame_size");
+  EXPECT_EQ(r[5]["reason"], "sensor cam0: frame on /cam0/depth/image_rect_raw: image is 4x4, sensor 'cam0' is 160x120");
+  fs::remove_all(dir);
+}
+
+TEST(ServeCommand, ACameraInfoOtherThanTheCellsCalibrationIsAnErrorNamingTheSensor) {
+  const std::string dir = temp_dir(), rec = dir + "/rec";
+  record("--frames 2 --format npy --no-ground-truth", rec);
+  std::string calibration = read_text(rec + "/cam1.yaml");
+  const size_t at = calibration.find("data: [");
+  ASSERT_NE(at, std::string::npos);
+  calibration.replace(at, 7, "data: [300, 0, 79.5, 0, 300, 59.5, 0, 0, 1]\n  # was: [");
+  std::ofstream(rec + "/cam1.yaml", std::ios::trunc) << calibration;
+  int status = 0;
+  const std::string out = serve_while_publishing(dir, rec, 2, status);
+  EXPECT_NE(status, 0) << out;
+  EXPECT_NE(out.find("sensor cam1: camera_info on /cam1/depth/camera_info (160x120, K [300, 0, 79.5"), std::string::npos)
+      << out;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cellwatch
