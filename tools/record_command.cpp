@@ -21,6 +21,7 @@
 #include "sensors/joint_log.h"
 #include "sensors/truth_log.h"
 #include "tools/recording.h"
+#include "tools/simulated_cell.h"
 
 namespace cellwatch::tools {
 
@@ -39,14 +40,11 @@ struct RecordArgs {
 
 void record(const RecordArgs& a) {
   const DepthFileFormat format = parse_depth_file_format(a.format, "--format");
-  const CellScenario scenario = load_cell_scenario(a.scenario);
-  CellSimulation sim(scenario);
-  std::optional<RobotConfig> robot;
-  std::optional<SimulatedRobot> simulated_robot;
-  if (scenario.robot.exists()) {
-    robot.emplace(load_robot_config(scenario.robot));
-    simulated_robot.emplace(sim, *robot);
-  }
+  SimulatedCell cell(a.scenario);
+  const CellScenario& scenario = cell.scenario;
+  CellSimulation& sim = cell.sim;
+  const std::optional<RobotConfig>& robot = cell.robot;
+  const std::optional<SimulatedRobot>& simulated_robot = cell.simulated_robot;
   const int frames = a.frames >= 0 ? a.frames : scenario.run.frames;
   FrameSetWriter writer(a.out, scenario.sensors, a.overwrite, format);
   std::optional<JointLogWriter> joints;

@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -115,6 +117,91 @@ void expect_same_cycle(const json& served, const json& replayed, size_t k) {
   }
 }
 
+// cam1 sent frame 0, was silent for frames 1-3 and is back from frame 4: frame 1 (67 ms after its
+// last frame) is within max_frame_age, frames 2 and 3 are stale naming it, frame 4 is not.
+void expect_cam1_silent_for_frames_1_to_3(const std::vector<json>& r, const std::string& out) {
+  ASSERT_GE(r.size(), 5u) << out;
+  EXPECT_EQ(r[0]["reason_code"], "none") << r[0]["reason"];
+  EXPECT_EQ(r[1]["reason_code"], "none") << "67 ms old is within max_frame_age: " << r[1]["reason"];
+  for (size_t k : {2u, 3u}) {
+    EXPECT_EQ(r[k]["safe"], false) << k;
+    EXPECT_EQ(r[k]["reason_code"], "frame_stale") << k << " " << out;
+    EXPECT_NE(r[k]["reason"].get<std::string>().find("sensor cam1: frame time 0 s"), std::string::npos) << r[k]["reason"];
+  }
+  EXPECT_EQ(r[4]["reason_code"], "none") << "cam1 is back: " << r[4]["reason"];
+}
+
+#ifdef NDEBUG
+constexpr double kNodeSpeed = 0.25, kNodeLead = 5;
+#else
+constexpr double kNodeSpeed = 0.02, kNodeLead = 15;  // a Debug (sanitizer) build is slower
+#endif
+
+// The paper's master-slave cell as separate processes: serve, one node per camera and one for the
+// joint states, each `publish SCENARIO ...` with its own frames; all keep step through --at.
+struct Node {
+  std::string args;  // "--sensor cam0 --start 332 --frames 5"
+  double delay = 0;  // s of cell time after the first frame: a node started later
+};
+std::string serve_with_nodes(const std::string& dir, const std::vector<Node>& nodes, int cycles,
+                             int& serve_status) {
+  use_loopback(dir);
+  const std::string serve = "timeout 120 " + std::string(CELLWATCH_BINARY) + " serve " + paper_cell() + " --domain " +
+                            domain() + " --cycles " + std::to_string(cycles) + " --idle 30 --report " + dir +
+                            "/serve.jsonl > " + dir + "/serve.txt 2>&1";
+  FILE* server = popen(serve.c_str(), "r");
+  const double at = static_cast<double>(std::time(nullptr)) + kNodeLead;
+  std::string all = "(";
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    char when[64];
+    std::snprintf(when, sizeof when, "%.3f", at + nodes[i].delay / kNodeSpeed);
+    all += " timeout 120 " + std::string(CELLWATCH_BINARY) + " publish " + paper_cell() + " " + nodes[i].args +
+           " --domain " + domain() + " --speed " + std::to_string(kNodeSpeed) + " --at " + when + " > " + dir +
+           "/node" + std::to_string(i) + ".txt 2>&1 &";
+  }
+  all += " wait)";
+  const int published = std::system(all.c_str());
+  serve_status = server ? pclose(server) : -1;
+  std::string out = read_text(dir + "/serve.txt") + "\n--- nodes (" + std::to_string(published) + "):\n";
+  for (size_t i = 0; i < nodes.size(); ++i) out += read_text(dir + "/node" + std::to_string(i) + ".txt");
+  return out;
+}
+
+TEST(ServeCommand, SensorNodesAndAJointNodeServeTheReplaysReports) {
+  const std::string dir = temp_dir(), rec = dir + "/rec";
+  record("--start 332 --frames 5 --format npy --no-ground-truth", rec);
+  int status = 0;
+  const std::string replayed_out =
+      testing::cellwatch_cli("replay " + paper_cell() + " " + rec + " --report " + dir + "/replay.jsonl", status);
+  ASSERT_EQ(status, 0) << replayed_out;
+  const std::string frames = " --start 332 --frames 5";
+  const std::string out =
+      serve_with_nodes(dir, {{"--sensor cam0" + frames}, {"--sensor cam1" + frames}, {"--joints" + frames}}, 5, status);
+  ASSERT_EQ(status, 0) << out;
+  const auto served = read_report(dir + "/serve.jsonl"), replayed = read_report(dir + "/replay.jsonl");
+  ASSERT_EQ(served.size(), 5u) << out;
+  for (size_t k = 0; k < served.size(); ++k) expect_same_cycle(served[k], replayed[k], k);
+  fs::remove_all(dir);
+}
+
+TEST(ServeCommand, KillingASensorNodeMakesCyclesStaleAndRestartingItSafe) {
+  const std::string dir = temp_dir();
+  int status = 0;
+  // cam1's node sends frame 0 and stops; a new cam1 node sends from frame 4 on.
+  const std::string out = serve_with_nodes(dir,
+                                           {{"--sensor cam0 --frames 6"},
+                                            {"--joints --frames 6"},
+                                            {"--sensor cam1 --frames 1"},
+                                            {"--sensor cam1 --start 4 --frames 2", 4 / 15.0}},
+                                           6, status);
+  ASSERT_EQ(status, 0) << out;
+  const auto r = read_report(dir + "/serve.jsonl");
+  ASSERT_EQ(r.size(), 6u) << out;
+  expect_cam1_silent_for_frames_1_to_3(r, out);
+  EXPECT_EQ(r[5]["reason_code"], "none") << r[5]["reason"];
+  fs::remove_all(dir);
+}
+
 TEST(ServeCommand, ServedReportsAreTheReplaysOfTheSameFrames) {
   const std::string dir = temp_dir(), rec = dir + "/rec";
   record("--start 332 --frames 5 --format npy --no-ground-truth", rec);
@@ -156,14 +243,7 @@ TEST(ServeCommand, ASilentSensorMakesCyclesStaleAndItsReturnSafe) {
   ASSERT_EQ(status, 0) << out;
   const auto r = read_report(dir + "/serve.jsonl");
   ASSERT_EQ(r.size(), 6u) << out;
-  EXPECT_EQ(r[0]["reason_code"], "none") << r[0]["reason"];
-  EXPECT_EQ(r[1]["reason_code"], "none") << "67 ms old is within max_frame_age: " << r[1]["reason"];
-  for (size_t k : {2u, 3u}) {
-    EXPECT_EQ(r[k]["safe"], false) << k;
-    EXPECT_EQ(r[k]["reason_code"], "frame_stale") << k;
-    EXPECT_NE(r[k]["reason"].get<std::string>().find("sensor cam1: frame time 0 s"), std::string::npos) << r[k]["reason"];
-  }
-  EXPECT_EQ(r[4]["reason_code"], "none") << "cam1 is back: " << r[4]["reason"];
+  expect_cam1_silent_for_frames_1_to_3(r, out);
   EXPECT_EQ(r[5]["reason_code"], "frame_size");
   EXPECT_EQ(r[5]["reason"], "sensor cam0: frame on /cam0/depth/image_rect_raw: image is 4x4, sensor 'cam0' is 160x120");
   fs::remove_all(dir);
