@@ -141,14 +141,20 @@ std::vector<uint16_t>& scratch16() {
 
 }  // namespace
 
+uint16_t depth_millimetres(float depth) {
+  const double d = depth;
+  const long v = (d >= 0 && d < 1e6) ? std::lround(d * 1000) : 0;  // NaN, negative, huge: invalid
+  return v <= 65535 ? static_cast<uint16_t>(v) : 0;
+}
+
+float depth_metres(uint16_t millimetres) {
+  return millimetres == 0 ? kInvalidDepth : static_cast<float>(millimetres * 0.001);
+}
+
 void write_depth_png(const std::string& path, const DepthImage& depth) {
   std::vector<uint16_t>& mm = scratch16();
   mm.resize(depth.size());
-  for (size_t i = 0; i < depth.size(); ++i) {
-    const double d = depth.pixels[i];
-    const long v = (d >= 0 && d < 1e6) ? std::lround(d * 1000) : 0;  // NaN, negative, huge: invalid
-    mm[i] = v <= 65535 ? static_cast<uint16_t>(v) : 0;
-  }
+  for (size_t i = 0; i < depth.size(); ++i) mm[i] = depth_millimetres(depth.pixels[i]);
   write_gray16(path, depth.width, depth.height, mm);
 }
 
@@ -157,8 +163,7 @@ void read_depth_png(const std::string& path, DepthImage& depth) {
   int w = 0, h = 0;
   read_gray16(path, w, h, mm);
   depth.resize(w, h, kInvalidDepth);
-  for (size_t i = 0; i < mm.size(); ++i)
-    if (mm[i] != 0) depth.pixels[i] = static_cast<float>(mm[i] * 0.001);
+  for (size_t i = 0; i < mm.size(); ++i) depth.pixels[i] = depth_metres(mm[i]);
 }
 
 DepthImage read_depth_png(const std::string& path) {

@@ -17,6 +17,10 @@ namespace cellwatch {
 
 inline constexpr double kDepthPngMaxMetres = 65.535;
 
+// One depth in the millimetre convention (16-bit PNG, ROS 16UC1): rounded, 0 = invalid, and back.
+uint16_t depth_millimetres(float depth);
+float depth_metres(uint16_t millimetres);
+
 void write_depth_png(const std::string& path, const DepthImage& depth);
 // Reads into `depth` (reusing its capacity). The file must be a 16-bit greyscale PNG.
 void read_depth_png(const std::string& path, DepthImage& depth);

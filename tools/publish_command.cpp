@@ -44,13 +44,17 @@ struct PublishArgs {
   double wait_s = 10;
   double speed = 1;
   double at = 0;  // system-clock seconds of the first frame; 0: when subscribers are there
+  std::string encoding = "32FC1";
 };
 
 // The writers of one publishing process and the messages they send.
 class Publisher {
  public:
-  Publisher(int domain, const std::vector<const Sensor*>& sensors, const std::vector<std::string>& joint_names)
-      : node_(domain), sensors_(sensors), joint_names_(joint_names) {
+  // `millimetres`: images as 16UC1 (RealSense's Z16) instead of 32FC1.
+  Publisher(int domain, const std::vector<const Sensor*>& sensors, const std::vector<std::string>& joint_names,
+            bool millimetres)
+      : node_(domain), sensors_(sensors), joint_names_(joint_names), millimetres_(millimetres) {
+    if (millimetres) std::strcpy(encoding_, "16UC1");
     for (const Sensor* s : sensors) {
       images_.push_back(node_.writer(&sensor_msgs_msg_dds__Image__desc, depth_topic(s->name())));
       infos_.push_back(node_.writer(&sensor_msgs_msg_dds__CameraInfo__desc, camera_info_topic(s->name())));
@@ -103,9 +107,17 @@ class Publisher {
     image.height_ = static_cast<uint32_t>(depth.height);
     image.width_ = static_cast<uint32_t>(depth.width);
     image.encoding_ = encoding_;
-    image.step_ = static_cast<uint32_t>(depth.width * 4);
-    const auto bytes = static_cast<uint32_t>(depth.size() * 4);
-    image.data_ = {bytes, bytes, reinterpret_cast<uint8_t*>(depth.pixels.data()), false};
+    uint8_t* data = reinterpret_cast<uint8_t*>(depth.pixels.data());
+    int bytes_per_pixel = 4;
+    if (millimetres_) {
+      mm_.resize(depth.size());
+      for (size_t p = 0; p < depth.size(); ++p) mm_[p] = depth_millimetres(depth.pixels[p]);
+      data = reinterpret_cast<uint8_t*>(mm_.data());
+      bytes_per_pixel = 2;
+    }
+    image.step_ = static_cast<uint32_t>(depth.width * bytes_per_pixel);
+    const auto bytes = static_cast<uint32_t>(depth.size()) * static_cast<uint32_t>(bytes_per_pixel);
+    image.data_ = {bytes, bytes, data, false};
     dds_write(images_[i], &image);
   }
 
@@ -119,6 +131,8 @@ class Publisher {
   std::vector<char*> names_;
   std::vector<dds_entity_t> images_, infos_;
   dds_entity_t joints_ = 0;
+  bool millimetres_;
+  std::vector<uint16_t> mm_;
   char encoding_[6] = "32FC1", frame_id_[1] = "", model_[10] = "plumb_bob";
   double zeros_[5] = {0, 0, 0, 0, 0};
 };
@@ -148,7 +162,7 @@ void publish_recording(const PublishArgs& a) {
   if (std::filesystem::exists(joint_log_path(a.source))) joints.emplace(JointLog::load(joint_log_path(a.source)));
   std::vector<const Sensor*> sensors;
   for (const Sensor& s : set.sensors()) sensors.push_back(&s);
-  Publisher out(a.domain, sensors, joints ? joints->joint_names() : std::vector<std::string>{});
+  Publisher out(a.domain, sensors, joints ? joints->joint_names() : std::vector<std::string>{}, a.encoding == "16UC1");
   out.wait_for_subscribers(a.wait_s);
   std::printf("cellwatch publish %s: %d frames of %zu sensors%s on domain %d\n", a.source.c_str(), set.frame_count(),
               sensors.size(), joints ? " and joint states" : "", a.domain);
@@ -201,7 +215,8 @@ void publish_simulation(const PublishArgs& a) {
   if (!a.sensor.empty() && sensor < 0) throw ConfigError("publish " + a.source + ": no sensor named '" + a.sensor + "'");
   std::vector<const Sensor*> sensors;
   if (sensor >= 0) sensors.push_back(&scenario.sensors[static_cast<size_t>(sensor)]);
-  Publisher out(a.domain, sensors, a.joints ? robot_joint_names(*robot->model) : std::vector<std::string>{});
+  Publisher out(a.domain, sensors, a.joints ? robot_joint_names(*robot->model) : std::vector<std::string>{},
+                a.encoding == "16UC1");
   out.wait_for_subscribers(a.wait_s);
   const int frames = a.frames >= 0 ? a.frames : scenario.run.frames;
   std::printf("cellwatch publish %s: %s, frames %d..%d at %.4g Hz on domain %d\n", a.source.c_str(),
@@ -262,6 +277,9 @@ void add_publish_command(CLI::App& app) {
                   "Publish the first frame at this system-clock time (seconds since 1970), so that several nodes keep "
                   "step (default: once subscribed)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--encoding", args->encoding,
+                  "Depth images as 32FC1 (float metres, default) or 16UC1 (millimetres, 0 = invalid, as RealSense)")
+      ->check(CLI::IsMember({"32FC1", "16UC1"}));
   cmd->callback([args] { publish(*args); });
 }
 

@@ -23,6 +23,7 @@
 #include "engine/report_json.h"
 #include "engine/scenario.h"
 #include "sensors/config_error.h"
+#include "sensors/image_io.h"
 #include "sensors/joint_log.h"
 #include "sensors/number_text.h"
 #include "tools/cycle_log.h"
@@ -84,7 +85,7 @@ void accept_image(const sensor_msgs_msg_dds__Image_& m, const Sensor& sensor, co
       for (int u = 0; u < sensor.width(); ++u) {
         uint16_t mm;
         std::memcpy(&mm, row + 2 * u, 2);
-        out[u] = mm == 0 ? kInvalidDepth : static_cast<float>(mm * 0.001);
+        out[u] = depth_metres(mm);
       }
     }
   }

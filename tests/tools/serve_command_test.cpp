@@ -87,11 +87,11 @@ void record(const std::string& args, const std::string& rec) {
 // on a loaded machine (serve takes the newest frames: a cycle that falls behind skips frames).
 // Returns serve's output.
 std::string serve_while_publishing(const std::string& dir, const std::string& rec, int cycles, int& serve_status,
-                                   const std::string& serve_args = "") {
+                                   const std::string& publish_args = "") {
   use_loopback(dir);
   const std::string serve = "timeout 120 " + std::string(CELLWATCH_BINARY) + " serve " + paper_cell() + " --domain " +
                             domain() + " --cycles " + std::to_string(cycles) + " --idle 30 --report " + dir +
-                            "/serve.jsonl " + serve_args + " > " + dir + "/serve.txt 2>&1";
+                            "/serve.jsonl > " + dir + "/serve.txt 2>&1";
   FILE* server = popen(serve.c_str(), "r");
   int status = 0;
 #ifdef NDEBUG
@@ -100,7 +100,7 @@ std::string serve_while_publishing(const std::string& dir, const std::string& re
   const char* speed = "0.02";  // a Debug (sanitizer) build's cycle takes up to seconds
 #endif
   const std::string published =
-      testing::cellwatch_cli("publish " + rec + " --domain " + domain() + " --speed " + speed, status);
+      testing::cellwatch_cli("publish " + rec + " --domain " + domain() + " --speed " + speed + " " + publish_args, status);
   serve_status = server ? pclose(server) : -1;
   return read_text(dir + "/serve.txt") + "\n--- publish:\n" + published;
 }
@@ -213,6 +213,24 @@ TEST(ServeCommand, ServedReportsAreTheReplaysOfTheSameFrames) {
   const auto served = read_report(dir + "/serve.jsonl"), replayed = read_report(dir + "/replay.jsonl");
   ASSERT_EQ(served.size(), 5u) << out;
   ASSERT_EQ(replayed.size(), 5u);
+  for (size_t k = 0; k < served.size(); ++k) expect_same_cycle(served[k], replayed[k], k);
+  fs::remove_all(dir);
+}
+
+// 16UC1 (millimetres, RealSense's Z16) is the PNG recording's convention: a served 16UC1 stream of
+// a frame set is the replay of the same frames recorded as PNG.
+TEST(ServeCommand, MillimetreImagesServeThePngReplaysReports) {
+  const std::string dir = temp_dir(), rec = dir + "/rec", png = dir + "/png";
+  record("--start 332 --frames 5 --format npy --no-ground-truth", rec);
+  record("--start 332 --frames 5 --no-ground-truth", png);
+  int status = 0;
+  const std::string replayed_out =
+      testing::cellwatch_cli("replay " + paper_cell() + " " + png + " --report " + dir + "/replay.jsonl", status);
+  ASSERT_EQ(status, 0) << replayed_out;
+  const std::string out = serve_while_publishing(dir, rec, 5, status, "--encoding 16UC1");
+  ASSERT_EQ(status, 0) << out;
+  const auto served = read_report(dir + "/serve.jsonl"), replayed = read_report(dir + "/replay.jsonl");
+  ASSERT_EQ(served.size(), 5u) << out;
   for (size_t k = 0; k < served.size(); ++k) expect_same_cycle(served[k], replayed[k], k);
   fs::remove_all(dir);
 }
