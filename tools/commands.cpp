@@ -9,6 +9,10 @@ void add_render_command(CLI::App& app);
 void add_version_command(CLI::App& app);
 void add_robot_command(CLI::App& app);
 void add_check_command(CLI::App& app);
+void add_record_command(CLI::App& app);
+void add_replay_command(CLI::App& app);
+void add_serve_command(CLI::App& app);
+void add_publish_command(CLI::App& app);
 
 const AddCommand kCommands[] = {
     add_run_command,
@@ -17,6 +21,10 @@ const AddCommand kCommands[] = {
     add_version_command,
     add_robot_command,
     add_check_command,
+    add_record_command,
+    add_replay_command,
+    add_serve_command,
+    add_publish_command,
 };
 const int kCommandCount = sizeof(kCommands) / sizeof(kCommands[0]);
 
