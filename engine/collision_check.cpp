@@ -15,7 +15,7 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
   rest_ready_.assign(objects.size(), 0);
   if (rests_.size() < objects.size()) rests_.resize(objects.size());
   for (size_t j = 0; j < objects.size(); ++j) {
-    if (known.explains(objects[j].polytope)) {
+    if (!objects[j].unexplained && known.explains(objects[j].polytope)) {
       known_object_[j] = 1;
       ++r.skipped_known;
     }

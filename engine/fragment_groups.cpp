@@ -42,7 +42,7 @@ int FragmentGroups::merge(std::span<const std::span<const ShadowHull>> hulls, co
     Aabb box;
     for (size_t k = g; k < end; ++k) {
       const int j = order_[k];
-      explained_[j] = known && end - g > 1 && known->explains(objects[j].polytope);
+      explained_[j] = known && end - g > 1 && !objects[j].unexplained && known->explains(objects[j].polytope);
       if (explained_[j]) continue;
       if (first < 0) first = j;
       ++count;
@@ -68,6 +68,7 @@ int FragmentGroups::merge(std::span<const std::span<const ShadowHull>> hulls, co
         std::swap(o.polytope, acc_);
         o.tuple.assign(key.begin(), key.end());
         o.group = true;
+        o.unexplained = false;  // a new polytope: not asked
       }
     }
     g = end;

@@ -18,6 +18,9 @@ struct FusedObject {
   // FragmentGroups: the superset of a group of pieces with the same unknown members (the tuple's
   // entries >= 0); -1 where the pieces had known members.
   bool group = false;
+  // Fusion asked the known space, which does not wholly explain this object (a definite answer,
+  // not a spent budget): later stages need not ask again.
+  bool unexplained = false;
 };
 
 }  // namespace cellwatch

@@ -80,25 +80,29 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
       ++stats_.pruned;
       continue;
     }
-    if (level + 1 < n) {
-      if (voxels_ && level >= 1 && !voxels_->any_marked(here.bounds())) {
-        ++stats_.voxel_pruned;
+    const bool last = level + 1 == n;
+    if (!last && voxels_ && level >= 1 && !voxels_->any_marked(here.bounds())) {
+      ++stats_.voxel_pruned;
+      continue;
+    }
+    int left_here = allowance - 1;
+    // A mixed (partial) tuple the known space already explains: so is every completion (each
+    // would be skipped as the robot itself), so it is dropped with its subtree — a complete one
+    // too, which the collision check would only skip (and fragment groups keep apart). The test
+    // costs a unit and one per convex difference it took (at most what is left here).
+    bool unexplained = false;
+    if (known_ && !known_here && level >= 1 && left_here >= 2) {
+      const bool explained = known_->explains_within(here, left_here - 2);
+      const int cost = 1 + known_->last_differences();
+      spent += cost;
+      left_here -= cost;
+      if (explained) {
+        ++stats_.explained;
         continue;
       }
-      int left_here = allowance - 1;
-      // A mixed partial tuple the known space already explains: so is every completion (each
-      // would be skipped as the robot itself), so its subtree is dropped. The test costs a unit
-      // and one per convex difference it took (at most what is left here).
-      if (known_ && !known_here && level >= 1 && left_here >= 2) {
-        const bool explained = known_->explains_within(here, left_here - 2);
-        const int cost = 1 + known_->last_differences();
-        spent += cost;
-        left_here -= cost;
-        if (explained) {
-          ++stats_.explained;
-          continue;
-        }
-      }
+      unexplained = !known_->last_exhausted();
+    }
+    if (!last) {
       spent += descend(level + 1, left_here, known_here, near_here, out);
       continue;
     }
@@ -106,6 +110,7 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
     o.polytope = here;  // copy-assign reuses o's buffers
     o.tuple.assign(chosen_.begin(), chosen_.end());
     o.cover = o.group = false;
+    o.unexplained = unexplained;
     o.all_known = true;
     for (int s = 0; s < n; ++s) o.all_known = o.all_known && hulls_[s][chosen_[s]].link >= 0;
   }
@@ -136,7 +141,7 @@ int Fusion::cover(int level, int budget, bool all_known, ReusableList<FusedObjec
   o.polytope = cover_;
   o.tuple.assign(chosen_.begin(), chosen_.end());  // -1 for the sensors not intersected
   o.cover = true;
-  o.group = false;
+  o.group = o.unexplained = false;
   o.all_known = false;  // not every sensor's hull is in it: nothing is explained by construction
   ++stats_.covers;
   stats_.known_covers += all_known && level > 0;

@@ -12,8 +12,9 @@
 // completion, so P, clipped to the bounding box of each remaining sensor's hulls that meet it, is
 // emitted instead (a *cover*, FusedObject::cover). The result stays conservative, never
 // overflows, and is exact (identical to full enumeration) whenever the budget suffices.
-// A test whether the known space wholly explains a mixed partial tuple (KnownSpace::explains, itself
-// bounded by its max_differences) costs one unit too.
+// A test whether the known space wholly explains a mixed tuple (KnownSpace::explains, itself
+// bounded by its max_differences) costs one unit too; an explained one is dropped, partial with its
+// subtree, complete instead of being emitted (the collision check would skip it as the robot).
 // Budget split: a subtree may spend everything except a reserve of half a fair share for each
 // sibling still to come (so one heavy region cannot starve the rest, but usually ends exact).
 #pragma once
@@ -44,7 +45,7 @@ class Fusion {
     int covers = 0;            // partial tuples emitted unrefined (the fallback)
     int known_covers = 0;      // of which all-known partial tuples (the robot may show as an obstacle)
     int pruned = 0;            // partial tuples dropped as explained (all-known and near the bodies)
-    int explained = 0;         // mixed partial tuples dropped as wholly explained by the known space
+    int explained = 0;         // mixed tuples (partial or complete) dropped as wholly explained by the known space
     int voxel_pruned = 0;      // partial tuples dropped: no voxel marked by every sensor in their box
     std::vector<int> tried, survived;
     std::vector<int> order;    // the search order: sensors by ascending hull count

@@ -1,8 +1,21 @@
 #include "engine/known_space.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace cellwatch {
+namespace {
+
+// c.contains(v, tolerance), stopping at the first plane that excludes v (the hot test of every
+// query: most vertices lie outside most members).
+bool within(const ConvexPolytope& c, const Vec3& v, double tolerance) {
+  if (c.empty()) return false;
+  for (const Plane& pl : c.planes())
+    if (pl.signed_distance(v) > tolerance) return false;
+  return true;
+}
+
+}  // namespace
 
 void KnownSpace::set(std::span<const std::span<const ShadowHull>> virtual_hulls, std::span<const ConvexPolytope> bodies) {
   sensors_.resize(virtual_hulls.size());
@@ -27,11 +40,11 @@ void KnownSpace::set(std::span<const std::span<const ShadowHull>> virtual_hulls,
 bool KnownSpace::explains(const Vec3& p_W) const {
   if (empty_) return false;
   bool near = bodies_.empty();
-  for (const ConvexPolytope* b : bodies_) near = near || b->contains(p_W, config_.tolerance);
+  for (const ConvexPolytope* b : bodies_) near = near || within(*b, p_W, config_.tolerance);
   if (!near) return false;
   for (const Members& sensor : sensors_) {
     bool in = false;
-    for (const ConvexPolytope* c : sensor) in = in || c->contains(p_W, config_.tolerance);
+    for (const ConvexPolytope* c : sensor) in = in || within(*c, p_W, config_.tolerance);
     if (!in) return false;
   }
   return true;
@@ -50,22 +63,28 @@ bool KnownSpace::inside(const ConvexPolytope& p, const ConvexPolytope& c) const 
   const Aabb box = c.bounds().inflated(config_.tolerance);
   if (!box.contains(p.bounds().min) || !box.contains(p.bounds().max)) return false;
   for (const Vec3& v : p.vertices())
-    if (!c.contains(v, config_.tolerance)) return false;
+    if (!within(c, v, config_.tolerance)) return false;
   return true;
 }
 
 void KnownSpace::difference(const ConvexPolytope& p, const ConvexPolytope& c, ReusableList<ConvexPolytope>& out) {
   out.clear();
-  const auto planes = c.planes();
-  for (size_t i = 0; i < planes.size(); ++i) {
-    ConvexPolytope& piece = out.push();
-    piece = p;
-    // Beyond face i by more than the tolerance that counts as inside (clipped with tolerance 0,
-    // so a boundary shared with c does not come back) ...
-    bool nonempty = clipper_.clip(piece, Plane{-planes[i].normal, -planes[i].offset - config_.tolerance}, 0);
-    // ... and inside the faces before it, so the pieces do not repeat each other.
-    for (size_t j = 0; j < i && nonempty; ++j) nonempty = clipper_.clip(piece, planes[j]);
-    if (!nonempty) out.pop();
+  // rest_ = p inside the faces before i, kept from face to face (one clip per face instead of i):
+  // piece i = rest_ beyond face i, so the pieces do not repeat each other.
+  rest_ = p;
+  for (const Plane& plane : c.planes()) {
+    double reach = -std::numeric_limits<double>::infinity();  // max of normal . v over rest_
+    for (const Vec3& v : rest_.vertices()) reach = std::max(reach, dot(plane.normal, v));
+    // Beyond the face by more than the tolerance that counts as inside (clipped with tolerance 0,
+    // so a boundary shared with c does not come back); a rest_ wholly short of that gives nothing.
+    const double beyond = plane.offset + config_.tolerance;
+    if (reach >= beyond) {
+      ConvexPolytope& piece = out.push();
+      piece = rest_;
+      if (!clipper_.clip(piece, Plane{-plane.normal, -beyond}, 0)) out.pop();
+    }
+    // A rest_ wholly inside the face is unchanged by it (the clip would keep every vertex).
+    if (reach > plane.offset && !clipper_.clip(rest_, plane)) break;
   }
 }
 
@@ -83,7 +102,7 @@ int KnownSpace::best_member(const ConvexPolytope& p, const Members& members, boo
     if (!c.bounds().inflated(config_.tolerance).intersects(p.bounds())) continue;
     int count = 0;
     for (size_t v = 0; v < vertices.size(); ++v) {
-      if (!c.contains(vertices[v], config_.tolerance)) continue;
+      if (!within(c, vertices[v], config_.tolerance)) continue;
       ++count;
       vertex_hit_[v] = 1;
     }

@@ -42,6 +42,8 @@ class KnownSpace {
   bool explains_within(const ConvexPolytope& p, int max_differences);
   // Convex differences the last explains took (its work: each clips a copy of p by a member's faces).
   int last_differences() const { return limit_ - std::max(budget_, 0); }
+  // The last explains ran out of differences (its "not explained" may be the budget's).
+  bool last_exhausted() const { return budget_ < 0; }
   // The point p_W lies in K ∩ N (within the tolerance).
   bool explains(const Vec3& p_W) const;
   // Some of p may be explained: known bodies are seen and p's box meets a grown body box (cheap).
@@ -73,6 +75,7 @@ class KnownSpace {
   int limit_ = 0;   // differences the current query started with
   std::vector<ReusableList<ConvexPolytope>> pieces_;  // per recursion depth
   PolytopeClipper clipper_;
+  ConvexPolytope rest_;  // difference(): p inside the faces so far
 };
 
 }  // namespace cellwatch

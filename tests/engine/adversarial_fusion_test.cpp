@@ -1,15 +1,18 @@
 // Fusion's work bound against adversarial frames: every sensor's image shattered into hundreds of
 // segments (salt-and-pepper depth: dropouts and returns far too near; a fence of thin poles), fused
 // with a small clip budget. The bound must hold (counted clip operations, not time) and the result
-// must stay conservative against the ground truth of the scene.
+// must stay conservative against the ground truth of the scene — also through the whole cycle with
+// a robot, where the known space's containment tests are charged to the same budget.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
+#include "engine/engine.h"
 #include "engine/fusion.h"
 #include "engine/sensor_stage.h"
 #include "engine/voxel_occupancy.h"
+#include "robot/model_library.h"
 #include "sensors/surveilled_space.h"
 #include "tests/engine/scene_support.h"
 #include "tests/support/property.h"
@@ -35,9 +38,9 @@ void add_fence(std::mt19937_64& rng, testing::RandomCell& cell) {
 
 // Salt and pepper, both conservative: a dropout occupies its whole ray, a return nearer than the
 // surface occupies more of it.
-void shatter(std::mt19937_64& rng, testing::RandomCell& cell, double rate) {
+void shatter(std::mt19937_64& rng, std::vector<DepthImage>& depth, double rate) {
   std::uniform_real_distribution<double> u(0, 1);
-  for (DepthImage& d : cell.depth)
+  for (DepthImage& d : depth)
     for (float& z : d.pixels) {
       const double x = u(rng);
       if (x < rate / 2) z = NAN;
@@ -62,7 +65,7 @@ TEST(AdversarialFusion, ShatteredImagesKeepTheClipBudgetAndStayConservative) {
       add_fence(rng, cell);
       testing::render(cell);
     }
-    shatter(rng, cell, 0.05 + 0.1 * u(rng));
+    shatter(rng, cell.depth, 0.05 + 0.1 * u(rng));
     SurveilledSpace space(cell.sensors, cell.clip_box);
     if (space.polytope().empty()) continue;
     ++scenes;
@@ -114,6 +117,53 @@ TEST(AdversarialFusion, ShatteredImagesKeepTheClipBudgetAndStayConservative) {
   EXPECT_GT(shattered, scenes / 2);    // the images were shattered...
   EXPECT_GT(with_covers, scenes / 2);  // ...so far that the budget ran out and covers were taken
   EXPECT_GT(checked, 20L * scenes);
+}
+
+TEST(AdversarialFusion, ShatteredImagesAroundARobotKeepTheBudgetThroughTheCycle) {
+  // The whole cycle (robot split, known space, fusion with its containment tests, fragment groups,
+  // collision check) on shattered images of a robot cell with a small budget: fusion's clip count,
+  // containment tests included, stays within max_clips, the cycle never fails for work, and every
+  // true point in S lies in a fused object or in the space the known bodies explain.
+  auto model = std::make_shared<const RobotModel>(load_builtin_robot("rx130"));
+  const int cases = testing::property_cases(20);
+  int with_covers = 0, tested = 0;
+  long checked = 0;
+  for (int iter = 0; iter < cases; ++iter) {
+    auto rng = testing::case_rng(iter);
+    std::uniform_real_distribution<double> u(0, 1);
+    testing::RobotCell cell = testing::random_robot_cell(rng, model, 1 + static_cast<int>(rng() % 4));
+    for (SensorStage::Config& s : cell.config.sensor_stages) s.speck_pixels = 0;  // every speck stays
+    const int budget = 300 + static_cast<int>(2000 * u(rng));
+    cell.config.fusion.max_clips = budget;
+    shatter(rng, cell.depth, 0.05 + 0.1 * u(rng));
+    Engine engine(cell.config);
+    std::vector<SensorFrame> frames;
+    for (const DepthImage& d : cell.depth) frames.push_back({d.pixels, 0.0});
+    const CycleReport& r = engine.process({0.0, frames, cell.q, {}});
+    ASSERT_TRUE(r.safe || r.reason == UnsafeReason::collision) << "scene " << iter << ": " << r.reason_text;
+    ASSERT_LE(r.fusion_clips, budget) << "scene " << iter;
+    ASSERT_LE(r.fused, budget + 1) << "scene " << iter;
+    with_covers += r.fusion_covers > 0;
+    tested += r.robot_pieces > 0;
+    std::vector<Vec3> samples;
+    for (const testing::TrueObject& o : cell.objects) {
+      if (testing::width_in_footprints(engine.sensors(), o) < kDetectionCapability) continue;
+      samples.clear();
+      o.shape.sample_interior(rng, 100, samples);
+      for (const Vec3& p_O : samples) {
+        const Vec3 p = o.X_WO * p_O;
+        if (!engine.surveilled_space().contains(p, -1e-6)) continue;
+        ++checked;
+        bool covered = engine.explained(p);
+        for (const FusedObject& f : r.fused_objects) covered = covered || f.polytope.contains(p, 1e-6);
+        ASSERT_TRUE(covered) << "scene " << iter << ": point (" << p.x << ", " << p.y << ", " << p.z
+                             << ") is in S, in no fused object and not explained";
+      }
+    }
+  }
+  EXPECT_GT(with_covers, cases / 4);  // the budget ran out...
+  EXPECT_GT(tested, cases / 2);       // ...with the robot recognised (explained pieces dropped)
+  EXPECT_GT(checked, 0L);
 }
 
 }  // namespace

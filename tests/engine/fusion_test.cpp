@@ -7,6 +7,7 @@
 #include <map>
 
 #include "kernels/intersect.h"
+#include "tests/engine/scene_support.h"
 #include "tests/support/property.h"
 
 namespace cellwatch {
@@ -36,19 +37,6 @@ std::vector<std::vector<ShadowHull>> random_hulls(std::mt19937_64& rng, int n, i
     }
   }
   return per;
-}
-
-// A point inside p: a random convex combination of its vertices.
-Vec3 random_point_in(std::mt19937_64& rng, const ConvexPolytope& p) {
-  std::uniform_real_distribution<double> w(0, 1);
-  Vec3 sum{};
-  double total = 0;
-  for (const Vec3& v : p.vertices()) {
-    const double x = w(rng);
-    sum = sum + x * v;
-    total += x;
-  }
-  return (1 / total) * sum;
 }
 
 TEST(Fusion, TwoSensorsTwoObjectsGiveTheFigureTwoPseudoObjects) {
@@ -162,7 +150,7 @@ TEST(Fusion, AnyBudgetIsKeptAndTheResultCoversTheExactFusion) {
     covered_cases += covers > 0;
     for (const FusedObject& e : all) {
       for (int k = 0; k < 20; ++k) {
-        const Vec3 p = random_point_in(rng, e.polytope);
+        const Vec3 p = testing::random_point_in(rng, e.polytope);
         bool inside = false;
         for (const FusedObject& o : bounded) inside = inside || o.polytope.contains(p, 1e-7);
         ASSERT_TRUE(inside) << "iteration " << iter << ": budget " << b << " lost a point of tuple " << e.tuple[0];

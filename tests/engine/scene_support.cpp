@@ -69,11 +69,13 @@ void render(RandomCell& cell) {
   for (size_t i = 0; i < cell.sensors.size(); ++i) scene.render(cell.sensors[i], cell.depth[i], ids);
 }
 
-double width_in_footprints(const RandomCell& cell, const TrueObject& o) {
+double width_in_footprints(const RandomCell& cell, const TrueObject& o) { return width_in_footprints(cell.sensors, o); }
+
+double width_in_footprints(std::span<const Sensor> sensors, const TrueObject& o) {
   const Shape& s = o.shape;
   const double width = s.type == ShapeType::box ? std::min({s.size.x, s.size.y, s.size.z}) : 2 * s.radius;
   double worst = INFINITY;
-  for (const Sensor& sensor : cell.sensors) {
+  for (const Sensor& sensor : sensors) {
     double u, v, depth;
     if (!sensor.project(o.X_WO.t, u, v, depth)) continue;
     const double footprint = depth / std::min(sensor.intrinsics().fx, sensor.intrinsics().fy);
@@ -158,6 +160,18 @@ RobotCell random_robot_cell(std::mt19937_64& rng, std::shared_ptr<const RobotMod
   IdImage ids;
   for (int i = 0; i < n; ++i) scene.render(Sensor(c.sensors[i]), cell.depth[i], ids);
   return cell;
+}
+
+Vec3 random_point_in(std::mt19937_64& rng, const ConvexPolytope& p, int power) {
+  std::uniform_real_distribution<double> w(0, 1);
+  Vec3 sum{};
+  double total = 0;
+  for (const Vec3& v : p.vertices()) {
+    const double x = std::pow(w(rng), power);
+    sum = sum + x * v;
+    total += x;
+  }
+  return (1 / total) * sum;
 }
 
 }  // namespace cellwatch::testing

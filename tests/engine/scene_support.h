@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "engine/engine.h"
@@ -43,6 +44,7 @@ void render(RandomCell& cell);
 // of the sensor that sees it coarsest (footprint = depth of its centre / focal length). Below
 // about 3 an object can slip between the pixel-centre rays of a sensor: the detection capability.
 double width_in_footprints(const RandomCell& cell, const TrueObject& object);
+double width_in_footprints(std::span<const Sensor> sensors, const TrueObject& object);
 
 // Exact Euclidean distance between a convex polytope and a true object (0 when they overlap).
 double true_distance(const ConvexPolytope& zone, const TrueObject& object);
@@ -58,5 +60,9 @@ struct RobotCell {
   std::vector<DepthImage> depth;  // per sensor
 };
 RobotCell random_robot_cell(std::mt19937_64& rng, std::shared_ptr<const RobotModel> model, int objects);
+
+// A random point inside p: a convex combination of its vertices with weights w^power, w uniform in
+// [0, 1] (a higher power puts more points near the vertices, edges and faces).
+Vec3 random_point_in(std::mt19937_64& rng, const ConvexPolytope& p, int power = 1);
 
 }  // namespace cellwatch::testing

@@ -1,0 +1,66 @@
+#include "engine/known_space.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "kernels/pose.h"
+#include "tests/engine/scene_support.h"
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+// A box of random size and orientation, centred within `spread` of the origin.
+ConvexPolytope rotated_box(std::mt19937_64& rng, double spread, double lo_size, double hi_size) {
+  std::uniform_real_distribution<double> c(-spread, spread), s(lo_size, hi_size), a(-3.2, 3.2);
+  const Vec3 half{s(rng) / 2, s(rng) / 2, s(rng) / 2};
+  ConvexPolytope p = ConvexPolytope::box(Aabb::from_min_max(-1.0 * half, half));
+  p.transform(Pose::from_rpy({c(rng), c(rng), c(rng)}, {a(rng), a(rng), a(rng)}));
+  return p;
+}
+
+TEST(KnownSpace, ExplainedAndUnexplainedAgreeWithThePointOracle) {
+  // Oracle: explains(point), the definition K ∩ N point by point. A polytope explained as a whole
+  // holds no point the oracle leaves unexplained; every unexplained point of a polytope lies in one
+  // of the pieces unexplained() returns (the convex differences behind both).
+  auto rng = testing::test_rng();
+  int explained = 0, partly = 0;
+  for (int iter = 0; iter < testing::property_cases(300); ++iter) {
+    const int n = 3;
+    std::vector<std::vector<ShadowHull>> virt(n);
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 4; ++k) {
+        ShadowHull h;
+        h.polytope = rotated_box(rng, 0.8, 0.8, 2.5);
+        h.sensor = i;
+        h.segment = k;
+        h.link = k;
+        virt[i].push_back(h);
+      }
+    std::vector<ConvexPolytope> bodies;
+    for (int b = 0; b < 2; ++b) bodies.push_back(rotated_box(rng, 0.8, 1.5, 3.5));
+    std::vector<std::span<const ShadowHull>> views(virt.begin(), virt.end());
+    KnownSpace known;
+    known.set(views, bodies);
+    const ConvexPolytope p = rotated_box(rng, 0.6, 0.1, 1.0);
+    const bool whole = known.explains(p);
+    ReusableList<ConvexPolytope> rest;
+    known.unexplained(p, rest);
+    explained += whole;
+    partly += !whole && !rest.empty();
+    for (int k = 0; k < 200; ++k) {
+      const Vec3 x = testing::random_point_in(rng, p, 3);  // near vertices and faces too
+      if (known.explains(x)) continue;
+      EXPECT_FALSE(whole) << "iteration " << iter << ": an explained polytope holds an unexplained point";
+      bool in_rest = false;
+      for (const ConvexPolytope& piece : rest) in_rest = in_rest || piece.contains(x, 1e-6);
+      ASSERT_TRUE(in_rest) << "iteration " << iter << ": an unexplained point is in no piece";
+    }
+  }
+  EXPECT_GT(explained, 0);
+  EXPECT_GT(partly, 0);
+}
+
+}  // namespace
+}  // namespace cellwatch
