@@ -86,12 +86,22 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
       continue;
     }
     int left_here = allowance - 1;
-    // A mixed (partial) tuple the known space already explains: so is every completion (each
-    // would be skipped as the robot itself), so it is dropped with its subtree — a complete one
-    // too, which the collision check would only skip (and fragment groups keep apart). The test
-    // costs a unit and one per convex difference it took (at most what is left here).
     bool unexplained = false;
-    if (known_ && !known_here && level >= 1 && left_here >= 2) {
+    if (last && known_ && !known_here) {
+      // A complete mixed tuple the known space explains is the robot itself: the collision check
+      // would only skip it (and fragment groups keep it apart), so it is not emitted. Not charged:
+      // every emitted object gets at most this one test (later stages take the answer), bounded
+      // by KnownSpace::Config::max_differences.
+      if (known_->explains(here)) {
+        ++stats_.explained;
+        continue;
+      }
+      unexplained = !known_->last_exhausted();
+    }
+    // A mixed partial tuple the known space already explains: so is every completion, so its
+    // subtree is dropped. The test costs a unit and one per convex difference it took (at most
+    // what is left here).
+    if (!last && known_ && !known_here && level >= 1 && left_here >= 2) {
       const bool explained = known_->explains_within(here, left_here - 2);
       const int cost = 1 + known_->last_differences();
       spent += cost;
@@ -100,7 +110,6 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
         ++stats_.explained;
         continue;
       }
-      unexplained = !known_->last_exhausted();
     }
     if (!last) {
       spent += descend(level + 1, left_here, known_here, near_here, out);

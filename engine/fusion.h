@@ -12,9 +12,11 @@
 // completion, so P, clipped to the bounding box of each remaining sensor's hulls that meet it, is
 // emitted instead (a *cover*, FusedObject::cover). The result stays conservative, never
 // overflows, and is exact (identical to full enumeration) whenever the budget suffices.
-// A test whether the known space wholly explains a mixed tuple (KnownSpace::explains, itself
-// bounded by its max_differences) costs one unit too; an explained one is dropped, partial with its
-// subtree, complete instead of being emitted (the collision check would skip it as the robot).
+// A test whether the known space wholly explains a mixed partial tuple (KnownSpace::explains, itself
+// bounded by its max_differences) costs one unit too; an explained one is dropped with its subtree.
+// A complete mixed tuple gets one uncharged test (each complete tuple cost a clip, and the collision
+// check would test it anyway): explained, it is not emitted (it is the robot itself); not, it is
+// emitted marked FusedObject::unexplained, so no later stage asks again.
 // Budget split: a subtree may spend everything except a reserve of half a fair share for each
 // sibling still to come (so one heavy region cannot starve the rest, but usually ends exact).
 #pragma once
