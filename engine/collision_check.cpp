@@ -14,7 +14,7 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
   known_object_.assign(objects.size(), 0);
   deferred_.clear();
   for (size_t j = 0; j < objects.size(); ++j) {
-    if (known.explains(objects[j].polytope)) {
+    if (!objects[j].unexplained && known.explains(objects[j].polytope)) {
       known_object_[j] = 1;
       ++r.skipped_known;
     }
