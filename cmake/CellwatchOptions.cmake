@@ -5,8 +5,10 @@ if(CELLWATCH_WERROR)
   target_compile_options(cellwatch_flags INTERFACE -Werror)
 endif()
 if(CELLWATCH_SANITIZE)
+  # -O1: the sanitizers' own recommendation; at -O0 Eigen-heavy property suites run 2-3x slower
+  # and the CI's sanitizer pass would not fit its time budget. Assertions stay on (no NDEBUG).
   target_compile_options(cellwatch_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                         -fno-sanitize-recover=undefined)
+                         -fno-sanitize-recover=undefined -O1)
   target_link_options(cellwatch_flags INTERFACE -fsanitize=address,undefined)
 endif()
 # Source root on the include path: headers are included as "kernels/aabb.h", "engine/engine.h".

@@ -1,6 +1,7 @@
 add_library(cellwatch_sensors
   calibration.cpp
   cell_scenario.cpp
+  live_topics.cpp
   cell_simulation.cpp
   config_node.cpp
   depth_picture.cpp

@@ -213,7 +213,7 @@ CellScenario parse_cell_scenario(const ConfigNode& root, ConfigErrors& errors) {
   CellScenario sc(root);
   sc.path = root.file();
   // Independent parts are read one by one so that every problem is reported, not the first only.
-  errors.collect([&] { root.check_keys({"cell", "sensors", "robot", "objects", "run", "engine"}); });
+  errors.collect([&] { root.check_keys({"cell", "sensors", "robot", "objects", "run", "engine", "live"}); });
   errors.collect([&] { sc.clip_box = read_clip_box(root["cell"]); });
 
   const ConfigNode sensors = root["sensors"];
@@ -230,6 +230,8 @@ CellScenario parse_cell_scenario(const ConfigNode& root, ConfigErrors& errors) {
       sc.sensors.push_back(std::move(s));
       sc.noise.push_back(noise);
     });
+
+  errors.collect([&] { sc.live = read_live_topics(root["live"], sc.sensors); });
 
   const ConfigNode objects = root["objects"];
   errors.collect([&] {

@@ -7,9 +7,10 @@ idlc_generate(TARGET cellwatch_ros_idl FILES ros_messages.idl DEFAULT_EXTENSIBIL
 add_library(cellwatch_ros_types STATIC)
 target_link_libraries(cellwatch_ros_types PRIVATE cellwatch_ros_idl PUBLIC CycloneDDS::ddsc)
 target_include_directories(cellwatch_ros_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
-add_library(cellwatch_ros_dds STATIC ros_dds.cpp)
-cellwatch_defaults(cellwatch_ros_dds)
-target_link_libraries(cellwatch_ros_dds PUBLIC cellwatch_ros_types PRIVATE cellwatch_sensors)
+# The cycle's input from a recording and live over DDS.
+add_library(cellwatch_input STATIC recorded_input.cpp live_input.cpp ros_dds.cpp)
+cellwatch_defaults(cellwatch_input)
+target_link_libraries(cellwatch_input PUBLIC cellwatch_ros_types cellwatch_engine)
 
 add_executable(cellwatch
   main.cpp
@@ -18,7 +19,6 @@ add_executable(cellwatch
   cycle_log.cpp
   record_command.cpp
   replay_command.cpp
-  recorded_input.cpp
   serve_command.cpp
   publish_command.cpp
   fusion_provenance.cpp
@@ -34,4 +34,4 @@ add_executable(cellwatch
 cellwatch_defaults(cellwatch)
 target_include_directories(cellwatch SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 target_compile_definitions(cellwatch PRIVATE CELLWATCH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(cellwatch PRIVATE cellwatch_engine cellwatch_ros_dds nlohmann_json::nlohmann_json)
+target_link_libraries(cellwatch PRIVATE cellwatch_engine cellwatch_input nlohmann_json::nlohmann_json)

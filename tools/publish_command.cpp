@@ -25,6 +25,7 @@
 #include "sensors/frame_set.h"
 #include "sensors/image_io.h"
 #include "sensors/joint_log.h"
+#include "sensors/live_topics.h"
 #include "tools/recording.h"
 #include "tools/ros_dds.h"
 #include "tools/simulated_cell.h"
@@ -51,15 +52,16 @@ struct PublishArgs {
 class Publisher {
  public:
   // `millimetres`: images as 16UC1 (RealSense's Z16) instead of 32FC1.
-  Publisher(int domain, const std::vector<const Sensor*>& sensors, const std::vector<std::string>& joint_names,
-            bool millimetres)
+  // sensors[i] publishes on topics.sensors[i]'s topics; the joints on topics.joint_states.
+  Publisher(int domain, const std::vector<const Sensor*>& sensors, const std::vector<SensorTopics>& sensor_topics,
+            const std::vector<std::string>& joint_names, const std::string& joint_topic, bool millimetres)
       : node_(domain), sensors_(sensors), joint_names_(joint_names), millimetres_(millimetres) {
     if (millimetres) std::strcpy(encoding_, "16UC1");
-    for (const Sensor* s : sensors) {
-      images_.push_back(node_.writer(&sensor_msgs_msg_dds__Image__desc, depth_topic(s->name())));
-      infos_.push_back(node_.writer(&sensor_msgs_msg_dds__CameraInfo__desc, camera_info_topic(s->name())));
+    for (const SensorTopics& t : sensor_topics) {
+      images_.push_back(node_.writer(&sensor_msgs_msg_dds__Image__desc, t.image));
+      infos_.push_back(node_.writer(&sensor_msgs_msg_dds__CameraInfo__desc, t.camera_info));
     }
-    if (!joint_names.empty()) joints_ = node_.writer(&sensor_msgs_msg_dds__JointState__desc, kJointStatesTopic);
+    if (!joint_names.empty()) joints_ = node_.writer(&sensor_msgs_msg_dds__JointState__desc, joint_topic);
     for (const std::string& name : joint_names_) names_.push_back(const_cast<char*>(name.c_str()));
   }
 
@@ -162,7 +164,10 @@ void publish_recording(const PublishArgs& a) {
   if (std::filesystem::exists(joint_log_path(a.source))) joints.emplace(JointLog::load(joint_log_path(a.source)));
   std::vector<const Sensor*> sensors;
   for (const Sensor& s : set.sensors()) sensors.push_back(&s);
-  Publisher out(a.domain, sensors, joints ? joints->joint_names() : std::vector<std::string>{}, a.encoding == "16UC1");
+  // A recording carries no cell file: the default topics of its sensors' names.
+  const LiveTopics topics = LiveTopics::defaults(set.sensors());
+  Publisher out(a.domain, sensors, topics.sensors, joints ? joints->joint_names() : std::vector<std::string>{},
+                topics.joint_states, a.encoding == "16UC1");
   out.wait_for_subscribers(a.wait_s);
   std::printf("cellwatch publish %s: %d frames of %zu sensors%s on domain %d\n", a.source.c_str(), set.frame_count(),
               sensors.size(), joints ? " and joint states" : "", a.domain);
@@ -214,9 +219,13 @@ void publish_simulation(const PublishArgs& a) {
     if (scenario.sensors[i].name() == a.sensor) sensor = static_cast<int>(i);
   if (!a.sensor.empty() && sensor < 0) throw ConfigError("publish " + a.source + ": no sensor named '" + a.sensor + "'");
   std::vector<const Sensor*> sensors;
-  if (sensor >= 0) sensors.push_back(&scenario.sensors[static_cast<size_t>(sensor)]);
-  Publisher out(a.domain, sensors, a.joints ? robot_joint_names(*robot->model) : std::vector<std::string>{},
-                a.encoding == "16UC1");
+  std::vector<SensorTopics> topics;  // the cell file's live section names them
+  if (sensor >= 0) {
+    sensors.push_back(&scenario.sensors[static_cast<size_t>(sensor)]);
+    topics.push_back(scenario.live.sensors[static_cast<size_t>(sensor)]);
+  }
+  Publisher out(a.domain, sensors, topics, a.joints ? robot_joint_names(*robot->model) : std::vector<std::string>{},
+                scenario.live.joint_states, a.encoding == "16UC1");
   out.wait_for_subscribers(a.wait_s);
   const int frames = a.frames >= 0 ? a.frames : scenario.run.frames;
   std::printf("cellwatch publish %s: %s, frames %d..%d at %.4g Hz on domain %d\n", a.source.c_str(),

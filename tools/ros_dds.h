@@ -45,9 +45,4 @@ inline builtin_interfaces_msg_dds__Time_ ros_time(double t) {
 }
 inline double seconds(const builtin_interfaces_msg_dds__Time_& t) { return t.sec_ + t.nanosec_ * 1e-9; }
 
-// The default topics of a sensor (ROS depth camera drivers' names) and of the robot.
-inline std::string depth_topic(const std::string& sensor) { return "/" + sensor + "/depth/image_rect_raw"; }
-inline std::string camera_info_topic(const std::string& sensor) { return "/" + sensor + "/depth/camera_info"; }
-inline const char* kJointStatesTopic = "/joint_states";
-
 }  // namespace cellwatch::tools

@@ -7,6 +7,7 @@ cellwatch_test(cellwatch_sensors_tests
     frame_set_test.cpp
     image_io_test.cpp
     joint_log_test.cpp
+    live_topics_test.cpp
     truth_log_test.cpp
     noise_model_test.cpp
     raycast_scene_test.cpp

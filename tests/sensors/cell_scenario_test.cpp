@@ -121,7 +121,7 @@ std::string error_with(const std::string& from, const std::string& to) {
 TEST(CellScenario, ErrorsNameFileKeyAndValue) {
   EXPECT_EQ(error_with("seed: 3", "seed: 3"), "");
   const std::pair<std::pair<const char*, const char*>, const char*> cases[] = {
-      {{"run:", "rn:"}, "cell.yaml: rn: unknown key 'rn' (allowed here: cell, sensors, robot, objects, run, engine)"},
+      {{"run:", "rn:"}, "cell.yaml: rn: unknown key 'rn' (allowed here: cell, sensors, robot, objects, run, engine, live)"},
       {{"max: [4, 4, 3]", "max: [4, -4, 3]"},
        "cell.yaml: cell.clip_box: expected min < max on every axis, got {min: [0, 0, 0], max: [4, -4, 3]}"},
       {{"resolution: [160, 120]", "resolution: [160.5, 120]"},
@@ -166,7 +166,7 @@ TEST(CellScenario, ErrorsNameFileKeyAndValue) {
        "range, pose, noise)"},
       // Both problems at once: the loader reads on after the first.
       {{"sensors:\n", "sensors: []\nx:\n"},
-       "cell.yaml: x: unknown key 'x' (allowed here: cell, sensors, robot, objects, run, engine)\n"
+       "cell.yaml: x: unknown key 'x' (allowed here: cell, sensors, robot, objects, run, engine, live)\n"
        "cell.yaml: sensors: expected a list of at least one sensor, got []"},
       {{"size: [1, 1, 0.8]", "size: [1, 0, 0.8]"},
        "cell.yaml: objects[0].box.size: expected 3 positive edge lengths, got [1, 0, 0.8]"},

@@ -3,10 +3,8 @@
 #pragma once
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -17,6 +15,7 @@
 #include "sensors/sensor.h"
 #include "sensors/shape.h"
 #include "tests/support/errors.h"
+#include "tests/support/temp_dir.h"
 
 namespace cellwatch::testing {
 
@@ -89,20 +88,6 @@ inline OracleHit sphere_trace(const std::vector<PlacedShape>& shapes, const Vec3
     t += s;
   }
   return r;
-}
-
-}  // namespace cellwatch::testing
-
-namespace cellwatch::testing {
-
-// A fresh, empty directory for the running test (removed first if left over).
-inline std::string temp_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::temp_directory_path() / ("cellwatch_" + std::string(info->test_suite_name()) + "_" +
-                                                             info->name() + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
 }
 
 }  // namespace cellwatch::testing

@@ -13,19 +13,12 @@
 #include <unistd.h>
 
 #include "tests/support/property.h"
+#include "tests/tools/cellwatch_cli.h"
 
 namespace cellwatch {
 namespace {
 
-std::string command(const std::string& args, int& status) {
-  const std::string cmd = std::string(CELLWATCH_BINARY) + " " + args + " 2>&1";
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p)) out += buf;
-  status = p ? pclose(p) : -1;
-  return out;
-}
+std::string command(const std::string& args, int& status) { return testing::cellwatch_cli(args, status); }
 
 std::filesystem::path write_cell(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() / ("cellwatch_" + name + "_" + std::to_string(::getpid()) + ".yaml");

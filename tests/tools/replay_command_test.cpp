@@ -18,7 +18,7 @@
 #include <unistd.h>
 
 #include "tests/support/property.h"
-#include "tests/tools/cellwatch_cli.h"
+#include "tests/tools/recording_support.h"
 
 namespace cellwatch {
 namespace {
@@ -26,58 +26,19 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+using testing::paper_cell;
+using testing::read_report;
+using testing::read_text;
+using testing::record;
+using testing::replay;
+using testing::temp_dir;
+using testing::write_text;
+
 std::string cellwatch(const std::string& args, int& status) { return testing::cellwatch_cli(args, status); }
-
-// A fresh directory per test.
-std::string temp_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() /
-                       ("cellwatch_replay_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
-
-// The report's lines without the timings (the only thing two runs of one cycle may differ in).
-std::vector<json> read_report(const std::string& path) {
-  std::vector<json> lines;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    json j = json::parse(line);
-    j.erase("stage_ms");
-    lines.push_back(std::move(j));
-  }
-  return lines;
-}
-
-std::string paper_cell() { return testing::source_path("scenarios/paper_cell.yaml"); }
 
 // Frames 332-336 of the paper cell: the worker beside the robot (a collision, pseudo-objects, a
 // distance of 16 mm), so the comparison sees more than an empty cell.
 constexpr const char* kWindow = "--start 332 --frames 5";
-
-void record(const std::string& args, const std::string& dir) {
-  int status = 0;
-  const std::string out = cellwatch("record " + paper_cell() + " " + args + " --out " + dir, status);
-  ASSERT_EQ(status, 0) << out;
-}
-
-std::vector<json> replay(const std::string& dir, const std::string& args = "", std::string* output = nullptr) {
-  int status = 0;
-  const std::string report = dir + "/replay.jsonl";
-  const std::string out = cellwatch("replay " + paper_cell() + " " + dir + " " + args + " --report " + report, status);
-  EXPECT_EQ(status, 0) << out;
-  if (output) *output = out;
-  return read_report(report);
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::trunc) << text; }
 
 void replace_once(std::string& text, const std::string& from, const std::string& to) {
   const size_t at = text.find(from);
@@ -336,16 +297,7 @@ TEST(ReplayCommand, DamagedFilesMakeTheirCyclesUnsafeNamingTheFile) {
     std::string bytes((std::istreambuf_iterator<char>(small)), std::istreambuf_iterator<char>());
     std::ofstream(rec + "/cam0/000003.npy", std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
   }
-  // Frame 4 of cam1: a valid .npy of the wrong size.
-  {
-    std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (4, 4), }";
-    while ((10 + header.size() + 1) % 64 != 0) header += ' ';
-    header += '\n';
-    std::string bytes = "\x93NUMPY";
-    bytes += {'\x01', '\x00', static_cast<char>(header.size()), '\x00'};
-    bytes += header + std::string(64, '\0');
-    std::ofstream(rec + "/cam1/000004.npy", std::ios::binary | std::ios::trunc) << bytes;
-  }
+  testing::write_4x4_npy(rec + "/cam1/000004.npy");  // valid .npy, wrong size
   const auto r = replay(rec);
   ASSERT_EQ(r.size(), 5u) << "no cycle is skipped";
   EXPECT_EQ(r[0], intact[0]);
@@ -368,15 +320,7 @@ TEST(ReplayCommand, SensorsNeedNotShareTimesAndStaleFramesAreUnsafe) {
   ASSERT_EQ(intact.size(), 6u);
   // cam1 delivers frame 0 only, then again from frame 4: at 15 Hz frame 1 is 67 ms after its
   // frame (within max_frame_age 0.1 s), frames 2 and 3 are stale.
-  std::string index = read_text(rec + "/frames.yaml");
-  for (int k = 1; k <= 3; ++k) {
-    const std::string line = "- {frame: " + std::to_string(k) + ",";
-    const size_t at = index.find(line);
-    ASSERT_NE(at, std::string::npos);
-    const size_t end = index.find('}', at);
-    index.insert(end, ", sensors: [cam0]");
-  }
-  write_text(rec + "/frames.yaml", index);
+  testing::only_sensor_in_frames(rec, "cam0", 1, 3);
   const auto r = replay(rec);
   ASSERT_EQ(r.size(), 6u);
   EXPECT_EQ(r[0], intact[0]);

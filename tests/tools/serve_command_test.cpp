@@ -19,7 +19,7 @@
 #include <unistd.h>
 
 #include "tests/support/property.h"
-#include "tests/tools/cellwatch_cli.h"
+#include "tests/tools/recording_support.h"
 
 namespace cellwatch {
 namespace {
@@ -27,28 +27,12 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string paper_cell() { return testing::source_path("scenarios/paper_cell.yaml"); }
-
-std::string temp_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() / ("cellwatch_serve_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-std::vector<json> read_report(const std::string& path) {
-  std::vector<json> lines;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) lines.push_back(json::parse(line));
-  return lines;
-}
+using testing::paper_cell;
+using testing::read_report;
+using testing::read_text;
+using testing::record;
+using testing::replay;
+using testing::temp_dir;
 
 // Loopback only, no multicast: the test's processes find each other and nothing else. Set in
 // this process's environment, so that every cellwatch it starts inherits it.
@@ -76,29 +60,24 @@ void use_loopback(const std::string& dir) {
 // A domain of this test run's own (0..232 are valid ids).
 std::string domain() { return std::to_string(1 + ::getpid() % 200); }
 
-void record(const std::string& args, const std::string& rec) {
-  int status = 0;
-  const std::string out = testing::cellwatch_cli("record " + paper_cell() + " " + args + " --out " + rec, status);
-  ASSERT_EQ(status, 0) << out;
-}
-
 // serve in the background (at most `cycles` cycles, leaving when idle for 30 s) while publish
 // streams the recording slower than real time, so that the serving cycle keeps up with every frame
 // on a loaded machine (serve takes the newest frames: a cycle that falls behind skips frames).
 // Returns serve's output.
+#ifdef NDEBUG
+constexpr const char* kPublishSpeed = "0.25";
+#else
+constexpr const char* kPublishSpeed = "0.02";  // a Debug (sanitizer) build's cycle takes up to seconds
+#endif
 std::string serve_while_publishing(const std::string& dir, const std::string& rec, int cycles, int& serve_status,
-                                   const std::string& publish_args = "") {
+                                   const std::string& publish_args = "", const std::string& serve_args = "",
+                                   const std::string& speed = kPublishSpeed) {
   use_loopback(dir);
   const std::string serve = "timeout 120 " + std::string(CELLWATCH_BINARY) + " serve " + paper_cell() + " --domain " +
                             domain() + " --cycles " + std::to_string(cycles) + " --idle 30 --report " + dir +
-                            "/serve.jsonl > " + dir + "/serve.txt 2>&1";
+                            "/serve.jsonl " + serve_args + " > " + dir + "/serve.txt 2>&1";
   FILE* server = popen(serve.c_str(), "r");
   int status = 0;
-#ifdef NDEBUG
-  const char* speed = "0.25";
-#else
-  const char* speed = "0.02";  // a Debug (sanitizer) build's cycle takes up to seconds
-#endif
   const std::string published =
       testing::cellwatch_cli("publish " + rec + " --domain " + domain() + " --speed " + speed + " " + publish_args, status);
   serve_status = server ? pclose(server) : -1;
@@ -167,20 +146,24 @@ std::string serve_with_nodes(const std::string& dir, const std::vector<Node>& no
   return out;
 }
 
+// The served report (dir/serve.jsonl) is, cycle by cycle, the replay's.
+void expect_served_as_replayed(const std::string& dir, const std::vector<json>& replayed, const std::string& out) {
+  const auto served = read_report(dir + "/serve.jsonl");
+  ASSERT_EQ(served.size(), replayed.size()) << out;
+  for (size_t k = 0; k < served.size(); ++k) expect_same_cycle(served[k], replayed[k], k);
+}
+
 TEST(ServeCommand, SensorNodesAndAJointNodeServeTheReplaysReports) {
   const std::string dir = temp_dir(), rec = dir + "/rec";
   record("--start 332 --frames 5 --format npy --no-ground-truth", rec);
+  const auto replayed = replay(rec);
+  ASSERT_EQ(replayed.size(), 5u);
   int status = 0;
-  const std::string replayed_out =
-      testing::cellwatch_cli("replay " + paper_cell() + " " + rec + " --report " + dir + "/replay.jsonl", status);
-  ASSERT_EQ(status, 0) << replayed_out;
   const std::string frames = " --start 332 --frames 5";
   const std::string out =
       serve_with_nodes(dir, {{"--sensor cam0" + frames}, {"--sensor cam1" + frames}, {"--joints" + frames}}, 5, status);
   ASSERT_EQ(status, 0) << out;
-  const auto served = read_report(dir + "/serve.jsonl"), replayed = read_report(dir + "/replay.jsonl");
-  ASSERT_EQ(served.size(), 5u) << out;
-  for (size_t k = 0; k < served.size(); ++k) expect_same_cycle(served[k], replayed[k], k);
+  expect_served_as_replayed(dir, replayed, out);
   fs::remove_all(dir);
 }
 
@@ -205,15 +188,12 @@ TEST(ServeCommand, KillingASensorNodeMakesCyclesStaleAndRestartingItSafe) {
 TEST(ServeCommand, ServedReportsAreTheReplaysOfTheSameFrames) {
   const std::string dir = temp_dir(), rec = dir + "/rec";
   record("--start 332 --frames 5 --format npy --no-ground-truth", rec);
+  const auto replayed = replay(rec);
+  ASSERT_EQ(replayed.size(), 5u);
   int status = 0;
-  const std::string replayed_out = testing::cellwatch_cli("replay " + paper_cell() + " " + rec + " --report " + dir + "/replay.jsonl", status);
-  ASSERT_EQ(status, 0) << replayed_out;
   const std::string out = serve_while_publishing(dir, rec, 5, status);
   ASSERT_EQ(status, 0) << out;
-  const auto served = read_report(dir + "/serve.jsonl"), replayed = read_report(dir + "/replay.jsonl");
-  ASSERT_EQ(served.size(), 5u) << out;
-  ASSERT_EQ(replayed.size(), 5u);
-  for (size_t k = 0; k < served.size(); ++k) expect_same_cycle(served[k], replayed[k], k);
+  expect_served_as_replayed(dir, replayed, out);
   fs::remove_all(dir);
 }
 
@@ -223,15 +203,12 @@ TEST(ServeCommand, MillimetreImagesServeThePngReplaysReports) {
   const std::string dir = temp_dir(), rec = dir + "/rec", png = dir + "/png";
   record("--start 332 --frames 5 --format npy --no-ground-truth", rec);
   record("--start 332 --frames 5 --no-ground-truth", png);
+  const auto replayed = replay(png);
+  ASSERT_EQ(replayed.size(), 5u);
   int status = 0;
-  const std::string replayed_out =
-      testing::cellwatch_cli("replay " + paper_cell() + " " + png + " --report " + dir + "/replay.jsonl", status);
-  ASSERT_EQ(status, 0) << replayed_out;
   const std::string out = serve_while_publishing(dir, rec, 5, status, "--encoding 16UC1");
   ASSERT_EQ(status, 0) << out;
-  const auto served = read_report(dir + "/serve.jsonl"), replayed = read_report(dir + "/replay.jsonl");
-  ASSERT_EQ(served.size(), 5u) << out;
-  for (size_t k = 0; k < served.size(); ++k) expect_same_cycle(served[k], replayed[k], k);
+  expect_served_as_replayed(dir, replayed, out);
   fs::remove_all(dir);
 }
 
@@ -239,23 +216,8 @@ TEST(ServeCommand, ASilentSensorMakesCyclesStaleAndItsReturnSafe) {
   const std::string dir = temp_dir(), rec = dir + "/rec";
   record("--frames 6 --format npy --no-ground-truth", rec);
   // cam1 sends frame 0, is silent for frames 1-3 (its node down), and is back from frame 4.
-  std::string index = read_text(rec + "/frames.yaml");
-  for (int k = 1; k <= 3; ++k) {
-    const size_t at = index.find("- {frame: " + std::to_string(k) + ",");
-    ASSERT_NE(at, std::string::npos);
-    index.insert(index.find('}', at), ", sensors: [cam0]");
-  }
-  std::ofstream(rec + "/frames.yaml", std::ios::trunc) << index;
-  // A wrongly sized frame of cam0 at frame 5.
-  {
-    std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (4, 4), }";
-    while ((10 + header.size() + 1) % 64 != 0) header += ' ';
-    header += '\n';
-    std::string bytes = "\x93NUMPY";
-    bytes += {'\x01', '\x00', static_cast<char>(header.size()), '\x00'};
-    bytes += header + std::string(64, '\0');
-    std::ofstream(rec + "/cam0/000005.npy", std::ios::binary | std::ios::trunc) << bytes;
-  }
+  testing::only_sensor_in_frames(rec, "cam0", 1, 3);
+  testing::write_4x4_npy(rec + "/cam0/000005.npy");  // a wrongly sized frame of cam0
   int status = 0;
   const std::string out = serve_while_publishing(dir, rec, 6, status);
   ASSERT_EQ(status, 0) << out;
@@ -267,6 +229,32 @@ TEST(ServeCommand, ASilentSensorMakesCyclesStaleAndItsReturnSafe) {
   fs::remove_all(dir);
 }
 
+// At a fixed rate the cycles go on when the cameras stop, and turn stale: a cycle every 0.1 s of
+// the frames' clock (which runs on with the wall clock), fresh while frames come in real time.
+TEST(ServeCommand, AFixedRateCyclesOnAndGoesStaleWhenTheCamerasStop) {
+  const std::string dir = temp_dir(), rec = dir + "/rec";
+  record("--frames 3 --format npy --no-ground-truth", rec);
+  int status = 0;
+  const std::string out = serve_while_publishing(dir, rec, 8, status, "", "--rate 10", "1");
+  ASSERT_EQ(status, 0) << out;
+  const auto r = read_report(dir + "/serve.jsonl");
+  ASSERT_EQ(r.size(), 8u) << out;
+  EXPECT_NE(r[0]["reason_code"], "frame_stale") << r[0]["reason"];
+  // On the ticks of the period from the first cycle (a cycle that overran delays the next; it
+  // does not move the ticks after it), later only when a frame less delayed than all before moved
+  // the frames' clock on.
+  for (size_t k = 1; k < r.size(); ++k) {
+    EXPECT_GT(r[k]["time"].get<double>(), r[k - 1]["time"].get<double>()) << k << " " << out;
+    EXPECT_GE(r[k]["time"].get<double>() - r[0]["time"].get<double>(), 0.1 * static_cast<double>(k) - 5e-3)
+        << k << " " << out;
+  }
+  // The last frame and joint state are at 0.133 s; 8 cycles reach 0.8 s at the least: stale.
+  EXPECT_EQ(r.back()["safe"], false);
+  EXPECT_NE(r.back()["reason"].get<std::string>().find("is more than 0.1 s before the cycle time"), std::string::npos)
+      << r.back()["reason"];
+  fs::remove_all(dir);
+}
+
 TEST(ServeCommand, ACameraInfoOtherThanTheCellsCalibrationIsAnErrorNamingTheSensor) {
   const std::string dir = temp_dir(), rec = dir + "/rec";
   record("--frames 2 --format npy --no-ground-truth", rec);
@@ -274,7 +262,7 @@ TEST(ServeCommand, ACameraInfoOtherThanTheCellsCalibrationIsAnErrorNamingTheSens
   const size_t at = calibration.find("data: [");
   ASSERT_NE(at, std::string::npos);
   calibration.replace(at, 7, "data: [300, 0, 79.5, 0, 300, 59.5, 0, 0, 1]\n  # was: [");
-  std::ofstream(rec + "/cam1.yaml", std::ios::trunc) << calibration;
+  testing::write_text(rec + "/cam1.yaml", calibration);
   int status = 0;
   const std::string out = serve_while_publishing(dir, rec, 2, status);
   EXPECT_NE(status, 0) << out;
