@@ -84,6 +84,12 @@ Sensor read_sensor(const ConfigNode& s, NoiseConfig& noise) {
   res.as_doubles(2);  // shape check with a clear message
   c.width = read_count(res[0], 1, 16384);
   c.height = read_count(res[1], 1, 16384);
+  // Caught here, not as std::bad_alloc after the first frames' work.
+  constexpr long kMaxPixels = 4096L * 4096L;
+  if (static_cast<long>(c.width) * c.height > kMaxPixels)
+    res.fail(std::to_string(c.width) + " x " + std::to_string(c.height) + " = " +
+             std::to_string(static_cast<long>(c.width) * c.height) + " pixels is more than a sensor may have (" +
+             std::to_string(kMaxPixels) + ", 4096 x 4096)");
   c.intrinsics = read_intrinsics(s, c.width, c.height);
   c.depth_kind = read_depth_kind(s["depth"]);
   read_range(s["range"], c.min_range, c.max_range);

@@ -207,13 +207,19 @@ void add_picture_command(CLI::App& app) {
       "fused objects (obstacles red, pseudo-objects violet, by the simulation's ground truth), known volumes and "
       "safety zones.");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")->capture_default_str();
+  cmd->add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", args->out, "Output PNG file")->required();
-  cmd->add_option("--size", args->size, "Picture size in pixels (the longer side)")->capture_default_str();
+  cmd->add_option("--size", args->size, "Picture size in pixels (the longer side)")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 16384));
   cmd->add_flag("--no-noise", args->no_noise, "Noise-free sensors");
   cmd->add_option("--octomap", args->octomap,
                   "Also write the frame's rays as an OctoMap occupancy tree (.bt) over S's bounds (diagnostic)");
-  cmd->add_option("--resolution", args->resolution, "Octomap voxel size, metres")->capture_default_str();
+  cmd->add_option("--resolution", args->resolution, "Octomap voxel size, metres")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->callback([args] { picture(*args); });
 }
 

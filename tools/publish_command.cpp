@@ -274,7 +274,7 @@ void add_publish_command(CLI::App& app) {
   cmd->add_option("--sensor", args->sensor, "With a scenario: the camera this node simulates");
   cmd->add_flag("--joints", args->joints, "With a scenario: publish the robot's joint states");
   cmd->add_option("--frames", args->frames, "With a scenario: frames to publish (default: run.frames)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--start", args->start, "With a scenario: first frame (default 0)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-noise", args->no_noise, "With a scenario: noise-free camera");
   cmd->add_option("--domain", args->domain, "DDS domain (ROS_DOMAIN_ID), default 0")->check(CLI::Range(0, 232));

@@ -87,7 +87,7 @@ void add_record_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "Directory of the frame set (created; an existing recording is not overwritten)")
       ->required();
   cmd->add_option("--frames", args->frames, "Frames to record (default: the scenario's run.frames)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--start", args->start, "First frame (default 0)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--format", args->format,
                   "Depth files: png (16-bit millimetres, 0 = invalid, as real tools write) or npy (float32 metres, "

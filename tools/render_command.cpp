@@ -110,7 +110,9 @@ void add_render_command(CLI::App& app) {
       "millimetres, 0 = invalid), NAME_ids.png (16-bit, object id + 1, 0 = nothing), NAME_color.png "
       "(false colour: indigo near, dark red far, black invalid, white object outlines) and NAME.yaml (calibration).");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")->capture_default_str();
+  cmd->add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
   cmd->add_flag("--no-noise", args->no_noise, "Exact depth, without the sensors' noise models");
   cmd->add_option("--scale", args->scale, "Upscaling of the colour picture (default: to >= 480 pixels wide)")

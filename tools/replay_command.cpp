@@ -193,7 +193,7 @@ void add_replay_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("dir", args->dir, "Recording: the frame set's directory")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--frames", args->frames, "Cycles to run (default: all)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--frames", args->frames, "Cycles to run (default: all)")->check(CLI::PositiveNumber);
   cmd->add_option("--start", args->start, "First recorded frame (or, with --rate, first cycle) (default 0)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--rate", args->rate_hz,
@@ -207,7 +207,8 @@ void add_replay_command(CLI::App& app) {
       ->check(CLI::IsMember({"trajectory", "log"}));
   cmd->add_flag("--no-ground-truth", args->no_ground_truth,
                 "Skip the ground-truth analysis even when the recording has one (ground_truth.yaml)");
-  cmd->add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the cell's, 0 = all cores)");
+  cmd->add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the cell's, 0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([args] { replay(*args); });
 }
 

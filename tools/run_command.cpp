@@ -120,7 +120,7 @@ void add_run_command(CLI::App& app) {
       "cycle) and prints a summary (cycle times, safety, distances, collisions, pseudo-objects against the "
       "simulation's ground truth).");
   cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--frames", args->frames, "Frames to run (default: the scenario's run.frames)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--frames", args->frames, "Frames to run (default: the scenario's run.frames)")->check(CLI::PositiveNumber);
   cmd->add_option("--report", args->report, "Write the JSON Lines report here");
   cmd->add_option("--start", args->start, "First frame to run (default 0)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--fusion-stats", args->fusion_stats,
@@ -128,7 +128,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone (vertices, faces) to the report");
   cmd->add_flag("--no-noise", args->no_noise, "Noise-free sensors");
   cmd->add_flag("--no-ground-truth", args->no_ground_truth, "Skip the ground-truth analysis (pseudo-objects, soundness)");
-  cmd->add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the scenario's, 0 = all cores)");
+  cmd->add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the scenario's, 0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([args] { run(*args); });
 }
 

@@ -199,7 +199,8 @@ void add_serve_command(CLI::App& app) {
                   "Cycle at this fixed rate (Hz) on every sensor's latest frame instead of on every new frame set "
                   "(default: the cell's live.rate_hz)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the cell's, 0 = all cores)");
+  cmd->add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the cell's, 0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([args] { serve(*args); });
 }
 

@@ -130,6 +130,9 @@ TEST(CellScenario, ErrorsNameFileKeyAndValue) {
        "cell.yaml: sensors[0].resolution: expected 2 numbers, got [160]"},
       {{"resolution: [160, 120]", "resolution: [0, 120]"},
        "cell.yaml: sensors[0].resolution[0]: expected an integer in [1, 16384], got 0"},
+      {{"resolution: [160, 120]", "resolution: [16384, 12288]"},
+       "cell.yaml: sensors[0].resolution: 16384 x 12288 = 201326592 pixels is more than a sensor may have (16777216, "
+       "4096 x 4096)"},
       {{"fov_deg: [40, 30]", "fov_deg: [200, 30]"},
        "cell.yaml: sensors[0].fov_deg: horizontal field of view must be in (0, 180) degrees, got 200 ([200, 30])"},
       {{"fov_deg: [40, 30]", "intrinsics: {fx: 200, fy: 200, cx: 80, cy: 60}\n    fov_deg: [40, 30]"},

@@ -94,5 +94,27 @@ TEST(RunCommand, ConfigurationErrorsNameTheFileAndExitNonZero) {
   std::filesystem::remove(bad);
 }
 
+// Values a command cannot use are errors naming the option, before any work (not a summary of
+// nothing, a silently ignored thread count or a 1x1 picture).
+TEST(RunCommand, BadCommandLineValuesAreErrorsNamingTheOption) {
+  const std::string cell = testing::source_path("scenarios/paper_cell.yaml");
+  const std::pair<std::string, std::string> cases[] = {
+      {"run " + cell + " --frames 0", "--frames"},
+      {"run " + cell + " --frames 1 --threads -3", "--threads"},
+      {"replay " + cell + " " + testing::source_path("scenarios") + " --frames 0", "--frames"},
+      {"record " + cell + " --frames 0 --out /tmp/never", "--frames"},
+      {"picture " + cell + " --frame 0 --out /tmp/never.png --size 0", "--size"},
+      {"picture " + cell + " --frame -1 --out /tmp/never.png", "--frame"},
+      {"render " + cell + " --frame -2 --out /tmp/never", "--frame"},
+  };
+  for (const auto& [args, option] : cases) {
+    int status = 0;
+    const std::string out = testing::cellwatch_cli(args, status);
+    EXPECT_NE(status, 0) << args << ": " << out;
+    EXPECT_NE(out.find(option), std::string::npos) << args << ": " << out;
+    EXPECT_EQ(out.find("cycles"), std::string::npos) << "no work was done: " << out;
+  }
+}
+
 }  // namespace
 }  // namespace cellwatch
