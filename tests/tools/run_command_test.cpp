@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "tests/support/property.h"
+#include "tests/support/temp_dir.h"
 #include "tests/tools/cellwatch_cli.h"
 
 namespace cellwatch {
@@ -92,6 +93,28 @@ TEST(RunCommand, ConfigurationErrorsNameTheFileAndExitNonZero) {
   EXPECT_NE(out.find(bad.string()), std::string::npos) << out;
   EXPECT_NE(out.find("safety_margin 0.05 m must exceed sensor cam0's known margin"), std::string::npos) << out;
   std::filesystem::remove(bad);
+}
+
+// Every count of the report is the cycle's own: frame 102 after frame 101 counts what frame
+// 102 counts alone (counts.speck_pixels once added up over cycles).
+TEST(RunCommand, CountsArePerCycle) {
+  const std::string cell = testing::source_path("scenarios/paper_cell.yaml");
+  const std::string dir = testing::temp_dir();
+  int status = 0;
+  std::string out = run(cell + " --start 101 --frames 2 --report " + dir + "/two.jsonl", status);
+  ASSERT_EQ(status, 0) << out;
+  out = run(cell + " --start 102 --frames 1 --report " + dir + "/one.jsonl", status);
+  ASSERT_EQ(status, 0) << out;
+  std::ifstream two(dir + "/two.jsonl"), one(dir + "/one.jsonl");
+  std::string line, last;
+  while (std::getline(two, line)) last = line;
+  ASSERT_TRUE(std::getline(one, line));
+  const auto after = nlohmann::json::parse(last), alone = nlohmann::json::parse(line);
+  ASSERT_EQ(after["time"], alone["time"]);
+  EXPECT_EQ(after["counts"], alone["counts"]);
+  EXPECT_GT(alone["counts"]["speck_pixels"][0].get<int>() + alone["counts"]["speck_pixels"][1].get<int>(), 0)
+      << "the noisy paper cell has specks in frame 102: " << line;
+  std::filesystem::remove_all(dir);
 }
 
 // Values a command cannot use are errors naming the option, before any work (not a summary of
