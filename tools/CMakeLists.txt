@@ -29,6 +29,7 @@ add_executable(cellwatch
   check_command.cpp
   cell_check.cpp
   stop_cause.cpp
+  progress.cpp
   reading_causes.cpp
 )
 cellwatch_defaults(cellwatch)

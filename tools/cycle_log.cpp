@@ -53,7 +53,8 @@ TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, s
   return c;
 }
 
-CycleLog::CycleLog(Config config) : config_(std::move(config)), causes_(static_cast<size_t>(StopCause::cause_count)) {
+CycleLog::CycleLog(Config config)
+    : config_(std::move(config)), progress_("cycle", config_.planned ? config_.cycles : 0), causes_(static_cast<size_t>(StopCause::cause_count)) {
   buckets_.resize(static_cast<size_t>(std::clamp(config_.cycles / 15, 1, 12)));
   if (config_.robot)
     for (int l = 0; l < config_.robot->link_count(); ++l) link_names_.push_back(config_.robot->link(l).name);
@@ -66,6 +67,7 @@ CycleLog::CycleLog(Config config) : config_(std::move(config)), causes_(static_c
 void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, double engine_ms, const TruthCheck& truth) {
   // A cycle without a check (no truth for its frame) counts for nothing against ground truth.
   const bool gt = config_.ground_truth && truth.pseudo >= 0;
+  progress_.update(added_ + 1);
   input_ms_.push_back(input_ms);
   engine_ms_.push_back(engine_ms);
   for (const StageTimes::Step& step : StageTimes::steps) stage_sum_.*step.ms += r.stage_ms.*step.ms;
@@ -131,7 +133,8 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
   }
 }
 
-void CycleLog::print_summary(double wall_s, std::FILE* out) const {
+void CycleLog::print_summary(double wall_s, std::FILE* out) {
+  progress_.finish();
   const int frames = added_;
   const double engine_total_s = mean(engine_ms_) * frames / 1000;
   std::fprintf(out,

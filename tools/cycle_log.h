@@ -19,6 +19,7 @@
 #include "engine/scenario.h"
 #include "robot/robot_model.h"
 #include "sensors/sensor.h"
+#include "tools/progress.h"
 #include "tools/stop_cause.h"
 
 namespace cellwatch::tools {
@@ -54,6 +55,7 @@ class CycleLog {
     const char* input = "simulation";  // what the input time measures ("simulation", "reading")
     std::span<const Sensor> sensors;   // for the stop explanations (must outlive the log)
     const RobotModel* robot = nullptr;  // names the links in them (null: indices)
+    bool planned = true;               // `cycles` will come: the terminal's progress shows time left
   };
   // Opens the report; throws ConfigError when it cannot be written.
   explicit CycleLog(Config config);
@@ -63,7 +65,7 @@ class CycleLog {
   // Unsafe cycles are grouped by cause (StopCause), each cause with its first stop explained.
   void add(const CycleReport& r, long frame, double t, double input_ms, double engine_ms, const TruthCheck& truth);
   // The summary (after the last cycle); wall_s: the whole loop's wall-clock time.
-  void print_summary(double wall_s, std::FILE* out) const;
+  void print_summary(double wall_s, std::FILE* out);
   int cycles() const { return added_; }
 
  private:
@@ -79,6 +81,7 @@ class CycleLog {
     double scale = 0;
   };
   Config config_;
+  Progress progress_;
   std::vector<std::string> link_names_;
   std::ofstream report_;
   int added_ = 0;

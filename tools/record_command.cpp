@@ -20,6 +20,7 @@
 #include "sensors/frame_set.h"
 #include "sensors/joint_log.h"
 #include "sensors/truth_log.h"
+#include "tools/progress.h"
 #include "tools/recording.h"
 #include "tools/simulated_cell.h"
 
@@ -62,7 +63,9 @@ void record(const RecordArgs& a) {
               truth ? ", ground truth" : "");
   std::vector<DepthImage> depth;
   std::vector<IdImage> ids;
+  Progress progress("frame", frames);
   for (int k = a.start; k < a.start + frames; ++k) {
+    progress.update(k - a.start);
     const double t = scenario.run.frame_time(k);
     sim.render_frame(k, depth, ids, !a.no_noise);
     writer.write(k, t, depth);
@@ -70,6 +73,7 @@ void record(const RecordArgs& a) {
     if (joints) joints->write(t, simulated_robot->q());
     if (truth) truth->write(k, t);
   }
+  progress.finish();
   std::printf("wrote %s/frames.yaml (%d frames)%s%s\n", a.out.c_str(), frames,
               robot ? (", " + joint_log_path(a.out)).c_str() : "", truth ? ", ground_truth.yaml/.csv" : "");
 }
