@@ -94,6 +94,9 @@ TEST(PeerPipeline, DistanceToABoxOneCameraSeesIsTheTrueOneWithinTheResolution) {
 // cameras, and the tool's zone reaches into it. cellwatch stops; the peer, to which unknown space
 // is free, reports the way clear.
 TEST(PeerPipeline, HiddenApproachCellwatchStopsThePeerMissesIt) {
+  // One cycle of this scene costs about a second in Release (64 fused objects, most of them hidden
+  // space) and many in a sanitizer Debug build: there it runs only when scaled up.
+  if (testing::property_cases(100) < 100) GTEST_SKIP() << "Release only (or CELLWATCH_PROPERTY_SCALE >= 10)";
   Scenario sc = load_scenario(testing::source_path("scenarios/hidden_approach.yaml"));
   sc.engine.threads = 1;
   Engine engine(sc.engine);
