@@ -187,11 +187,12 @@ struct PeerPipeline::Impl {
       free_keys.insert(ray.begin(), ray.end());
   }
 
-  // The standard time-of-flight veil filter: a pixel with a neighbour nearer and another farther
-  // than itself by more than the jump mixes two surfaces (a flying pixel) and is no reading.
+  // The standard time-of-flight veil and speckle filters: a pixel with a neighbour nearer and
+  // another farther than itself by more than the jump mixes two surfaces (a flying pixel), and a
+  // pixel with no neighbour within the jump is an isolated outlier; either is no reading.
   bool veiled(std::span<const float> depth, int x, int y, int w, int h) const {
     const float d = depth[static_cast<size_t>(y) * w + x];
-    bool nearer = false, farther = false;
+    bool nearer = false, farther = false, alike = false;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         const int u = x + dx, v = y + dy;
@@ -200,8 +201,9 @@ struct PeerPipeline::Impl {
         if (!(e > 0)) continue;
         nearer = nearer || e < d - config.veil_jump;
         farther = farther || e > d + config.veil_jump;
+        alike = alike || std::abs(e - d) <= config.veil_jump;
       }
-    return nearer && farther;
+    return (nearer && farther) || !alike;
   }
 
   void insert_sensor(size_t i, const SensorFrame& frame) {

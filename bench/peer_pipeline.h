@@ -6,8 +6,9 @@
 //      sensor, as MoveIt's mesh filter pads the model); a pixel at or behind the padded model is
 //      the robot's or in its shadow and is removed (its ray still frees space, as MoveIt clears
 //      the rays to the robot's own points);
-//   2. the time-of-flight veil filter (a pixel between a nearer and a farther neighbour is a
-//      flying pixel, no reading), then back-projection of the other valid pixels to a point cloud in the world frame;
+//   2. the time-of-flight veil and speckle filters (a pixel between a nearer and a farther
+//      neighbour is a flying pixel, a pixel with no neighbour within the jump an outlier: no
+//      reading), then back-projection of the other valid pixels to a point cloud in the world frame;
 //   3. OcTree::insertPointCloud(cloud, sensor origin, max range): ray casting that frees the cells
 //      up to every point and marks the point's cell hit (log-odds, clamped). Points outside the
 //      crop box (the clip box: floor and fences are not the cell's business) and the robot's own
@@ -36,7 +37,7 @@ class PeerPipeline {
     double resolution = 0.02;  // m, the OctoMap's leaf size
     double max_range = 0;      // m, insertPointCloud's max range; 0: each sensor's max range
     Aabb crop;                 // points outside mark nothing (empty box: no crop)
-    float veil_jump = 0.1f;    // m: the flying-pixel (veil) filter's depth jump; 0: off
+    float veil_jump = 0.1f;    // m: the veil and speckle filters' depth jump; 0: off
   };
 
   struct Result {
