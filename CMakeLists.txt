@@ -10,6 +10,10 @@ option(CELLWATCH_WERROR "Treat compiler warnings as errors (CI turns this on)" O
 option(CELLWATCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CELLWATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CELLWATCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(CELLWATCH_BUILD_PYTHON "Build the Python bindings (python/, pybind11)" ON)
+# Shared libraries, so that installed code finds its data relative to itself (data_directory())
+# and the Python extension and C++ programs share one copy of the engine.
+option(BUILD_SHARED_LIBS "Build cellwatch's libraries as shared libraries" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -17,8 +21,10 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(CellwatchOptions)
 include(CellwatchDependencies)
+include(CellwatchInstall)
 
 if(CELLWATCH_BUILD_TESTS)
   enable_testing()
@@ -26,12 +32,15 @@ if(CELLWATCH_BUILD_TESTS)
 endif()
 
 # Dependencies point one way: tools, bench -> engine -> robot -> sensors -> kernels.
-foreach(dir kernels sensors robot engine tools bench tests)
+foreach(dir kernels sensors robot engine tools bench tests python examples)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     if((dir STREQUAL "tests" AND NOT CELLWATCH_BUILD_TESTS) OR
-       (dir STREQUAL "bench" AND NOT CELLWATCH_BUILD_BENCH))
+       (dir STREQUAL "bench" AND NOT CELLWATCH_BUILD_BENCH) OR
+       (dir STREQUAL "python" AND NOT CELLWATCH_BUILD_PYTHON))
       continue()
     endif()
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+cellwatch_install_package()

@@ -15,4 +15,5 @@ add_library(cellwatch_engine
   occupancy_map.cpp
 )
 cellwatch_defaults(cellwatch_engine)
+cellwatch_install_library(cellwatch_engine engine)
 target_link_libraries(cellwatch_engine PUBLIC cellwatch_robot PRIVATE TBB::tbb nlohmann_json::nlohmann_json octomap octomath)

@@ -163,4 +163,14 @@ Scenario load_scenario(const std::string& path) {
   return {std::move(cell), std::move(robot), std::move(engine)};
 }
 
+std::unique_ptr<Engine> make_engine(Scenario& sc, const std::string& file, int threads, bool dump) {
+  if (threads >= 0) sc.engine.threads = threads;
+  sc.engine.report_known_volumes = dump;
+  try {
+    return std::make_unique<Engine>(sc.engine);
+  } catch (const ConfigError& e) {
+    throw ConfigError(file + ": " + e.what());
+  }
+}
+
 }  // namespace cellwatch

@@ -27,6 +27,7 @@
 // With the mean filter the noise sigma counts as halved (a mean over at least 4 valid pixels).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -46,5 +47,9 @@ struct Scenario {
 Scenario load_scenario(const std::string& path);
 // The engine configuration of a loaded cell and robot (parses cell.engine).
 EngineConfig make_engine_config(const CellScenario& cell, const std::optional<RobotConfig>& robot);
+// The engine of a scenario with `threads` workers (-1: the scenario's) and, with `dump`, the known
+// volumes in its reports (the command line's --threads and --dump, the Python bindings'
+// arguments); a configuration error names `file`.
+std::unique_ptr<Engine> make_engine(Scenario& sc, const std::string& file, int threads, bool dump);
 
 }  // namespace cellwatch

@@ -21,7 +21,8 @@ add_library(cellwatch_kernels
   segment_labels.cpp
 )
 cellwatch_defaults(cellwatch_kernels)
-target_link_libraries(cellwatch_kernels PUBLIC cellwatch_flags
+cellwatch_install_library(cellwatch_kernels kernels)
+target_link_libraries(cellwatch_kernels PUBLIC $<BUILD_INTERFACE:cellwatch_flags>
   PRIVATE Qhull::qhull_r ccd hwy::hwy)
 # SIMD kernels and their scalar references must round alike, and the exact predicates' error-free
 # transformations need plain products: no fused multiply-add contraction.

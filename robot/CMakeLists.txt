@@ -11,6 +11,7 @@ add_library(cellwatch_robot
   robot_scene.cpp
 )
 cellwatch_defaults(cellwatch_robot)
+cellwatch_install_library(cellwatch_robot robot)
 target_link_libraries(cellwatch_robot PUBLIC cellwatch_sensors cellwatch_kernels
                       PRIVATE Eigen3::Eigen urdfdom::urdfdom_model)
 # The source tree's data/ (robots/...): the last fallback of data_directory().

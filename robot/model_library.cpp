@@ -1,5 +1,7 @@
 #include "robot/model_library.h"
 
+#include <dlfcn.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
@@ -37,6 +39,15 @@ std::string data_directory() {
     return env;
   }
   std::error_code ec;
+  // The binary holding this code (the installed shared library, wherever its prefix was put, or
+  // the program it is linked into): share/cellwatch/data under its directory's first ancestors.
+  static const char anchor = 0;
+  Dl_info info{};
+  if (dladdr(&anchor, &info) && info.dli_fname) {
+    fs::path dir = fs::weakly_canonical(info.dli_fname, ec).parent_path();
+    for (int up = 0; !ec && up < 3 && !dir.empty(); ++up, dir = dir.parent_path())
+      if (holds_robots(dir / "share" / "cellwatch" / "data")) return (dir / "share" / "cellwatch" / "data").string();
+  }
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const fs::path prefix = exe.parent_path().parent_path();

@@ -10,6 +10,7 @@
 namespace cellwatch {
 
 // The directory holding robots/<model>/...: $CELLWATCH_DATA_DIR when set; else share/cellwatch/data
+// of the prefix the library (or the program linking it) is installed in; else share/cellwatch/data
 // or data next to the executable's parent directory (installed or in-tree layouts); else the source
 // tree's data/ compiled in. Throws ConfigError when none of them holds robots/.
 std::string data_directory();

@@ -22,4 +22,5 @@ add_library(cellwatch_sensors
   surveilled_space.cpp
 )
 cellwatch_defaults(cellwatch_sensors)
+cellwatch_install_library(cellwatch_sensors sensors)
 target_link_libraries(cellwatch_sensors PUBLIC cellwatch_kernels PRIVATE yaml-cpp embree PNG::PNG assimp::assimp)

@@ -30,16 +30,6 @@ const char* truth_name(GroundTruth::Kind k) {
   return k == GroundTruth::Kind::object ? "object" : k == GroundTruth::Kind::pseudo ? "pseudo" : "robot";
 }
 
-std::unique_ptr<Engine> make_engine(Scenario& sc, const std::string& file, int threads, bool dump) {
-  if (threads >= 0) sc.engine.threads = threads;
-  sc.engine.report_known_volumes = dump;
-  try {
-    return std::make_unique<Engine>(sc.engine);
-  } catch (const ConfigError& e) {
-    throw ConfigError(file + ": " + e.what());
-  }
-}
-
 TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds) {
   TruthCheck c;
   truth.classify(r.fused_objects, kinds);

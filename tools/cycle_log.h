@@ -28,10 +28,6 @@ inline double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-// The engine of a scenario with the command line's --threads (-1: the scenario's) and --dump;
-// a configuration error names `file`.
-std::unique_ptr<Engine> make_engine(Scenario& sc, const std::string& file, int threads, bool dump);
-
 // One cycle against ground truth (GroundTruth::set_time already called for the cycle).
 struct TruthCheck {
   int pseudo = -1;             // pseudo-objects, the robot's own pieces not counted; -1: no truth

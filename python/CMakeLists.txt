@@ -1,0 +1,56 @@
+# The Python package `cellwatch` (one package, one layout): the pybind11 extension _cellwatch built
+# here next to the package's Python files in <build>/python/cellwatch, its pytest suite run by ctest.
+
+# An interpreter that has numpy, pybind11 and pytest (Debian's python3-*: /usr/bin/python3 when
+# another python3, e.g. pyenv's, comes first on PATH).
+if(NOT Python_EXECUTABLE)
+  find_program(_cellwatch_path_python python3)
+  foreach(candidate ${_cellwatch_path_python} /usr/bin/python3)
+    execute_process(COMMAND ${candidate} -c "import numpy, pybind11, pytest" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+    if(rc EQUAL 0)
+      set(Python_EXECUTABLE ${candidate} CACHE FILEPATH "The Python of cellwatch's bindings")
+      break()
+    endif()
+  endforeach()
+  if(NOT Python_EXECUTABLE)
+    message(FATAL_ERROR "No python3 with numpy, pybind11 and pytest: run scripts/setup, set Python_EXECUTABLE, "
+                        "or configure with -DCELLWATCH_BUILD_PYTHON=OFF")
+  endif()
+endif()
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+
+set(CELLWATCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Where the cellwatch Python package goes, relative to the prefix")
+
+set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/cellwatch)
+pybind11_add_module(cellwatch_python MODULE NO_EXTRAS module.cpp)
+cellwatch_defaults(cellwatch_python)
+target_link_libraries(cellwatch_python PRIVATE cellwatch_engine)
+file(RELATIVE_PATH python_to_lib ${CMAKE_INSTALL_PREFIX}/${CELLWATCH_PYTHON_INSTALL_DIR}/cellwatch
+     ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(cellwatch_python PROPERTIES OUTPUT_NAME _cellwatch LIBRARY_OUTPUT_DIRECTORY ${package_dir}
+                      CXX_VISIBILITY_PRESET hidden INSTALL_RPATH "$ORIGIN/${python_to_lib}")
+
+file(GLOB py_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cellwatch/*.py)
+foreach(f IN LISTS py_sources)
+  get_filename_component(name ${f} NAME)
+  configure_file(${f} ${package_dir}/${name} COPYONLY)
+endforeach()
+
+install(TARGETS cellwatch_python LIBRARY DESTINATION ${CELLWATCH_PYTHON_INSTALL_DIR}/cellwatch)
+install(FILES ${py_sources} DESTINATION ${CELLWATCH_PYTHON_INSTALL_DIR}/cellwatch)
+
+if(CELLWATCH_BUILD_TESTS)
+  set(env PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR} CELLWATCH_EXE=$<TARGET_FILE:cellwatch> PYTHONDONTWRITEBYTECODE=1)
+  if(CELLWATCH_SANITIZE)
+    # The interpreter is not instrumented: the ASan runtime must be loaded first, and Python's
+    # own allocations at exit are not leaks of cellwatch's.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE libasan
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND env LD_PRELOAD=${libasan} ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
+  endif()
+  add_test(NAME python.pytest
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
+endif()
