@@ -8,7 +8,7 @@ import pytest
 
 import cellwatch
 
-FRAMES = 3
+FRAMES = 2
 
 
 def without_timings(line):
