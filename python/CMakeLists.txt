@@ -41,12 +41,19 @@ endforeach()
 install(TARGETS cellwatch_python LIBRARY DESTINATION ${CELLWATCH_PYTHON_INSTALL_DIR}/cellwatch)
 install(FILES ${py_sources} DESTINATION ${CELLWATCH_PYTHON_INSTALL_DIR}/cellwatch)
 
-# Not in sanitizer builds: the interpreter is not instrumented, so the extension would need the ASan
-# runtime preloaded into it (LD_PRELOAD) with Python's own exit-time allocations kept out of leak
-# detection; that setup has not been verified under CI yet, and an unverified test must not fail CI.
-if(CELLWATCH_BUILD_TESTS AND NOT CELLWATCH_SANITIZE)
+if(CELLWATCH_BUILD_TESTS)
+  set(env PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR} CELLWATCH_EXE=$<TARGET_FILE:cellwatch> PYTHONDONTWRITEBYTECODE=1)
+  if(CELLWATCH_SANITIZE)
+    # The interpreter is not instrumented: the ASan runtime must be loaded first, with libstdc++
+    # beside it (else its __cxa_throw interceptor finds no real one: a CHECK failure at the first
+    # C++ throw), and Python's own allocations at exit are not leaks of cellwatch's.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE libasan
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE libstdcxx
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND env "LD_PRELOAD=${libasan} ${libstdcxx}" ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
+  endif()
   add_test(NAME python.pytest
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python.pytest PROPERTIES TIMEOUT 300 ENVIRONMENT
-    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};CELLWATCH_EXE=$<TARGET_FILE:cellwatch>;PYTHONDONTWRITEBYTECODE=1")
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
 endif()
