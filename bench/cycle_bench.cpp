@@ -81,6 +81,9 @@ Scenario scenario_from_text(const std::string& text) {
 std::unique_ptr<Setup> make_setup(int sensors, int objects, int width, int height, int threads) {
   auto s = std::make_unique<Setup>(Setup{scenario_from_text(cell_yaml(sensors, objects, width, height)), {}, {}, {}, {}});
   s->sc.engine.threads = threads;
+  // For cost comparisons in one build: zones at the samples only, or no camera integrity.
+  if (std::getenv("CELLWATCH_BENCH_SAMPLED_ZONES")) s->sc.engine.swept_zones = false;
+  if (std::getenv("CELLWATCH_BENCH_NO_INTEGRITY")) s->sc.engine.integrity.enabled = false;
   s->engine = std::make_unique<Engine>(s->sc.engine);
   CellSimulation sim(s->sc.cell);
   SimulatedRobot robot(sim, *s->sc.robot);

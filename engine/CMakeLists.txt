@@ -3,6 +3,7 @@ add_library(cellwatch_engine
   fusion.cpp
   fragment_groups.cpp
   voxel_occupancy.cpp
+  camera_integrity.cpp
   collision_check.cpp
   object_attribution.cpp
   known_space.cpp

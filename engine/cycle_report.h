@@ -23,6 +23,9 @@ enum class UnsafeReason {
   joint_state,         // q_now or a lookahead configuration has the wrong size or is not finite
   hull_failed,         // a convex hull failed
   distance_failed,     // a GJK distance did not converge
+  camera_blinded,      // a sensor's frame is mostly invalid or at minimum range (covered, blinded)
+  camera_moved,        // a sensor no longer sees the static cell where it was commissioned (latched)
+  robot_mismatch,      // a sensor sees through a known body: the joint state (or its pose) is wrong
 };
 const char* to_string(UnsafeReason reason);
 
@@ -77,6 +80,9 @@ struct CycleReport {
   std::vector<int> hidden_pixels;  // per sensor: pixels whose whole in-box ray is occupied (unknown)
   std::vector<int> robot_pixels;   // per sensor: real pixels recognised as known bodies
   std::vector<int> speck_pixels;   // per sensor: pixels removed as specks or joined to known bodies
+  // Per sensor, CameraIntegrity's shift gain (> 0: a shifted reference fits better; NaN while
+  // learning): how close the camera is to the moved verdict.
+  std::vector<double> camera_shift;
   int fused = 0;              // fused objects (pseudo-objects included)
   int robot_pieces = 0;       // fused objects wholly inside a known volume (the robot itself)
   int known = 0;              // known volumes

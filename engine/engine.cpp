@@ -81,6 +81,7 @@ struct Engine::Impl {
   std::vector<Sensor> sensors;
   SurveilledSpace space;
   std::vector<std::unique_ptr<SensorStage>> stages;
+  std::vector<std::unique_ptr<CameraIntegrity>> integrity;
   std::vector<SensorStage::Output> outputs;
   std::vector<SensorStage::Status> status;
 
@@ -153,6 +154,8 @@ struct Engine::Impl {
                             "may hide)");
       }
       stages.push_back(std::make_unique<SensorStage>(sensors[i], i, space.bounds(), sc));
+      integrity.push_back(std::make_unique<CameraIntegrity>(sensors[i], config.integrity, sc.noise_margin,
+                                                            sc.noise_margin_per_m, sc.known_margin, sc.known_margin_per_m));
     }
     outputs.resize(n);
     status.resize(n);
@@ -169,7 +172,9 @@ struct Engine::Impl {
     if (config.robot) {
       robot_scene = std::make_unique<RobotScene>(*config.robot, config.X_WB);
       zone_generator = std::make_unique<SafetyZoneGenerator>(
-          *config.robot, SafetyZoneOptions{.margin = config.safety_margin, .static_links = config.static_link_zones});
+          *config.robot, SafetyZoneOptions{.margin = config.safety_margin,
+                                           .sweep_tolerance = config.sweep_tolerance,
+                                           .static_links = config.static_link_zones});
     }
     if (!config.known_objects.empty()) {
       RaycastScene scene;
@@ -208,6 +213,7 @@ struct Engine::Impl {
     }
     virtual_depth.resize(n);
     virtual_links.resize(n);
+    report.camera_shift.reserve(n);
     for (auto* v : {&report.segments, &report.hidden_pixels, &report.robot_pixels, &report.speck_pixels,
                     &report.fusion_tried, &report.fusion_survived})
       v->reserve(n);
@@ -250,8 +256,9 @@ struct Engine::Impl {
   // The steps of the cycle, in order (DESIGN.md); each returns false when the cycle is unsafe.
   void start_report(const CycleInput& in);
   bool check_input(const CycleInput& in);
-  void place_robot(const CycleInput& in);
+  bool place_robot(const CycleInput& in);
   void render_virtual_images();
+  bool check_integrity(const CycleInput& in);
   bool run_sensor_stages(const CycleInput& in);
   void explain_known();
   void fuse();
@@ -319,12 +326,12 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   last_time = in.time;
   CycleReport& r = report;
 
-  const bool input_ok = check_input(in);
-  if (input_ok) place_robot(in);
+  const bool input_ok = check_input(in) && place_robot(in);
   r.stage_ms.zones = lap();
   if (!input_ok) return finish(dt);
   render_virtual_images();
   r.stage_ms.virtual_images = lap();
+  if (!check_integrity(in)) return finish(dt);
   const bool stages_ok = run_sensor_stages(in);
   r.stage_ms.sensors = lap();
   if (!stages_ok) return finish(dt);
@@ -358,6 +365,7 @@ void Engine::Impl::start_report(const CycleInput& in) {
   r.hidden_pixels.assign(n, 0);
   r.robot_pixels.assign(n, 0);
   r.speck_pixels.assign(n, 0);
+  r.camera_shift.assign(n, std::numeric_limits<double>::quiet_NaN());
   r.fused = r.robot_pieces = r.known = r.zones = 0;
   r.fusion_clips = r.fusion_covers = r.fusion_known_covers = r.fusion_voxel_pruned = r.voxel_misses = 0;
   r.fusion_grouped = 0;
@@ -403,25 +411,34 @@ bool Engine::Impl::check_input(const CycleInput& in) {
   return true;
 }
 
-// Safety zones at q_now (configuration 0) and every lookahead configuration; the robot's scene
-// and its known bodies at q_now.
-void Engine::Impl::place_robot(const CycleInput& in) {
-  if (!config.robot) return;
+// Safety zones at q_now (configuration 0) and over the motion to every lookahead configuration
+// (swept: nothing between two samples goes unchecked); the robot's scene and its known bodies at
+// q_now. Returns false when a swept zone failed (the cycle is unsafe).
+bool Engine::Impl::place_robot(const CycleInput& in) {
+  if (!config.robot) return true;
   const int dof = config.robot->dof();
   const int k = 1 + static_cast<int>(in.lookahead.size()) / dof;
   configurations.resize(k, dof);
   std::copy(in.q_now.begin(), in.q_now.end(), configurations[0].begin());
   for (int c = 1; c < k; ++c)
     std::copy_n(in.lookahead.begin() + static_cast<std::ptrdiff_t>(c - 1) * dof, dof, configurations[c].begin());
-  zone_generator->generate(configurations, config.X_WB, zones);
+  const int failed = config.swept_zones ? zone_generator->generate_swept(configurations, config.X_WB, zones) : -1;
+  if (!config.swept_zones) zone_generator->generate(configurations, config.X_WB, zones);
   report.zones = zones.size();
+  if (failed >= 0) {  // its zone is empty: unsafe, never free space
+    char text[160];
+    std::snprintf(text, sizeof text, "swept zone %d (link %d, configuration %d to %d) failed", failed,
+                  zones.sources[failed].link, zones.sources[failed].config - 1, zones.sources[failed].config);
+    fail(UnsafeReason::hull_failed, -1, text);
+  }
   robot_scene->set_configuration(in.q_now);
-  if (body_links.empty()) return;
+  if (body_links.empty()) return failed < 0;
   config.robot->link_poses(in.q_now, config.X_WB, X_WL);
   for (size_t b = 0; b < body_links.size(); ++b) {
     bodies[b] = link_bodies_L[b];  // copy-assignment reuses the capacity
     bodies[b].transform(X_WL[body_links[b]]);
   }
+  return failed < 0;
 }
 
 bool Engine::Impl::with_known() const { return robot_scene || !static_depth.empty(); }
@@ -430,6 +447,39 @@ void Engine::Impl::render_virtual_images() {
   if (!with_known()) return;
   const int n = static_cast<int>(sensors.size());
   arena.execute([&] { tbb::parallel_for(0, n, [&](int i) { render_known(i); }); });
+}
+
+// Every camera still sees what its calibration says (per sensor, in parallel; timed with the sensor
+// stage). The first sensor with a verdict makes the cycle unsafe.
+bool Engine::Impl::check_integrity(const CycleInput& in) {
+  if (!config.integrity.enabled) return true;
+  const int n = static_cast<int>(sensors.size());
+  arena.execute([&] {
+    tbb::parallel_for(0, n, [&](int i) {
+      const bool with = with_known();
+      integrity[i]->check(in.frames[i].depth, with ? std::span<const float>(virtual_depth[i].pixels) : std::span<const float>(),
+                          with ? std::span<const std::int32_t>(virtual_links[i].pixels) : std::span<const std::int32_t>());
+    });
+  });
+  for (int i = 0; i < n; ++i) {
+    const CameraIntegrity::Result& c = integrity[i]->result();
+    if (integrity[i]->learned()) report.camera_shift[i] = c.shift_gain;
+    if (c.verdict == CameraIntegrity::Verdict::ok) continue;
+    const std::string& name = sensors[i].name();
+    const std::string counts = number_text(c.pixels) + " of " + number_text(c.of) + " pixels";
+    switch (c.verdict) {
+      case CameraIntegrity::Verdict::blinded:
+        return fail(UnsafeReason::camera_blinded, i, "sensor " + name + ": covered or blinded, " + counts +
+                                                         " without a valid reading or at minimum range");
+      case CameraIntegrity::Verdict::moved:
+        return fail(UnsafeReason::camera_moved, i, "sensor " + name + ": moved since commissioning (the static cell "
+                                                       "fits a shifted image better: " + counts + "); recalibrate and restart");
+      default:
+        return fail(UnsafeReason::robot_mismatch, i, "sensor " + name + ": sees through the robot at " + counts +
+                                                         " of its silhouette: the joint state (or the camera pose) is wrong");
+    }
+  }
+  return true;
 }
 
 // A and B per sensor, in parallel: both passes of the sensor stage, then the voxel marks.

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/camera_integrity.h"
 #include "engine/collision_check.h"
 #include "engine/cycle_report.h"
 #include "engine/fragment_groups.h"
@@ -51,6 +52,11 @@ struct EngineConfig {
   Pose X_WB;                   // robot base in the world
   double safety_margin = 0.1;  // m added around every link for the safety zones
   bool static_link_zones = false;  // zones also for links no joint moves (SafetyZoneOptions)
+  // Zones over the whole motion from q_now through the lookahead (SafetyZoneGenerator::
+  // generate_swept): between two samples a fast link moves centimetres. false: zones at the
+  // samples only (the paper's; a thin obstacle between two samples is not checked).
+  bool swept_zones = true;
+  double sweep_tolerance = 0.01;  // m: swept zones are built from links inflated by safety_margin + this
   // A known volume (the intersection of a known body's shadows over the sensors) also holds the
   // space hidden behind that body from every sensor — where an unknown object could stand unseen.
   // Known volumes therefore explain only space within known_extent of a known body (the box
@@ -61,6 +67,9 @@ struct EngineConfig {
   std::vector<KnownObject> known_objects;
 
   double max_frame_age = 0.1;  // s: frames older (or newer) than the cycle time by more are stale
+  // Per sensor and cycle: moved, covered or blinded cameras, and joint states the robot's
+  // pixels contradict (CameraIntegrity; margins from each sensor's stage settings).
+  CameraIntegrity::Config integrity;
   int threads = 0;             // worker threads for the per-sensor stage; 0: all cores
 
   Fusion::Config fusion;

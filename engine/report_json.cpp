@@ -48,6 +48,9 @@ const char* to_string(UnsafeReason r) {
     case UnsafeReason::joint_state: return "joint_state";
     case UnsafeReason::hull_failed: return "hull_failed";
     case UnsafeReason::distance_failed: return "distance_failed";
+    case UnsafeReason::camera_blinded: return "camera_blinded";
+    case UnsafeReason::camera_moved: return "camera_moved";
+    case UnsafeReason::robot_mismatch: return "robot_mismatch";
   }
   return "unknown";
 }
@@ -79,6 +82,11 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
                  {"known_covers", r.fusion_known_covers}, {"voxel_pruned", r.fusion_voxel_pruned}, {"grouped", r.fusion_grouped},
                  {"tried", r.fusion_tried},           {"survived", r.fusion_survived}};
   j["voxels"] = {{"marked", r.voxels_marked}, {"misses", r.voxel_misses}};
+  if (!r.camera_shift.empty()) {
+    json shift = json::array();
+    for (const double g : r.camera_shift) shift.push_back(number_or_null(g));
+    j["camera_shift"] = std::move(shift);
+  }
   json& stages = j["stage_ms"];
   for (const StageTimes::Step& s : StageTimes::steps) stages[s.name] = r.stage_ms.*s.ms;
   stages["total"] = r.stage_ms.total;

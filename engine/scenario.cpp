@@ -56,7 +56,7 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   e.check_keys({"noise_sigmas", "noise_margin", "match_sigmas", "calibration_error", "known_margin", "filters",
                 "segmentation", "footprint", "reduce_points", "hull_block", "invalid_pixels", "max_frame_age", "max_clips",
                 "threads", "known_tolerance", "velocity", "known_objects", "static_link_zones", "known_extent",
-                "voxel_size", "merge_fragments"});
+                "voxel_size", "merge_fragments", "swept_zones", "sweep_tolerance", "integrity"});
   EngineConfig c;
   for (const Sensor& s : cell.sensors) c.sensors.push_back(s.config());
   c.clip_box = cell.clip_box;
@@ -125,6 +125,30 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   c.known_tolerance = e.has("known_tolerance") ? e["known_tolerance"].as_non_negative() : 1e-6;
   c.velocity = read_velocity(e["velocity"]);
   c.static_link_zones = e.get("static_link_zones", false);
+  c.swept_zones = e.get("swept_zones", c.swept_zones);
+  if (const ConfigNode g = e["integrity"]; g.exists()) {
+    if (g.is_scalar()) {
+      c.integrity.enabled = g.as_bool();
+    } else {
+      g.check_keys({"enabled", "learn_frames", "blinded_fraction", "mismatch_pixels", "mismatch_fraction", "shift_gain",
+                    "shift_fraction", "stride"});
+      CameraIntegrity::Config& i = c.integrity;
+      i.enabled = g.get("enabled", i.enabled);
+      i.learn_frames = g.get("learn_frames", i.learn_frames);
+      if (i.learn_frames < 1 || i.learn_frames > 255) g["learn_frames"].fail("expected an integer in [1, 255]");
+      if (g.has("blinded_fraction")) i.blinded_fraction = g["blinded_fraction"].as_positive();
+      if (!(i.blinded_fraction <= 1)) g["blinded_fraction"].fail("expected a fraction in (0, 1]");
+      i.mismatch_pixels = g.get("mismatch_pixels", i.mismatch_pixels);
+      if (i.mismatch_pixels < 1) g["mismatch_pixels"].fail("expected an integer >= 1");
+      if (g.has("mismatch_fraction")) i.mismatch_fraction = g["mismatch_fraction"].as_non_negative();
+      if (!(i.mismatch_fraction <= 1)) g["mismatch_fraction"].fail("expected a fraction in [0, 1]");
+      if (g.has("shift_gain")) i.shift_gain = g["shift_gain"].as_non_negative();
+      if (g.has("shift_fraction")) i.shift_fraction = g["shift_fraction"].as_non_negative();
+      i.stride = g.get("stride", i.stride);
+      if (i.stride < 1) g["stride"].fail("expected an integer >= 1");
+    }
+  }
+  if (e.has("sweep_tolerance")) c.sweep_tolerance = e["sweep_tolerance"].as_positive();
   if (e.has("known_extent")) {
     const ConfigNode k = e["known_extent"];
     c.known_extent = k.is_scalar() && (k.as_string() == "inf" || k.as_string() == ".inf") ? INFINITY : k.as_positive();

@@ -20,6 +20,11 @@
 //   known_tolerance: 1.0e-6        # m
 //   known_objects: [conveyor]      # static objects (by name) suppressed like the robot: not obstacles
 //   static_link_zones: false       # zones also for robot links no joint moves (the base)
+//   swept_zones: true              # zones cover the motion between lookahead samples (false: samples only)
+//   sweep_tolerance: 0.01          # m: swept zones use links inflated by safety_margin + this
+//   integrity: {enabled: true, learn_frames: 5, blinded_fraction: 0.5, mismatch_pixels: 8,
+//               mismatch_fraction: 0.005, shift_gain: 6, shift_fraction: 0.002, stride: 1}
+//                                  # camera integrity (engine/camera_integrity.h); `integrity: false` turns it off
 //   known_extent: 0.4              # m: known volumes are cut to within this of their bodies (inf: not)
 //   velocity: {stop_distance: 0.05, full_speed_distance: 1.5, max_scale_rate: 2.0, max_speed: 2.0,
 //              human_speed: 1.6, reaction_time: 0.1, stopping_time: 0.3, braking_deceleration: 2.5,

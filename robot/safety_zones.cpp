@@ -54,6 +54,7 @@ SafetyZoneGenerator::SafetyZoneGenerator(const RobotModel& model, const SafetyZo
   }
   X_WL_.resize(model.link_count());
   q_.resize(model.dof());
+  step_speed_.resize(zone_links_.size());
 }
 
 void SafetyZoneGenerator::generate(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out,
@@ -87,18 +88,10 @@ void SafetyZoneGenerator::generate(const JointConfigurations& configs, const Pos
   }
 }
 
-SweptZoneResult SafetyZoneGenerator::swept_zone(int link, std::span<const double> qa, std::span<const double> qb,
-                                                const Pose& X_WB, ConvexPolytope& out) {
-  SweptZoneResult result;
-  out.clear();
-  const int dof = model_->dof();
-  for (int j = 0; j < dof; ++j)
-    if (!std::isfinite(qa[j]) || !std::isfinite(qb[j])) return result;
-  const ConvexPolytope& shape = inflated_sweep_[link];
-  if (shape.empty()) {
-    result.status = HullStatus::empty_input;
-    return result;
-  }
+int SafetyZoneGenerator::sweep_steps(int link, std::span<const double> qa, std::span<const double> qb,
+                                     double& deviation, double* speed_bound) const {
+  for (int j = 0; j < model_->dof(); ++j)
+    if (!std::isfinite(qa[j]) || !std::isfinite(qb[j])) return 0;
   // Bounds along the path s in [0, 1], walking from the link to the root: `reach` bounds the
   // distance of a link point from the current joint frame's origin (on the joint's axis).
   // speed V >= |dc/ds| of any link point c; turn W = sum of revolute |dq| bounds the rotation rate.
@@ -122,21 +115,96 @@ SweptZoneResult SafetyZoneGenerator::swept_zone(int link, std::span<const double
   // Between samples h = 1/m apart a point strays from its sampled positions by at most V h / 2 (arc
   // length), and from the chord between them (inside the hull of the two sampled link hulls) by at
   // most A h^2 / 8 with A = 3 V W >= |d2c/ds2|. Take the m that meets the tolerance first.
+  if (speed_bound) *speed_bound = speed;
   const double tol = options_.sweep_tolerance;
   const double accel = 3 * speed * turn;
   const double steps = std::max(1.0, std::min(std::ceil(speed / (2 * tol)), std::ceil(std::sqrt(accel / (8 * tol)))));
-  if (!(steps <= options_.max_sweep_samples - 1)) return result;
+  if (!(steps <= options_.max_sweep_samples - 1)) return 0;
   const int m = static_cast<int>(steps);
-  points_.clear();
+  deviation = std::min(speed / (2 * m), accel / (8.0 * m * m));
+  return m;
+}
+
+void SafetyZoneGenerator::sample_motion(std::span<const double> qa, std::span<const double> qb, const Pose& X_WB,
+                                        int m) {
+  const int links = model_->link_count();
+  sample_poses_.resize(static_cast<size_t>(m + 1) * links);
   for (int i = 0; i <= m; ++i) {
     const double s = static_cast<double>(i) / m;
-    for (int j = 0; j < dof; ++j) q_[j] = qa[j] + s * (qb[j] - qa[j]);
+    for (int j = 0; j < model_->dof(); ++j) q_[j] = qa[j] + s * (qb[j] - qa[j]);
     model_->link_poses(q_, X_WB, X_WL_);
-    for (const Vec3& v : shape.vertices()) points_.push_back(X_WL_[link] * v);
+    std::copy(X_WL_.begin(), X_WL_.end(), sample_poses_.begin() + static_cast<std::ptrdiff_t>(i) * links);
   }
+}
+
+HullStatus SafetyZoneGenerator::sweep_hull(int link, int m, ConvexPolytope& out) {
+  const ConvexPolytope& shape = inflated_sweep_[link];
+  const int links = model_->link_count();
+  points_.clear();
+  for (int i = 0; i <= m; ++i)
+    for (const Vec3& v : shape.vertices()) points_.push_back(sample_poses_[static_cast<size_t>(i) * links + link] * v);
+  const HullStatus status = quick_hull_.build(points_, out);
+  if (status == HullStatus::ok || status == HullStatus::thickened) return status;
+  return convex_hull(points_, out);  // the reference hull, should the own one ever fail
+}
+
+int SafetyZoneGenerator::generate_swept(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out) {
+  generate(configs, X_WB, out);  // configuration 0 as is; sources and end poses for the others
+  const int per_config = static_cast<int>(zone_links_.size());
+  const double tol = options_.sweep_tolerance;
+  int first_failed = -1;
+  for (int k = 1; k < configs.count(); ++k) {
+    // A link whose points move at most 2 tol in this step stays within tol of one of the two
+    // samples (arc length V / 2 to the nearer end): the two samples' hulls inflated by margin +
+    // tol cover it without a hull. Otherwise the hull over m + 1 samples (m shared by the step).
+    int m = 1;
+    bool ok = true;
+    for (int i = 0; i < per_config; ++i) {
+      double deviation = 0;
+      const int steps = sweep_steps(zone_links_[i], configs[k - 1], configs[k], deviation, &step_speed_[i]);
+      ok = ok && steps > 0;
+      m = std::max(m, steps);
+    }
+    bool sampled = false;
+    for (int i = 0; i < per_config; ++i) {
+      const int z = k * per_config + i, l = zone_links_[i];
+      HullStatus status = HullStatus::failed;
+      if (ok && step_speed_[i] <= 2 * tol) {
+        out.zones[z] = inflated_sweep_[l];  // copy-assignment reuses the capacity
+        out.zones[z].transform(out.X_WL[z]);
+        if (k == 1) {  // configuration 0's zone must reach margin + tol too
+          out.zones[i] = inflated_sweep_[l];
+          out.zones[i].transform(out.X_WL[i]);
+        }
+        status = HullStatus::ok;
+      } else if (ok) {
+        if (!sampled) sample_motion(configs[k - 1], configs[k], X_WB, m);
+        sampled = true;
+        status = sweep_hull(l, m, out.zones[z]);
+      }
+      if (status != HullStatus::ok && status != HullStatus::thickened) {
+        out.zones[z].clear();
+        if (first_failed < 0) first_failed = z;
+      }
+    }
+  }
+  return first_failed;
+}
+
+SweptZoneResult SafetyZoneGenerator::swept_zone(int link, std::span<const double> qa, std::span<const double> qb,
+                                                const Pose& X_WB, ConvexPolytope& out) {
+  SweptZoneResult result;
+  out.clear();
+  if (inflated_sweep_[link].empty()) {
+    result.status = HullStatus::empty_input;
+    return result;
+  }
+  const int m = sweep_steps(link, qa, qb, result.deviation_bound);
+  if (m == 0) return result;
+  sample_motion(qa, qb, X_WB, m);
   result.samples = m + 1;
-  result.deviation_bound = std::min(speed / (2 * m), accel / (8.0 * m * m));
-  result.status = convex_hull(points_, out);
+  result.status = sweep_hull(link, m, out);
+  if (result.status != HullStatus::ok && result.status != HullStatus::thickened) out.clear();
   return result;
 }
 

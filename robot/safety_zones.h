@@ -11,6 +11,7 @@
 #include "kernels/convex_hull.h"
 #include "kernels/convex_polytope.h"
 #include "kernels/pose.h"
+#include "kernels/quick_hull.h"
 #include "robot/robot_model.h"
 #include "robot/trajectory.h"
 
@@ -26,6 +27,8 @@ struct SafetyZones {
   std::vector<ZoneSource> sources;    // zones[i] is link sources[i].link at configuration sources[i].config
   // zones[i] is SafetyZoneGenerator::inflated_hull(sources[i].link) moved by X_WL[i]: a consumer that
   // can work on a link-frame polytope plus a pose (e.g. a GJK support function) may skip the copies.
+  // From generate_swept(), zones of configurations k >= 1 are swept hulls, not moved copies; X_WL
+  // is then the link's pose at configuration k.
   std::vector<Pose> X_WL;
   int size() const { return static_cast<int>(sources.size()); }
 };
@@ -77,6 +80,18 @@ class SafetyZoneGenerator {
   void generate(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out,
                 bool transform_polytopes = true);
 
+  // Zones that cover the motion continuously, in generate()'s order: configuration 0's zones as
+  // generate() makes them (the robot now), and for every k >= 1 a zone covering the joint-linear
+  // motion from configuration k - 1 to k, so no point between two lookahead samples is left
+  // unchecked: when no point of the link travels more than 2 sweep_tolerance in the step, the
+  // link's margin + sweep_tolerance hull at configuration k (and at configuration 0 for the first
+  // step) - every point stays within the tolerance of one of the two samples; otherwise the swept
+  // zone (swept_zone()), all links of one step sharing the sample count (the largest any of them
+  // needs). Hulls by QuickHull (qhull only should it fail): allocation-free once warmed up.
+  // Returns the index of the first zone whose sweep failed (too many samples, or not finite; its
+  // zone is empty, which callers must treat as unsafe), or -1.
+  int generate_swept(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out);
+
   // A zone containing every point within `margin` of the link while the joints move linearly from
   // qa to qb. Joint-space interpolation moves a link point along a curve c(s), s in [0, 1], not a
   // straight line, so the hull of the two end poses can miss the middle of the motion. Bounds from
@@ -89,12 +104,23 @@ class SafetyZoneGenerator {
   // min(V / (2m), A / (8 m^2)) of its chord. m is the smallest count that brings this under
   // sweep_tolerance, and the hull is built over the link hulls inflated by margin + sweep_tolerance:
   // a superset of (swept link) ⊕ B(margin). Status `failed` (empty `out`) when more than
-  // max_sweep_samples would be needed or a value is not finite. Not allocation-free (qhull); costs
-  // one qhull call over (m + 1) x ~1000 points for mesh links.
+  // max_sweep_samples would be needed or a value is not finite. One hull over (m + 1) x ~1000 points
+  // for mesh links (72 for boxes).
   SweptZoneResult swept_zone(int link, std::span<const double> qa, std::span<const double> qb, const Pose& X_WB,
                              ConvexPolytope& out);
 
  private:
+  // The sweep's sample count m for the link (0 when a value is not finite or more than
+  // max_sweep_samples would be needed) and the deviation bound it leaves.
+  // speed_bound (optional): V, the bound on how far any link point travels in the motion.
+  int sweep_steps(int link, std::span<const double> qa, std::span<const double> qb, double& deviation,
+                  double* speed_bound = nullptr) const;
+  // The hull of the link's margin + sweep_tolerance hull at the m + 1 sampled poses (link_poses
+  // of sample i at sample_poses_[i * link_count]).
+  HullStatus sweep_hull(int link, int m, ConvexPolytope& out);
+  // sample_poses_ for m equal steps from qa to qb.
+  void sample_motion(std::span<const double> qa, std::span<const double> qb, const Pose& X_WB, int m);
+
   const RobotModel* model_;
   SafetyZoneOptions options_;
   double excess_bound_ = 0;
@@ -104,6 +130,9 @@ class SafetyZoneGenerator {
   std::vector<Pose> X_WL_;                      // scratch
   std::vector<double> q_;                       // scratch
   std::vector<Vec3> points_;                    // scratch for swept hulls
+  std::vector<Pose> sample_poses_;              // scratch: link poses per sweep sample
+  std::vector<double> step_speed_;              // scratch: per zone link, V of the current step
+  QuickHull quick_hull_;
 };
 
 }  // namespace cellwatch

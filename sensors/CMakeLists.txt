@@ -4,6 +4,7 @@ add_library(cellwatch_sensors
   cell_simulation.cpp
   config_node.cpp
   depth_picture.cpp
+  fault_schedule.cpp
   frame_set.cpp
   image_io.cpp
   joint_log.cpp

@@ -213,7 +213,7 @@ CellScenario parse_cell_scenario(const ConfigNode& root, ConfigErrors& errors) {
   CellScenario sc(root);
   sc.path = root.file();
   // Independent parts are read one by one so that every problem is reported, not the first only.
-  errors.collect([&] { root.check_keys({"cell", "sensors", "robot", "objects", "run", "engine"}); });
+  errors.collect([&] { root.check_keys({"cell", "sensors", "robot", "objects", "run", "engine", "faults"}); });
   errors.collect([&] { sc.clip_box = read_clip_box(root["cell"]); });
 
   const ConfigNode sensors = root["sensors"];
@@ -243,6 +243,8 @@ CellScenario parse_cell_scenario(const ConfigNode& root, ConfigErrors& errors) {
       if (!names.insert(o.name()).second) objects[i]["name"].fail("duplicate object name '" + o.name() + "'");
       sc.objects.push_back(std::move(o));
     });
+
+  errors.collect([&] { sc.faults = FaultSchedule(root["faults"], sc.sensors); });
 
   const ConfigNode run = root["run"];
   errors.collect([&] { run.check_keys({"frames", "rate_hz", "seed"}); });

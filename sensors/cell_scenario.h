@@ -11,6 +11,7 @@
 #include "kernels/aabb.h"
 #include "sensors/config_error.h"
 #include "sensors/config_node.h"
+#include "sensors/fault_schedule.h"
 #include "sensors/noise_model.h"
 #include "sensors/scene_object.h"
 #include "sensors/sensor.h"
@@ -34,6 +35,7 @@ struct CellScenario {
   std::vector<NoiseConfig> noise;    // per sensor (all zero: noise-free)
   std::vector<SceneObject> objects;  // object k has id k (file order)
   RunConfig run;
+  FaultSchedule faults;  // the `faults:` section: for the simulation only, never the engine
   // Sections for other modules (exists() is false when the file has none). Their messages name
   // this file and the key path (e.g. "cell.yaml: robot.trajectory[2].q: ...").
   ConfigNode robot;

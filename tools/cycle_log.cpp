@@ -124,7 +124,12 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
     const ReportExtra extra[] = {{"pseudo_objects", gt ? static_cast<double>(pseudo) : NAN},
                                  {"true_distance", gt ? truth.true_distance : NAN}};
     const ReportTruth report_truth{truth.collision, truth.closest};
-    report_ << to_json_line(r, config_.dump,
+    CycleReport untimed;
+    if (!config_.timing) {  // wall-clock times are the only thing that differs between equal runs
+      untimed = r;
+      untimed.stage_ms = {};
+    }
+    report_ << to_json_line(config_.timing ? r : untimed, config_.dump,
                             config_.ground_truth ? std::span<const ReportExtra>(extra) : std::span<const ReportExtra>(),
                             gt ? &report_truth : nullptr)
             << '\n';

@@ -54,6 +54,7 @@ class CycleLog {
     const char* input = "simulation";  // what the input time measures ("simulation", "reading")
     std::span<const Sensor> sensors;   // for the stop explanations (must outlive the log)
     const RobotModel* robot = nullptr;  // names the links in them (null: indices)
+    bool timing = true;  // false: the report's stage times are written as 0 (byte-comparable runs)
   };
   // Opens the report; throws ConfigError when it cannot be written.
   explicit CycleLog(Config config);

@@ -32,6 +32,7 @@ struct RunArgs {
   bool dump = false;
   bool no_noise = false;
   bool no_ground_truth = false;
+  bool no_timing = false;
   int threads = -1;
 };
 
@@ -46,7 +47,7 @@ void run(const RunArgs& a) {
   const int frames = a.frames >= 0 ? a.frames : sc.cell.run.frames;
   const bool ground_truth = !a.no_ground_truth;
   CycleLog log({frames, ground_truth, sc.engine.fusion.max_clips, sc.engine.voxel_size, a.report, a.dump, "simulation",
-                engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr});
+                engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr, !a.no_timing});
   const int n = static_cast<int>(sc.cell.sensors.size());
   std::printf("cellwatch run %s: %d frames at %.4g Hz, %d sensor%s", a.scenario.c_str(), frames,
               sc.cell.run.rate_hz, n, n == 1 ? "" : "s");
@@ -64,6 +65,7 @@ void run(const RunArgs& a) {
   std::vector<IdImage> ids;
   std::vector<SensorFrame> inputs(n);
   JointConfigurations lookahead;
+  std::vector<double> q_reported;  // the joint state the robot reports (joint faults)
   std::vector<GroundTruth::Kind> kinds;
   std::vector<std::string> object_names;
   for (const SceneObject& o : sc.cell.objects) object_names.push_back(o.name());
@@ -75,10 +77,12 @@ void run(const RunArgs& a) {
     const auto s0 = Clock::now();
     sim.render_frame(k, depth, ids, !a.no_noise);
     const auto s1 = Clock::now();
-    for (int i = 0; i < n; ++i) inputs[i] = {depth[i].pixels, t};
+    for (int i = 0; i < n; ++i) inputs[i] = {depth[i].pixels, sim.frame_timestamp(i, k)};
     CycleInput in{t, inputs, {}, {}};
     if (sc.robot) {
-      in.q_now = robot->q();
+      q_reported.assign(robot->q().begin(), robot->q().end());
+      sim.report_joints(k, q_reported);
+      in.q_now = q_reported;
       sc.robot->trajectory.lookahead(t, sc.robot->lookahead, lookahead);
       if (lookahead.count() > 0)
         in.lookahead = std::span<const double>(lookahead[0].data(), static_cast<size_t>(lookahead.count() * lookahead.dof()));
@@ -88,7 +92,7 @@ void run(const RunArgs& a) {
     TruthCheck check;
     kinds.clear();
     if (ground_truth) {
-      truth.set_time(t, in.q_now);
+      truth.set_time(t, sc.robot ? robot->q() : in.q_now);
       check = check_against_truth(truth, r, kinds);
     }
     if (a.fusion_stats) provenance.add(*engine, r, ids, kinds);
@@ -125,6 +129,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--start", args->start, "First frame to run (default 0)")->check(CLI::NonNegativeNumber);
   cmd->add_flag("--fusion-stats", args->fusion_stats,
                 "Print where fusion's tuples and fused objects come from (per sensor, segment kind, true object)");
+  cmd->add_flag("--no-timing", args->no_timing,
+                "Write every stage time in the report as 0, so that equal runs give byte-identical reports");
   cmd->add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone (vertices, faces) to the report");
   cmd->add_flag("--no-noise", args->no_noise, "Noise-free sensors");
   cmd->add_flag("--no-ground-truth", args->no_ground_truth, "Skip the ground-truth analysis (pseudo-objects, soundness)");

@@ -61,6 +61,7 @@ const char* to_string(StopCause c) {
     case StopCause::frame: return "frame missing, stale or mis-sized";
     case StopCause::joint_state: return "bad joint state";
     case StopCause::failure: return "hull or distance failure";
+    case StopCause::camera: return "camera integrity (moved, covered or blinded)";
     case StopCause::cause_count: break;
   }
   return "unknown";
@@ -92,6 +93,9 @@ const char* advice(StopCause c) {
     case StopCause::frame: return "check the sensors' frame delivery and engine.max_frame_age";
     case StopCause::joint_state: return "check the joint state given to the engine";
     case StopCause::failure: return "report it: a geometric computation failed (the cycle stopped safely)";
+    case StopCause::camera:
+      return "a covered or blinded camera: clear its view; a moved camera: recalibrate it (sensors[i].pose) and "
+             "restart, which learns the static cell anew";
     case StopCause::cause_count: break;
   }
   return "";
@@ -115,24 +119,23 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
                              std::span<const std::string> link_names) {
   StopExplanation out;
   out.text = r.reason_text;
+  // A stop that is not a collision: its cause, the sensor the reason names, the generic advice.
+  const auto stop = [&](StopCause cause) {
+    out.cause = cause;
+    out.sensor = cause == StopCause::joint_state ? -1 : r.reason_sensor;
+    out.fix = advice(cause);
+    return out;
+  };
   switch (r.reason) {
     case UnsafeReason::frame_missing:
     case UnsafeReason::frame_stale:
-    case UnsafeReason::frame_size:
-      out.cause = StopCause::frame;
-      out.sensor = r.reason_sensor;
-      out.fix = advice(out.cause);
-      return out;
-    case UnsafeReason::joint_state:
-      out.cause = StopCause::joint_state;
-      out.fix = advice(out.cause);
-      return out;
+    case UnsafeReason::frame_size: return stop(StopCause::frame);
+    case UnsafeReason::camera_moved:
+    case UnsafeReason::camera_blinded: return stop(StopCause::camera);
+    case UnsafeReason::robot_mismatch:
+    case UnsafeReason::joint_state: return stop(StopCause::joint_state);
     case UnsafeReason::hull_failed:
-    case UnsafeReason::distance_failed:
-      out.cause = StopCause::failure;
-      out.sensor = r.reason_sensor;
-      out.fix = advice(out.cause);
-      return out;
+    case UnsafeReason::distance_failed: return stop(StopCause::failure);
     default: break;
   }
   // A collision: what the colliding object is made of.

@@ -25,6 +25,7 @@ enum class StopCause {
   frame,             // a frame missing, stale or of the wrong size
   joint_state,       // a bad joint state
   failure,           // a hull or distance computation failed
+  camera,            // camera integrity: a sensor moved, covered or blinded
   cause_count
 };
 const char* to_string(StopCause cause);  // short label for the summary

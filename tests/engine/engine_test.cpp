@@ -13,6 +13,7 @@
 
 #include "engine/ground_truth.h"
 #include "engine/scenario.h"
+#include "kernels/distance.h"
 #include "robot/link_geometry.h"
 #include "robot/model_library.h"
 #include "robot/safety_zones.h"
@@ -76,14 +77,19 @@ TEST(Engine, InvalidInputMakesTheCycleUnsafeWithItsReason) {
   const auto lookahead = in.lookahead;
   in.lookahead = lookahead.first(lookahead.size() - 1);
   expect_unsafe(in, UnsafeReason::joint_state, "lookahead");
-  // An all-invalid frame is not an error but a sensor that sees nothing: everything it could hide
-  // is occupied, so the robot's zones collide.
+  // An all-invalid frame is a covered or blinded camera (CameraIntegrity); without that check it
+  // is a sensor that sees nothing: everything it could hide is occupied, so the zones collide.
   in.lookahead = lookahead;
   std::vector<float> blind(good[0].depth.size(), std::numeric_limits<float>::quiet_NaN());
   frames[0].depth = blind;
   const CycleReport& r = rig.engine.process(in);
   EXPECT_FALSE(r.safe);
-  EXPECT_EQ(r.reason, UnsafeReason::collision);
+  EXPECT_EQ(r.reason, UnsafeReason::camera_blinded);
+  EXPECT_NE(r.reason_text.find("sensor cam0"), std::string::npos) << r.reason_text;
+  EngineConfig unchecked = rig.sc.engine;
+  unchecked.integrity.enabled = false;
+  Engine plain(unchecked);
+  EXPECT_EQ(plain.process(in).reason, UnsafeReason::collision);
   // And the engine recovers with good input.
   frames = good;
   EXPECT_TRUE(rig.engine.process(in).safe);
@@ -261,6 +267,46 @@ TEST(Engine, TwoObjectsSeenByTwoSensorsGiveAPseudoObject) {
   for (size_t j = 0; j < kinds.size(); ++j)
     crossing = crossing || (kinds[j] == GroundTruth::Kind::pseudo && r.fused_objects[j].polytope.contains({1.3, 3.0, 0.3}));
   EXPECT_TRUE(crossing);
+}
+
+TEST(Engine, SweptZonesCatchAThinObstacleBetweenTwoLookaheadSamples) {
+  // tests/engine/data/fast_sweep.yaml: a pole exactly between two lookahead samples of a fast base
+  // rotation. The premise, checked: no zone at a sample comes within 8 cm of the pole, while the
+  // wrist passes through it halfway. Samples alone see nothing; swept zones give the collision.
+  Rig rig("tests/engine/data/fast_sweep.yaml");
+  const CycleInput in = rig.input(0, false);
+  const RobotModel& m = *rig.sc.robot->model;
+  const int dof = m.dof();
+  ASSERT_EQ(in.lookahead.size(), static_cast<size_t>(2 * dof));
+  const Vec3 pole{2.6788, 2.2870, 0.8};
+  SafetyZoneGenerator samples(m, {.margin = rig.sc.robot->safety_margin});
+  JointConfigurations q;
+  q.resize(3, dof);
+  std::copy(in.q_now.begin(), in.q_now.end(), q[0].begin());
+  std::copy(in.lookahead.begin(), in.lookahead.end(), q[1].begin());
+  SafetyZones zones;
+  samples.generate(q, rig.sc.robot->X_WB, zones);
+  const ConvexPolytope pole_box = ConvexPolytope::box(Pose::translation(pole), {0.06, 0.06, 1.6});
+  for (int z = 0; z < zones.size(); ++z)
+    EXPECT_GT(distance(zones.zones[z], pole_box).distance, 0.08) << "zone " << z;
+  std::vector<double> mid(dof);
+  for (int j = 0; j < dof; ++j) mid[j] = 0.5 * (q[1][j] + q[2][j]);
+  const auto X = m.link_poses(mid, rig.sc.robot->X_WB);
+  const int wrist = m.geometry_links().back();
+  ConvexPolytope link = m.link(wrist).hull;
+  link.transform(X[wrist]);
+  EXPECT_EQ(distance(link, pole_box).distance, 0) << "the wrist passes through the pole";
+
+  const CycleReport& swept = rig.engine.process(in);
+  EXPECT_TRUE(swept.collision) << swept.reason_text;
+  EXPECT_EQ(swept.collision_config, 2) << swept.reason_text;  // the motion from sample 1 to 2
+  // The old behaviour, zones at the samples only: the pole is missed.
+  EngineConfig config = rig.sc.engine;
+  config.swept_zones = false;
+  Engine sampled(config);
+  const CycleReport& r = sampled.process(in);
+  EXPECT_FALSE(r.collision) << r.reason_text;
+  EXPECT_GT(r.min_distance, 0.02);
 }
 
 TEST(Engine, TheRobotStaysInsideTheSurveilledSpaceInBothScenarios) {

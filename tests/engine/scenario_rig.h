@@ -24,6 +24,7 @@ struct ScenarioRig {
   std::vector<IdImage> ids;
   std::vector<SensorFrame> frames;
   JointConfigurations lookahead;
+  std::vector<double> q_reported;
 
   explicit ScenarioRig(const std::string& file) : sc(load_scenario(source_path(file))), engine(sc.engine), sim(sc.cell) {
     if (sc.robot) robot.emplace(sim, *sc.robot);
@@ -32,10 +33,12 @@ struct ScenarioRig {
     const double t = sc.cell.run.frame_time(frame);
     sim.render_frame(frame, depth, ids, noise);
     frames.clear();
-    for (const DepthImage& d : depth) frames.push_back({d.pixels, t});
+    for (size_t i = 0; i < depth.size(); ++i) frames.push_back({depth[i].pixels, sim.frame_timestamp(static_cast<int>(i), frame)});
     CycleInput in{t, frames, {}, {}};
     if (sc.robot) {
-      in.q_now = robot->q();
+      q_reported.assign(robot->q().begin(), robot->q().end());
+      sim.report_joints(frame, q_reported);  // the scenario's joint faults
+      in.q_now = q_reported;
       sc.robot->trajectory.lookahead(t, sc.robot->lookahead, lookahead);
       in.lookahead = {lookahead[0].data(), static_cast<size_t>(lookahead.count() * lookahead.dof())};
     }

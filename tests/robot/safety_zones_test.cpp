@@ -129,6 +129,55 @@ TEST(SafetyZones, SweptZoneContainsTheLinkAllAlongTheMotion) {
   EXPECT_TRUE(swept.empty());
 }
 
+TEST(SafetyZones, GenerateSweptCoversTheMotionBetweenConfigurations) {
+  // Configuration 0's zones as generate() makes them; zone k >= 1 holds the link within the
+  // margin all along the joint-linear motion from configuration k - 1 to k (dense check).
+  const RobotModel& m = rx160();
+  const double margin = 0.05;
+  SafetyZoneGenerator gen(m, {.margin = margin, .sweep_tolerance = 0.01});
+  auto rng = testing::test_rng();
+  // Large steps need hulls; small ones (points move at most 2 tolerances) use the two samples.
+  std::uniform_real_distribution<double> u(0, 1);
+  const int count = 4;
+  JointConfigurations configs;
+  for (const double size : {0.4, 0.003}) {
+  std::uniform_real_distribution<double> step(-size, size);
+  configs.resize(count, m.dof());
+  auto q = testing::random_q(m, rng);
+  for (int k = 0; k < count; ++k) {
+    std::copy(q.begin(), q.end(), configs[k].begin());
+    for (double& v : q) v += step(rng);
+  }
+  const Pose X_WB = Pose::from_rpy({0.5, -1, 0.2}, {0, 0, 0.3});
+  SafetyZones zones, plain;
+  ASSERT_EQ(gen.generate_swept(configs, X_WB, zones), -1);
+  gen.generate(configs, X_WB, plain);
+  const int links = static_cast<int>(gen.zone_links().size());
+  ASSERT_EQ(zones.size(), count * links);
+  // Configuration 0: the plain zone, or (small first step) the link inflated by margin + tolerance.
+  for (int z = 0; z < links; ++z) EXPECT_GE(zones.zones[z].volume(), plain.zones[z].volume() - 1e-9);
+  for (int z = links; z < zones.size(); ++z) {
+    const ZoneSource src = zones.sources[z];
+    for (int i = 0; i < testing::property_cases(400); ++i) {
+      const double s = u(rng);
+      std::vector<double> qs(m.dof());
+      for (int j = 0; j < m.dof(); ++j) qs[j] = configs[src.config - 1][j] + s * (configs[src.config][j] - configs[src.config - 1][j]);
+      const Vec3 p = near_link_point(m, src.link, m.link_poses(qs, X_WB)[src.link], margin, rng);
+      ASSERT_TRUE(zones.zones[z].contains(p, 1e-9)) << "zone " << z << " s " << s << " outside by "
+                                                   << zones.zones[z].max_plane_distance(p);
+    }
+  }
+  }
+  // Too many samples needed: the zone is empty and its index is returned.
+  SafetyZoneGenerator tight(m, {.margin = margin, .sweep_tolerance = 1e-4, .max_sweep_samples = 4});
+  for (int k = 1; k < count; ++k)
+    for (int j = 0; j < m.dof(); ++j) configs[k][j] = configs[k - 1][j] + 0.4;
+  SafetyZones zones;
+  const int failed = tight.generate_swept(configs, Pose::identity(), zones);
+  ASSERT_GE(failed, static_cast<int>(tight.zone_links().size()));
+  EXPECT_TRUE(zones.zones[failed].empty());
+}
+
 TEST(SafetyZones, OptionErrors) {
   const RobotModel& m = rx160();
   EXPECT_EQ(testing::error_of([&] { SafetyZoneGenerator(m, {.margin = -0.1}); }),

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +77,39 @@ TEST(RunCommand, ReportAndDumpFollowTheDesign) {
   }
   EXPECT_EQ(n, 4);
   std::filesystem::remove(report);
+}
+
+TEST(RunCommand, ReportsAreByteIdenticalAcrossThreadsAndRuns) {
+  // The paper cell's first cycles with every geometry dump and no stage times: one thread, two
+  // threads, two threads again. Fewer cycles in Debug (sanitizers are slow).
+#ifdef NDEBUG
+  const int frames = 100;
+#else
+  const int frames = 12;
+#endif
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string base = "cellwatch_determinism_" + std::to_string(::getpid());
+  std::string reports[3];
+  const char* threads[3] = {"1", "2", "2"};
+  for (int k = 0; k < 3; ++k) {
+    const auto path = dir / (base + "_" + std::to_string(k) + ".jsonl");
+    int status = 0;
+    const std::string out = run(testing::source_path("scenarios/paper_cell.yaml") + " --frames " + std::to_string(frames) +
+                                    " --dump --no-timing --threads " + threads[k] + " --report " + path.string(),
+                                status);
+    ASSERT_EQ(status, 0) << out;
+    std::ifstream in(path, std::ios::binary);
+    reports[k].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    std::filesystem::remove(path);
+  }
+  ASSERT_EQ(std::count(reports[0].begin(), reports[0].end(), '\n'), frames);
+  EXPECT_NE(reports[0].find("\"fused_objects\""), std::string::npos);
+  // Not EXPECT_EQ on the texts: megabytes in a failure message.
+  const auto first_difference = [](const std::string& a, const std::string& b) {
+    return std::mismatch(a.begin(), a.end(), b.begin(), b.end()).first - a.begin();
+  };
+  EXPECT_TRUE(reports[0] == reports[1]) << "1 vs 2 threads differ at byte " << first_difference(reports[0], reports[1]);
+  EXPECT_TRUE(reports[1] == reports[2]) << "two runs differ at byte " << first_difference(reports[1], reports[2]);
 }
 
 TEST(RunCommand, ConfigurationErrorsNameTheFileAndExitNonZero) {

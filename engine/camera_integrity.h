@@ -1,0 +1,82 @@
+// Camera integrity, per sensor and cycle: does the camera still see what its calibration says?
+// Three checks, each with its own verdict (the engine maps them to reason codes):
+//  - blinded: most pixels without a valid reading or at the minimum range (lens covered, blinded);
+//  - robot mismatch: inside the known bodies' virtual silhouette (away from its edges, where the
+//    virtual depth is continuous), real pixels that read farther than the virtual surface by more
+//    than the known margin - nothing can be seen through a known body, so the joint state (or
+//    the camera's pose) is wrong;
+//  - moved: the static cell, learned from the first learn_frames frames (per pixel: the mean of
+//    readings that stayed within twice the noise margin, known bodies excluded), is compared with
+//    the frame at its own position and shifted by one pixel in each of the 8 directions (a
+//    truncated cost: per pixel min(|d - ref| / noise margin, 1)). A camera that moved by about half
+//    a pixel or more fits a shifted reference better than the unshifted one; objects that enter
+//    or leave cost the same under every shift. Latched: it stays unsafe until the engine is made
+//    anew (re-commissioning learns a new reference).
+// The per-pixel work runs on every `stride`-th pixel of every `stride`-th row.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sensors/sensor.h"
+
+namespace cellwatch {
+
+class CameraIntegrity {
+ public:
+  struct Config {
+    bool enabled = true;
+    int learn_frames = 5;           // frames the static reference is learned from
+    double blinded_fraction = 0.5;  // more pixels than this invalid or at minimum range: blinded
+    // Robot mismatch: at least this many interior pixels see past the known bodies, and this
+    // fraction of the interior.
+    int mismatch_pixels = 8;
+    double mismatch_fraction = 0.005;
+    // Moved: the best shifted cost is below the unshifted one by this much (pixel units, after
+    // stride) and by this fraction of the pixels compared.
+    double shift_gain = 6;
+    double shift_fraction = 0.002;
+    int stride = 1;
+  };
+  enum class Verdict { ok, blinded, robot_mismatch, moved };
+  struct Result {
+    Verdict verdict = Verdict::ok;
+    int pixels = 0, of = 0;  // the pixels behind the verdict, out of how many checked
+    double shift_gain = 0;   // (unshifted - best shifted cost) / pixels compared; > 0 fits a shift
+  };
+  // Margins in metres of range + per metre of range, as SensorStage::Config: the noise margin
+  // (3 sigma) is the reference tolerance, the known margin the silhouette's.
+  CameraIntegrity(const Sensor& sensor, const Config& config, double noise_margin, double noise_margin_per_m,
+                  double known_margin, double known_margin_per_m);
+
+  // One frame with the known bodies' virtual image (NaN / kNoId where none). Never throws,
+  // allocation-free. An empty virtual image means no known bodies.
+  const Result& check(std::span<const float> depth, std::span<const float> virtual_depth,
+                      std::span<const std::int32_t> virtual_ids);
+  const Result& result() const { return result_; }  // of the last check
+  bool learned() const { return learned_ >= config_.learn_frames; }
+  bool moved() const { return moved_; }
+
+ private:
+  bool valid(float d) const { return d > min_range_ && d <= max_range_; }  // NaN fails
+  bool near_known(std::span<const std::int32_t> ids, int u, int v) const;
+  void learn(std::span<const float> depth, std::span<const std::int32_t> ids);
+  void check_silhouette(std::span<const float> depth, std::span<const float> vd, std::span<const std::int32_t> ids);
+  void check_shift(std::span<const float> depth, std::span<const std::int32_t> ids);
+
+  const Sensor* sensor_;
+  Config config_;
+  double noise_, noise_per_m_, known_, known_per_m_;
+  float min_range_, max_range_;
+  int width_, height_;
+  int learned_ = 0;
+  bool moved_ = false;
+  Result result_, moved_result_;
+  std::vector<float> sum_, lo_, hi_;
+  std::vector<std::uint8_t> count_;
+  std::vector<float> ref_;             // learned mean (NaN: not learned every frame)
+  std::vector<std::uint8_t> stable_;   // the learned readings stayed within the tolerance
+};
+
+}  // namespace cellwatch

@@ -1,0 +1,67 @@
+// Faults injected by the simulation (the scenario's faults: section) against the engine's checks:
+// each fault makes exactly its frames unsafe with its own reason, and the cycle is safe again
+// after it (a moved camera stays unsafe). tests/engine/data/faults.yaml, noisy cameras.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "engine/engine.h"
+#include "sensors/cell_scenario.h"
+#include "sensors/config_error.h"
+#include "sensors/config_node.h"
+#include "sensors/fault_schedule.h"
+#include "tests/engine/scenario_rig.h"
+#include "tests/support/errors.h"
+
+namespace cellwatch {
+namespace {
+
+// Runs frames 0..last and checks every frame's reason: `reason` on [first, until], none elsewhere.
+void expect_fault(int first, int until, int last, UnsafeReason reason, const std::string& sensor_name) {
+  testing::ScenarioRig rig("tests/engine/data/faults.yaml");
+  for (int k = 0; k <= last; ++k) {
+    if (k < first - 1 && k >= 5) continue;  // frames between learning and the fault: nothing new
+    const CycleReport& r = rig.cycle(k, true);
+    if (k >= first && k <= until) {
+      EXPECT_FALSE(r.safe) << "frame " << k;
+      EXPECT_EQ(to_string(r.reason), std::string(to_string(reason))) << "frame " << k << ": " << r.reason_text;
+      if (!sensor_name.empty()) {
+        EXPECT_NE(r.reason_text.find("sensor " + sensor_name), std::string::npos) << r.reason_text;
+      }
+    } else {
+      EXPECT_TRUE(r.safe) << "frame " << k << ": " << r.reason_text;
+    }
+  }
+}
+
+TEST(Faults, CoveredCameraIsBlindedWhileCovered) { expect_fault(5, 6, 7, UnsafeReason::camera_blinded, "cam1"); }
+TEST(Faults, DroppedFrameIsMissing) { expect_fault(9, 9, 10, UnsafeReason::frame_missing, "cam1"); }
+TEST(Faults, DelayedFrameIsStale) { expect_fault(12, 12, 13, UnsafeReason::frame_stale, "cam0"); }
+TEST(Faults, NanJointStateIsRejected) { expect_fault(15, 15, 16, UnsafeReason::joint_state, ""); }
+TEST(Faults, JointOffsetIsSeenAsRobotMismatch) { expect_fault(18, 18, 19, UnsafeReason::robot_mismatch, ""); }
+TEST(Faults, MovedCameraStaysUnsafeUntilRecommissioned) {
+  // The camera is back at frame 22; the verdict holds (its reference can no longer be trusted).
+  expect_fault(21, 22, 22, UnsafeReason::camera_moved, "cam0");
+}
+
+TEST(Faults, UnknownKeysAndBadValuesAreErrors) {
+  const std::vector<Sensor> sensors = load_cell_scenario(testing::source_path("tests/engine/data/faults.yaml")).sensors;
+  const auto error = [&](const std::string& yaml) {
+    return testing::error_of([&] { FaultSchedule(ConfigNode::parse(yaml, "f.yaml")["faults"], sensors); });
+  };
+  EXPECT_NE(error("faults: [{sensor: cam0, from: 1, to: 2, dorp: true}]").find("dorp"), std::string::npos);
+  EXPECT_NE(error("faults: [{sensor: cam7, from: 1, to: 2, drop: true}]").find("no sensor named 'cam7'"), std::string::npos);
+  EXPECT_NE(error("faults: [{sensor: cam0, from: 2, to: 1, drop: true}]").find("faults[0].to"), std::string::npos);
+  EXPECT_NE(error("faults: [{sensor: cam0, at: 1, drop: true, cover: true}]").find("exactly one effect"), std::string::npos);
+  EXPECT_NE(error("faults: [{joints: true, from: 1, to: 2, drop: true}]").find("not a joint fault"), std::string::npos);
+  EXPECT_NE(error("faults: [{sensor: cam0, at: 1, move: {position: [0, 0, 0], yaw: 1}}]").find("yaw"), std::string::npos);
+  const FaultSchedule f(ConfigNode::parse("faults: [{joints: true, from: 1, to: 2, value: nan}]", "f.yaml")["faults"], sensors);
+  std::vector<double> q{0.1, 0.2};
+  f.corrupt_joints(1.5, q);
+  EXPECT_TRUE(std::isnan(q[0]) && std::isnan(q[1]));
+}
+
+}  // namespace
+}  // namespace cellwatch
