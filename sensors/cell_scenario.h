@@ -12,6 +12,7 @@
 #include "sensors/config_error.h"
 #include "sensors/config_node.h"
 #include "sensors/live_topics.h"
+#include "sensors/fault_schedule.h"
 #include "sensors/noise_model.h"
 #include "sensors/scene_object.h"
 #include "sensors/sensor.h"
@@ -36,6 +37,7 @@ struct CellScenario {
   std::vector<SceneObject> objects;  // object k has id k (file order)
   RunConfig run;
   LiveTopics live;                   // live input and output (serve, publish)
+  FaultSchedule faults;  // the `faults:` section: for the simulation only, never the engine
   // Sections for other modules (exists() is false when the file has none). Their messages name
   // this file and the key path (e.g. "cell.yaml: robot.trajectory[2].q: ...").
   ConfigNode robot;
