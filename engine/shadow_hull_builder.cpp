@@ -27,6 +27,30 @@ bool ray_box(const Vec3& o, const Vec3& d, const Aabb& box, double& t_in, double
   return t_in <= t_out;
 }
 
+// Cone side planes are pushed out by this much (metres): far points err outwards.
+constexpr double kConeSlack = 1e-9;
+
+// Sutherland-Hodgman step: the part of convex polygon `in` (on the box face plane x[axis] = value)
+// with n.p <= d. Cut points are computed from the kept endpoint, so an edge shared by two faces
+// gives the same point for both, and put back on the face plane exactly.
+void clip_polygon(const std::vector<Vec3>& in, const Plane& pl, int axis, double value, std::vector<Vec3>& out) {
+  out.clear();
+  const size_t n = in.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3& p = in[i];
+    const Vec3& q = in[(i + 1) % n];
+    const double sp = pl.signed_distance(p), sq = pl.signed_distance(q);
+    if (sp <= 0) out.push_back(p);
+    if ((sp <= 0) == (sq <= 0)) continue;
+    const Vec3& keep = sp <= 0 ? p : q;
+    const Vec3& drop = sp <= 0 ? q : p;
+    const double sk = std::min(sp, sq), sd = std::max(sp, sq);
+    Vec3 x = keep + (drop - keep) * (sk / (sk - sd));
+    x[axis] = value;
+    out.push_back(x);
+  }
+}
+
 double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
 int block_side(const ShadowHullBuilder::Config& c, int width) {
@@ -228,9 +252,10 @@ void ShadowHullBuilder::add_far_points(const PixelBox& box) {
   }
   convex_hull_2d_sorted(footprint_, hull2d_);
 
-  // Cone over that polygon, clipped to the box; the vertices of its back-facing box faces bound
-  // every exit point.
-  cone_box_ = box_polytope_;
+  // The cone over that polygon meets each back-facing box face in a convex polygon: the face's
+  // rectangle clipped by the cone's side planes (pushed out by kConeSlack). Those polygons are
+  // exactly the back-facing faces of (cone ∩ box), so their vertices bound every exit point; a
+  // 2-D clip per face instead of a 3-D polytope clip.
   const int m = static_cast<int>(hull2d_.size());
   double mx = 0, my = 0;
   for (const int k : hull2d_) {
@@ -239,29 +264,48 @@ void ShadowHullBuilder::add_far_points(const PixelBox& box) {
   }
   const Vec3 inner = sensor_.ray_S(mx, my);
   const Pose& X_WS = sensor_.X_WS();
-  bool nonempty = m >= 3;
-  for (int e = 0; e < m && nonempty; ++e) {
+  const Vec3 o = sensor_.origin_W();
+  cone_planes_.clear();
+  for (int e = 0; e < m && m >= 3; ++e) {
     const Point2& a = footprint_[hull2d_[e]];
     const Point2& b = footprint_[hull2d_[(e + 1) % m]];
     Vec3 n_S = cross(sensor_.ray_S(a.x, a.y), sensor_.ray_S(b.x, b.y));
     if (dot(n_S, inner) > 0) n_S = -n_S;
     const Vec3 n_W = normalized(X_WS.rotate(n_S));
-    nonempty = clipper_.clip(cone_box_, Plane{n_W, dot(n_W, sensor_.origin_W())});
+    cone_planes_.push_back(Plane{n_W, dot(n_W, o) + kConeSlack});
   }
-  const ConvexPolytope& source = nonempty ? cone_box_ : box_polytope_;  // fallback: the whole far side
-  far_mark_.assign(source.vertices().size(), 0);
-  for (int f = 0; f < source.face_count(); ++f) {
-    const Plane& pl = source.plane(f);
-    bool far = false;
-    for (int k = 0; k < box_polytope_.face_count() && !far; ++k) {
-      const Plane& bp = box_polytope_.plane(k);
-      far = back_facing_[k] && dot(pl.normal, bp.normal) > 1 - 1e-12 && std::fabs(pl.offset - bp.offset) < 1e-9;
+  // A rectangle clipped by m half-planes has at most 4 + m vertices; both buffers take turns.
+  polygon_.reserve(4 + cone_planes_.size());
+  polygon_out_.reserve(4 + cone_planes_.size());
+  const size_t first = points_.size();
+  bool any = false;
+  for (int f = 0; f < box_polytope_.face_count() && m >= 3; ++f) {
+    if (!back_facing_[f]) continue;
+    const Plane& face_plane = box_polytope_.plane(f);
+    const int axis = std::fabs(face_plane.normal.x) > 0.5 ? 0 : std::fabs(face_plane.normal.y) > 0.5 ? 1 : 2;
+    const double value = face_plane.offset * face_plane.normal[axis];
+    polygon_.clear();
+    for (const int v : box_polytope_.face(f)) polygon_.push_back(box_polytope_.vertices()[v]);
+    for (const Plane& pl : cone_planes_) {
+      if (polygon_.empty()) break;
+      clip_polygon(polygon_, pl, axis, value, polygon_out_);
+      polygon_.swap(polygon_out_);
     }
-    if (!far) continue;
-    for (const int v : source.face(f)) {
+    for (const Vec3& p : polygon_) {
+      any = true;
+      if (std::find(points_.begin() + static_cast<std::ptrdiff_t>(first), points_.end(), p) == points_.end())
+        points_.push_back(p);
+    }
+  }
+  if (any) return;
+  // The cone misses the box (or the outline is degenerate): the whole far side.
+  far_mark_.assign(box_polytope_.vertices().size(), 0);
+  for (int f = 0; f < box_polytope_.face_count(); ++f) {
+    if (!back_facing_[f]) continue;
+    for (const int v : box_polytope_.face(f)) {
       if (far_mark_[v]) continue;
       far_mark_[v] = 1;
-      points_.push_back(source.vertices()[v]);
+      points_.push_back(box_polytope_.vertices()[v]);
     }
   }
 }

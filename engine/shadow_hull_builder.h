@@ -7,7 +7,8 @@
 //    the spherical cap, so either way each pixel's footprint pyramid beyond its depth is covered;
 //  - far points: where the segment's rays leave the clip box, bounded exactly and cheaply as the
 //    vertices of the back-facing box faces of (cone over the segment's footprint) ∩ (clip box),
-//    the cone being spanned by the 2D convex hull of the footprint corners in the image.
+//    the cone being spanned by the 2D convex hull of the footprint corners in the image; each such
+//    face is the box face's rectangle clipped by the cone's side planes (a 2-D clip per face).
 // Every ray of every footprint enters the hull at or before its measured surface and stays in it
 // up to the box exit, so the hull contains each pixel's shadow inside the box (see DESIGN.md).
 //
@@ -119,9 +120,9 @@ class ShadowHullBuilder {
   std::vector<Vec3> points_;
   std::vector<Point2> footprint_;          // footprint outline per corner row, image coordinates
   std::vector<int> hull2d_;                // its 2-D hull
-  std::vector<unsigned char> far_mark_;   // per vertex of the clipped cone: already a far point
-  ConvexPolytope cone_box_;
-  PolytopeClipper clipper_;
+  std::vector<unsigned char> far_mark_;   // per box vertex: already a far point (the fallback)
+  std::vector<Plane> cone_planes_;         // the cone's side planes, world frame
+  std::vector<Vec3> polygon_, polygon_out_;  // a back-facing box face clipped by them
   QuickHull hull_;
   int near_before_reduction_ = 0;
   long qhull_fallbacks_ = 0;

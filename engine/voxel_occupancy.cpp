@@ -13,6 +13,8 @@ namespace {
 
 // Slack for marking: hull vertices and clipped fused objects may lie this far outside a plane.
 constexpr double kSlack = 1e-7;
+// Planes per hull the mark scratch holds from the start (shadow hulls: tens, rarely hundreds).
+constexpr std::size_t kPlaneReserve = 512;
 
 // Sets bits i0..i1 (inclusive) of a row.
 void set_run(std::uint64_t* row, int i0, int i1) {
@@ -49,6 +51,9 @@ void VoxelOccupancy::reset(const Aabb& bounds, int sensors) {
   words_ = (nx_ + 63) / 64;
   const std::size_t total = static_cast<std::size_t>(words_) * ny_ * nz_;
   sensor_bits_.resize(sensors);
+  scratch_.resize(sensors);
+  for (PlaneRows& pr : scratch_)  // hull planes, with room to spare: no allocation per cycle
+    for (auto* b : {&pr.c, &pr.ny, &pr.nz, &pr.inv_nx, &pr.t}) b->reserve(kPlaneReserve);
   for (auto& bits : sensor_bits_) bits.assign(total, 0);
   all_.assign(total, 0);
 }
@@ -75,31 +80,54 @@ void VoxelOccupancy::clear() {
 
 void VoxelOccupancy::mark(int sensor, std::span<const ShadowHull> hulls) {
   std::uint64_t* bits = sensor_bits_[sensor].data();
+  PlaneRows& pr = scratch_[sensor];
   const double v = config_.voxel, e = v / 2;
   for (const ShadowHull& h : hulls) {
     int lo[3], hi[3];
     if (!index_range(h.polytope.bounds(), lo, hi)) continue;
+    // Voxel centres x whose voxel is not wholly outside any plane: n.c - e |n|_1 <= d, i.e. with
+    // r = d + e |n|_1 - n_y y_c - n_z z_c: x_c <= r / n_x (n_x > 0), x_c >= r / n_x (n_x < 0),
+    // r >= 0 (n_x = 0).
     const auto planes = h.polytope.planes();
-    for (int k = lo[2]; k <= hi[2]; ++k) {
-      const double zc = origin_.z + (k + 0.5) * v;
-      for (int j = lo[1]; j <= hi[1]; ++j) {
-        const double yc = origin_.y + (j + 0.5) * v;
-        // Voxel centres x whose voxel is not wholly outside any plane: n.c - e |n|_1 <= d.
-        double x_lo = -INFINITY, x_hi = INFINITY;
+    const size_t m = planes.size();
+    if (m > pr.c.capacity())  // more than ever before: grow with headroom
+      for (auto* b : {&pr.c, &pr.ny, &pr.nz, &pr.inv_nx, &pr.t}) b->reserve(2 * m);
+    pr.c.resize(m), pr.ny.resize(m), pr.nz.resize(m), pr.inv_nx.resize(m), pr.t.resize(m);
+    size_t front = 0, back = m;  // upper bounds from the front, flat planes from the back
+    auto put = [&](size_t slot, const Plane& p) {
+      const Vec3& n = p.normal;
+      pr.c[slot] = p.offset + kSlack + e * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z));
+      pr.ny[slot] = n.y;
+      pr.nz[slot] = n.z;
+      pr.inv_nx[slot] = std::fabs(n.x) < 1e-12 ? 0.0 : 1.0 / n.x;
+    };
+    for (const Plane& p : planes)
+      if (p.normal.x >= 1e-12) put(front++, p);
+    const int upper = static_cast<int>(front);  // [0, upper): n_x > 0
+    for (const Plane& p : planes)
+      if (p.normal.x <= -1e-12) put(front++, p);
+    const int lower = static_cast<int>(front);  // [upper, lower): n_x < 0; the rest: flat
+    for (const Plane& p : planes)
+      if (std::fabs(p.normal.x) < 1e-12) put(--back, p);
+    const int count = static_cast<int>(m);
+    for (int j = lo[1]; j <= hi[1]; ++j) {
+      const double yc = origin_.y + (j + 0.5) * v;
+      for (int q = 0; q < count; ++q) pr.t[q] = pr.c[q] - pr.ny[q] * yc;
+      for (int k = lo[2]; k <= hi[2]; ++k) {
+        const double zc = origin_.z + (k + 0.5) * v;
         bool empty = false;
-        for (const Plane& p : planes) {
-          const Vec3& n = p.normal;
-          const double r = p.offset + kSlack + e * (std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z)) - n.y * yc - n.z * zc;
-          if (std::fabs(n.x) < 1e-12) {
-            empty = r < 0;
-          } else if (n.x > 0) {
-            x_hi = std::min(x_hi, r / n.x);
-          } else {
-            x_lo = std::max(x_lo, r / n.x);
-          }
-          if (empty || x_lo > x_hi) break;
+        for (int q = lower; q < count; ++q) empty |= pr.t[q] - pr.nz[q] * zc < 0;
+        if (empty) continue;
+        double x_hi = INFINITY, x_lo = -INFINITY;
+        for (int q = 0; q < upper; ++q) {
+          const double b = (pr.t[q] - pr.nz[q] * zc) * pr.inv_nx[q];
+          x_hi = b < x_hi ? b : x_hi;
         }
-        if (empty || x_lo > x_hi) continue;
+        for (int q = upper; q < lower; ++q) {
+          const double b = (pr.t[q] - pr.nz[q] * zc) * pr.inv_nx[q];
+          x_lo = b > x_lo ? b : x_lo;
+        }
+        if (!(x_lo <= x_hi)) continue;
         const double i0 = std::ceil((x_lo - origin_.x) / v - 0.5), i1 = std::floor((x_hi - origin_.x) / v - 0.5);
         const int a = static_cast<int>(std::max<double>(lo[0], i0)), b = static_cast<int>(std::min<double>(hi[0], i1));
         if (a <= b) set_run(bits + row(j, k), a, b);

@@ -10,6 +10,10 @@
 // voxel centres that are not wholly outside it (the plane pushed out by the voxel's half-size in
 // its direction), so a row costs one pass over the hull's planes and its run of marked voxels is
 // set word by word. A voxel no plane excludes is marked: a superset of the voxels the hull meets.
+// The planes are laid out once per hull, split by the sign of their x component (upper bounds,
+// lower bounds, planes parallel to x), with the part that depends only on the plane precomputed
+// and the y term once per voxel column: a row then costs one multiply-add and a min or max per
+// plane, without branches or divisions.
 #pragma once
 
 #include <cstdint>
@@ -60,6 +64,12 @@ class VoxelOccupancy {
   Vec3 origin_;
   int nx_ = 0, ny_ = 0, nz_ = 0, words_ = 0;  // words_: 64-bit words per row along x
   std::vector<std::vector<std::uint64_t>> sensor_bits_;
+  // Per sensor (marks run in parallel over the sensors): one hull's planes in the layout above.
+  struct PlaneRows {
+    std::vector<double> c, ny, nz, inv_nx;  // c: offset + slack + half-size |n|_1
+    std::vector<double> t;                  // c - n_y y_c for the current column of rows
+  };
+  std::vector<PlaneRows> scratch_;
   std::vector<std::uint64_t> all_;
 };
 

@@ -165,11 +165,37 @@ void ConvexPolytope::clear() {
   bounds_ = Aabb{};
 }
 
+namespace {
+
+// Capacity for at least n elements: half as much again (at least 16) when the buffer must grow.
+template <class T>
+void reserve_with_headroom(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(std::max<std::size_t>(n + n / 2, 16));
+}
+
+template <class T>
+void assign_with_headroom(std::vector<T>& to, const std::vector<T>& from) {
+  reserve_with_headroom(to, from.size());
+  to.assign(from.begin(), from.end());
+}
+
+}  // namespace
+
+ConvexPolytope& ConvexPolytope::operator=(const ConvexPolytope& other) {
+  if (this == &other) return *this;
+  assign_with_headroom(vertices_, other.vertices_);
+  assign_with_headroom(face_indices_, other.face_indices_);
+  assign_with_headroom(face_begin_, other.face_begin_);
+  assign_with_headroom(planes_, other.planes_);
+  bounds_ = other.bounds_;
+  return *this;
+}
+
 void ConvexPolytope::reserve(int vertices, int faces, int face_indices) {
-  vertices_.reserve(vertices);
-  planes_.reserve(faces);
-  face_begin_.reserve(faces + 1);
-  face_indices_.reserve(face_indices);
+  reserve_with_headroom(vertices_, static_cast<std::size_t>(std::max(vertices, 0)));
+  reserve_with_headroom(planes_, static_cast<std::size_t>(std::max(faces, 0)));
+  reserve_with_headroom(face_begin_, static_cast<std::size_t>(std::max(faces, 0)) + 1);
+  reserve_with_headroom(face_indices_, static_cast<std::size_t>(std::max(face_indices, 0)));
 }
 
 int ConvexPolytope::add_vertex(const Vec3& p) {

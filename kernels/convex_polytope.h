@@ -30,6 +30,13 @@ struct Plane {
 class ConvexPolytope {
  public:
   ConvexPolytope() = default;
+  ConvexPolytope(const ConvexPolytope&) = default;
+  ConvexPolytope(ConvexPolytope&&) noexcept = default;
+  ConvexPolytope& operator=(ConvexPolytope&&) noexcept = default;
+  // Keeps the capacity, and grows it with headroom when it must grow: a polytope reused across
+  // cycles (a slot of a reused list) then stops allocating after a few cycles, instead of once per
+  // new largest size it receives.
+  ConvexPolytope& operator=(const ConvexPolytope& other);
 
   // The closed box [min, max]; empty when the box is.
   static ConvexPolytope box(const Aabb& box);
@@ -69,6 +76,7 @@ class ConvexPolytope {
 
   // --- building (used by hull, clipping and shape constructors) ---
   void clear();
+  // Like vector::reserve, with the same headroom as copy-assignment when a buffer must grow.
   void reserve(int vertices, int faces, int face_indices);
   int add_vertex(const Vec3& p);
   // Adds a face with a known outward plane.

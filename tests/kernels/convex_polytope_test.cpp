@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
+#include <vector>
 
+#include "tests/kernels/allocation_counter.h"
 #include "tests/support/property.h"
 
 namespace cellwatch {
@@ -78,6 +81,43 @@ TEST(ConvexPolytope, ValidateReportsBrokenPolytopes) {
   ConvexPolytope outside = box;
   outside.add_vertex({2, 2, 2});
   EXPECT_NE(outside.validate(1e-12).find("outside face"), std::string::npos);
+}
+
+// A prism over a regular n-gon: 2n vertices, n + 2 faces.
+ConvexPolytope prism(int n) {
+  ConvexPolytope p;
+  for (int z = 0; z < 2; ++z)
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * std::numbers::pi * i / n;
+      p.add_vertex({std::cos(a), std::sin(a), static_cast<double>(z)});
+    }
+  std::vector<int> f;
+  for (int i = n - 1; i >= 0; --i) f.push_back(i);
+  p.add_face(f);
+  f.clear();
+  for (int i = 0; i < n; ++i) f.push_back(n + i);
+  p.add_face(f);
+  for (int i = 0; i < n; ++i) p.add_face({i, (i + 1) % n, n + (i + 1) % n, n + i});
+  return p;
+}
+
+// A reused slot (ReusableList<FusedObject>) receives polytopes of ever new largest sizes: with
+// headroom its buffers grow geometrically, not once per new size (what left about 2 allocations
+// per cycle at 640x480), and a size it has held before costs nothing.
+TEST(ConvexPolytope, CopyAssignmentGrowsWithHeadroom) {
+  std::vector<ConvexPolytope> sources;
+  for (int n = 3; n <= 200; ++n) sources.push_back(prism(n));
+  ASSERT_EQ(sources.back().validate(1e-9), "");
+  ConvexPolytope slot;
+  const auto before = testing::allocation_count();
+  for (const ConvexPolytope& s : sources) slot = s;
+  const auto growing = testing::allocation_count() - before;
+  EXPECT_EQ(slot.vertices().size(), 400u);
+  EXPECT_EQ(slot.validate(1e-9), "");
+  EXPECT_LE(growing, 4u * 10u);  // 4 buffers, log_1.5(400 / 16) + 1 steps
+  const auto again = testing::allocation_count();
+  for (const ConvexPolytope& s : sources) slot = s;
+  EXPECT_EQ(testing::allocation_count(), again);
 }
 
 }  // namespace
