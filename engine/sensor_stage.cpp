@@ -147,15 +147,32 @@ void SensorStage::key_real_pixels(bool with_robot, Output& out) {
   // interval starts no nearer than the virtual one. Keyed by that virtual segment (not just its
   // link), every real known segment lies within one virtual segment, so its hull lies within
   // that segment's hull.
+  // Branch-free, one loop per case, so that the compiler vectorises it (32-bit lanes throughout).
   key_.resize(real_near_.size());
-  for (size_t p = 0; p < key_.size(); ++p) {
-    const float d = real_near_[p];
-    std::int32_t key = d == 0 ? kHiddenKey : kUnknownKey;
-    if (with_robot && d < kInf && virtual_labels_[p] > 0 && d >= virtual_near_[p]) key = virtual_labels_[p];
-    key_[p] = key;
-    out.robot_pixels += key >= 0;
-    out.hidden_pixels += d == 0;
+  const size_t n = key_.size();
+  const float* near = real_near_.data();
+  std::int32_t* key = key_.data();
+  int robot = 0, hidden = 0;
+  if (with_robot) {
+    const std::int32_t* label = virtual_labels_.data();
+    const float* vnear = virtual_near_.data();
+    for (size_t p = 0; p < n; ++p) {
+      const float d = near[p];
+      const bool known = d < kInf && label[p] > 0 && d >= vnear[p];
+      const std::int32_t k = known ? label[p] : (d == 0 ? kHiddenKey : kUnknownKey);
+      key[p] = k;
+      robot += known;
+      hidden += d == 0;
+    }
+  } else {
+    for (size_t p = 0; p < n; ++p) {
+      const float d = near[p];
+      key[p] = d == 0 ? kHiddenKey : kUnknownKey;
+      hidden += d == 0;
+    }
   }
+  out.robot_pixels += robot;
+  out.hidden_pixels += hidden;
 }
 
 void SensorStage::remove_specks(std::span<const float> depth, bool with_robot, Output& out) {

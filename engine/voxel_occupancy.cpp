@@ -85,7 +85,8 @@ void VoxelOccupancy::mark(int sensor, std::span<const ShadowHull> hulls) {
   for (const ShadowHull& h : hulls) {
     int lo[3], hi[3];
     if (!index_range(h.polytope.bounds(), lo, hi)) continue;
-    // Voxel centres x whose voxel is not wholly outside any plane: n.c - e |n|_1 <= d, i.e. with
+    // Per voxel column (j), the rows (k) its y-slab of the hull reaches (slab_rows); per row, the
+    // voxel centres x whose voxel is not wholly outside any plane: n.c - e |n|_1 <= d, i.e. with
     // r = d + e |n|_1 - n_y y_c - n_z z_c: x_c <= r / n_x (n_x > 0), x_c >= r / n_x (n_x < 0),
     // r >= 0 (n_x = 0).
     const auto planes = h.polytope.planes();
@@ -112,8 +113,11 @@ void VoxelOccupancy::mark(int sensor, std::span<const ShadowHull> hulls) {
     const int count = static_cast<int>(m);
     for (int j = lo[1]; j <= hi[1]; ++j) {
       const double yc = origin_.y + (j + 0.5) * v;
+      // Only the rows whose voxels can meet the hull's part in this column's y-slab.
+      int k0 = lo[2], k1 = hi[2];
+      if (!slab_rows(h.polytope, yc - e, yc + e, k0, k1)) continue;
       for (int q = 0; q < count; ++q) pr.t[q] = pr.c[q] - pr.ny[q] * yc;
-      for (int k = lo[2]; k <= hi[2]; ++k) {
+      for (int k = k0; k <= k1; ++k) {
         const double zc = origin_.z + (k + 0.5) * v;
         bool empty = false;
         for (int q = lower; q < count; ++q) empty |= pr.t[q] - pr.nz[q] * zc < 0;
@@ -134,6 +138,41 @@ void VoxelOccupancy::mark(int sensor, std::span<const ShadowHull> hulls) {
       }
     }
   }
+}
+
+bool VoxelOccupancy::slab_rows(const ConvexPolytope& hull, double y0, double y1, int& k0, int& k1) const {
+  // The z-range of hull ∩ {y0 - slack <= y <= y1 + slack}: attained at vertices of that
+  // intersection, which lie on the hull's edges (each edge seen from both of its faces).
+  y0 -= kSlack;
+  y1 += kSlack;
+  double z_lo = INFINITY, z_hi = -INFINITY;
+  const auto vertices = hull.vertices();
+  for (int f = 0; f < hull.face_count(); ++f) {
+    const auto face = hull.face(f);
+    for (size_t a = 0; a < face.size(); ++a) {
+      const Vec3& p = vertices[face[a]];
+      const Vec3& q = vertices[face[(a + 1) % face.size()]];
+      double t0 = 0, t1 = 1;  // the part of p + t (q - p) inside the slab
+      const double dy = q.y - p.y;
+      if (dy == 0) {
+        if (p.y < y0 || p.y > y1) continue;
+      } else {
+        double ta = (y0 - p.y) / dy, tb = (y1 - p.y) / dy;
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        if (t0 > t1) continue;
+      }
+      const double za = p.z + t0 * (q.z - p.z), zb = p.z + t1 * (q.z - p.z);
+      z_lo = std::min({z_lo, za, zb});
+      z_hi = std::max({z_hi, za, zb});
+    }
+  }
+  if (!(z_lo <= z_hi)) return false;
+  const double v = config_.voxel;
+  k0 = std::max(k0, static_cast<int>(std::max(-1.0, std::floor((z_lo - kSlack - origin_.z) / v))));
+  k1 = std::min(k1, static_cast<int>(std::min<double>(nz_, std::floor((z_hi + kSlack - origin_.z) / v))));
+  return k0 <= k1;
 }
 
 void VoxelOccupancy::combine() {

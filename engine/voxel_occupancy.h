@@ -13,7 +13,8 @@
 // The planes are laid out once per hull, split by the sign of their x component (upper bounds,
 // lower bounds, planes parallel to x), with the part that depends only on the plane precomputed
 // and the y term once per voxel column: a row then costs one multiply-add and a min or max per
-// plane, without branches or divisions.
+// plane, without branches or divisions. Per voxel column only the rows are visited that the hull's
+// part in the column's y-slab reaches in z (from the hull's edges clipped to the slab).
 #pragma once
 
 #include <cstdint>
@@ -58,6 +59,9 @@ class VoxelOccupancy {
   // Inclusive voxel index ranges of `box` clamped to the grid; false when it misses the grid.
   bool index_range(const Aabb& box, int lo[3], int hi[3]) const;
   bool voxel_of(const Vec3& p, int& i, int& j, int& k) const;
+  // Narrows [k0, k1] to the voxel rows meeting hull ∩ (y0 <= y <= y1) in z (within the slack);
+  // false when that part is empty. A voxel of column y0..y1 that meets the hull is in that range.
+  bool slab_rows(const ConvexPolytope& hull, double y0, double y1, int& k0, int& k1) const;
   std::size_t row(int j, int k) const { return (static_cast<std::size_t>(k) * ny_ + j) * words_; }
 
   Config config_;

@@ -59,6 +59,57 @@ TEST(VoxelOccupancy, MarksEveryVoxelAHullMeetsAndNoFarOne) {
   }
 }
 
+TEST(VoxelOccupancy, EveryBoundaryPointOfAHullLiesInAMarkedVoxel) {
+  // The marks skip rows by the hull's z-range per voxel column (its edges clipped to the column's
+  // y-slab): vertices, edge and face points - also exactly on voxel faces (grid-aligned boxes) -
+  // must still land in marked voxels, as must points within the slack outside.
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> u(0, 1);
+  const double v = 0.1;
+  const Aabb bounds = Aabb::from_min_max({0, 0, 0}, {2, 2.05, 1.5});
+  VoxelOccupancy grid({.voxel = v});
+  for (int iter = 0; iter < testing::property_cases(200); ++iter) {
+    ShadowHull h;
+    if (iter % 2) {
+      h.polytope = ConvexPolytope::box(Pose::from_rpy({u(rng) * 2, u(rng) * 2, u(rng) * 2}, {2 * u(rng), 2 * u(rng), 1.5 * u(rng)}),
+                                       {0.02 + 0.5 * u(rng), 0.02 + 0.5 * u(rng), 0.02 + 0.5 * u(rng)});
+    } else {  // on the grid: faces on voxel faces
+      const Vec3 lo{v * std::floor(u(rng) * 15), v * std::floor(u(rng) * 15), v * std::floor(u(rng) * 10)};
+      const Vec3 size{v * (1 + std::floor(u(rng) * 5)), v * (1 + std::floor(u(rng) * 5)), v * (1 + std::floor(u(rng) * 5))};
+      h.polytope = ConvexPolytope::box(Aabb::from_min_max(lo, lo + size));
+    }
+    grid.reset(bounds, 1);
+    grid.mark(0, std::span<const ShadowHull>(&h, 1));
+    const ConvexPolytope& P = h.polytope;
+    auto in_grid = [&](const Vec3& p) { return bounds.contains(p); };
+    for (const Vec3& p : P.vertices())
+      if (in_grid(p)) {
+          EXPECT_TRUE(grid.marked(0, p)) << "vertex, iteration " << iter;
+        }
+    for (int f = 0; f < P.face_count(); ++f) {
+      const auto face = P.face(f);
+      for (int s = 0; s < 20; ++s) {
+        const double a = u(rng), b = u(rng) * (1 - a);
+        const Vec3& p0 = P.vertices()[face[0]];
+        const Vec3& p1 = P.vertices()[face[1 + s % (face.size() - 2)]];
+        const Vec3& p2 = P.vertices()[face[2 + s % (face.size() - 2)]];
+        const Vec3 q = p0 + a * (p1 - p0) + b * (p2 - p0);
+        if (in_grid(q)) {
+          EXPECT_TRUE(grid.marked(0, q)) << "face point, iteration " << iter;
+        }
+        const Vec3 e = p0 + a * (p1 - p0);  // on an edge
+        if (in_grid(e)) {
+          EXPECT_TRUE(grid.marked(0, e)) << "edge point, iteration " << iter;
+        }
+        const Vec3 out = q + P.plane(f).normal * 5e-8;  // within the slack
+        if (in_grid(out)) {
+          EXPECT_TRUE(grid.marked(0, out)) << "slack point, iteration " << iter;
+        }
+      }
+    }
+  }
+}
+
 TEST(VoxelOccupancy, AndOverSensorsAndBoxQueries) {
   VoxelOccupancy grid({.voxel = 0.1});
   grid.reset(Aabb::from_min_max({0, 0, 0}, {1, 1, 1}), 2);
