@@ -54,6 +54,8 @@ void VoxelOccupancy::reset(const Aabb& bounds, int sensors) {
   scratch_.resize(sensors);
   for (PlaneRows& pr : scratch_)  // hull planes, with room to spare: no allocation per cycle
     for (auto* b : {&pr.c, &pr.ny, &pr.nz, &pr.inv_nx, &pr.t}) b->reserve(kPlaneReserve);
+  for (PlaneRows& pr : scratch_)  // one z-range per voxel column
+    for (auto* b : {&pr.z_lo, &pr.z_hi}) b->reserve(static_cast<size_t>(ny_));
   for (auto& bits : sensor_bits_) bits.assign(total, 0);
   all_.assign(total, 0);
 }
@@ -111,11 +113,14 @@ void VoxelOccupancy::mark(int sensor, std::span<const ShadowHull> hulls) {
     for (const Plane& p : planes)
       if (std::fabs(p.normal.x) < 1e-12) put(--back, p);
     const int count = static_cast<int>(m);
+    slab_rows(h.polytope, lo[1], hi[1], pr.z_lo, pr.z_hi);
     for (int j = lo[1]; j <= hi[1]; ++j) {
       const double yc = origin_.y + (j + 0.5) * v;
       // Only the rows whose voxels can meet the hull's part in this column's y-slab.
-      int k0 = lo[2], k1 = hi[2];
-      if (!slab_rows(h.polytope, yc - e, yc + e, k0, k1)) continue;
+      const double z_lo = pr.z_lo[static_cast<size_t>(j - lo[1])], z_hi = pr.z_hi[static_cast<size_t>(j - lo[1])];
+      if (!(z_lo <= z_hi)) continue;
+      const int k0 = std::max(lo[2], static_cast<int>(std::max(-1.0, std::floor((z_lo - kSlack - origin_.z) / v))));
+      const int k1 = std::min(hi[2], static_cast<int>(std::min<double>(nz_, std::floor((z_hi + kSlack - origin_.z) / v))));
       for (int q = 0; q < count; ++q) pr.t[q] = pr.c[q] - pr.ny[q] * yc;
       for (int k = k0; k <= k1; ++k) {
         const double zc = origin_.z + (k + 0.5) * v;
@@ -140,39 +145,46 @@ void VoxelOccupancy::mark(int sensor, std::span<const ShadowHull> hulls) {
   }
 }
 
-bool VoxelOccupancy::slab_rows(const ConvexPolytope& hull, double y0, double y1, int& k0, int& k1) const {
-  // The z-range of hull ∩ {y0 - slack <= y <= y1 + slack}: attained at vertices of that
-  // intersection, which lie on the hull's edges (each edge seen from both of its faces).
-  y0 -= kSlack;
-  y1 += kSlack;
-  double z_lo = INFINITY, z_hi = -INFINITY;
+void VoxelOccupancy::slab_rows(const ConvexPolytope& hull, int j0, int j1, std::vector<double>& z_lo,
+                               std::vector<double>& z_hi) const {
+  // Per voxel column j0..j1, the z-range of hull ∩ {y in the column's y-slab, grown by the slack}:
+  // attained at vertices of that intersection, which lie on the hull's edges. Each edge (seen from
+  // both of its faces) is clipped to the slabs of the columns it spans: one pass over the edges.
+  const double v = config_.voxel;
+  const int n = j1 - j0 + 1;
+  z_lo.assign(static_cast<size_t>(n), INFINITY);
+  z_hi.assign(static_cast<size_t>(n), -INFINITY);
   const auto vertices = hull.vertices();
   for (int f = 0; f < hull.face_count(); ++f) {
     const auto face = hull.face(f);
     for (size_t a = 0; a < face.size(); ++a) {
-      const Vec3& p = vertices[face[a]];
-      const Vec3& q = vertices[face[(a + 1) % face.size()]];
-      double t0 = 0, t1 = 1;  // the part of p + t (q - p) inside the slab
+      const int ia = face[a], ib = face[(a + 1) % face.size()];
+      const Vec3& p = vertices[ia];
+      const Vec3& q = vertices[ib];
+      const double y_min = std::min(p.y, q.y), y_max = std::max(p.y, q.y);
+      const int ja = std::max(j0, static_cast<int>(std::max(-1.0, std::floor((y_min - kSlack - origin_.y) / v))));
+      const int jb = std::min(j1, static_cast<int>(std::min<double>(ny_, std::floor((y_max + kSlack - origin_.y) / v))));
       const double dy = q.y - p.y;
-      if (dy == 0) {
-        if (p.y < y0 || p.y > y1) continue;
-      } else {
-        double ta = (y0 - p.y) / dy, tb = (y1 - p.y) / dy;
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-        if (t0 > t1) continue;
+      for (int j = ja; j <= jb; ++j) {
+        const double y0 = origin_.y + j * v - kSlack, y1 = origin_.y + (j + 1) * v + kSlack;
+        double t0 = 0, t1 = 1;  // the part of p + t (q - p) inside the slab
+        if (dy == 0) {
+          if (p.y < y0 || p.y > y1) continue;
+        } else {
+          double ta = (y0 - p.y) / dy, tb = (y1 - p.y) / dy;
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+          if (t0 > t1) continue;
+        }
+        const double za = p.z + t0 * (q.z - p.z), zb = p.z + t1 * (q.z - p.z);
+        double& lo = z_lo[static_cast<size_t>(j - j0)];
+        double& hi = z_hi[static_cast<size_t>(j - j0)];
+        lo = std::min({lo, za, zb});
+        hi = std::max({hi, za, zb});
       }
-      const double za = p.z + t0 * (q.z - p.z), zb = p.z + t1 * (q.z - p.z);
-      z_lo = std::min({z_lo, za, zb});
-      z_hi = std::max({z_hi, za, zb});
     }
   }
-  if (!(z_lo <= z_hi)) return false;
-  const double v = config_.voxel;
-  k0 = std::max(k0, static_cast<int>(std::max(-1.0, std::floor((z_lo - kSlack - origin_.z) / v))));
-  k1 = std::min(k1, static_cast<int>(std::min<double>(nz_, std::floor((z_hi + kSlack - origin_.z) / v))));
-  return k0 <= k1;
 }
 
 void VoxelOccupancy::combine() {

@@ -59,9 +59,9 @@ class VoxelOccupancy {
   // Inclusive voxel index ranges of `box` clamped to the grid; false when it misses the grid.
   bool index_range(const Aabb& box, int lo[3], int hi[3]) const;
   bool voxel_of(const Vec3& p, int& i, int& j, int& k) const;
-  // Narrows [k0, k1] to the voxel rows meeting hull ∩ (y0 <= y <= y1) in z (within the slack);
-  // false when that part is empty. A voxel of column y0..y1 that meets the hull is in that range.
-  bool slab_rows(const ConvexPolytope& hull, double y0, double y1, int& k0, int& k1) const;
+  // Per voxel column j0..j1: the z-range [z_lo, z_hi] of the hull's part in the column's y-slab
+  // (within the slack; empty: z_lo > z_hi). A voxel of the column that meets the hull is in it.
+  void slab_rows(const ConvexPolytope& hull, int j0, int j1, std::vector<double>& z_lo, std::vector<double>& z_hi) const;
   std::size_t row(int j, int k) const { return (static_cast<std::size_t>(k) * ny_ + j) * words_; }
 
   Config config_;
@@ -72,6 +72,7 @@ class VoxelOccupancy {
   struct PlaneRows {
     std::vector<double> c, ny, nz, inv_nx;  // c: offset + slack + half-size |n|_1
     std::vector<double> t;                  // c - n_y y_c for the current column of rows
+    std::vector<double> z_lo, z_hi;         // per voxel column of the hull's box (slab_rows)
   };
   std::vector<PlaneRows> scratch_;
   std::vector<std::uint64_t> all_;
