@@ -10,6 +10,11 @@
 // voxel centres that are not wholly outside it (the plane pushed out by the voxel's half-size in
 // its direction), so a row costs one pass over the hull's planes and its run of marked voxels is
 // set word by word. A voxel no plane excludes is marked: a superset of the voxels the hull meets.
+// The planes are laid out once per hull, split by the sign of their x component (upper bounds,
+// lower bounds, planes parallel to x), with the part that depends only on the plane precomputed
+// and the y term once per voxel column: a row then costs one multiply-add and a min or max per
+// plane, without branches or divisions. Per voxel column only the rows are visited that the hull's
+// part in the column's y-slab reaches in z (from the hull's edges clipped to the slab).
 #pragma once
 
 #include <cstdint>
@@ -54,12 +59,22 @@ class VoxelOccupancy {
   // Inclusive voxel index ranges of `box` clamped to the grid; false when it misses the grid.
   bool index_range(const Aabb& box, int lo[3], int hi[3]) const;
   bool voxel_of(const Vec3& p, int& i, int& j, int& k) const;
+  // Per voxel column j0..j1: the z-range [z_lo, z_hi] of the hull's part in the column's y-slab
+  // (within the slack; empty: z_lo > z_hi). A voxel of the column that meets the hull is in it.
+  void slab_rows(const ConvexPolytope& hull, int j0, int j1, std::vector<double>& z_lo, std::vector<double>& z_hi) const;
   std::size_t row(int j, int k) const { return (static_cast<std::size_t>(k) * ny_ + j) * words_; }
 
   Config config_;
   Vec3 origin_;
   int nx_ = 0, ny_ = 0, nz_ = 0, words_ = 0;  // words_: 64-bit words per row along x
   std::vector<std::vector<std::uint64_t>> sensor_bits_;
+  // Per sensor (marks run in parallel over the sensors): one hull's planes in the layout above.
+  struct PlaneRows {
+    std::vector<double> c, ny, nz, inv_nx;  // c: offset + slack + half-size |n|_1
+    std::vector<double> t;                  // c - n_y y_c for the current column of rows
+    std::vector<double> z_lo, z_hi;         // per voxel column of the hull's box (slab_rows)
+  };
+  std::vector<PlaneRows> scratch_;
   std::vector<std::uint64_t> all_;
 };
 
