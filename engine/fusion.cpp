@@ -38,6 +38,7 @@ Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, 
   });
   stats_.order.assign(order_.begin(), order_.end());
   chosen_.assign(n, -1);
+  inside_.assign(n, 0);
   if (static_cast<int>(level_.size()) < n + 1) level_.resize(n + 1);
   if (static_cast<int>(candidates_.size()) < n) candidates_.resize(n);
   stats_.clips = descend(0, config_.max_clips, true, false, out);
@@ -77,6 +78,7 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
     if (!clipper_.intersect(so_far, h.polytope, here)) continue;
     ++stats_.survived[level];
     chosen_[sensor] = i;
+    inside_[sensor] = h.link >= 0;
     // From the second sensor on, an all-known intersection is usually compact enough to test.
     const bool near_here = known_ && known_here && level >= 1 && known_->near_bodies(here);
     if (near_here && level + 1 == n) {
@@ -95,7 +97,7 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
       // would only skip it (and fragment groups keep it apart), so it is not emitted. Not charged:
       // every emitted object gets at most this one test (later stages take the answer), bounded
       // by KnownSpace::Config::max_differences.
-      if (known_->explains(here)) {
+      if (known_->explains(here, inside_)) {
         ++stats_.explained;
         continue;
       }
@@ -105,7 +107,7 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
     // subtree is dropped. The test costs a unit and one per convex difference it took (at most
     // what is left here).
     if (!last && known_ && !known_here && level >= 1 && left_here >= 2) {
-      const bool explained = known_->explains_within(here, left_here - 2);
+      const bool explained = known_->explains_within(here, left_here - 2, inside_);
       const int cost = 1 + known_->last_differences();
       spent += cost;
       left_here -= cost;
@@ -127,6 +129,7 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
     for (int s = 0; s < n; ++s) o.all_known = o.all_known && hulls_[s][chosen_[s]].link >= 0;
   }
   chosen_[sensor] = -1;
+  inside_[sensor] = 0;
   return spent;
 }
 

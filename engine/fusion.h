@@ -87,6 +87,9 @@ class Fusion {
   std::span<const std::span<const ShadowHull>> hulls_;
   std::vector<int> order_;             // sensors by ascending hull count
   std::vector<int> chosen_;            // chosen_[sensor] = hull index on the current path
+  // inside_[sensor]: that hull is a known body's, so the path's intersection lies in one of the
+  // sensor's virtual hulls (KnownSpace then skips that sensor's containment test).
+  std::vector<unsigned char> inside_;
   std::vector<ConvexPolytope> level_;  // level_[k] = intersection of the first k+1 chosen hulls
   std::vector<std::vector<int>> candidates_;  // per level: hulls whose boxes meet the partial tuple
   ConvexPolytope cover_;

@@ -119,6 +119,18 @@ int KnownSpace::best_member(const ConvexPolytope& p, const Members& members, boo
   return best;
 }
 
+bool KnownSpace::vertices_covered(const ConvexPolytope& p, const Members& members) const {
+  for (const Vec3& v : p.vertices()) {
+    bool in = false;
+    for (const ConvexPolytope* c : members) {
+      in = c->bounds().inflated(config_.tolerance).intersects(p.bounds()) && within(*c, v, config_.tolerance);
+      if (in) break;
+    }
+    if (!in) return false;
+  }
+  return true;
+}
+
 bool KnownSpace::covered(const ConvexPolytope& p, const Members& members, int depth) {
   if (p.empty()) return true;
   bool inside_one, every_vertex;
@@ -151,18 +163,27 @@ void KnownSpace::uncovered(const ConvexPolytope& p, const Members& members, int 
   used_[next] = 0;
 }
 
-bool KnownSpace::explains_within(const ConvexPolytope& p, int max_differences) {
+bool KnownSpace::explains_within(const ConvexPolytope& p, int max_differences, std::span<const unsigned char> inside) {
   budget_ = limit_ = std::min(max_differences, config_.max_differences);
   if (empty_) return false;
   if (!bodies_.empty()) {
     const Aabb box = bodies_bounds_.inflated(config_.tolerance);
     if (!box.contains(p.bounds().min) || !box.contains(p.bounds().max)) return false;  // not in N
+  }
+  // Necessary for coverage, and cheap beside a decomposition: every vertex lies in a member of
+  // every set. Most unexplained tuples fail here, in one of the later sets, before the earlier
+  // sets are decomposed.
+  if (!bodies_.empty() && !vertices_covered(p, bodies_)) return false;
+  for (size_t i = 0; i < sensors_.size(); ++i)
+    if (!(i < inside.size() && inside[i]) && !vertices_covered(p, sensors_[i])) return false;
+  if (!bodies_.empty()) {
     used_.assign(bodies_.size(), 0);
     if (!covered(p, bodies_, 0)) return false;
   }
-  for (const Members& s : sensors_) {
-    used_.assign(s.size(), 0);
-    if (!covered(p, s, 0)) return false;
+  for (size_t i = 0; i < sensors_.size(); ++i) {
+    if (i < inside.size() && inside[i]) continue;
+    used_.assign(sensors_[i].size(), 0);
+    if (!covered(p, sensors_[i], 0)) return false;
   }
   return true;
 }
@@ -174,7 +195,8 @@ bool KnownSpace::near_bodies(const ConvexPolytope& p) {
   return covered(p, bodies_, 0);
 }
 
-void KnownSpace::unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out) {
+void KnownSpace::unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out,
+                             std::span<const unsigned char> inside) {
   budget_ = limit_ = config_.max_differences;
   if (empty_) {
     out.push() = p;
@@ -184,9 +206,10 @@ void KnownSpace::unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytop
     used_.assign(bodies_.size(), 0);
     uncovered(p, bodies_, 0, out);
   }
-  for (const Members& s : sensors_) {
-    used_.assign(s.size(), 0);
-    uncovered(p, s, 0, out);
+  for (size_t i = 0; i < sensors_.size(); ++i) {
+    if (i < inside.size() && inside[i]) continue;
+    used_.assign(sensors_[i].size(), 0);
+    uncovered(p, sensors_[i], 0, out);
   }
 }
 

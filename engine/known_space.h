@@ -36,10 +36,15 @@ class KnownSpace {
   // No known body is seen at all (nothing is explained).
   bool empty() const { return empty_; }
 
-  // p ⊆ K ∩ N.
-  bool explains(const ConvexPolytope& p) { return explains_within(p, config_.max_differences); }
+  // p ⊆ K ∩ N. `inside[i]` != 0 (when given, one flag per sensor) says the caller knows p lies in
+  // one of sensor i's virtual hulls — p lies in a real known hull of sensor i, which lies within
+  // its virtual segment's hull (SensorStage keys known pixels by virtual segment) — so that
+  // sensor's union is not tested: the same answer, without its containment test.
+  bool explains(const ConvexPolytope& p, std::span<const unsigned char> inside = {}) {
+    return explains_within(p, config_.max_differences, inside);
+  }
   // The same with at most max_differences convex differences (fewer errs safe: "not explained").
-  bool explains_within(const ConvexPolytope& p, int max_differences);
+  bool explains_within(const ConvexPolytope& p, int max_differences, std::span<const unsigned char> inside = {});
   // Convex differences the last explains took (its work: each clips a copy of p by a member's faces).
   int last_differences() const { return limit_ - std::max(budget_, 0); }
   // The last explains ran out of differences (its "not explained" may be the budget's).
@@ -52,14 +57,17 @@ class KnownSpace {
   // by construction (each real known hull lies within its virtual segment's hull), so for such
   // objects this alone decides.
   bool near_bodies(const ConvexPolytope& p);
-  // Appends convex pieces whose union covers p \ (K ∩ N) (pieces may overlap).
-  void unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out);
+  // Appends convex pieces whose union covers p \ (K ∩ N) (pieces may overlap); `inside` as for
+  // explains (a sensor whose union holds p leaves no piece).
+  void unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out, std::span<const unsigned char> inside = {});
 
  private:
   using Members = std::vector<const ConvexPolytope*>;
   bool inside(const ConvexPolytope& p, const ConvexPolytope& c) const;
   int best_member(const ConvexPolytope& p, const Members& members, bool& inside_one, bool& every_vertex);
   bool covered(const ConvexPolytope& p, const Members& members, int depth);
+  // Every vertex of p lies in some member (a necessary condition of covered()).
+  bool vertices_covered(const ConvexPolytope& p, const Members& members) const;
   void uncovered(const ConvexPolytope& p, const Members& members, int depth, ReusableList<ConvexPolytope>& out);
   // Convex pieces covering p \ c: p ∩ {beyond face i of c} ∩ {inside faces before i}.
   void difference(const ConvexPolytope& p, const ConvexPolytope& c, ReusableList<ConvexPolytope>& out);

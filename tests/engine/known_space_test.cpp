@@ -62,5 +62,54 @@ TEST(KnownSpace, ExplainedAndUnexplainedAgreeWithThePointOracle) {
   EXPECT_GT(partly, 0);
 }
 
+TEST(KnownSpace, SensorsKnownToHoldThePolytopeGiveTheSameAnswers) {
+  // Fusion passes, per sensor, whether the tuple's member there is a known hull (which lies in one
+  // of that sensor's virtual hulls); the sensor's test is then skipped. Oracle: the same query
+  // without the flags, and the point-by-point definition for the pieces.
+  auto rng = testing::test_rng();
+  int skipped = 0, explained = 0;
+  for (int iter = 0; iter < testing::property_cases(300); ++iter) {
+    const int n = 3;
+    const ConvexPolytope p = rotated_box(rng, 0.6, 0.1, 1.0);
+    std::vector<std::vector<ShadowHull>> virt(n);
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 4; ++k) {
+        ShadowHull h;
+        // Some sensors get a member around p, as a known member's virtual hull would be.
+        h.polytope = k == 0 && rng() % 2 ? ConvexPolytope::box(p.bounds().inflated(0.05)) : rotated_box(rng, 0.8, 0.8, 2.5);
+        h.sensor = i;
+        h.segment = h.link = k;
+        virt[i].push_back(h);
+      }
+    std::vector<ConvexPolytope> bodies;
+    for (int b = 0; b < 2; ++b) bodies.push_back(rotated_box(rng, 0.8, 1.5, 3.5));
+    std::vector<std::span<const ShadowHull>> views(virt.begin(), virt.end());
+    std::vector<unsigned char> inside(n, 0);
+    for (int i = 0; i < n; ++i)
+      for (const ShadowHull& h : virt[i]) {
+        bool all = true;
+        for (const Vec3& v : p.vertices()) all = all && h.polytope.contains(v, 0);
+        inside[i] = inside[i] || all;
+      }
+    for (const unsigned char f : inside) skipped += f;
+    KnownSpace known;
+    known.set(views, bodies);
+    const bool whole = known.explains(p);
+    EXPECT_EQ(known.explains(p, inside), whole) << "iteration " << iter;
+    explained += whole;
+    ReusableList<ConvexPolytope> rest;
+    known.unexplained(p, rest, inside);
+    for (int k = 0; k < 200; ++k) {
+      const Vec3 x = testing::random_point_in(rng, p, 3);
+      if (known.explains(x)) continue;
+      bool in_rest = false;
+      for (const ConvexPolytope& piece : rest) in_rest = in_rest || piece.contains(x, 1e-6);
+      ASSERT_TRUE(in_rest) << "iteration " << iter << ": an unexplained point is in no piece";
+    }
+  }
+  EXPECT_GT(skipped, 0);
+  EXPECT_GT(explained, 0);
+}
+
 }  // namespace
 }  // namespace cellwatch
