@@ -71,7 +71,7 @@ const CameraIntegrity::Result& CameraIntegrity::check(std::span<const float> dep
   int bad = 0;
   for (const float d : depth) bad += !valid(d) || d < blind_below;
   const int n = static_cast<int>(depth.size());
-  if (bad > config_.blinded_fraction * n) {
+  if (learned() && n - bad < (1 - config_.blinded_fraction) * reference_valid_) {
     result_ = {Verdict::blinded, bad, n, 0};
     return result_;
   }
@@ -85,7 +85,10 @@ const CameraIntegrity::Result& CameraIntegrity::check(std::span<const float> dep
   if (known) check_silhouette(depth, virtual_depth, ids);
   if (result_.verdict != Verdict::ok) return result_;
   result_ = shift;
-  if (!learned()) learn(depth, ids);
+  if (!learned()) {
+    reference_valid_ = learned_ == 0 ? n - bad : std::min(reference_valid_, n - bad);
+    learn(depth, ids);
+  }
   return result_;
 }
 

@@ -1,6 +1,11 @@
 // Camera integrity, per sensor and cycle: does the camera still see what its calibration says?
 // Three checks, each with its own verdict (the engine maps them to reason codes):
-//  - blinded: most pixels without a valid reading or at the minimum range (lens covered, blinded);
+//  - blinded: the pixels with a valid reading (above the minimum-range band) fall below
+//    1 - blinded_fraction of the fewest the camera had while its reference was learned (lens
+//    covered, blinded). Relative, because a camera that sees beyond its range or open sky in most
+//    pixels from the start is not blinded: its no-reading rays are occupied, and `check` names it;
+//    for the same reason a camera covered while the reference is learned is not told apart (its
+//    rays are occupied all the same);
 //  - robot mismatch: inside the known bodies' virtual silhouette (away from its edges, where the
 //    virtual depth is continuous), real pixels that read farther than the virtual surface by more
 //    than the known margin - nothing can be seen through a known body, so the joint state (or
@@ -28,7 +33,7 @@ class CameraIntegrity {
   struct Config {
     bool enabled = true;
     int learn_frames = 5;           // frames the static reference is learned from
-    double blinded_fraction = 0.5;  // more pixels than this invalid or at minimum range: blinded
+    double blinded_fraction = 0.5;  // this share of the reference's valid pixels lost: blinded
     // Robot mismatch: at least this many interior pixels see past the known bodies, and this
     // fraction of the interior.
     int mismatch_pixels = 8;
@@ -71,6 +76,7 @@ class CameraIntegrity {
   float min_range_, max_range_;
   int width_, height_;
   int learned_ = 0;
+  int reference_valid_ = 0;  // the fewest valid pixels of a learned frame
   bool moved_ = false;
   Result result_, moved_result_;
   std::vector<float> sum_, lo_, hi_;

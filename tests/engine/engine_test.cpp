@@ -80,6 +80,8 @@ TEST(Engine, InvalidInputMakesTheCycleUnsafeWithItsReason) {
   // An all-invalid frame is a covered or blinded camera (CameraIntegrity); without that check it
   // is a sensor that sees nothing: everything it could hide is occupied, so the zones collide.
   in.lookahead = lookahead;
+  // (Blinded is judged against the valid pixels the camera had while its reference was learned.)
+  for (int k = 0; k < rig.sc.engine.integrity.learn_frames; ++k) ASSERT_TRUE(rig.engine.process(in).safe);
   std::vector<float> blind(good[0].depth.size(), std::numeric_limits<float>::quiet_NaN());
   frames[0].depth = blind;
   const CycleReport& r = rig.engine.process(in);
