@@ -16,7 +16,9 @@ target_include_directories(cellwatch_flags INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 
 function(cellwatch_defaults target)
-  target_link_libraries(${target} PRIVATE cellwatch_flags)
+  # Build-only: the flags are not part of an installed target's interface (a static build's
+  # export set would otherwise need them).
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:cellwatch_flags>)
 endfunction()
 
 # cellwatch_test(<name> SOURCES ... LIBS ...): one GoogleTest executable, registered with ctest.

@@ -21,14 +21,19 @@ ShadowHull rotated_box(std::mt19937_64& rng) {
   return h;
 }
 
+// The grid of the random-hull tests: 10 cm voxels over a box whose y extent is no whole number of
+// them (a partial last row).
+constexpr double kVoxel = 0.1;
+const Aabb kBounds = Aabb::from_min_max({0, 0, 0}, {2, 2.05, 1.5});
+
 TEST(VoxelOccupancy, MarksEveryVoxelAHullMeetsAndNoFarOne) {
   // Oracle: point containment. A voxel whose centre lies in the hull is marked; every sampled
   // point of the hull lies in a marked voxel; a voxel farther from the hull than its half
   // diagonal is not marked.
   auto rng = testing::test_rng();
   std::uniform_real_distribution<double> u(0, 1);
-  const double v = 0.1;
-  const Aabb bounds = Aabb::from_min_max({0, 0, 0}, {2, 2.05, 1.5});
+  const double v = kVoxel;
+  const Aabb bounds = kBounds;
   VoxelOccupancy grid({.voxel = v});
   for (int iter = 0; iter < testing::property_cases(100); ++iter) {
     std::vector<ShadowHull> hulls = {rotated_box(rng), rotated_box(rng)};
@@ -65,8 +70,8 @@ TEST(VoxelOccupancy, EveryBoundaryPointOfAHullLiesInAMarkedVoxel) {
   // must still land in marked voxels, as must points within the slack outside.
   auto rng = testing::test_rng();
   std::uniform_real_distribution<double> u(0, 1);
-  const double v = 0.1;
-  const Aabb bounds = Aabb::from_min_max({0, 0, 0}, {2, 2.05, 1.5});
+  const double v = kVoxel;
+  const Aabb bounds = kBounds;
   VoxelOccupancy grid({.voxel = v});
   for (int iter = 0; iter < testing::property_cases(200); ++iter) {
     ShadowHull h;

@@ -64,14 +64,16 @@ std::string domain() { return std::to_string(1 + ::getpid() % 200); }
 // streams the recording slower than real time, so that the serving cycle keeps up with every frame
 // on a loaded machine (serve takes the newest frames: a cycle that falls behind skips frames).
 // Returns serve's output.
+// Nodes and recordings are published slower than real time, so that a loaded machine's cycle keeps
+// up with every frame; a Debug (sanitizer) build's cycle takes up to seconds.
 #ifdef NDEBUG
-constexpr const char* kPublishSpeed = "0.25";
+constexpr double kNodeSpeed = 0.25, kNodeLead = 5;
 #else
-constexpr const char* kPublishSpeed = "0.02";  // a Debug (sanitizer) build's cycle takes up to seconds
+constexpr double kNodeSpeed = 0.02, kNodeLead = 15;
 #endif
 std::string serve_while_publishing(const std::string& dir, const std::string& rec, int cycles, int& serve_status,
                                    const std::string& publish_args = "", const std::string& serve_args = "",
-                                   const std::string& speed = kPublishSpeed) {
+                                   const std::string& speed = std::to_string(kNodeSpeed)) {
   use_loopback(dir);
   const std::string serve = "timeout 120 " + std::string(CELLWATCH_BINARY) + " serve " + paper_cell() + " --domain " +
                             domain() + " --cycles " + std::to_string(cycles) + " --idle 30 --report " + dir +
@@ -110,11 +112,6 @@ void expect_cam1_silent_for_frames_1_to_3(const std::vector<json>& r, const std:
   EXPECT_EQ(r[4]["reason_code"], "none") << "cam1 is back: " << r[4]["reason"];
 }
 
-#ifdef NDEBUG
-constexpr double kNodeSpeed = 0.25, kNodeLead = 5;
-#else
-constexpr double kNodeSpeed = 0.02, kNodeLead = 15;  // a Debug (sanitizer) build is slower
-#endif
 
 // The paper's master-slave cell as separate processes: serve, one node per camera and one for the
 // joint states, each `publish SCENARIO ...` with its own frames; all keep step through --at.
