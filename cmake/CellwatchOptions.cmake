@@ -5,20 +5,27 @@ if(CELLWATCH_WERROR)
   target_compile_options(cellwatch_flags INTERFACE -Werror)
 endif()
 if(CELLWATCH_SANITIZE)
-  # -O1: the sanitizers' own recommendation; at -O0 Eigen-heavy property suites run 2-3x slower
-  # and the CI's sanitizer pass would not fit its time budget. Assertions stay on (no NDEBUG).
+  # Assertions stay on (no NDEBUG). The optimisation level is per target (cellwatch_defaults).
   target_compile_options(cellwatch_flags INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                         -fno-sanitize-recover=undefined -O1)
+                         -fno-sanitize-recover=undefined)
   target_link_options(cellwatch_flags INTERFACE -fsanitize=address,undefined)
 endif()
 # Source root on the include path: headers are included as "kernels/aabb.h", "engine/engine.h".
 target_include_directories(cellwatch_flags INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 
+# cellwatch_defaults(<target> [COMPILE_QUICKLY]): the shared flags. In sanitizer builds code runs
+# at -O1 (the sanitizers' own recommendation; at -O0 the Eigen-heavy property suites run 2-3x
+# slower and the CI's sanitizer pass would not fit its budget), except COMPILE_QUICKLY targets
+# (the command-line tool: little run time of its own, CLI11 doubles its compile time at -O1).
 function(cellwatch_defaults target)
+  cmake_parse_arguments(D "COMPILE_QUICKLY" "" "" ${ARGN})
   # Build-only: the flags are not part of an installed target's interface (a static build's
   # export set would otherwise need them).
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:cellwatch_flags>)
+  if(CELLWATCH_SANITIZE AND NOT D_COMPILE_QUICKLY)
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
 endfunction()
 
 # cellwatch_test(<name> SOURCES ... LIBS ...): one GoogleTest executable, registered with ctest.
