@@ -15,3 +15,8 @@ cellwatch_defaults(cellwatch_peer)
 target_link_libraries(cellwatch_peer PUBLIC cellwatch_engine PRIVATE fcl octomap octomath)
 cellwatch_bench(cellwatch_peer_bench SOURCES peer_bench.cpp LIBS cellwatch_peer)
 target_compile_definitions(cellwatch_peer_bench PRIVATE CELLWATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The soak: a million cycles with recurring faults, memory and latency per window (README "Soak").
+add_executable(cellwatch_soak_bench soak_bench.cpp ${PROJECT_SOURCE_DIR}/tests/kernels/allocation_counter.cpp)
+cellwatch_defaults(cellwatch_soak_bench)
+target_link_libraries(cellwatch_soak_bench PRIVATE cellwatch_engine)
+target_compile_definitions(cellwatch_soak_bench PRIVATE CELLWATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -28,10 +28,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-bool all_finite(std::span<const double> v) {
-  for (const double x : v)
-    if (!std::isfinite(x)) return false;
-  return true;
+// Index of the first value that is not finite; v.size() when all are.
+size_t first_non_finite(std::span<const double> v) {
+  return static_cast<size_t>(std::find_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }) - v.begin());
 }
 
 std::string margin_text(double m, double per_m) {
@@ -384,13 +383,21 @@ bool Engine::Impl::check_input(const CycleInput& in) {
   const int n = static_cast<int>(sensors.size());
   if (config.robot) {
     const size_t dof = static_cast<size_t>(config.robot->dof());
-    if (in.q_now.size() != dof || !all_finite(in.q_now))
+    if (in.q_now.size() != dof)
       return fail(UnsafeReason::joint_state, -1,
-                  "joint state: expected " + number_text(dof) + " finite values, got " + number_text(in.q_now.size()));
-    if (in.lookahead.size() % dof != 0 || !all_finite(in.lookahead))
+                  "joint state: expected " + number_text(dof) + " values, got " + number_text(in.q_now.size()));
+    if (const size_t j = first_non_finite(in.q_now); j < dof)
       return fail(UnsafeReason::joint_state, -1,
-                  "lookahead: expected a multiple of " + number_text(dof) + " finite values, got " +
+                  "joint state: joint " + number_text(j + 1) + " of " + number_text(dof) + " is " +
+                      number_text(in.q_now[j]));
+    if (in.lookahead.size() % dof != 0)
+      return fail(UnsafeReason::joint_state, -1,
+                  "lookahead: expected a multiple of " + number_text(dof) + " values, got " +
                       number_text(in.lookahead.size()));
+    if (const size_t j = first_non_finite(in.lookahead); j < in.lookahead.size())
+      return fail(UnsafeReason::joint_state, -1,
+                  "lookahead: configuration " + number_text(j / dof + 1) + ", joint " + number_text(j % dof + 1) +
+                      " is " + number_text(in.lookahead[j]));
   }
   if (static_cast<int>(in.frames.size()) != n)
     return fail(UnsafeReason::frame_missing, -1,

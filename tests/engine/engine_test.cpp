@@ -70,13 +70,17 @@ TEST(Engine, InvalidInputMakesTheCycleUnsafeWithItsReason) {
   std::vector<double> bad_q = q;
   bad_q[2] = std::numeric_limits<double>::infinity();
   in.q_now = bad_q;
-  expect_unsafe(in, UnsafeReason::joint_state, "joint state");
+  expect_unsafe(in, UnsafeReason::joint_state, "joint state: joint 3 of 6 is inf");
   in.q_now = std::span<const double>(q.data(), 5);
-  expect_unsafe(in, UnsafeReason::joint_state, "expected 6 finite values, got 5");
+  expect_unsafe(in, UnsafeReason::joint_state, "joint state: expected 6 values, got 5");
   in.q_now = q;
   const auto lookahead = in.lookahead;
   in.lookahead = lookahead.first(lookahead.size() - 1);
-  expect_unsafe(in, UnsafeReason::joint_state, "lookahead");
+  expect_unsafe(in, UnsafeReason::joint_state, "lookahead: expected a multiple of 6 values");
+  std::vector<double> bad_lookahead(lookahead.begin(), lookahead.end());
+  bad_lookahead[6 + 4] = std::numeric_limits<double>::quiet_NaN();
+  in.lookahead = bad_lookahead;
+  expect_unsafe(in, UnsafeReason::joint_state, "lookahead: configuration 2, joint 5 is nan");
   // An all-invalid frame is a covered or blinded camera (CameraIntegrity); without that check it
   // is a sensor that sees nothing: everything it could hide is occupied, so the zones collide.
   in.lookahead = lookahead;
