@@ -21,14 +21,15 @@ function(cellwatch_defaults target)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:cellwatch_flags>)
 endfunction()
 
-# cellwatch_test(<name> SOURCES ... LIBS ...): one GoogleTest executable, registered with ctest.
+# cellwatch_test(<name> SOURCES ... LIBS ... [PROPERTIES key value ...]): one GoogleTest executable,
+# registered with ctest (PROPERTIES: more ctest properties of its tests).
 function(cellwatch_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   cellwatch_defaults(${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} cellwatch_test_support GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "CELLWATCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                       PROPERTIES ENVIRONMENT "CELLWATCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${T_PROPERTIES})
 endfunction()
 
 # cellwatch_bench(<name> SOURCES ... LIBS ...): one Google Benchmark program in bench/.

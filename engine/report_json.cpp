@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "engine/engine.h"
+
 namespace cellwatch {
 
 namespace {
@@ -17,6 +19,27 @@ json mesh(const ConvexPolytope& p) {
   for (const Vec3& v : p.vertices()) vertices.push_back({v.x, v.y, v.z});
   for (const auto& t : p.triangles()) faces.push_back({t[0], t[1], t[2]});
   return {{"vertices", std::move(vertices)}, {"faces", std::move(faces)}};
+}
+
+json point(const Vec3& p) { return {p.x, p.y, p.z}; }
+
+json cell_geometry(const Engine& engine) {
+  const Aabb& box = engine.config().clip_box;
+  json sensors = json::array();
+  for (const Sensor& s : engine.sensors()) {
+    const Mat3& R = s.X_WS().R;
+    sensors.push_back({{"name", s.name()},
+                       {"position", point(s.origin_W())},
+                       {"rotation", {{R.m[0][0], R.m[0][1], R.m[0][2]}, {R.m[1][0], R.m[1][1], R.m[1][2]},
+                                     {R.m[2][0], R.m[2][1], R.m[2][2]}}},
+                       {"width", s.width()},
+                       {"height", s.height()},
+                       {"max_range", s.max_range()},
+                       {"frustum", mesh(s.frustum())}});
+  }
+  return {{"clip_box", {{"min", point(box.min)}, {"max", point(box.max)}}},
+          {"surveilled_space", mesh(engine.surveilled_space())},
+          {"sensors", std::move(sensors)}};
 }
 
 json explain(const std::vector<SegmentExplanation>& segments, const char* truth) {
@@ -55,7 +78,8 @@ const char* to_string(UnsafeReason r) {
   return "unknown";
 }
 
-std::string to_json_line(const CycleReport& r, bool dump, std::span<const ReportExtra> extra, const ReportTruth* truth) {
+std::string to_json_line(const CycleReport& r, bool dump, std::span<const ReportExtra> extra, const ReportTruth* truth,
+                         const Engine* cell) {
   json j;
   j["frame"] = r.frame;
   j["time"] = r.time;
@@ -100,6 +124,7 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
       m["group"] = o.group;
       const size_t k = fused.size();
       m["robot_piece"] = k < r.robot_piece.size() && r.robot_piece[k];
+      if (truth && k < truth->fused.size() && truth->fused[k]) m["truth"] = truth->fused[k];
       fused.push_back(std::move(m));
     }
     for (const FusedObject& k : r.known_volumes) known.push_back(mesh(k.polytope));
@@ -107,6 +132,8 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
     j["fused_objects"] = std::move(fused);
     j["known_volumes"] = std::move(known);
     j["safety_zones"] = std::move(zones);
+    j["closest_points"] = r.closest_zone >= 0 ? json{point(r.closest_point_zone), point(r.closest_point_object)} : json(nullptr);
+    if (cell) j["cell"] = cell_geometry(*cell);
   }
   return j.dump();
 }

@@ -8,6 +8,8 @@
 
 namespace cellwatch {
 
+class Engine;
+
 struct ReportExtra {
   const char* key;
   double value;  // written as null when not finite
@@ -17,14 +19,18 @@ struct ReportExtra {
 struct ReportTruth {
   const char* collision = nullptr;
   const char* closest = nullptr;
+  std::span<const char* const> fused;  // with dump: what each fused object holds (its "truth" key)
 };
 
 // One line (no trailing newline). `collision` and `closest` carry `explain`: per sensor the
 // segment behind the object, its kind, pixel counts by cause and pixel box, and with `truth` what
 // the object holds. With `dump`, also every fused object, known volume and safety
-// zone as {"vertices": [[x,y,z],...], "faces": [[i,j,k],...]} in the world frame. `extra` adds
-// top-level numbers (e.g. ground-truth statistics of a simulation).
+// zone as {"vertices": [[x,y,z],...], "faces": [[i,j,k],...]} in the world frame, and the
+// closest pair's points ("closest_points": [zone point, object point], null without one). `extra`
+// adds top-level numbers (e.g. ground-truth statistics of a simulation). With dump and `cell`, also
+// the cell's fixed geometry under "cell" (what a viewer needs once: the clip box, S, every sensor's
+// name, pose, resolution, range and frustum), meant for a report's first line.
 std::string to_json_line(const CycleReport& report, bool dump, std::span<const ReportExtra> extra = {},
-                         const ReportTruth* truth = nullptr);
+                         const ReportTruth* truth = nullptr, const Engine* cell = nullptr);
 
 }  // namespace cellwatch

@@ -12,6 +12,19 @@ add_library(cellwatch_input STATIC recorded_input.cpp live_input.cpp ros_dds.cpp
 cellwatch_defaults(cellwatch_input)
 target_link_libraries(cellwatch_input PUBLIC cellwatch_ros_types cellwatch_engine)
 
+# `cellwatch view`'s page, script and three.js, compiled in (tools/viewer_assets.h).
+set(viewer_names page script three three_license)
+set(viewer_files ${PROJECT_SOURCE_DIR}/viewer/viewer.html ${PROJECT_SOURCE_DIR}/viewer/viewer.js
+                 ${PROJECT_SOURCE_DIR}/viewer/vendor/three.module.min.js ${PROJECT_SOURCE_DIR}/viewer/vendor/LICENSE)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp -DHEADER=tools/viewer_assets.h
+          -DNAMESPACE=cellwatch::tools::viewer_assets "-DNAMES=${viewer_names}" "-DFILES=${viewer_files}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  DEPENDS ${viewer_files} ${PROJECT_SOURCE_DIR}/cmake/EmbedFiles.cmake
+  COMMENT "Embedding the viewer's page, script and three.js"
+  VERBATIM)
+
 add_executable(cellwatch
   main.cpp
   commands.cpp
@@ -31,6 +44,9 @@ add_executable(cellwatch
   stop_cause.cpp
   progress.cpp
   reading_causes.cpp
+  view_command.cpp
+  viewer_page.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
 )
 cellwatch_defaults(cellwatch)
 target_include_directories(cellwatch SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})

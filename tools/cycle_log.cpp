@@ -40,6 +40,7 @@ TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, s
   const int n = static_cast<int>(kinds.size());
   if (r.collision && r.collision_object >= 0 && r.collision_object < n) c.collision = truth_name(kinds[r.collision_object]);
   if (r.closest_object >= 0 && r.closest_object < n) c.closest = truth_name(kinds[r.closest_object]);
+  c.kinds = kinds;
   return c;
 }
 
@@ -115,7 +116,10 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
   if (report_.is_open()) {
     const ReportExtra extra[] = {{"pseudo_objects", gt ? static_cast<double>(pseudo) : NAN},
                                  {"true_distance", gt ? truth.true_distance : NAN}};
-    const ReportTruth report_truth{truth.collision, truth.closest};
+    fused_truth_.clear();
+    if (config_.dump)
+      for (const GroundTruth::Kind k : truth.kinds) fused_truth_.push_back(truth_name(k));
+    const ReportTruth report_truth{truth.collision, truth.closest, fused_truth_};
     CycleReport untimed;
     if (!config_.timing) {  // wall-clock times are the only thing that differs between equal runs
       untimed = r;
@@ -123,8 +127,9 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
     }
     report_ << to_json_line(config_.timing ? r : untimed, config_.dump,
                             config_.ground_truth ? std::span<const ReportExtra>(extra) : std::span<const ReportExtra>(),
-                            gt ? &report_truth : nullptr)
+                            gt ? &report_truth : nullptr, cell_written_ ? nullptr : config_.engine)
             << '\n';
+    cell_written_ = true;
   }
 }
 

@@ -36,6 +36,7 @@ struct TruthCheck {
   // What the colliding and the closest object hold ("object", "pseudo", "robot"), or null.
   const char* collision = nullptr;
   const char* closest = nullptr;
+  std::span<const GroundTruth::Kind> kinds;  // per fused object (the dump's "truth")
 };
 TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds);
 
@@ -53,6 +54,7 @@ class CycleLog {
     const RobotModel* robot = nullptr;  // names the links in them (null: indices)
     bool planned = true;               // `cycles` will come: the terminal's progress shows time left
     bool timing = true;  // false: the report's stage times are written as 0 (byte-comparable runs)
+    const Engine* engine = nullptr;  // with dump: the cell's geometry on the report's first line
   };
   // Opens the report; throws ConfigError when it cannot be written.
   explicit CycleLog(Config config);
@@ -81,6 +83,8 @@ class CycleLog {
   Progress progress_;
   std::vector<std::string> link_names_;
   std::ofstream report_;
+  bool cell_written_ = false;
+  std::vector<const char*> fused_truth_;  // the dump's per-object truth names
   int added_ = 0;
   std::vector<double> engine_ms_, input_ms_, distances_;
   StageTimes stage_sum_;

@@ -141,7 +141,7 @@ void replay(const ReplayArgs& a) {
   auto cycle_frame = [&](int c) { return a.rate_hz > 0 ? static_cast<long>(a.start + c) : set.frame_number(a.start + c); };
 
   CycleLog log({cycles, truth_log.has_value(), sc.engine.fusion.max_clips, sc.engine.voxel_size, a.report, a.dump, "reading",
-                engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr});
+                engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr, true, true, engine.get()});
   std::printf("cellwatch replay %s %s: %d cycles (%s), %d sensor%s", a.cell.c_str(), a.dir.c_str(), cycles,
               a.rate_hz > 0 ? ("at " + number_text(a.rate_hz, 4) + " Hz").c_str() : "one per recorded frame", n,
               n == 1 ? "" : "s");

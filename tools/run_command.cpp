@@ -47,7 +47,7 @@ void run(const RunArgs& a) {
   const int frames = a.frames >= 0 ? a.frames : sc.cell.run.frames;
   const bool ground_truth = !a.no_ground_truth;
   CycleLog log({frames, ground_truth, sc.engine.fusion.max_clips, sc.engine.voxel_size, a.report, a.dump, "simulation",
-                engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr, true, !a.no_timing});
+                engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr, true, !a.no_timing, engine.get()});
   const int n = static_cast<int>(sc.cell.sensors.size());
   std::printf("cellwatch run %s: %d frames at %.4g Hz, %d sensor%s", a.scenario.c_str(), frames,
               sc.cell.run.rate_hz, n, n == 1 ? "" : "s");

@@ -67,7 +67,8 @@ void serve(const ServeArgs& a) {
   const dds_entity_t safe_writer = node.writer(&std_msgs_msg_dds__Bool__desc, topics.reports + "/safe");
 
   CycleLog log({a.cycles > 0 ? a.cycles : 1500, false, sc.engine.fusion.max_clips, sc.engine.voxel_size, a.report,
-                a.dump, "waiting", engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr, a.cycles > 0});
+                a.dump, "waiting", engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr, a.cycles > 0, true,
+                engine.get()});
   std::printf("cellwatch serve %s on domain %d: %zu sensor%s", a.cell.c_str(), a.domain, n, n == 1 ? "" : "s");
   for (size_t i = 0; i < n; ++i) std::printf(" %s (%s)", sensors[i].name().c_str(), topics.sensors[i].image.c_str());
   std::printf(", robot %s", sc.robot ? sc.robot->model->name().c_str() : "none");

@@ -31,6 +31,8 @@ def test_report_equals_the_command_lines(python_run, paper_cell, cli, tmp_path):
     assert len(lines) == FRAMES
     for report, line in zip(python_run, lines):
         geometry = {k: line.pop(k) for k in ("fused_objects", "known_volumes", "safety_zones")}
+        for k in ("closest_points", "cell"):  # the dump's viewer keys (the cell: first line only)
+            line.pop(k, None)
         assert without_timings(report.to_dict()) == without_timings(line)
         assert set(report.keys()) == set(line.keys())
         assert report.min_distance == line["min_distance"] and report["safe"] == line["safe"]

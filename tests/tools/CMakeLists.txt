@@ -17,3 +17,8 @@ cellwatch_test(cellwatch_serve_command_tests SOURCES serve_command_test.cpp LIBS
 target_compile_definitions(cellwatch_serve_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>")
 add_dependencies(cellwatch_serve_command_tests cellwatch)
 cellwatch_test(cellwatch_live_input_tests SOURCES live_input_test.cpp LIBS cellwatch_input)
+# The page of `cellwatch view`, opened in headless Chromium (skipped, and reported as skipped, without it).
+cellwatch_test(cellwatch_view_command_tests SOURCES view_command_test.cpp LIBS nlohmann_json::nlohmann_json PNG::PNG
+               PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+target_compile_definitions(cellwatch_view_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>")
+add_dependencies(cellwatch_view_command_tests cellwatch)
