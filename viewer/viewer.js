@@ -296,7 +296,7 @@ function frameAll() {
     b.expandByPoint(new THREE.Vector3(z.v[i] / 1000, z.v[i + 1] / 1000, z.v[i + 2] / 1000));
   if (b.isEmpty()) b.set(new THREE.Vector3(-1, -1, 0), new THREE.Vector3(1, 1, 2));
   b.getCenter(view.target);
-  view.distance = b.getSize(new THREE.Vector3()).length() * 1.25;
+  view.distance = b.getSize(new THREE.Vector3()).length() * 0.95;
 }
 function placeCamera() {
   const ce = Math.cos(view.elevation);

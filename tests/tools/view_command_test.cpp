@@ -117,7 +117,7 @@ TEST(ViewCommand, HeadlessChromiumShowsTheReportsObjectsAtAFrame) {
 
   // One browser start: the page steps to the frame named in its address, the DOM (with the page's
   // own state) goes to stdout, the screenshot to a file. SwiftShader draws WebGL without a GPU.
-  const std::string cmd = chromium + " --headless --no-sandbox --user-data-dir=" + dir +
+  const std::string cmd = "timeout 120 " + chromium + " --headless --no-sandbox --user-data-dir=" + dir +
                           "/profile --no-first-run --disable-extensions --disable-background-networking "
                           "--disable-component-update --enable-unsafe-swiftshader --use-angle=swiftshader "
                           "--window-size=1000,640 --virtual-time-budget=4000 --screenshot=" + shot +
