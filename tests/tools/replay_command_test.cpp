@@ -253,7 +253,7 @@ TEST(ReplayCommand, NpyRecordingReplaysToTheRunsReportsExactly) {
   json expected = run[1];
   expected.erase("pseudo_objects");
   expected.erase("true_distance");
-  for (const char* key : {"fused_objects", "known_volumes", "safety_zones"}) expected.erase(key);
+  for (const char* key : {"fused_objects", "known_volumes", "safety_zones", "closest_points", "cell"}) expected.erase(key);
   for (const char* key : {"collision", "closest"})  // what the explained object holds, by ground truth
     if (expected[key].is_object() && expected[key].contains("explain")) expected[key]["explain"].erase("truth");
   expected["counts"]["known"] = 0;  // known volumes are counted only when dumped

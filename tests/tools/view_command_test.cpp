@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <png.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -114,6 +115,15 @@ TEST(ViewCommand, HeadlessChromiumShowsTheReportsObjectsAtAFrame) {
   }
   ASSERT_GT(line["counts"]["fused"].get<int>(), 0) << "the frame must show fused objects";
   ASSERT_FALSE(line["closest"].is_null());
+  // The dump's viewer keys: the cell once, on the first line; the closest pair's points, as far
+  // apart as the reported distance.
+  EXPECT_EQ(lines[0]["cell"]["sensors"].size(), 2u);
+  EXPECT_FALSE(lines[1].contains("cell"));
+  const json& points = line["closest_points"];
+  ASSERT_EQ(points.size(), 2u);
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) d2 += std::pow(points[0][i].get<double>() - points[1][i].get<double>(), 2);
+  EXPECT_NEAR(std::sqrt(d2), line["min_distance"].get<double>(), 1e-6);
 
   // One browser start: the page steps to the frame named in its address, the DOM (with the page's
   // own state) goes to stdout, the screenshot to a file. SwiftShader draws WebGL without a GPU.
