@@ -100,6 +100,7 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
       m["group"] = o.group;
       const size_t k = fused.size();
       m["robot_piece"] = k < r.robot_piece.size() && r.robot_piece[k];
+      if (truth && k < truth->objects.size()) m["class"] = truth->objects[k];
       fused.push_back(std::move(m));
     }
     for (const FusedObject& k : r.known_volumes) known.push_back(mesh(k.polytope));

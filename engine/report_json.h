@@ -17,6 +17,8 @@ struct ReportExtra {
 struct ReportTruth {
   const char* collision = nullptr;
   const char* closest = nullptr;
+  // Per fused object, its class ("object", "pseudo", ...): the dump's `class` (empty: none).
+  std::span<const char* const> objects;
 };
 
 // One line (no trailing newline). `collision` and `closest` carry `explain`: per sensor the

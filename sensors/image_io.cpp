@@ -199,6 +199,20 @@ void write_rgb_png(const std::string& path, int width, int height, const std::ve
   if (!e.empty()) fail(path, e);
 }
 
+void read_rgb_png(const std::string& path, int& width, int& height, std::vector<uint8_t>& rgb) {
+  PngReader r;
+  std::string e = read_png_header(r, path.c_str());
+  if (!e.empty()) fail(path, e);
+  if (r.bit_depth != 8 || r.color_type != PNG_COLOR_TYPE_RGB)
+    fail(path, "expected an 8-bit RGB PNG, got bit depth " + std::to_string(r.bit_depth) + ", colour type " +
+                   std::to_string(r.color_type));
+  width = r.width;
+  height = r.height;
+  rgb.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * 3);
+  e = read_png_rows(r, rgb.data(), static_cast<size_t>(width) * 3);
+  if (!e.empty()) fail(path, e);
+}
+
 // ---- NumPy .npy (format version 1.0) ----
 
 void write_depth_npy(const std::string& path, const DepthImage& depth) {

@@ -33,6 +33,8 @@ void read_id_png(const std::string& path, IdImage& ids);
 
 // 8-bit RGB, rgb.size() == 3 * width * height, row-major.
 void write_rgb_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb);
+// Reads an 8-bit RGB PNG (what write_rgb_png writes).
+void read_rgb_png(const std::string& path, int& width, int& height, std::vector<uint8_t>& rgb);
 
 // Float32 little-endian NumPy array of shape (height, width), NaN kept: an exact round trip.
 void write_depth_npy(const std::string& path, const DepthImage& depth);

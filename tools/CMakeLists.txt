@@ -29,6 +29,12 @@ add_executable(cellwatch
   check_command.cpp
   cell_check.cpp
   stop_cause.cpp
+  object_class.cpp
+  simulated_input.cpp
+  simulated_cycle.cpp
+  raster.cpp
+  cell_picture.cpp
+  explain_command.cpp
   progress.cpp
   reading_causes.cpp
 )

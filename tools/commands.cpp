@@ -13,6 +13,7 @@ void add_record_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
 void add_serve_command(CLI::App& app);
 void add_publish_command(CLI::App& app);
+void add_explain_command(CLI::App& app);
 
 const AddCommand kCommands[] = {
     add_run_command,
@@ -25,6 +26,7 @@ const AddCommand kCommands[] = {
     add_replay_command,
     add_serve_command,
     add_publish_command,
+    add_explain_command,
 };
 const int kCommandCount = sizeof(kCommands) / sizeof(kCommands[0]);
 

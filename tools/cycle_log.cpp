@@ -30,12 +30,15 @@ const char* truth_name(GroundTruth::Kind k) {
   return k == GroundTruth::Kind::object ? "object" : k == GroundTruth::Kind::pseudo ? "pseudo" : "robot";
 }
 
-TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds) {
+TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds,
+                               std::vector<ObjectClass>& classes) {
   TruthCheck c;
   truth.classify(r.fused_objects, kinds);
-  c.pseudo = 0;
-  for (size_t j = 0; j < kinds.size(); ++j)
-    c.pseudo += kinds[j] == GroundTruth::Kind::pseudo && !(j < r.robot_piece.size() && r.robot_piece[j]);
+  classify_objects(r, kinds, classes);
+  const ObjectCounts counts = count_objects(classes);
+  c.pseudo = counts.pseudo;
+  c.robot_adjacent = counts.robot_adjacent;
+  c.classes = classes;
   c.true_distance = truth.object_distance(r.safety_zones);
   const int n = static_cast<int>(kinds.size());
   if (r.collision && r.collision_object >= 0 && r.collision_object < n) c.collision = truth_name(kinds[r.collision_object]);
@@ -64,6 +67,7 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
   const int pseudo = gt ? truth.pseudo : -1;
   if (gt) {
     pseudo_counts_.push_back(pseudo);
+    adjacent_counts_.push_back(truth.robot_adjacent);
     cycles_with_pseudo_ += pseudo > 0;
     // The reported distance must never exceed the true one (noise aside: margins are statistical).
     if (r.safe && std::isfinite(r.min_distance) && r.min_distance > truth.true_distance + 1e-6) ++unsound_;
@@ -114,8 +118,11 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
 
   if (report_.is_open()) {
     const ReportExtra extra[] = {{"pseudo_objects", gt ? static_cast<double>(pseudo) : NAN},
+                                 {"robot_adjacent", gt ? static_cast<double>(truth.robot_adjacent) : NAN},
                                  {"true_distance", gt ? truth.true_distance : NAN}};
-    const ReportTruth report_truth{truth.collision, truth.closest};
+    class_names_.clear();
+    for (const ObjectClass c : truth.classes) class_names_.push_back(to_string(c));
+    const ReportTruth report_truth{truth.collision, truth.closest, class_names_};
     CycleReport untimed;
     if (!config_.timing) {  // wall-clock times are the only thing that differs between equal runs
       untimed = r;
@@ -192,13 +199,15 @@ void CycleLog::print_summary(double wall_s, std::FILE* out) {
                  mean(pseudo_counts_), cycles_with_pseudo_, checked, 100.0 * cycles_with_pseudo_ / std::max(checked, 1));
     if (checked < frames) std::fprintf(out, "; %d cycles without ground truth", frames - checked);
     std::fprintf(out, "\n");
+    std::fprintf(out, "leftovers    %.2f robot-adjacent leftovers per cycle (obstacles holding only the robot)\n",
+                 mean(adjacent_counts_));
     std::fprintf(out, "soundness    %d safe cycles reported a distance above the true one\n", unsound_);
   }
   std::fprintf(out, "\n  time span        min distance  speed  unsafe  collisions  pseudo-objects\n");
   for (const Bucket& b : buckets_) {
     if (b.cycles == 0) continue;
     std::fprintf(out, "  %6.1f-%6.1f s  %10s    %4.2f  %6d  %10d  %14d\n", b.t0, b.t1,
-                 std::isfinite(b.min_distance) ? (std::to_string(b.min_distance).substr(0, 5) + " m").c_str() : "none",
+                 metres_text(b.min_distance).c_str(),
                  b.scale / b.cycles, b.unsafe, b.collisions, b.pseudo);
   }
 }

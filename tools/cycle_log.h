@@ -19,6 +19,7 @@
 #include "engine/scenario.h"
 #include "robot/robot_model.h"
 #include "sensors/sensor.h"
+#include "tools/object_class.h"
 #include "tools/progress.h"
 #include "tools/stop_cause.h"
 
@@ -31,13 +32,16 @@ inline double ms_between(Clock::time_point a, Clock::time_point b) {
 
 // One cycle against ground truth (GroundTruth::set_time already called for the cycle).
 struct TruthCheck {
-  int pseudo = -1;             // pseudo-objects, the robot's own pieces not counted; -1: no truth
+  int pseudo = -1;             // pseudo-objects (ObjectClass::pseudo); -1: no truth
+  int robot_adjacent = -1;     // obstacles holding only the robot (ObjectClass::robot_adjacent)
   double true_distance = NAN;  // zones to the nearest unknown object wholly in S
   // What the colliding and the closest object hold ("object", "pseudo", "robot"), or null.
   const char* collision = nullptr;
   const char* closest = nullptr;
+  std::span<const ObjectClass> classes;  // per fused object (the caller's vector)
 };
-TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds);
+TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds,
+                               std::vector<ObjectClass>& classes);
 
 class CycleLog {
  public:
@@ -85,7 +89,8 @@ class CycleLog {
   std::vector<double> engine_ms_, input_ms_, distances_;
   StageTimes stage_sum_;
   std::vector<CauseTally> causes_;
-  std::vector<double> fused_counts_, robot_piece_counts_, pseudo_counts_, clip_counts_;
+  std::vector<double> fused_counts_, robot_piece_counts_, pseudo_counts_, adjacent_counts_, clip_counts_;
+  std::vector<const char*> class_names_;  // the report's per-object classes (reused)
   int cover_cycles_ = 0, known_cover_cycles_ = 0;
   long covers_ = 0, voxel_misses_ = 0;
   double voxel_pruned_ = 0, voxels_marked_ = 0, grouped_ = 0;

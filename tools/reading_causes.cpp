@@ -49,4 +49,11 @@ void ReadingCauses::refine(SegmentExplanation& e, std::span<const std::int32_t> 
   if (is_hidden(e.kind)) e.kind = hidden_kind(e);
 }
 
+void ReadingCauses::refine(std::vector<SegmentExplanation>& segments, const Engine& engine,
+                           std::span<const DepthImage> frames) const {
+  for (SegmentExplanation& e : segments)
+    if (e.segment >= 0 && e.sensor >= 0 && static_cast<size_t>(e.sensor) < frames.size())
+      refine(e, engine.labels(e.sensor), frames[static_cast<size_t>(e.sensor)].pixels);
+}
+
 }  // namespace cellwatch::tools

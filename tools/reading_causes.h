@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/engine.h"
 #include "engine/object_attribution.h"
 #include "sensors/image.h"
 #include "sensors/raycast_scene.h"
@@ -31,6 +32,8 @@ class ReadingCauses {
   // and dropouts stay "no reading") and re-decides its kind. `labels`: the engine's labels of the
   // sensor, `frame`: the frame it ran on.
   void refine(SegmentExplanation& segment, std::span<const std::int32_t> labels, std::span<const float> frame) const;
+  // Every segment of an explanation, with the engine's labels of its last cycle and its frames.
+  void refine(std::vector<SegmentExplanation>& segments, const Engine& engine, std::span<const DepthImage> frames) const;
 
  private:
   std::vector<Sensor> unlimited_;

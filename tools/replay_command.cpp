@@ -121,6 +121,7 @@ void replay(const ReplayArgs& a) {
       for (const Shape& shape : o.parts) true_scene.back().parts.push_back({shape, Pose::identity()});
     }
   std::vector<GroundTruth::Kind> kinds;
+  std::vector<ObjectClass> classes;
 
   // Cycle times: one cycle per recorded frame, or a fixed rate from the first frame's time.
   const int recorded_frames = set.frame_count();
@@ -171,7 +172,7 @@ void replay(const ReplayArgs& a) {
         for (GroundTruth::TrueObject& o : true_scene)
           for (PlacedShape& part : o.parts) part.X_WP = poses[p++];
         truth.set_scene(true_scene, in.q_now);
-        check = check_against_truth(truth, r, kinds);
+        check = check_against_truth(truth, r, kinds, classes);
       }
     }
     log.add(r, cycle_frame(c), t, ms_between(s0, s1), ms_between(s1, s2), check);

@@ -18,6 +18,7 @@
 #include "tools/cycle_log.h"
 #include "tools/fusion_provenance.h"
 #include "tools/reading_causes.h"
+#include "tools/simulated_input.h"
 
 namespace cellwatch::tools {
 
@@ -61,12 +62,9 @@ void run(const RunArgs& a) {
   }
   ReadingCauses reading_causes(sc.cell.sensors);
 
-  std::vector<DepthImage> depth;
-  std::vector<IdImage> ids;
-  std::vector<SensorFrame> inputs(n);
-  JointConfigurations lookahead;
-  std::vector<double> q_reported;  // the joint state the robot reports (joint faults)
+  SimulatedInput input(sc, sim, robot ? &*robot : nullptr);
   std::vector<GroundTruth::Kind> kinds;
+  std::vector<ObjectClass> classes;
   std::vector<std::string> object_names;
   for (const SceneObject& o : sc.cell.objects) object_names.push_back(o.name());
   FusionProvenance provenance(std::move(object_names));
@@ -75,27 +73,17 @@ void run(const RunArgs& a) {
   for (int k = a.start; k < a.start + frames; ++k) {
     const double t = sc.cell.run.frame_time(k);
     const auto s0 = Clock::now();
-    sim.render_frame(k, depth, ids, !a.no_noise);
+    const CycleInput& in = input.frame(k, !a.no_noise);
     const auto s1 = Clock::now();
-    for (int i = 0; i < n; ++i) inputs[i] = {depth[i].pixels, sim.frame_timestamp(i, k)};
-    CycleInput in{t, inputs, {}, {}};
-    if (sc.robot) {
-      q_reported.assign(robot->q().begin(), robot->q().end());
-      sim.report_joints(k, q_reported);
-      in.q_now = q_reported;
-      sc.robot->trajectory.lookahead(t, sc.robot->lookahead, lookahead);
-      if (lookahead.count() > 0)
-        in.lookahead = std::span<const double>(lookahead[0].data(), static_cast<size_t>(lookahead.count() * lookahead.dof()));
-    }
     const CycleReport& r = engine->process(in);
     const auto s2 = Clock::now();
     TruthCheck check;
     kinds.clear();
     if (ground_truth) {
-      truth.set_time(t, sc.robot ? robot->q() : in.q_now);
-      check = check_against_truth(truth, r, kinds);
+      truth.set_time(t, input.q_true());
+      check = check_against_truth(truth, r, kinds, classes);
     }
-    if (a.fusion_stats) provenance.add(*engine, r, ids, kinds);
+    if (a.fusion_stats) provenance.add(*engine, r, input.ids(), kinds);
     // Why it stopped: the colliding object's segments, their no-reading pixels named by the
     // simulation (beyond range, nearer than the minimum).
     const CycleReport* line = &r;
@@ -103,8 +91,7 @@ void run(const RunArgs& a) {
     if (r.collision) {
       explained = r;
       reading_causes.render(sim.world().scene());
-      for (SegmentExplanation& e : explained.collision_explain)
-        if (e.segment >= 0) reading_causes.refine(e, engine->labels(e.sensor), depth[static_cast<size_t>(e.sensor)].pixels);
+      reading_causes.refine(explained.collision_explain, *engine, input.depth());
       line = &explained;
     }
     log.add(*line, k, t, ms_between(s0, s1), ms_between(s1, s2), check);

@@ -115,6 +115,28 @@ std::string image_region(const SegmentExplanation& e, const Sensor& s) {
          std::to_string(e.v_min) + "-" + std::to_string(e.v_max) + ")";
 }
 
+std::string members_text(std::span<const SegmentExplanation> ex, std::span<const Sensor> sensors) {
+  std::string text;
+  bool first = true;
+  for (const SegmentExplanation& e : ex) {
+    if (e.sensor < 0 || e.sensor >= static_cast<int>(sensors.size())) continue;
+    const Sensor& s = sensors[static_cast<size_t>(e.sensor)];
+    text += (first ? ": it is " : ", intersected with ") + s.name() + "'s ";
+    text += e.segment < 0 ? std::string("image (not intersected: a cover)")
+                          : "segment " + std::to_string(e.segment) + " — " + segment_words(e, s) + ", in " +
+                                image_region(e, s);
+    first = false;
+  }
+  return text;
+}
+
+std::string truth_text(const char* truth) {
+  if (!truth) return "";
+  return std::string("; ground truth: ") + (std::strcmp(truth, "object") == 0   ? "a real object"
+                                            : std::strcmp(truth, "pseudo") == 0 ? "no object (a pseudo-object)"
+                                                                                : "the robot only");
+}
+
 StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> sensors, const char* truth,
                              std::span<const std::string> link_names) {
   StopExplanation out;
@@ -146,15 +168,11 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
                           ? link_names[static_cast<size_t>(r.collision_link)]
                           : "link " + std::to_string(r.collision_link)) +
                      ", configuration " + std::to_string(r.collision_config) + ")";
+  text += members_text(ex, sensors);
   int hidden = -1, band = -1, near_known = -1;
   for (size_t k = 0; k < ex.size(); ++k) {
     const SegmentExplanation& e = ex[k];
     if (e.sensor < 0 || e.sensor >= static_cast<int>(sensors.size())) continue;
-    const Sensor& s = sensors[static_cast<size_t>(e.sensor)];
-    text += (k == 0 ? ": it is " : ", intersected with ") + s.name() + "'s ";
-    text += e.segment < 0 ? std::string("image (not intersected: a cover)")
-                          : "segment " + std::to_string(e.segment) + " — " + segment_words(e, s) + ", in " +
-                                image_region(e, s);
     const int rank = hidden_rank(e.kind);
     if (rank > 0 && (hidden < 0 || rank > hidden_rank(ex[static_cast<size_t>(hidden)].kind) ||
                      (rank == hidden_rank(ex[static_cast<size_t>(hidden)].kind) && e.pixels > ex[static_cast<size_t>(hidden)].pixels)))
@@ -162,7 +180,7 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
     if (e.kind == SegmentKind::boundary_band && band < 0) band = static_cast<int>(k);
     if (e.kind == SegmentKind::near_known && near_known < 0) near_known = static_cast<int>(k);
   }
-  if (truth) text += std::string("; ground truth: ") + (std::strcmp(truth, "object") == 0 ? "a real object" : std::strcmp(truth, "pseudo") == 0 ? "no object (a pseudo-object)" : "the robot only");
+  text += truth_text(truth);
   out.text = text;
 
   // A member whose shadow is a thin layer at the box's far side (a floor or wall inside the noise

@@ -45,6 +45,12 @@ struct StopExplanation {
 StopExplanation explain_stop(const CycleReport& report, std::span<const Sensor> sensors, const char* truth,
                              std::span<const std::string> link_names = {});
 
+// A fused object's members in words: ": it is cam0's segment 4 — 1,975 pixels ..., intersected with
+// cam1's segment 2 — ..." (empty without members).
+std::string members_text(std::span<const SegmentExplanation> segments, std::span<const Sensor> sensors);
+// "; ground truth: a real object" (or a pseudo-object, the robot only); empty for null.
+std::string truth_text(const char* truth);
+
 // Where a pixel box lies in the image, in words ("the top-left corner", "the bottom edge", "the centre").
 std::string image_region(const SegmentExplanation& segment, const Sensor& sensor);
 

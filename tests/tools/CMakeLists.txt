@@ -17,3 +17,6 @@ cellwatch_test(cellwatch_serve_command_tests SOURCES serve_command_test.cpp LIBS
 target_compile_definitions(cellwatch_serve_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>")
 add_dependencies(cellwatch_serve_command_tests cellwatch)
 cellwatch_test(cellwatch_live_input_tests SOURCES live_input_test.cpp LIBS cellwatch_input)
+cellwatch_test(cellwatch_explain_command_tests SOURCES explain_command_test.cpp LIBS cellwatch_sensors)
+target_compile_definitions(cellwatch_explain_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>")
+add_dependencies(cellwatch_explain_command_tests cellwatch)

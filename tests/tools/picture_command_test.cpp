@@ -35,13 +35,14 @@ TEST(PictureCommand, DrawsTheCycleFromAbove) {
   ASSERT_EQ(std::sscanf(out.c_str() + at, "safe; %d fused objects (%d pseudo)", &fused, &pseudo), 2) << out;
   EXPECT_GE(pseudo, 1);
   EXPECT_GE(fused - pseudo, 2);  // the two boxes
-  // A PNG whose longer side is the requested size.
+  // A PNG: the top view (401 pixels wide, its longer side) over the side view, the legend beside them.
   std::ifstream in(png, std::ios::binary);
   unsigned char header[24];
   ASSERT_TRUE(in.read(reinterpret_cast<char*>(header), 24));
   EXPECT_EQ(std::string(reinterpret_cast<char*>(header + 1), 3), "PNG");
   const unsigned w = be32(header + 16), h = be32(header + 20);
-  EXPECT_EQ(std::max(w, h), 401u);
+  EXPECT_GT(w, 401u + 100u);
+  EXPECT_GT(h, 401u);
   std::filesystem::remove(png);
   // The diagnostic occupancy map: box_a's near face is occupied, the air in front of it free, and
   // the pseudo-object's place — behind both boxes from both sensors — unknown (never observed).
