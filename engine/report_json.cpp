@@ -55,7 +55,8 @@ const char* to_string(UnsafeReason r) {
   return "unknown";
 }
 
-std::string to_json_line(const CycleReport& r, bool dump, std::span<const ReportExtra> extra, const ReportTruth* truth) {
+std::string to_json_line(const CycleReport& r, bool dump, std::span<const ReportExtra> extra, const ReportTruth* truth,
+                         std::span<const ReportLabel> labels) {
   json j;
   j["frame"] = r.frame;
   j["time"] = r.time;
@@ -91,6 +92,7 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
   for (const StageTimes::Step& s : StageTimes::steps) stages[s.name] = r.stage_ms.*s.ms;
   stages["total"] = r.stage_ms.total;
   for (const ReportExtra& e : extra) j[e.key] = number_or_null(e.value);
+  for (const ReportLabel& l : labels) j[l.key] = l.value ? json(l.value) : json(nullptr);
   if (dump) {
     json fused = json::array(), known = json::array(), zones = json::array();
     for (const FusedObject& o : r.fused_objects) {

@@ -21,12 +21,18 @@ struct ReportTruth {
   std::span<const char* const> objects;
 };
 
+// A top-level string (e.g. the stop cause a tool decided); written as null when value is null.
+struct ReportLabel {
+  const char* key;
+  const char* value;
+};
+
 // One line (no trailing newline). `collision` and `closest` carry `explain`: per sensor the
 // segment behind the object, its kind, pixel counts by cause and pixel box, and with `truth` what
 // the object holds. With `dump`, also every fused object, known volume and safety
 // zone as {"vertices": [[x,y,z],...], "faces": [[i,j,k],...]} in the world frame. `extra` adds
-// top-level numbers (e.g. ground-truth statistics of a simulation).
+// top-level numbers (e.g. ground-truth statistics of a simulation), `labels` top-level strings.
 std::string to_json_line(const CycleReport& report, bool dump, std::span<const ReportExtra> extra = {},
-                         const ReportTruth* truth = nullptr);
+                         const ReportTruth* truth = nullptr, std::span<const ReportLabel> labels = {});
 
 }  // namespace cellwatch

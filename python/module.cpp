@@ -195,6 +195,8 @@ py::dict sensor_info(const Sensor& s) {
   d["height"] = s.height();
   d["min_range"] = s.min_range();
   d["max_range"] = s.max_range();
+  const Vec3 o = s.origin_W();
+  d["origin"] = py::make_tuple(o.x, o.y, o.z);  // world frame, metres
   return d;
 }
 
@@ -219,6 +221,12 @@ PYBIND11_MODULE(_cellwatch, m) {
       .def_readonly("path", &PyScenario::path)
       .def_property_readonly("sensors", [](const PyScenario& s) { return sensor_list(s.sc.cell.sensors); })
       .def_property_readonly("frames", [](const PyScenario& s) { return s.sc.cell.run.frames; })
+      .def_property_readonly("clip_box",
+                             [](const PyScenario& s) {
+                               const Aabb& b = s.sc.cell.clip_box;
+                               return py::make_tuple(py::make_tuple(b.min.x, b.min.y, b.min.z),
+                                                     py::make_tuple(b.max.x, b.max.y, b.max.z));
+                             })
       .def_property_readonly("rate_hz", [](const PyScenario& s) { return s.sc.cell.run.rate_hz; })
       .def("frame_time", [](const PyScenario& s, int k) { return s.sc.cell.run.frame_time(k); })
       .def_property_readonly("robot_dof",

@@ -80,12 +80,14 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
   grouped_ += r.fusion_grouped;
   voxel_pruned_ += r.fusion_voxel_pruned;
   voxels_marked_ += static_cast<double>(r.voxels_marked);
+  const char* stop_cause = nullptr;
   if (r.safe) {
     ++safe_;
     if (std::isfinite(r.min_distance)) distances_.push_back(r.min_distance);
   } else {
     ++unsafe_reasons_[to_string(r.reason)];
     StopExplanation why = explain_stop(r, config_.sensors, gt ? truth.collision : nullptr, link_names_);
+    stop_cause = to_key(why.cause);
     CauseTally& tally = causes_[static_cast<size_t>(why.cause)];
     if (tally.cycles++ == 0) {
       tally.first_frame = frame;
@@ -123,6 +125,7 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
     class_names_.clear();
     for (const ObjectClass c : truth.classes) class_names_.push_back(to_string(c));
     const ReportTruth report_truth{truth.collision, truth.closest, class_names_};
+    const ReportLabel label{"stop_cause", stop_cause};
     CycleReport untimed;
     if (!config_.timing) {  // wall-clock times are the only thing that differs between equal runs
       untimed = r;
@@ -130,7 +133,8 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
     }
     report_ << to_json_line(config_.timing ? r : untimed, config_.dump,
                             config_.ground_truth ? std::span<const ReportExtra>(extra) : std::span<const ReportExtra>(),
-                            gt ? &report_truth : nullptr)
+                            gt ? &report_truth : nullptr,
+                            stop_cause ? std::span<const ReportLabel>(&label, 1) : std::span<const ReportLabel>())
             << '\n';
   }
 }

@@ -67,6 +67,26 @@ const char* to_string(StopCause c) {
   return "unknown";
 }
 
+const char* to_key(StopCause c) {
+  switch (c) {
+    case StopCause::true_object: return "true_object";
+    case StopCause::beyond_range: return "beyond_range";
+    case StopCause::nearer_than_min: return "nearer_than_min";
+    case StopCause::no_reading: return "no_reading";
+    case StopCause::in_front_of_box: return "in_front_of_box";
+    case StopCause::boundary_specks: return "boundary_specks";
+    case StopCause::robot_adjacent: return "robot_adjacent";
+    case StopCause::pseudo_object: return "pseudo_object";
+    case StopCause::unknown_object: return "unknown_object";
+    case StopCause::frame: return "frame";
+    case StopCause::joint_state: return "joint_state";
+    case StopCause::failure: return "failure";
+    case StopCause::camera: return "camera";
+    case StopCause::cause_count: break;
+  }
+  return "unknown";
+}
+
 const char* advice(StopCause c) {
   switch (c) {
     case StopCause::true_object: return "an object is in the robot's path: nothing to change in the cell's setup";

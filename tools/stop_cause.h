@@ -29,6 +29,7 @@ enum class StopCause {
   cause_count
 };
 const char* to_string(StopCause cause);  // short label for the summary
+const char* to_key(StopCause cause);     // the report's `stop_cause` ("beyond_range", "true_object", ...)
 // What to change for this cause (generic; `explain_stop` gives the numbers for one stop).
 const char* advice(StopCause cause);
 
