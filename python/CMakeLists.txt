@@ -6,14 +6,14 @@
 if(NOT Python_EXECUTABLE)
   find_program(_cellwatch_path_python python3)
   foreach(candidate ${_cellwatch_path_python} /usr/bin/python3)
-    execute_process(COMMAND ${candidate} -c "import numpy, pybind11, pytest" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+    execute_process(COMMAND ${candidate} -c "import numpy, pybind11, pytest, matplotlib" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
     if(rc EQUAL 0)
       set(Python_EXECUTABLE ${candidate} CACHE FILEPATH "The Python of cellwatch's bindings")
       break()
     endif()
   endforeach()
   if(NOT Python_EXECUTABLE)
-    message(FATAL_ERROR "No python3 with numpy, pybind11 and pytest: run scripts/setup, set Python_EXECUTABLE, "
+    message(FATAL_ERROR "No python3 with numpy, pybind11, pytest and matplotlib: run scripts/setup, set Python_EXECUTABLE, "
                         "or configure with -DCELLWATCH_BUILD_PYTHON=OFF")
   endif()
 endif()

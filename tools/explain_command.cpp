@@ -93,8 +93,8 @@ void explain(const ExplainArgs& a) {
   for (const SegmentExplanation& e : members)
     if (e.sensor >= 0 && std::find(involved.begin(), involved.end(), e.sensor) == involved.end()) involved.push_back(e.sensor);
   const ObjectCounts n = count_objects(c.classes());
-  std::printf("objects: %d fused: %d holding a true object, %d pseudo-objects, %d robot-adjacent leftovers, %d "
-              "without ground truth, %d robot pieces (not obstacles)\n",
+  std::printf("objects: %d fused — holding a true object %d, pseudo-objects %d, robot-adjacent leftovers %d, "
+              "without ground truth %d, robot pieces (not obstacles) %d\n",
               r.fused, n.true_objects, n.pseudo, n.robot_adjacent, n.unknown, n.robot_pieces);
 
   if (!a.out.empty()) {

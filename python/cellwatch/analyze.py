@@ -335,6 +335,7 @@ def write_page(out, source, numbers, pictures):
             data = base64.b64encode(f.read()).decode("ascii")
         figures.append(f'<figure><img alt="{html.escape(file)}" src="data:image/png;base64,{data}">'
                        f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+    numbers_json = json.dumps(numbers).replace("</", "<\\/")  # no end tag inside the script
     page = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>cellwatch analysis: {html.escape(source)}</title>
 <style>body{{font-family:sans-serif;max-width:60em;margin:1em auto}}td{{padding:0 1em}}img{{max-width:100%}}</style>
@@ -344,7 +345,7 @@ def write_page(out, source, numbers, pictures):
 {table}
 </table>
 {"".join(figures)}
-<script type="application/json" id="numbers">{html.escape(json.dumps(numbers), quote=False)}</script>
+<script type="application/json" id="numbers">{numbers_json}</script>
 </body></html>
 """
     path = os.path.join(out, "index.html")

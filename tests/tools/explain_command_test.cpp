@@ -66,7 +66,7 @@ TEST(ExplainCommand, SaysWhyASafeCycleIsSafe) {
       testing::cellwatch_cli("explain " + testing::source_path("tests/engine/data/pseudo_object.yaml") + " --frame 0", status);
   ASSERT_EQ(status, 0) << out;
   EXPECT_TRUE(has(out, "safe: no obstacle near any safety zone")) << out;  // no robot, no zones
-  EXPECT_TRUE(has(out, "2 pseudo-objects")) << out;                         // Fig. 2: the crossing shadows
+  EXPECT_TRUE(has(out, "pseudo-objects 2,")) << out;                         // Fig. 2: the crossing shadows
 }
 
 TEST(ExplainCommand, HighlightsExactlyTheSegmentsPixelsInTheSensorPicture) {

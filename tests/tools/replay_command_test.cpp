@@ -252,12 +252,16 @@ TEST(ReplayCommand, NpyRecordingReplaysToTheRunsReportsExactly) {
   ASSERT_EQ(plain.size(), run.size());
   json expected = run[1];
   expected.erase("pseudo_objects");
+  expected.erase("robot_adjacent");
   expected.erase("true_distance");
+  expected.erase("stop_cause");  // decided with ground truth where there is some (a true object, a pseudo-object)
   for (const char* key : {"fused_objects", "known_volumes", "safety_zones"}) expected.erase(key);
   for (const char* key : {"collision", "closest"})  // what the explained object holds, by ground truth
     if (expected[key].is_object() && expected[key].contains("explain")) expected[key]["explain"].erase("truth");
   expected["counts"]["known"] = 0;  // known volumes are counted only when dumped
-  EXPECT_EQ(plain[1], expected);
+  json plain_line = plain[1];
+  plain_line.erase("stop_cause");
+  EXPECT_EQ(plain_line, expected);
   fs::remove_all(dir);
 }
 
