@@ -43,6 +43,9 @@ install(FILES ${py_sources} DESTINATION ${CELLWATCH_PYTHON_INSTALL_DIR}/cellwatc
 
 if(CELLWATCH_BUILD_TESTS)
   set(env PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR} CELLWATCH_EXE=$<TARGET_FILE:cellwatch> PYTHONDONTWRITEBYTECODE=1)
+  if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+    list(APPEND env CELLWATCH_DEBUG_BUILD=1)  # end-to-end tests run fewer cycles (as property_cases does)
+  endif()
   if(CELLWATCH_SANITIZE)
     # The interpreter is not instrumented: the ASan runtime must be loaded first, with libstdc++
     # beside it (else its __cxa_throw interceptor finds no real one: a CHECK failure at the first

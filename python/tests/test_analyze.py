@@ -1,10 +1,11 @@
 """cellwatch.analyze on a short stretch of the paper cell (20 cycles while the worker is near the
-robot): its PNGs are valid pictures, its HTML page is self-contained (every picture a data URI of
+robot, 8 in a Debug build): its PNGs are valid pictures, its HTML page is self-contained (every picture a data URI of
 the file beside it), and the page's numbers are the report's, recomputed here from the lines."""
 
 import base64
 import html.parser
 import json
+import os
 import re
 
 import numpy as np
@@ -12,7 +13,8 @@ import pytest
 
 from cellwatch import analyze
 
-START, FRAMES = 240, 20
+# Frames 250-259 are stops, most of them by the worker (a true object).
+START, FRAMES = (248, 8) if os.environ.get("CELLWATCH_DEBUG_BUILD") else (240, 20)
 PNG = b"\x89PNG\r\n\x1a\n"
 
 

@@ -27,17 +27,6 @@ std::string explain(const std::string& scenario, const std::string& extra, int& 
 
 bool has(const std::string& out, const std::string& words) { return out.find(words) != std::string::npos; }
 
-TEST(ExplainCommand, NamesAStopByPixelsBeyondTheRangeWithTheFixAndCheckWarning) {
-  int status = 0;
-  const std::string out = explain("explain_beyond_range.yaml", "", status);
-  ASSERT_EQ(status, 0) << out;
-  EXPECT_TRUE(has(out, "unsafe: fused object ")) << out;
-  EXPECT_TRUE(has(out, "without a reading, beyond the 3.5 m range")) << out;
-  EXPECT_TRUE(has(out, "cause: pixels beyond range\n")) << out;
-  EXPECT_TRUE(has(out, "fix: cam0 sees beyond its 3.5 m range: raise sensors[0].range[1]")) << out;
-  EXPECT_TRUE(has(out, "warning [no_reading] cam0:")) << out;  // the mechanical advice of `check`
-}
-
 TEST(ExplainCommand, NamesAStopByAPseudoObject) {
   int status = 0;
   const std::string out = explain("explain_pseudo.yaml", "", status);
@@ -69,11 +58,18 @@ TEST(ExplainCommand, SaysWhyASafeCycleIsSafe) {
   EXPECT_TRUE(has(out, "pseudo-objects 2,")) << out;                         // Fig. 2: the crossing shadows
 }
 
-TEST(ExplainCommand, HighlightsExactlyTheSegmentsPixelsInTheSensorPicture) {
+// One run for the words and the pictures (each run costs a cycle and check's renders).
+TEST(ExplainCommand, NamesAStopByPixelsBeyondTheRangeAndHighlightsExactlyItsPixels) {
   const auto dir = std::filesystem::temp_directory_path() / ("cellwatch_explain_" + std::to_string(::getpid()));
   int status = 0;
   const std::string out = explain("explain_beyond_range.yaml", "--zoom 3 --out " + dir.string(), status);
   ASSERT_EQ(status, 0) << out;
+  EXPECT_TRUE(has(out, "unsafe: fused object ")) << out;
+  EXPECT_TRUE(has(out, "without a reading, beyond the 3.5 m range")) << out;
+  EXPECT_TRUE(has(out, "cause: pixels beyond range\n")) << out;
+  EXPECT_TRUE(has(out, "fix: cam0 sees beyond its 3.5 m range: raise sensors[0].range[1]")) << out;
+  EXPECT_TRUE(has(out, "warning [no_reading] cam0:")) << out;  // the mechanical advice of `check`
+
   // "it is cam0's segment 0 — 2,466 pixels with ..., in the centre (pixels 0-63 x 0-45)"
   const auto at = out.find("it is cam0's segment ");
   ASSERT_NE(at, std::string::npos) << out;
