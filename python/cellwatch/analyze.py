@@ -279,12 +279,13 @@ def write_pictures(out, numbers, series, grids, layout):
     ax[0].set_xlabel("unsafe cycles")
     ax[0].set_title("Stops by cause", fontsize=9)
     occ = numbers["pseudo_members_by_sensor"]
+    names = [name for name, _ in layout["sensors"]]
     kinds = sorted({k for per in occ.values() for k in per})
     sensors = sorted(occ.keys(), key=int)
     bottom = np.zeros(len(sensors))
     for k in kinds:
         v = np.array([occ[s].get(k, 0) for s in sensors], dtype=float)
-        ax[1].bar([f"sensor {s}" for s in sensors], v, bottom=bottom, label=k)
+        ax[1].bar([names[int(s)] if int(s) < len(names) else f"sensor {s}" for s in sensors], v, bottom=bottom, label=k)
         bottom += v
     ax[1].set_title("Members of explained pseudo-objects, by kind", fontsize=9)
     if kinds:
