@@ -79,7 +79,7 @@ const char* to_string(UnsafeReason r) {
 }
 
 std::string to_json_line(const CycleReport& r, bool dump, std::span<const ReportExtra> extra, const ReportTruth* truth,
-                         const Engine* cell) {
+                         std::span<const ReportLabel> labels, const Engine* cell) {
   json j;
   j["frame"] = r.frame;
   j["time"] = r.time;
@@ -115,6 +115,7 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
   for (const StageTimes::Step& s : StageTimes::steps) stages[s.name] = r.stage_ms.*s.ms;
   stages["total"] = r.stage_ms.total;
   for (const ReportExtra& e : extra) j[e.key] = number_or_null(e.value);
+  for (const ReportLabel& l : labels) j[l.key] = l.value ? json(l.value) : json(nullptr);
   if (dump) {
     json fused = json::array(), known = json::array(), zones = json::array();
     for (const FusedObject& o : r.fused_objects) {
@@ -124,7 +125,7 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
       m["group"] = o.group;
       const size_t k = fused.size();
       m["robot_piece"] = k < r.robot_piece.size() && r.robot_piece[k];
-      if (truth && k < truth->fused.size() && truth->fused[k]) m["truth"] = truth->fused[k];
+      if (truth && k < truth->objects.size()) m["class"] = truth->objects[k];
       fused.push_back(std::move(m));
     }
     for (const FusedObject& k : r.known_volumes) known.push_back(mesh(k.polytope));

@@ -19,7 +19,14 @@ struct ReportExtra {
 struct ReportTruth {
   const char* collision = nullptr;
   const char* closest = nullptr;
-  std::span<const char* const> fused;  // with dump: what each fused object holds (its "truth" key)
+  // Per fused object, its class ("object", "pseudo", ...): the dump's `class` (empty: none).
+  std::span<const char* const> objects;
+};
+
+// A top-level string (e.g. the stop cause a tool decided); written as null when value is null.
+struct ReportLabel {
+  const char* key;
+  const char* value;
 };
 
 // One line (no trailing newline). `collision` and `closest` carry `explain`: per sensor the
@@ -27,10 +34,12 @@ struct ReportTruth {
 // the object holds. With `dump`, also every fused object, known volume and safety
 // zone as {"vertices": [[x,y,z],...], "faces": [[i,j,k],...]} in the world frame, and the
 // closest pair's points ("closest_points": [zone point, object point], null without one). `extra`
-// adds top-level numbers (e.g. ground-truth statistics of a simulation). With dump and `cell`, also
-// the cell's fixed geometry under "cell" (what a viewer needs once: the clip box, S, every sensor's
-// name, pose, resolution, range and frustum), meant for a report's first line.
+// adds top-level numbers (e.g. ground-truth statistics of a simulation), `labels` top-level strings.
+// With dump and `cell`, also the cell's fixed geometry under "cell" (what a viewer needs once: the
+// clip box, S, every sensor's name, pose, resolution, range and frustum), meant for a report's
+// first line.
 std::string to_json_line(const CycleReport& report, bool dump, std::span<const ReportExtra> extra = {},
-                         const ReportTruth* truth = nullptr, const Engine* cell = nullptr);
+                         const ReportTruth* truth = nullptr, std::span<const ReportLabel> labels = {},
+                         const Engine* cell = nullptr);
 
 }  // namespace cellwatch

@@ -30,17 +30,19 @@ const char* truth_name(GroundTruth::Kind k) {
   return k == GroundTruth::Kind::object ? "object" : k == GroundTruth::Kind::pseudo ? "pseudo" : "robot";
 }
 
-TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds) {
+TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds,
+                               std::vector<ObjectClass>& classes) {
   TruthCheck c;
   truth.classify(r.fused_objects, kinds);
-  c.pseudo = 0;
-  for (size_t j = 0; j < kinds.size(); ++j)
-    c.pseudo += kinds[j] == GroundTruth::Kind::pseudo && !(j < r.robot_piece.size() && r.robot_piece[j]);
+  classify_objects(r, kinds, classes);
+  const ObjectCounts counts = count_objects(classes);
+  c.pseudo = counts.pseudo;
+  c.robot_adjacent = counts.robot_adjacent;
+  c.classes = classes;
   c.true_distance = truth.object_distance(r.safety_zones);
   const int n = static_cast<int>(kinds.size());
   if (r.collision && r.collision_object >= 0 && r.collision_object < n) c.collision = truth_name(kinds[r.collision_object]);
   if (r.closest_object >= 0 && r.closest_object < n) c.closest = truth_name(kinds[r.closest_object]);
-  c.kinds = kinds;
   return c;
 }
 
@@ -65,6 +67,7 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
   const int pseudo = gt ? truth.pseudo : -1;
   if (gt) {
     pseudo_counts_.push_back(pseudo);
+    adjacent_counts_.push_back(truth.robot_adjacent);
     cycles_with_pseudo_ += pseudo > 0;
     // The reported distance must never exceed the true one (noise aside: margins are statistical).
     if (r.safe && std::isfinite(r.min_distance) && r.min_distance > truth.true_distance + 1e-6) ++unsound_;
@@ -77,12 +80,14 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
   grouped_ += r.fusion_grouped;
   voxel_pruned_ += r.fusion_voxel_pruned;
   voxels_marked_ += static_cast<double>(r.voxels_marked);
+  const char* stop_cause = nullptr;
   if (r.safe) {
     ++safe_;
     if (std::isfinite(r.min_distance)) distances_.push_back(r.min_distance);
   } else {
     ++unsafe_reasons_[to_string(r.reason)];
     StopExplanation why = explain_stop(r, config_.sensors, gt ? truth.collision : nullptr, link_names_);
+    stop_cause = to_key(why.cause);
     CauseTally& tally = causes_[static_cast<size_t>(why.cause)];
     if (tally.cycles++ == 0) {
       tally.first_frame = frame;
@@ -115,11 +120,12 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
 
   if (report_.is_open()) {
     const ReportExtra extra[] = {{"pseudo_objects", gt ? static_cast<double>(pseudo) : NAN},
+                                 {"robot_adjacent", gt ? static_cast<double>(truth.robot_adjacent) : NAN},
                                  {"true_distance", gt ? truth.true_distance : NAN}};
-    fused_truth_.clear();
-    if (config_.dump)
-      for (const GroundTruth::Kind k : truth.kinds) fused_truth_.push_back(truth_name(k));
-    const ReportTruth report_truth{truth.collision, truth.closest, fused_truth_};
+    class_names_.clear();
+    for (const ObjectClass c : truth.classes) class_names_.push_back(to_string(c));
+    const ReportTruth report_truth{truth.collision, truth.closest, class_names_};
+    const ReportLabel label{"stop_cause", stop_cause};
     CycleReport untimed;
     if (!config_.timing) {  // wall-clock times are the only thing that differs between equal runs
       untimed = r;
@@ -127,7 +133,9 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
     }
     report_ << to_json_line(config_.timing ? r : untimed, config_.dump,
                             config_.ground_truth ? std::span<const ReportExtra>(extra) : std::span<const ReportExtra>(),
-                            gt ? &report_truth : nullptr, cell_written_ ? nullptr : config_.engine)
+                            gt ? &report_truth : nullptr,
+                            stop_cause ? std::span<const ReportLabel>(&label, 1) : std::span<const ReportLabel>(),
+                            cell_written_ ? nullptr : config_.engine)
             << '\n';
     cell_written_ = true;
   }
@@ -197,13 +205,15 @@ void CycleLog::print_summary(double wall_s, std::FILE* out) {
                  mean(pseudo_counts_), cycles_with_pseudo_, checked, 100.0 * cycles_with_pseudo_ / std::max(checked, 1));
     if (checked < frames) std::fprintf(out, "; %d cycles without ground truth", frames - checked);
     std::fprintf(out, "\n");
+    std::fprintf(out, "leftovers    %.2f robot-adjacent leftovers per cycle (obstacles holding only the robot)\n",
+                 mean(adjacent_counts_));
     std::fprintf(out, "soundness    %d safe cycles reported a distance above the true one\n", unsound_);
   }
   std::fprintf(out, "\n  time span        min distance  speed  unsafe  collisions  pseudo-objects\n");
   for (const Bucket& b : buckets_) {
     if (b.cycles == 0) continue;
     std::fprintf(out, "  %6.1f-%6.1f s  %10s    %4.2f  %6d  %10d  %14d\n", b.t0, b.t1,
-                 std::isfinite(b.min_distance) ? (std::to_string(b.min_distance).substr(0, 5) + " m").c_str() : "none",
+                 metres_text(b.min_distance).c_str(),
                  b.scale / b.cycles, b.unsafe, b.collisions, b.pseudo);
   }
 }

@@ -29,6 +29,7 @@ enum class StopCause {
   cause_count
 };
 const char* to_string(StopCause cause);  // short label for the summary
+const char* to_key(StopCause cause);     // the report's `stop_cause` ("beyond_range", "true_object", ...)
 // What to change for this cause (generic; `explain_stop` gives the numbers for one stop).
 const char* advice(StopCause cause);
 
@@ -44,6 +45,12 @@ struct StopExplanation {
 // `link_names`: the robot's links by index (may be empty: the text gives indices).
 StopExplanation explain_stop(const CycleReport& report, std::span<const Sensor> sensors, const char* truth,
                              std::span<const std::string> link_names = {});
+
+// A fused object's members in words: ": it is cam0's segment 4 — 1,975 pixels ..., intersected with
+// cam1's segment 2 — ..." (empty without members).
+std::string members_text(std::span<const SegmentExplanation> segments, std::span<const Sensor> sensors);
+// "; ground truth: a real object" (or a pseudo-object, the robot only); empty for null.
+std::string truth_text(const char* truth);
 
 // Where a pixel box lies in the image, in words ("the top-left corner", "the bottom edge", "the centre").
 std::string image_region(const SegmentExplanation& segment, const Sensor& sensor);

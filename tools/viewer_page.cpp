@@ -71,7 +71,7 @@ json page_cycle(const json& line, const std::string& where) {
   const json& objects = line.at("fused_objects");
   for (size_t j = 0; j < objects.size(); ++j) {
     json m = compact_mesh(objects[j], where + ": fused_objects[" + std::to_string(j) + "]");
-    if (objects[j].contains("truth")) m["truth"] = objects[j]["truth"];
+    if (objects[j].contains("class")) m["class"] = objects[j]["class"];
     m["cover"] = objects[j].value("cover", false);
     fused.push_back(std::move(m));
   }

@@ -117,6 +117,10 @@ let current = -1;
 const state = { index: -1, frame: null, fused: 0, obstacles: 0, pseudo: 0, robot: 0, unknown: 0, known: 0, zones: 0,
   sensors: 0, closest_line: false, webgl: renderer !== null, cycles: cycles.length };
 
+// The dump's object classes (tools/object_class.h) as the page's colours: robot-adjacent
+// leftovers and robot pieces hold only the robot.
+const KIND_OF_CLASS = { object: "object", pseudo: "pseudo", robot_adjacent: "robot", robot_piece: "robot", unknown: "unknown" };
+
 function show(index) {
   index = Math.max(0, Math.min(cycles.length - 1, index));
   if (index === current || cycles.length === 0) return;
@@ -125,7 +129,7 @@ function show(index) {
   for (const key of ["fused", "pseudo", "known", "zones", "closest"]) clear(groups[key]);
   const tally = { object: 0, pseudo: 0, robot: 0, unknown: 0 };
   c.fused.forEach((o, j) => {
-    const kind = o.truth || "unknown";
+    const kind = KIND_OF_CLASS[o.class] || "unknown";
     ++tally[kind];
     const hit = (c.collision && c.collision.object === j) || (c.closest && c.closest.object === j);
     const p = polytope(o, COLOURS[kind], hit ? 0.85 : 0.65, 1, 3);

@@ -22,3 +22,6 @@ cellwatch_test(cellwatch_view_command_tests SOURCES view_command_test.cpp LIBS n
                PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 target_compile_definitions(cellwatch_view_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>")
 add_dependencies(cellwatch_view_command_tests cellwatch)
+cellwatch_test(cellwatch_explain_command_tests SOURCES explain_command_test.cpp LIBS cellwatch_sensors)
+target_compile_definitions(cellwatch_explain_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>")
+add_dependencies(cellwatch_explain_command_tests cellwatch)

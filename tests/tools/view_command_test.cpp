@@ -110,8 +110,8 @@ TEST(ViewCommand, HeadlessChromiumShowsTheReportsObjectsAtAFrame) {
   const long frame = line["frame"].get<long>();
   int objects = 0, pseudo = 0;
   for (const json& o : line["fused_objects"]) {
-    objects += o.value("truth", "") == "object";
-    pseudo += o.value("truth", "") == "pseudo";
+    objects += o.value("class", "") == "object";
+    pseudo += o.value("class", "") == "pseudo";
   }
   ASSERT_GT(line["counts"]["fused"].get<int>(), 0) << "the frame must show fused objects";
   ASSERT_FALSE(line["closest"].is_null());
