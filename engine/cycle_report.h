@@ -34,6 +34,7 @@ const char* to_string(UnsafeReason reason);
 struct StageTimes {
   double zones = 0;           // input checks, safety zones, the robot's pose (scene and known bodies)
   double virtual_images = 0;  // virtual depth images of the known bodies (per sensor, in parallel)
+  double integrity = 0;       // camera integrity (per sensor, in parallel)
   double sensors = 0;         // the per-sensor stage (in parallel) and the voxel marks
   double known = 0;           // the space the known bodies explain (and the reported known volumes)
   double fusion = 0;          // fusion, fragment groups, the voxel self-check
@@ -48,9 +49,10 @@ struct StageTimes {
     double StageTimes::*ms;
   };
   static constexpr Step steps[] = {{"zones", &StageTimes::zones},       {"virtual", &StageTimes::virtual_images},
-                                   {"sensors", &StageTimes::sensors},   {"known", &StageTimes::known},
-                                   {"fusion", &StageTimes::fusion},     {"distance", &StageTimes::distance},
-                                   {"explain", &StageTimes::explain},   {"velocity", &StageTimes::velocity}};
+                                   {"integrity", &StageTimes::integrity}, {"sensors", &StageTimes::sensors},
+                                   {"known", &StageTimes::known},       {"fusion", &StageTimes::fusion},
+                                   {"distance", &StageTimes::distance}, {"explain", &StageTimes::explain},
+                                   {"velocity", &StageTimes::velocity}};
 };
 
 struct CycleReport {

@@ -331,7 +331,9 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   if (!input_ok) return finish(dt);
   render_virtual_images();
   r.stage_ms.virtual_images = lap();
-  if (!check_integrity(in)) return finish(dt);
+  const bool intact = check_integrity(in);
+  r.stage_ms.integrity = lap();
+  if (!intact) return finish(dt);
   const bool stages_ok = run_sensor_stages(in);
   r.stage_ms.sensors = lap();
   if (!stages_ok) return finish(dt);
@@ -449,8 +451,8 @@ void Engine::Impl::render_virtual_images() {
   arena.execute([&] { tbb::parallel_for(0, n, [&](int i) { render_known(i); }); });
 }
 
-// Every camera still sees what its calibration says (per sensor, in parallel; timed with the sensor
-// stage). The first sensor with a verdict makes the cycle unsafe.
+// Every camera still sees what its calibration says (per sensor, in parallel; a step of its own in
+// stage_ms). The first sensor with a verdict makes the cycle unsafe.
 bool Engine::Impl::check_integrity(const CycleInput& in) {
   if (!config.integrity.enabled) return true;
   const int n = static_cast<int>(sensors.size());

@@ -25,8 +25,7 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
       shape_{sensor.width(), sensor.height()},
       builder_(sensor, clip_box, config.hull),
       labeller_(config.segmentation),
-      focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)),
-      speck_labeller_(config.segmentation) {
+      focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)) {
   const RayGrid& rays = sensor.center_rays();
   const PixelRays pixel_rays{rays.x_W, rays.y_W, rays.z_W, rays.range_factor};
   clip_rays_to_box(pixel_rays, sensor.origin_W(), clip_box, clip_);
@@ -176,39 +175,37 @@ void SensorStage::key_real_pixels(bool with_robot, Output& out) {
 }
 
 void SensorStage::remove_specks(std::span<const float> depth, bool with_robot, Output& out) {
-  // Components of the whole image: valid pixels by depth continuity, invalid ones among themselves
-  // (their class is hidden: it joins regardless of depth; the key keeps them apart).
-  const size_t n = near_.size();
-  mask_.assign(n, 1);
-  classes_.resize(n);
-  key_.resize(n);
-  filtered_c_.resize(n);
+  // Components of the whole image: valid pixels by depth continuity, invalid ones among themselves.
   const float lo = static_cast<float>(sensor_.min_range()), hi = static_cast<float>(sensor_.max_range());
-  for (size_t p = 0; p < n; ++p) {
+  const float jump_abs = config_.segmentation.jump_abs, jump_rel = config_.segmentation.jump_rel;
+  const auto valid = [&](size_t p) {
     const float d = depth[p];
-    const bool valid = d > 0 && d >= lo && d <= hi && d < kInf;
-    classes_[p] = valid ? kSurface : kHidden;
-    key_[p] = valid ? 0 : 1;
-    filtered_c_[p] = valid ? d : 0.0f;
-  }
-  speck_labeller_.label({shape_, mask_, filtered_c_, classes_, key_}, speck_labels_);
+    return d > 0 && d >= lo && d <= hi && d < kInf;
+  };
+  const auto every = [](size_t) { return true; };
+  const auto connected = [&](size_t p, size_t q) {
+    const bool vp = valid(p);
+    return vp == valid(q) && (!vp || depth_continuous(depth[p], depth[q], jump_abs, jump_rel));
+  };
   // A speck's true extent is known to be small only when every neighbouring centre ray saw past
   // it: a valid measurement farther away (for a dropout component: any valid measurement). The
   // image border, invalid neighbours and nearer neighbours (an occluder: the thing may continue
   // behind it) leave it open. A farther neighbour bounds it even when that neighbour is a known
   // body: to continue behind the body the surface would have to fall away by more than the
   // footprint slope allows, and within that slope the body's own dilated near depth covers it.
-  const auto bounds = [&](size_t p, size_t q) { return key_[q] == 0 && (key_[p] != 0 || depth[q] > depth[p]); };
-  const auto components = speck_labeller_.segments();
-  enclosed_components(speck_labels_, shape_, components.size(), bounds, island_);
-  for (size_t p = 0; p < n; ++p) {
-    const std::int32_t c = speck_labels_[p] - 1;
-    if (near_[p] == kInf || !island_[c] || components[c].pixels >= config_.speck_pixels) continue;
-    ++out.speck_pixels;
-    // Inside a known body's silhouette the pixel reverts to the body (a robot pixel measured too
-    // near); elsewhere it is removed.
-    near_[p] = with_robot && virtual_links0_[p] >= 0 ? std::max(near_[p], virtual_near0_[p]) : kInf;
-  }
+  const auto bounds = [&](size_t p, size_t q) { return valid(q) && (!valid(p) || depth[q] > depth[p]); };
+  small_enclosed_components(shape_, config_.speck_pixels, every, connected, bounds, component_,
+                            [&](std::span<const size_t> speck) {
+                              for (const size_t p : speck) {
+                                if (near_[p] == kInf) continue;
+                                ++out.speck_pixels;
+                                // Inside a known body's silhouette the pixel reverts to the body (a
+                                // robot pixel measured too near); elsewhere it is removed.
+                                near_[p] = with_robot && virtual_links0_[p] >= 0
+                                               ? std::max(near_[p], virtual_near0_[p])
+                                               : kInf;
+                              }
+                            });
 }
 
 void SensorStage::join_known_holes(Output& out) {
@@ -221,28 +218,30 @@ void SensorStage::join_known_holes(Output& out) {
   auto known_at = [&](size_t p) { return virtual_links0_[p] >= 0 && near_[p] < kInf && near_[p] >= virtual_near0_[p]; };
   mask_.resize(n);
   for (size_t p = 0; p < n; ++p) mask_[p] = near_[p] < kInf && !known_at(p);
-  speck_labeller_.label({shape_, mask_, {}, {}, {}}, speck_labels_);
-  const auto holes = speck_labeller_.segments();
   // Bounded by pixels empty by measurement (the ray saw through the box; not emptied by speck
-  // removal) and by known pixels (at least one: hole_key_) whose occupied interval starts
-  // farther than the hole's: a known body nearer than the hole may hide the rest of what the
-  // hole shows (an object peeking out from behind the robot). A dropout (occupied from the
-  // centre) is bounded by any known neighbour. Every edge of an enclosed hole is visited.
-  hole_key_.assign(holes.size(), -1);
+  // removal) and by known pixels (at least one) whose occupied interval starts farther than the
+  // hole's: a known body nearer than the hole may hide the rest of what the hole shows (an object
+  // peeking out from behind the robot). A dropout (occupied from the centre) is bounded by any
+  // known neighbour. A hole's pixels are never 4-adjacent to another hole's, so editing one leaves
+  // the judgement of the others as it was.
+  const auto in = [&](size_t p) { return mask_[p] != 0; };
+  const auto connected = [](size_t, size_t) { return true; };
   const auto bounds = [&](size_t p, size_t q) {
     if (!known_at(q)) return real_.cls[q] == kEmpty;
-    if (real_.cls[p] != kHidden && !(near_[q] > near_[p])) return false;
-    hole_key_[static_cast<size_t>(speck_labels_[p]) - 1] = 1;
-    return true;
+    return real_.cls[p] == kHidden || near_[q] > near_[p];
   };
-  enclosed_components(speck_labels_, shape_, holes.size(), bounds, island_);
-  for (size_t p = 0; p < n; ++p) {
-    if (!mask_[p]) continue;
-    const std::int32_t c = speck_labels_[p] - 1;
-    if (!island_[c] || hole_key_[c] < 0 || holes[c].pixels >= config_.speck_pixels) continue;
-    near_[p] = virtual_links0_[p] >= 0 ? std::max(near_[p], virtual_near0_[p]) : kInf;
-    ++out.speck_pixels;
-  }
+  const size_t w = static_cast<size_t>(shape_.width);
+  small_enclosed_components(shape_, config_.speck_pixels, in, connected, bounds, component_,
+                            [&](std::span<const size_t> hole) {
+                              bool touches_known = false;
+                              for (const size_t p : hole)
+                                for (const size_t q : {p - 1, p + 1, p - w, p + w}) touches_known |= known_at(q);
+                              if (!touches_known) return;
+                              for (const size_t p : hole) {
+                                near_[p] = virtual_links0_[p] >= 0 ? std::max(near_[p], virtual_near0_[p]) : kInf;
+                                ++out.speck_pixels;
+                              }
+                            });
 }
 
 SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, std::span<const std::int32_t> key,

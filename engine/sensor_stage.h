@@ -135,12 +135,9 @@ class SensorStage {
   ShadowHullBuilder builder_;
   Labeller labeller_;
   double focal_;  // pixels per unit of depth across a footprint (the smaller focal length)
-  Labeller speck_labeller_;
-  std::vector<std::int32_t> speck_labels_;
-  std::vector<unsigned char> island_;  // per speck component
-  std::vector<std::int32_t> hole_key_;  // per hole: 1 when it touches a known pixel
+  std::vector<size_t> component_;  // a small component's pixels (speck removal, holes)
 
-  std::vector<float> filtered_a_, filtered_b_, filtered_c_;
+  std::vector<float> filtered_a_, filtered_b_;
   ShadowIntervals real_, virtual_;
   std::vector<float> near_, virtual_near0_, virtual_near_, real_near_;  // before / after dilation
   std::vector<std::int32_t> virtual_links0_, virtual_links_;            // before / after dilation

@@ -34,9 +34,7 @@ struct Adjacency {
     constexpr auto kHidden = static_cast<std::uint8_t>(PixelClass::kHidden);
     if (kCls && (in.cls[a] == kHidden || in.cls[b] == kHidden)) return true;
     if (!kT) return true;
-    const float ta = in.t[a];
-    const float tb = in.t[b];
-    return std::fabs(ta - tb) <= jump_abs + jump_rel * std::min(ta, tb);
+    return depth_continuous(in.t[a], in.t[b], jump_abs, jump_rel);
   }
 };
 

@@ -11,6 +11,8 @@
 // Labels: 0 = background, 1..n in raster order of each segment's first pixel.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -27,6 +29,12 @@ struct LabelInputs {
   std::span<const std::uint8_t> cls;   // PixelClass per pixel; empty: no pixel is hidden
   std::span<const std::int32_t> key;   // split key per pixel; empty: one key for all
 };
+
+// The depth rule above for two pixels' t values (also for callers that need the labeller's
+// components without labelling the whole image, kernels/enclosed_components.h).
+inline bool depth_continuous(float ta, float tb, float jump_abs, float jump_rel) {
+  return std::fabs(ta - tb) <= jump_abs + jump_rel * std::min(ta, tb);
+}
 
 // A horizontal run of one segment's pixels: row y, columns x0 .. x1 (inclusive).
 struct PixelRun {

@@ -54,7 +54,7 @@ TEST(RunCommand, ReportAndDumpFollowTheDesign) {
     for (const char* key : {"segments", "fused", "known", "zones"}) EXPECT_TRUE(j["counts"].contains(key)) << key;
     EXPECT_EQ(j["counts"]["segments"].size(), 2u);
     double steps = 0;
-    for (const char* key : {"zones", "virtual", "sensors", "known", "fusion", "distance", "explain", "velocity"}) {
+    for (const char* key : {"zones", "virtual", "integrity", "sensors", "known", "fusion", "distance", "explain", "velocity"}) {
       EXPECT_TRUE(j["stage_ms"].contains(key)) << key;
       steps += j["stage_ms"][key].get<double>();
     }
