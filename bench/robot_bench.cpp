@@ -71,6 +71,33 @@ BENCHMARK_CAPTURE(BM_SafetyZones, rx160_poses_only, "rx160", false)->Unit(benchm
 BENCHMARK_CAPTURE(BM_SafetyZones, rx160_simplified_1cm, "rx160", true, 0.01)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_SafetyZones, rx160_simplified_2cm, "rx160", true, 0.02)->Unit(benchmark::kMicrosecond);
 
+// One cycle's swept zones as the paper configuration of cellwatch_cycle_bench has them: the RX130 on
+// its trajectory, margin 25 cm, lookahead 10 x 50 ms, a cycle every 1/15 s.
+void BM_SweptZonesPaper(benchmark::State& state) {
+  const RobotModel& m = model("rx130");
+  SafetyZoneGenerator gen(m, {.margin = 0.25});
+  const Trajectory tr({{0.0, {2.17, 0.25, 0.95, 0.0, 1.94, 0.0}},
+                       {2.5, {1.57, 0.10, 0.95, 0.0, 2.09, 0.0}},
+                       {5.0, {0.97, 0.25, 0.95, 0.0, 1.94, 0.0}}});
+  JointConfigurations configs;
+  SafetyZones zones;
+  int frame = 0;
+  double hulls = 0, refits = 0;
+  for (auto _ : state) {
+    tr.lookahead(frame / 15.0, {10, 0.05}, configs);
+    benchmark::DoNotOptimize(gen.generate_swept(configs, Pose::identity(), zones));
+    hulls += gen.last_swept_hulls();
+    refits += gen.last_refitted_hulls();
+    frame = frame == 74 ? 0 : frame + 1;  // 5 s of the trajectory
+  }
+  state.counters["refitted"] = hulls > 0 ? refits / hulls : 0;
+  size_t vertices = 0;
+  for (const auto& z : zones.zones) vertices += z.vertices().size();
+  state.counters["zones"] = zones.size();
+  state.counters["zone_vertices"] = static_cast<double>(vertices);
+}
+BENCHMARK(BM_SweptZonesPaper)->Unit(benchmark::kMicrosecond);
+
 // Optional swept zone of the RX160's forearm between two lookahead configurations 50 ms apart.
 void BM_SweptZone(benchmark::State& state) {
   const RobotModel& m = model("rx160");

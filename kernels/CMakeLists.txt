@@ -5,6 +5,7 @@ add_library(cellwatch_kernels
   convex_hull_2d.cpp
   degenerate_hull.cpp
   quick_hull.cpp
+  hull_template.cpp
   exact_predicates.cpp
   intersect.cpp
   distance.cpp

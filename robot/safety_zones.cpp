@@ -137,15 +137,38 @@ void SafetyZoneGenerator::sample_motion(std::span<const double> qa, std::span<co
   }
 }
 
-HullStatus SafetyZoneGenerator::sweep_hull(int link, int m, ConvexPolytope& out) {
+void SafetyZoneGenerator::sweep_points(int link, int m) {
   const ConvexPolytope& shape = inflated_sweep_[link];
   const int links = model_->link_count();
   points_.clear();
   for (int i = 0; i <= m; ++i)
     for (const Vec3& v : shape.vertices()) points_.push_back(sample_poses_[static_cast<size_t>(i) * links + link] * v);
+}
+
+HullStatus SafetyZoneGenerator::hull_of_points(ConvexPolytope& out) {
   const HullStatus status = quick_hull_.build(points_, out);
   if (status == HullStatus::ok || status == HullStatus::thickened) return status;
   return convex_hull(points_, out);  // the reference hull, should the own one ever fail
+}
+
+HullStatus SafetyZoneGenerator::reused_sweep_hull(int link, int m, int z, int per_config, ConvexPolytope& out) {
+  sweep_points(link, m);
+  ++swept_hulls_;
+  // Room for any hull of these points (at most 2n - 4 triangles), so a zone never grows later.
+  const int n = static_cast<int>(points_.size());
+  out.reserve(n, 2 * n, 6 * n);
+  // Candidates: the window moves by 1/15 s = 1.33 lookahead steps per cycle of the paper cell, so
+  // the last call's next slots hold the nearest motions, then this slot's own.
+  HullTemplate& own = templates_[z];
+  for (const int c : {z + per_config, z + 2 * per_config, z}) {
+    if (c >= static_cast<int>(templates_.size()) || !templates_[c].refit(points_, out)) continue;
+    if (c != z) own = templates_[c];  // copy-assignment within the reserved capacity
+    ++refitted_hulls_;
+    return HullStatus::ok;
+  }
+  const HullStatus status = hull_of_points(out);
+  if (status != HullStatus::ok || !own.record(points_, out)) own.clear();
+  return status;
 }
 
 int SafetyZoneGenerator::generate_swept(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out) {
@@ -153,6 +176,8 @@ int SafetyZoneGenerator::generate_swept(const JointConfigurations& configs, cons
   const int per_config = static_cast<int>(zone_links_.size());
   const double tol = options_.sweep_tolerance;
   int first_failed = -1;
+  templates_.resize(out.zones.size());  // allocates only when the zone count grows
+  swept_hulls_ = refitted_hulls_ = 0;
   for (int k = 1; k < configs.count(); ++k) {
     // A link whose points move at most 2 tol in this step stays within tol of one of the two
     // samples (arc length V / 2 to the nearer end): the two samples' hulls inflated by margin +
@@ -180,7 +205,7 @@ int SafetyZoneGenerator::generate_swept(const JointConfigurations& configs, cons
       } else if (ok) {
         if (!sampled) sample_motion(configs[k - 1], configs[k], X_WB, m);
         sampled = true;
-        status = sweep_hull(l, m, out.zones[z]);
+        status = reused_sweep_hull(l, m, z, per_config, out.zones[z]);
       }
       if (status != HullStatus::ok && status != HullStatus::thickened) {
         out.zones[z].clear();
@@ -203,7 +228,8 @@ SweptZoneResult SafetyZoneGenerator::swept_zone(int link, std::span<const double
   if (m == 0) return result;
   sample_motion(qa, qb, X_WB, m);
   result.samples = m + 1;
-  result.status = sweep_hull(link, m, out);
+  sweep_points(link, m);
+  result.status = hull_of_points(out);
   if (result.status != HullStatus::ok && result.status != HullStatus::thickened) out.clear();
   return result;
 }

@@ -10,6 +10,7 @@
 
 #include "kernels/convex_hull.h"
 #include "kernels/convex_polytope.h"
+#include "kernels/hull_template.h"
 #include "kernels/pose.h"
 #include "kernels/quick_hull.h"
 #include "robot/robot_model.h"
@@ -90,7 +91,13 @@ class SafetyZoneGenerator {
   // needs). Hulls by QuickHull (qhull only should it fail): allocation-free once warmed up.
   // Returns the index of the first zone whose sweep failed (too many samples, or not finite; its
   // zone is empty, which callers must treat as unsafe), or -1.
+  // Each zone slot keeps the structure of its last swept hull (kernels/hull_template.h): when the
+  // lookahead window has moved little since the last call, the slot's new points usually keep the
+  // same hull, which a refit certifies at a fraction of a QuickHull's cost (same contract).
   int generate_swept(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out);
+  // Of the last generate_swept(): swept hulls built, and how many of them were certified refits.
+  int last_swept_hulls() const { return swept_hulls_; }
+  int last_refitted_hulls() const { return refitted_hulls_; }
 
   // A zone containing every point within `margin` of the link while the joints move linearly from
   // qa to qb. Joint-space interpolation moves a link point along a curve c(s), s in [0, 1], not a
@@ -115,9 +122,14 @@ class SafetyZoneGenerator {
   // speed_bound (optional): V, the bound on how far any link point travels in the motion.
   int sweep_steps(int link, std::span<const double> qa, std::span<const double> qb, double& deviation,
                   double* speed_bound = nullptr) const;
-  // The hull of the link's margin + sweep_tolerance hull at the m + 1 sampled poses (link_poses
-  // of sample i at sample_poses_[i * link_count]).
-  HullStatus sweep_hull(int link, int m, ConvexPolytope& out);
+  // points_: the link's margin + sweep_tolerance hull at the m + 1 sampled poses (link_poses of
+  // sample i at sample_poses_[i * link_count]).
+  void sweep_points(int link, int m);
+  // The hull of points_: QuickHull, qhull should it fail.
+  HullStatus hull_of_points(ConvexPolytope& out);
+  // generate_swept()'s hull for zone z: a certified refit of a recent hull's structure when one
+  // fits, else hull_of_points(); templates_[z] ends up holding the hull's structure.
+  HullStatus reused_sweep_hull(int link, int m, int z, int per_config, ConvexPolytope& out);
   // sample_poses_ for m equal steps from qa to qb.
   void sample_motion(std::span<const double> qa, std::span<const double> qb, const Pose& X_WB, int m);
 
@@ -133,6 +145,8 @@ class SafetyZoneGenerator {
   std::vector<Pose> sample_poses_;              // scratch: link poses per sweep sample
   std::vector<double> step_speed_;              // scratch: per zone link, V of the current step
   QuickHull quick_hull_;
+  std::vector<HullTemplate> templates_;  // per zone of generate_swept(): its last swept hull
+  int swept_hulls_ = 0, refitted_hulls_ = 0;
 };
 
 }  // namespace cellwatch

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "robot/model_library.h"
+#include "robot/trajectory.h"
 #include "tests/robot/robot_test_util.h"
 #include "tests/support/property.h"
 
@@ -176,6 +177,39 @@ TEST(SafetyZones, GenerateSweptCoversTheMotionBetweenConfigurations) {
   const int failed = tight.generate_swept(configs, Pose::identity(), zones);
   ASSERT_GE(failed, static_cast<int>(tight.zone_links().size()));
   EXPECT_TRUE(zones.zones[failed].empty());
+}
+
+TEST(SafetyZones, GenerateSweptRefitsAreTheFreshHulls) {
+  // Cycle after cycle the lookahead window moves along the trajectory, and most swept hulls are
+  // refits of the last cycle's (kernels/hull_template.h). Each zone must be the hull a generator
+  // without history builds: the same volume, each one's vertices inside the other.
+  const RobotModel m = load_builtin_robot("rx130");
+  const SafetyZoneOptions options{.margin = 0.25};
+  SafetyZoneGenerator gen(m, options);
+  const Trajectory tr({{0.0, {2.17, 0.25, 0.95, 0.0, 1.94, 0.0}},
+                       {2.5, {1.57, 0.10, 0.95, 0.0, 2.09, 0.0}},
+                       {5.0, {0.97, 0.25, 0.95, 0.0, 1.94, 0.0}}});
+  const Pose X_WB = Pose::translation({2.0, 2.0, 0.0});
+  JointConfigurations configs;
+  SafetyZones zones, fresh_zones;
+  int refits = 0;
+  for (int frame = 0; frame < testing::property_cases(24); ++frame) {
+    tr.lookahead(frame / 15.0, {10, 0.05}, configs);
+    ASSERT_EQ(gen.generate_swept(configs, X_WB, zones), -1);
+    refits += gen.last_refitted_hulls();
+    SafetyZoneGenerator fresh(m, options);
+    ASSERT_EQ(fresh.generate_swept(configs, X_WB, fresh_zones), -1);
+    ASSERT_EQ(fresh.last_refitted_hulls(), 0);
+    ASSERT_EQ(zones.size(), fresh_zones.size());
+    for (int z = 0; z < zones.size(); ++z) {
+      const ConvexPolytope& a = zones.zones[z];
+      const ConvexPolytope& b = fresh_zones.zones[z];
+      EXPECT_NEAR(a.volume(), b.volume(), 1e-9 * b.volume()) << "frame " << frame << " zone " << z;
+      for (const Vec3& v : a.vertices()) ASSERT_TRUE(b.contains(v, 1e-9)) << "frame " << frame << " zone " << z;
+      for (const Vec3& v : b.vertices()) ASSERT_TRUE(a.contains(v, 1e-9)) << "frame " << frame << " zone " << z;
+    }
+  }
+  EXPECT_GT(refits, 0);
 }
 
 TEST(SafetyZones, OptionErrors) {
