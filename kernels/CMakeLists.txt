@@ -6,6 +6,7 @@ add_library(cellwatch_kernels
   degenerate_hull.cpp
   quick_hull.cpp
   hull_template.cpp
+  largest_dot.cpp
   exact_predicates.cpp
   intersect.cpp
   distance.cpp
@@ -29,4 +30,5 @@ target_link_libraries(cellwatch_kernels PUBLIC $<BUILD_INTERFACE:cellwatch_flags
 # transformations need plain products: no fused multiply-add contraction.
 set_source_files_properties(
   exact_predicates.cpp depth_filters.cpp depth_filters_reference.cpp shadow_interval.cpp shadow_interval_reference.cpp
+  largest_dot.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -1,5 +1,7 @@
 #include "kernels/hull_template.h"
 
+#include "kernels/largest_dot.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -47,18 +49,6 @@ bool HullTemplate::record(std::span<const Vec3> points, const ConvexPolytope& hu
   return !source_.empty();
 }
 
-double HullTemplate::largest_dot(const Vec3& n) const {
-  // Four running maxima over the coordinate columns: the loop is the refit's cost.
-  const size_t count = xs_.size();
-  constexpr double kLow = -std::numeric_limits<double>::infinity();
-  double m[4] = {kLow, kLow, kLow, kLow};
-  size_t i = 0;
-  for (; i + 4 <= count; i += 4)
-    for (int j = 0; j < 4; ++j) m[j] = std::max(m[j], n.x * xs_[i + j] + n.y * ys_[i + j] + n.z * zs_[i + j]);
-  for (; i < count; ++i) m[0] = std::max(m[0], n.x * xs_[i] + n.y * ys_[i] + n.z * zs_[i]);
-  return std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
-}
-
 bool HullTemplate::refit(std::span<const Vec3> points, ConvexPolytope& out) {
   if (source_.empty() || static_cast<int>(points.size()) != point_count_) return false;
   double scale = 0;
@@ -71,6 +61,7 @@ bool HullTemplate::refit(std::span<const Vec3> points, ConvexPolytope& out) {
     ys_.push_back(q.y);
     zs_.push_back(q.z);
   }
+  if (!std::isfinite(scale)) return false;
   // QuickHull's margin and face tolerance (kernels/quick_hull.cpp), so a refit meets its contract.
   const double margin = 32 * kUnitRoundoff * scale;
   const double face_tolerance = 2048 * kUnitRoundoff * scale;
@@ -91,7 +82,7 @@ bool HullTemplate::refit(std::span<const Vec3> points, ConvexPolytope& out) {
     const double area2 = norm(n);
     if (!(area2 > min_area2)) return false;
     n /= area2;
-    const double offset = largest_dot(n) + margin;
+    const double offset = largest_dot(n, xs_.data(), ys_.data(), zs_.data(), xs_.size()) + margin;
     for (const int i : face)
       if (offset - dot(n, v[i]) > face_tolerance) return false;
     out.add_face(face, Plane{n, offset});

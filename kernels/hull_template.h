@@ -43,8 +43,6 @@ class HullTemplate {
   std::vector<int> face_indices_;  // faces, in output vertex indices
   std::vector<int> face_begin_;
   std::vector<double> xs_, ys_, zs_;  // scratch: the refit's points by coordinate
-
-  double largest_dot(const Vec3& n) const;  // over the points in xs_, ys_, zs_
 };
 
 }  // namespace cellwatch

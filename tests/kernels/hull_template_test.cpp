@@ -6,9 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
+#include "kernels/largest_dot.h"
 #include "kernels/quick_hull.h"
+#include "kernels/simd_targets.h"
 #include "tests/kernels/allocation_counter.h"
 #include "tests/kernels/hull_checks.h"
 #include "tests/kernels/polytope_oracles.h"
@@ -58,6 +62,27 @@ void expect_is_the_hull(const ConvexPolytope& hull, std::span<const Vec3> points
   double worst = -1;
   for (const Vec3& p : points) worst = std::max(worst, testing::max_plane_distance(own_vertices.planes, p));
   EXPECT_LE(worst, 1e-12 * scale);
+}
+
+TEST(LargestDot, EveryTargetAgreesWithTheScalarReferenceBitForBit) {
+  auto rng = testing::test_rng();
+  for (const std::int64_t target : simd::available_targets()) {
+    simd::force_target(target);
+    SCOPED_TRACE(simd::target_name(target));
+    for (int c = 0; c < testing::property_cases(200); ++c) {
+      const int count = c % 41;  // full vectors and every tail length
+      std::vector<double> x(count), y(count), z(count);
+      for (int i = 0; i < count; ++i) x[i] = uniform(rng, -5, 5), y[i] = uniform(rng, -5, 5), z[i] = uniform(rng, -5, 5);
+      const Vec3 n = testing::uniform_on_sphere(rng);
+      const double simd = largest_dot(n, x.data(), y.data(), z.data(), x.size());
+      double brute = -std::numeric_limits<double>::infinity();
+      for (int i = 0; i < count; ++i) brute = std::max(brute, (n.x * x[i] + n.y * y[i]) + n.z * z[i]);
+      ASSERT_EQ(simd, reference::largest_dot(n, x.data(), y.data(), z.data(), x.size())) << "count " << count;
+      if (count == 0) ASSERT_EQ(simd, -std::numeric_limits<double>::infinity());
+      else ASSERT_NEAR(simd, brute, 1e-14) << "count " << count;
+    }
+  }
+  simd::force_target(0);
 }
 
 TEST(HullTemplate, CertifiedRefitsOfMovedPointsAreTheirHull) {
