@@ -158,11 +158,10 @@ HullStatus SafetyZoneGenerator::reused_sweep_hull(int link, int m, int z, int pe
   const int n = static_cast<int>(points_.size());
   out.reserve(n, 2 * n, 6 * n);
   // Candidates: the window moves by 1/15 s = 1.33 lookahead steps per cycle of the paper cell, so
-  // the last call's next slots hold the nearest motions, then this slot's own, then this call's
-  // previous step (87 % of the paper cycle's hulls are refits with the first three, 89 % with all).
+  // the last call's next slots hold the nearest motions, then this slot's own (87 % of the paper
+  // cycle's swept hulls are refits). Only the last call's hulls: a first call builds every hull.
   HullTemplate& own = templates_[z];
-  for (const int c : {z + per_config, z + 2 * per_config, z, z - per_config}) {
-    if (c < 0) continue;
+  for (const int c : {z + per_config, z + 2 * per_config, z}) {
     if (c >= static_cast<int>(templates_.size()) || !templates_[c].refit(points_, out)) continue;
     if (c != z) own = templates_[c];  // copy-assignment within the reserved capacity
     ++refitted_hulls_;

@@ -37,4 +37,21 @@ double scale_of(std::span<const Vec3> points) {
   return std::max({norm(b.size()), std::fabs(b.center().x), std::fabs(b.center().y), std::fabs(b.center().z), 1e-3});
 }
 
+QhullHull expect_is_the_hull(const ConvexPolytope& hull, std::span<const Vec3> points) {
+  const double scale = scale_of(points);
+  EXPECT_EQ(hull.validate(1e-11 * scale), "");
+  expect_contains_all(hull, points);
+  expect_vertices_are_inputs(hull, points);
+  expect_faces_ccw(hull);
+  const QhullHull oracle = qhull_hull(points);
+  const double slack = 1e-9 * oracle.volume + 1e-15 * scale * scale * scale;
+  EXPECT_GE(hull.volume(), oracle.volume - slack);
+  EXPECT_LE(hull.volume(), oracle.volume + slack);
+  const QhullHull own_vertices = qhull_hull(hull.vertices());
+  double worst = -1;
+  for (const Vec3& p : points) worst = std::max(worst, max_plane_distance(own_vertices.planes, p));
+  EXPECT_LE(worst, 1e-12 * scale);
+  return oracle;
+}
+
 }  // namespace cellwatch::testing

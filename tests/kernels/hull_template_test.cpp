@@ -46,24 +46,6 @@ void move(Rng& rng, std::vector<Vec3>& points, double turn, double shift) {
   for (size_t i = half; i < points.size(); ++i) points[i] = R * points[i] + t;
 }
 
-// A certified refit is the hull: the QuickHull contract and qhull's volume, and its vertices' hull
-// holds every point (no extreme point is missing from the V-representation).
-void expect_is_the_hull(const ConvexPolytope& hull, std::span<const Vec3> points) {
-  const double scale = testing::scale_of(points);
-  ASSERT_EQ(hull.validate(1e-11 * scale), "");
-  testing::expect_contains_all(hull, points);
-  testing::expect_vertices_are_inputs(hull, points);
-  testing::expect_faces_ccw(hull);
-  const testing::QhullHull oracle = testing::qhull_hull(points);
-  const double slack = 1e-9 * oracle.volume + 1e-15 * scale * scale * scale;
-  EXPECT_GE(hull.volume(), oracle.volume - slack);
-  EXPECT_LE(hull.volume(), oracle.volume + slack);
-  const testing::QhullHull own_vertices = testing::qhull_hull(hull.vertices());
-  double worst = -1;
-  for (const Vec3& p : points) worst = std::max(worst, testing::max_plane_distance(own_vertices.planes, p));
-  EXPECT_LE(worst, 1e-12 * scale);
-}
-
 TEST(LargestDot, EveryTargetAgreesWithTheScalarReferenceBitForBit) {
   auto rng = testing::test_rng();
   for (const std::int64_t target : simd::available_targets()) {
@@ -105,7 +87,7 @@ TEST(HullTemplate, CertifiedRefitsOfMovedPointsAreTheirHull) {
     ++tried[level];
     if (!reuse.refit(points, refit)) continue;
     ++certified[level];
-    expect_is_the_hull(refit, points);
+    testing::expect_is_the_hull(refit, points);
     if (HasFailure()) return;
   }
   std::printf("[ template ] certified %d/%d tiny, %d/%d small, %d/%d large moves\n", certified[0], tried[0],
@@ -130,7 +112,7 @@ TEST(HullTemplate, AStructureOfOtherPointsIsRefused) {
     ++cases;
     if (!reuse.refit(b, refit)) continue;
     ++certified;
-    expect_is_the_hull(refit, b);
+    testing::expect_is_the_hull(refit, b);
     if (HasFailure()) return;
   }
   EXPECT_LT(certified, cases);

@@ -28,31 +28,17 @@ struct Excess {
   }
 };
 
-// The own hull against qhull as the oracle: a valid polytope with the contract of convex_hull
-// (vertices are inputs, every input inside every plane exactly, faces counter-clockwise), never
-// smaller than qhull's hull and not larger beyond round-off, and its vertices' hull (by qhull)
-// holds every input point: the V-representation is as conservative as the H-representation.
+// The own hull against qhull as the oracle (testing::expect_is_the_hull), never smaller than
+// qhull's hull and not larger beyond round-off.
 void compare_with_qhull(QuickHull& quick, std::span<const Vec3> points, Excess& excess, bool same_vertex_count = true) {
   ConvexPolytope hull;
   ASSERT_EQ(quick.build(points, hull), HullStatus::ok);
-  const double scale = testing::scale_of(points);
-  ASSERT_EQ(hull.validate(1e-11 * scale), "");
-  testing::expect_contains_all(hull, points);
-  testing::expect_vertices_are_inputs(hull, points);
-  testing::expect_faces_ccw(hull);
-  const testing::QhullHull oracle = testing::qhull_hull(points);
-  const double slack = 1e-9 * oracle.volume + 1e-15 * scale * scale * scale;
-  EXPECT_GE(hull.volume(), oracle.volume - slack);
-  EXPECT_LE(hull.volume(), oracle.volume + slack);
+  const testing::QhullHull oracle = testing::expect_is_the_hull(hull, points);
   excess.worst = std::max(excess.worst, hull.volume() / oracle.volume - 1);
   ++excess.cases;
   if (same_vertex_count) {
     EXPECT_EQ(static_cast<int>(hull.vertices().size()), oracle.vertex_count);
   }
-  const testing::QhullHull own_vertices = testing::qhull_hull(hull.vertices());
-  double worst = -1;
-  for (const Vec3& p : points) worst = std::max(worst, testing::max_plane_distance(own_vertices.planes, p));
-  EXPECT_LE(worst, 1e-12 * scale);
 }
 
 TEST(ExactPredicates, OrientationIsExactWhereRoundingLies) {
