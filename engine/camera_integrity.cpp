@@ -52,29 +52,14 @@ CameraIntegrity::CameraIntegrity(const Sensor& sensor, const Config& config, dou
   count_.assign(n, 0);
   ref_.assign(n, kNaN);
   stable_.assign(n, 0);
-  near_known_.assign(n, 0);
-  row_near_.assign(n, 0);
 }
 
-// near_known_[p]: a known body's pixel within p's 3x3 neighbourhood (the image's pixels only), as
-// a row-wise OR over three columns, then over three rows: two cheap passes instead of nine
-// lookups per pixel in every use.
-void CameraIntegrity::mark_near_known(std::span<const std::int32_t> ids) {
-  std::fill(near_known_.begin(), near_known_.end(), 0);
-  if (ids.empty()) return;
-  for (int v = 0; v < height_; ++v) {
-    const std::int32_t* row = ids.data() + static_cast<size_t>(v) * width_;
-    std::uint8_t* across = row_near_.data() + static_cast<size_t>(v) * width_;
-    for (int u = 0; u < width_; ++u)
-      across[u] = row[u] != kNoId || (u > 0 && row[u - 1] != kNoId) || (u + 1 < width_ && row[u + 1] != kNoId);
-  }
-  for (int v = 0; v < height_; ++v) {
-    std::uint8_t* out = near_known_.data() + static_cast<size_t>(v) * width_;
-    for (int y = std::max(0, v - 1); y <= std::min(height_ - 1, v + 1); ++y) {
-      const std::uint8_t* across = row_near_.data() + static_cast<size_t>(y) * width_;
-      for (int u = 0; u < width_; ++u) out[u] |= across[u];
-    }
-  }
+bool CameraIntegrity::near_known(std::span<const std::int32_t> ids, int u, int v) const {
+  if (ids.empty()) return false;
+  for (int y = std::max(0, v - 1); y <= std::min(height_ - 1, v + 1); ++y)
+    for (int x = std::max(0, u - 1); x <= std::min(width_ - 1, u + 1); ++x)
+      if (ids[static_cast<size_t>(y) * width_ + x] != kNoId) return true;
+  return false;
 }
 
 const CameraIntegrity::Result& CameraIntegrity::check(std::span<const float> depth,
@@ -93,9 +78,8 @@ const CameraIntegrity::Result& CameraIntegrity::check(std::span<const float> dep
   if (moved_) return result_ = moved_result_;
   const bool known = !virtual_depth.empty() && virtual_ids.size() == depth.size();
   const auto ids = known ? virtual_ids : std::span<const std::int32_t>();
-  mark_near_known(ids);
   // The static reference first: a moved camera also breaks the silhouette, and it latches.
-  if (learned()) check_shift(depth);
+  if (learned()) check_shift(depth, ids);
   if (result_.verdict != Verdict::ok) return result_;
   const Result shift = result_;
   if (known) check_silhouette(depth, virtual_depth, ids);
@@ -103,7 +87,7 @@ const CameraIntegrity::Result& CameraIntegrity::check(std::span<const float> dep
   result_ = shift;
   if (!learned()) {
     reference_valid_ = learned_ == 0 ? n - bad : std::min(reference_valid_, n - bad);
-    learn(depth);
+    learn(depth, ids);
   }
   return result_;
 }
@@ -135,12 +119,12 @@ void CameraIntegrity::check_silhouette(std::span<const float> depth, std::span<c
     result_ = {Verdict::robot_mismatch, past, interior, 0};
 }
 
-void CameraIntegrity::learn(std::span<const float> depth) {
+void CameraIntegrity::learn(std::span<const float> depth, std::span<const std::int32_t> ids) {
   for (int v = 0; v < height_; ++v)
     for (int u = 0; u < width_; ++u) {
       const size_t p = static_cast<size_t>(v) * width_ + u;
       const float d = depth[p];
-      if (!valid(d) || near_known_[p]) continue;
+      if (!valid(d) || near_known(ids, u, v)) continue;
       sum_[p] += d;
       lo_[p] = std::min(lo_[p], d);
       hi_[p] = std::max(hi_[p], d);
@@ -157,7 +141,7 @@ void CameraIntegrity::learn(std::span<const float> depth) {
 
 // The truncated cost of the frame against the reference unshifted and shifted by one pixel in each
 // direction, over the stable reference pixels away from the image border and the known bodies.
-void CameraIntegrity::check_shift(std::span<const float> depth) {
+void CameraIntegrity::check_shift(std::span<const float> depth, std::span<const std::int32_t> ids) {
   const auto& rf = sensor_->center_rays().range_factor;
   std::array<double, 9> cost{};
   int compared = 0;
@@ -165,17 +149,14 @@ void CameraIntegrity::check_shift(std::span<const float> depth) {
     for (int u = 1; u + 1 < width_; u += config_.stride) {
       const size_t p = static_cast<size_t>(v) * width_ + u;
       const float d = depth[p];
-      if (!stable_[p] || !valid(d) || near_known_[p]) continue;
+      if (!stable_[p] || !valid(d) || near_known(ids, u, v)) continue;
       const double tol = noise_ / rf[p] + noise_per_m_ * ref_[p];
       ++compared;
       int k = 0;
       for (int dv = -1; dv <= 1; ++dv)
         for (int du = -1; du <= 1; ++du, ++k) {
-          // min(|d - r| / tol, 1) without the division where it is 1 (a correctly rounded
-          // quotient of diff >= tol is >= 1): the same sums, bit for bit.
           const float r = ref_[static_cast<size_t>(v + dv) * width_ + (u + du)];
-          const double diff = std::fabs(d - r);
-          cost[k] += std::isnan(r) || diff >= tol ? 1.0 : diff / tol;
+          cost[k] += std::isnan(r) ? 1.0 : std::min(std::fabs(d - r) / tol, 1.0);
         }
     }
   }

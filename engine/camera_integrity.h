@@ -65,10 +65,10 @@ class CameraIntegrity {
 
  private:
   bool valid(float d) const { return d > min_range_ && d <= max_range_; }  // NaN fails
-  void mark_near_known(std::span<const std::int32_t> ids);
-  void learn(std::span<const float> depth);
+  bool near_known(std::span<const std::int32_t> ids, int u, int v) const;
+  void learn(std::span<const float> depth, std::span<const std::int32_t> ids);
   void check_silhouette(std::span<const float> depth, std::span<const float> vd, std::span<const std::int32_t> ids);
-  void check_shift(std::span<const float> depth);
+  void check_shift(std::span<const float> depth, std::span<const std::int32_t> ids);
 
   const Sensor* sensor_;
   Config config_;
@@ -83,7 +83,6 @@ class CameraIntegrity {
   std::vector<std::uint8_t> count_;
   std::vector<float> ref_;             // learned mean (NaN: not learned every frame)
   std::vector<std::uint8_t> stable_;   // the learned readings stayed within the tolerance
-  std::vector<std::uint8_t> near_known_, row_near_;  // per check: a known pixel in the 3x3 (rows: in the 1x3)
 };
 
 }  // namespace cellwatch
