@@ -21,15 +21,17 @@ void HullTemplate::clear() {
   face_begin_.clear();
 }
 
-bool HullTemplate::record(std::span<const Vec3> points, const ConvexPolytope& hull) {
-  clear();
-  // Room for any hull of this many points (at most 2n - 4 triangles): a template that later takes
-  // a copy of another one of the same count does not allocate.
-  const size_t n = points.size();
+void HullTemplate::reserve(int points) {
+  const size_t n = static_cast<size_t>(std::max(points, 0));
   source_.reserve(n);
   face_begin_.reserve(2 * n + 1);
   face_indices_.reserve(6 * n);
   for (auto* column : {&xs_, &ys_, &zs_}) column->reserve(n);
+}
+
+bool HullTemplate::record(std::span<const Vec3> points, const ConvexPolytope& hull) {
+  clear();
+  reserve(static_cast<int>(points.size()));
   for (const Vec3& v : hull.vertices()) {
     const auto it = std::find_if(points.begin(), points.end(),
                                  [&](const Vec3& p) { return p.x == v.x && p.y == v.y && p.z == v.z; });

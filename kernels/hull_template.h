@@ -34,6 +34,9 @@ class HullTemplate {
   // (out unspecified) when not certified or nothing matching is recorded. Allocation-free once
   // `out` has held this hull.
   bool refit(std::span<const Vec3> points, ConvexPolytope& out);
+  // Room for any hull of this many points (at most 2n - 4 triangles), so that neither record()
+  // nor taking a copy of a template of the same count allocates.
+  void reserve(int points);
   void clear();
   bool empty() const { return source_.empty(); }
 

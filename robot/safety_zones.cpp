@@ -161,6 +161,7 @@ HullStatus SafetyZoneGenerator::reused_sweep_hull(int link, int m, int z, int pe
   // the last call's next slots hold the nearest motions, then this slot's own (87 % of the paper
   // cycle's swept hulls are refits). Only the last call's hulls: a first call builds every hull.
   HullTemplate& own = templates_[z];
+  own.reserve(n);
   for (const int c : {z + per_config, z + 2 * per_config, z}) {
     if (c >= static_cast<int>(templates_.size()) || !templates_[c].refit(points_, out)) continue;
     if (c != z) own = templates_[c];  // copy-assignment within the reserved capacity
