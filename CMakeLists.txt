@@ -11,6 +11,14 @@ option(CELLWATCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(CELLWATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CELLWATCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CELLWATCH_BUILD_PYTHON "Build the Python bindings (python/, pybind11)" ON)
+# libFuzzer harnesses (tests/fuzz/, clang only: scripts/fuzz configures this in build-fuzz):
+# every library instrumented for coverage, ASan and UBSan; nothing but the libraries and harnesses.
+option(CELLWATCH_FUZZ "Build the libFuzzer harnesses instead of the tests (clang)" OFF)
+if(CELLWATCH_FUZZ)
+  set(CELLWATCH_BUILD_TESTS OFF)
+  set(CELLWATCH_BUILD_BENCH OFF)
+  set(CELLWATCH_BUILD_PYTHON OFF)
+endif()
 # Shared libraries, so that installed code finds its data relative to itself (data_directory())
 # and the Python extension and C++ programs share one copy of the engine.
 option(BUILD_SHARED_LIBS "Build cellwatch's libraries as shared libraries" ON)
@@ -33,6 +41,9 @@ endif()
 
 # Dependencies point one way: tools, bench -> engine -> robot -> sensors -> kernels.
 foreach(dir kernels sensors robot engine tools bench tests python examples)
+  if(CELLWATCH_FUZZ AND NOT dir MATCHES "^(kernels|sensors|robot|engine)$")
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     if((dir STREQUAL "tests" AND NOT CELLWATCH_BUILD_TESTS) OR
        (dir STREQUAL "bench" AND NOT CELLWATCH_BUILD_BENCH) OR
@@ -43,4 +54,8 @@ foreach(dir kernels sensors robot engine tools bench tests python examples)
   endif()
 endforeach()
 
-cellwatch_install_package()
+if(CELLWATCH_FUZZ)
+  add_subdirectory(tests/fuzz)
+else()
+  cellwatch_install_package()
+endif()

@@ -7,6 +7,7 @@
 #include "sensors/config_error.h"
 #include "sensors/mesh_file.h"
 #include "sensors/pose_config.h"
+#include "sensors/sensor_limits.h"
 
 namespace cellwatch {
 
@@ -85,11 +86,7 @@ Sensor read_sensor(const ConfigNode& s, NoiseConfig& noise) {
   c.width = read_count(res[0], 1, 16384);
   c.height = read_count(res[1], 1, 16384);
   // Caught here, not as std::bad_alloc after the first frames' work.
-  constexpr long kMaxPixels = 4096L * 4096L;
-  if (static_cast<long>(c.width) * c.height > kMaxPixels)
-    res.fail(std::to_string(c.width) + " x " + std::to_string(c.height) + " = " +
-             std::to_string(static_cast<long>(c.width) * c.height) + " pixels is more than a sensor may have (" +
-             std::to_string(kMaxPixels) + ", 4096 x 4096)");
+  if (const std::string e = sensor_pixels_error(c.width, c.height); !e.empty()) res.fail(e);
   c.intrinsics = read_intrinsics(s, c.width, c.height);
   c.depth_kind = read_depth_kind(s["depth"]);
   read_range(s["range"], c.min_range, c.max_range);

@@ -98,7 +98,12 @@ size_t ConfigNode::size() const {
 std::vector<std::string> ConfigNode::keys() const {
   std::vector<std::string> k;
   if (!impl_->node.IsMap()) return k;
-  for (const auto& kv : impl_->node) k.push_back(kv.first.as<std::string>());
+  for (const auto& kv : impl_->node) {
+    // YAML allows any node as a key (`? [a, b]: 1`); cellwatch's keys are names (found by fuzzing:
+    // the conversion threw YAML::BadConversion past every caller).
+    if (!kv.first.IsScalar()) fail("expected names as keys, got the key " + flow_text(kv.first));
+    k.push_back(kv.first.Scalar());
+  }
   return k;
 }
 

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "sensors/config_error.h"
+#include "sensors/sensor_limits.h"
 
 namespace cellwatch {
 
@@ -125,6 +126,9 @@ void read_gray16(const std::string& path, int& width, int& height, std::vector<u
   if (r.bit_depth != 16 || r.color_type != PNG_COLOR_TYPE_GRAY)
     fail(path, "expected a 16-bit greyscale PNG, got bit depth " + std::to_string(r.bit_depth) + ", colour type " +
                    std::to_string(r.color_type));
+  // The header's size is checked before anything is allocated for it (libpng allows 10^6 x 10^6).
+  e = sensor_pixels_error(r.width, r.height);
+  if (!e.empty()) fail(path, e);
   width = r.width;
   height = r.height;
   values.resize(static_cast<size_t>(width) * static_cast<size_t>(height));

@@ -10,6 +10,7 @@
 
 #include "sensors/config_error.h"
 #include "sensors/number_text.h"
+#include "sensors/sensor_limits.h"
 
 namespace cellwatch {
 
@@ -67,6 +68,9 @@ Sensor::Sensor(Config config) : config_(std::move(config)) {
   if (c.width < 1 || c.height < 1 || c.width > 16384 || c.height > 16384)
     fail(n, "resolution must be 1..16384 pixels per side, got " + std::to_string(c.width) + " x " +
                 std::to_string(c.height));
+  // Caught here, not as std::bad_alloc (or the OOM killer) while the ray grids are built; found by
+  // fuzzing calibration files, whose loader did not check this (the scenario loader did).
+  if (const std::string e = sensor_pixels_error(c.width, c.height); !e.empty()) fail(n, e);
   const Intrinsics& k = c.intrinsics;
   if (!(std::isfinite(k.fx) && k.fx > 0)) fail(n, "focal length fx must be positive, got " + number_text(k.fx));
   if (!(std::isfinite(k.fy) && k.fy > 0)) fail(n, "focal length fy must be positive, got " + number_text(k.fy));

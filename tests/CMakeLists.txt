@@ -3,7 +3,7 @@ cellwatch_defaults(cellwatch_test_support)
 target_link_libraries(cellwatch_test_support PUBLIC GTest::gtest)
 target_compile_definitions(cellwatch_test_support PRIVATE CELLWATCH_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
 
-foreach(dir kernels sensors robot engine tools bench)
+foreach(dir kernels sensors robot engine tools bench fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -182,6 +182,8 @@ TEST(Sensor, ValidationErrorsNameTheSensorAndValue) {
             "sensor 'cam0': resolution must be 1..16384 pixels per side, got 0 x 120");
   EXPECT_EQ(err([](Sensor::Config& c) { c.height = -4; }),
             "sensor 'cam0': resolution must be 1..16384 pixels per side, got 160 x -4");
+  EXPECT_EQ(err([](Sensor::Config& c) { c.width = c.height = 16384; }),
+            "sensor 'cam0': 16384 x 16384 = 268435456 pixels is more than a sensor may have (16777216, 4096 x 4096)");
   EXPECT_EQ(err([](Sensor::Config& c) { c.intrinsics.fx = -3; }),
             "sensor 'cam0': focal length fx must be positive, got -3");
   EXPECT_EQ(err([](Sensor::Config& c) { c.intrinsics.fy = 0; }),

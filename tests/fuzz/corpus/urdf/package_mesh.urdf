@@ -1,0 +1,1 @@
+<robot name="x"><link name="a"><collision><geometry><mesh filename="package://pkg/m.stl"/></geometry></collision></link></robot>
