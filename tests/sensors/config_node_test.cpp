@@ -52,6 +52,13 @@ TEST(ConfigNode, SyntaxAndFileErrorsNameTheFile) {
   EXPECT_EQ(e.rfind("bad.yaml: YAML syntax error at line", 0), 0u) << e;
 }
 
+// Found by fuzzing: a non-scalar key's conversion threw YAML::BadConversion past every loader.
+TEST(ConfigNode, KeysThatAreNotNamesAreConfigErrors) {
+  const ConfigNode root = ConfigNode::parse("camera_name: cam0\n? [a, {b: c}]\n: 3\n", "cam.yaml");
+  EXPECT_EQ(error_of([&] { root.check_keys({"camera_name"}); }),
+            "cam.yaml: (top level): expected names as keys, got the key [a, {b: c}]");
+}
+
 TEST(ConfigNode, ResolvesPathsRelativeToTheFile) {
   const auto root = ConfigNode::parse("a: 1", "/data/cells/paper.yaml");
   EXPECT_EQ(root.resolve_path("../robots/rx160.urdf"), "/data/robots/rx160.urdf");
