@@ -102,6 +102,16 @@ RobotModel parse_urdf(const std::string& xml, const std::string& directory, cons
                       const std::string& tool_link) {
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) throw ConfigError(source + ": not a valid URDF (urdfdom rejected it; see its message above)");
+  // urdfdom's links own their children (shared_ptr), so a URDF whose joints form a cycle (which
+  // urdfdom accepts and RobotModel rejects) would leak its model: the child lists are cleared
+  // however this function ends (found by fuzzing, LeakSanitizer).
+  struct ReleaseChildren {
+    const urdf::ModelInterface& m;
+    ~ReleaseChildren() {
+      for (const auto& [name, l] : m.links_)
+        if (l) l->child_links.clear();
+    }
+  } release{*model};
 
   std::vector<Link> links;
   std::map<std::string, int> link_index;

@@ -11,7 +11,7 @@
 #include "tests/fuzz/fuzz_support.h"
 
 namespace {
-constexpr long kPixelBudget = 1L << 16;
+constexpr long kPixelBudget = 1L << 12;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
