@@ -79,7 +79,8 @@ class Sensor {
 
   // Validates and precomputes. Throws ConfigError naming the sensor for a name that is empty or not
   // a plain file name (letters, digits, '_', '-', '.'; not starting with '.'), a bad resolution (< 1 or
-  // > 16384), non-positive or non-finite focal length, non-finite principal point, ranges that are
+  // > 16384 per side, or more than kMaxSensorPixels in all: sensors/sensor_limits.h), non-positive
+  // or non-finite focal length, non-finite principal point, ranges that are
   // not 0 < min_range < max_range (finite), a non-finite pose or a rotation that is not orthonormal
   // (Mat3::orthonormality_error > kMaxOrthonormalityError).
   explicit Sensor(Config config);
