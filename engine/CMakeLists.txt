@@ -1,6 +1,7 @@
 add_library(cellwatch_engine
   velocity_limit.cpp
   fusion.cpp
+  work_budget.cpp
   fragment_groups.cpp
   voxel_occupancy.cpp
   camera_integrity.cpp

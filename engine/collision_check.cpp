@@ -7,14 +7,16 @@ namespace cellwatch {
 
 const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolytope> zones,
                                                     std::span<const ZoneSource> sources,
-                                                    std::span<const FusedObject> objects, KnownSpace& known) {
+                                                    std::span<const FusedObject> objects, KnownSpace& known,
+                                                    WorkBudget* work) {
   Result& r = result_;
+  work_ = work;
   r = Result{};
   r.min_distance = std::numeric_limits<double>::infinity();
   known_object_.assign(objects.size(), 0);
   deferred_.clear();
   for (size_t j = 0; j < objects.size(); ++j) {
-    if (!objects[j].unexplained && known.explains(objects[j].polytope)) {
+    if (!objects[j].unexplained && explains(known, objects[j].polytope, &WorkBudget::Fallbacks::tests)) {
       known_object_[j] = 1;
       ++r.skipped_known;
     }
@@ -37,9 +39,12 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
       const DistanceResult d = distance(zone, object);
       if (d.status == DistanceStatus::failed) return fail(n, j);
       if (d.status == DistanceStatus::overlapping) {
-        // The paper's test: the overlap is no collision when the known space explains it.
-        const bool overlaps = clipper_.intersect(zone, object, overlap_);
-        if (!overlaps || !known.explains(overlap_)) {
+        // The paper's test: the overlap is no collision when the known space explains it (an
+        // overlap that cannot be paid for is a collision).
+        const bool paid = !work_ || work_->pay(1);
+        if (!paid) ++work_->fallbacks().pairs;
+        const bool overlaps = paid && clipper_.intersect(zone, object, overlap_);
+        if (!paid || !overlaps || !explains(known, overlap_, &WorkBudget::Fallbacks::pairs)) {
           r.collision = true;
           r.collision_config = sources[n].config;
           r.collision_zone = n;
@@ -51,11 +56,12 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
           return r;
         }
         ++r.explained_overlaps;
-        deferred_.push_back({0.0, n, j});  // what counts is the distance to the rest
+        const Vec3 c = overlap_.centroid();  // what counts is the distance to the rest
+        deferred_.push_back({DistanceResult{DistanceStatus::separated, 0.0, c, c}, n, j});
       } else if (d.distance < r.min_distance && known.may_explain(object)) {
         // The nearest part may be explained (a tuple of the robot's shadows reaching beyond
         // known_extent elsewhere): what counts is the distance to the unexplained rest.
-        deferred_.push_back({d.distance, n, j});
+        deferred_.push_back({d, n, j});
       } else {
         offer(d, n, j);
       }
@@ -64,13 +70,16 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
 
   // Pass 2, nearest lower bound first: the rests.
   std::sort(deferred_.begin(), deferred_.end(), [](const Deferred& a, const Deferred& b) {
-    return a.lower < b.lower || (a.lower == b.lower && (a.zone < b.zone || (a.zone == b.zone && a.object < b.object)));
+    const double la = a.whole.distance, lb = b.whole.distance;
+    return la < lb || (la == lb && (a.zone < b.zone || (a.zone == b.zone && a.object < b.object)));
   });
   for (const Deferred& p : deferred_) {
-    if (p.lower >= r.min_distance) break;
-    const DistanceResult d = distance_to_rest(zones[p.zone], objects[p.object].polytope, p.lower,
+    if (p.whole.distance >= r.min_distance) break;
+    short_ = false;
+    const DistanceResult d = distance_to_rest(zones[p.zone], objects[p.object].polytope, p,
                                               std::min(r.min_distance, config_.horizon), known);
     if (d.status == DistanceStatus::failed) return fail(p.zone, p.object);
+    if (short_) ++work_->fallbacks().pairs;
     offer(d, p.zone, p.object);
   }
   return r;
@@ -87,32 +96,51 @@ void CollisionCheck::offer(const DistanceResult& d, int n, int j) {
 }
 
 DistanceResult CollisionCheck::distance_to_rest(const ConvexPolytope& zone, const ConvexPolytope& object,
-                                                double lower, double reach, KnownSpace& known) {
+                                                const Deferred& p, double reach, KnownSpace& known) {
   // The searched region grows from just beyond the lower bound: a near rest is found in a small
   // region, where the decomposition is cheap, and each step that finds nothing proves the rest
-  // at least that far.
-  for (double r = std::max(2 * lower, config_.first_reach);; r *= 2) {
+  // at least that far. A step the budget cannot pay for ends the ladder at what is proven.
+  DistanceResult proven = p.whole;
+  for (double r = std::max(2 * p.whole.distance, config_.first_reach);; r *= 2) {
     r = std::min(r, reach);
-    const DistanceResult d = rest_within(zone, object, r, known);
+    DistanceResult d;
+    if (!rest_within(zone, object, r, known, d)) {
+      short_ = true;
+      return proven;
+    }
     if (d.status == DistanceStatus::failed || d.distance < r || r >= reach) return d;
+    proven.distance = r;
   }
 }
 
-DistanceResult CollisionCheck::rest_within(const ConvexPolytope& zone, const ConvexPolytope& object, double reach,
-                                           KnownSpace& known) {
-  DistanceResult d{DistanceStatus::separated, reach, {}, {}};
+bool CollisionCheck::rest_within(const ConvexPolytope& zone, const ConvexPolytope& object, double reach,
+                                 KnownSpace& known, DistanceResult& d) {
+  if (work_ && !work_->pay(1)) return false;
+  d = DistanceResult{DistanceStatus::separated, reach, {}, {}};
   // Every point nearer to the zone than `reach` lies in the zone's box grown by reach.
   near_part_ = object;  // copy-assignment reuses the capacity
-  if (!clipper_.clip(near_part_, zone.bounds().inflated(reach))) return d;
+  if (!clipper_.clip(near_part_, zone.bounds().inflated(reach))) return true;
   rest_.clear();
-  known.unexplained(near_part_, rest_);
+  if (work_) {  // out of differences, the pieces not decomposed count whole (a superset)
+    known.unexplained_within(near_part_, work_->left(), rest_);
+    work_->charge(known.last_differences());
+    short_ = short_ || known.last_exhausted();
+  } else {
+    known.unexplained(near_part_, rest_);
+  }
   for (const ConvexPolytope& piece : rest_) {
     if (zone.bounds().distance(piece.bounds()) >= d.distance) continue;
     const DistanceResult e = distance(zone, piece);
     if (e.status == DistanceStatus::failed || e.distance < d.distance) d = e;
     if (d.status == DistanceStatus::failed || d.distance == 0) break;
   }
-  return d;
+  return true;
+}
+
+bool CollisionCheck::explains(KnownSpace& known, const ConvexPolytope& p, int WorkBudget::Fallbacks::*kind) {
+  const bool explained = known.explains_paid(p, work_);
+  if (work_ && !explained && known.last_exhausted()) ++(work_->fallbacks().*kind);
+  return explained;
 }
 
 }  // namespace cellwatch

@@ -15,6 +15,11 @@
 // beyond the best distance. Decomposing a rest is the expensive step (convex differences against
 // every virtual hull), so it is done only for the region a nearer distance could come from: the
 // zone's box grown by the best distance so far. A GJK that fails makes the result unsafe.
+// Bounded work (with a WorkBudget, the cycle's): each containment test is charged its convex
+// differences, an overlap's intersection and each ladder step's clip one unit. What cannot be paid
+// errs safe: an object whose test ran out is an obstacle whole (not the robot), an overlap whose
+// test cannot be paid is a collision, and a deferred pair whose rest cannot be resolved counts with
+// the distance proven so far — at first its whole object's distance, the lower bound.
 #pragma once
 
 #include <span>
@@ -22,6 +27,7 @@
 
 #include "engine/fused_object.h"
 #include "engine/known_space.h"
+#include "engine/work_budget.h"
 #include "kernels/distance.h"
 #include "kernels/intersect.h"
 #include "kernels/reusable_list.h"
@@ -55,30 +61,36 @@ class CollisionCheck {
   CollisionCheck() : CollisionCheck(Config{}) {}
   explicit CollisionCheck(const Config& config) : config_(config) {}
 
-  // zones[n] is sources[n]; zones must be ordered by ascending configuration.
+  // zones[n] is sources[n]; zones must be ordered by ascending configuration. With `work`, the
+  // known space's work is bounded by it (fallbacks counted there).
   const Result& check(std::span<const ConvexPolytope> zones, std::span<const ZoneSource> sources,
-                      std::span<const FusedObject> objects, KnownSpace& known);
+                      std::span<const FusedObject> objects, KnownSpace& known, WorkBudget* work = nullptr);
   // Per object of the last check: 1 when it is wholly explained (the robot itself).
   std::span<const unsigned char> inside_known() const { return known_object_; }
 
  private:
   // A (zone, object) pair whose distance is the distance to the object's unexplained rest.
   struct Deferred {
-    double lower;  // the distance to the whole object: a lower bound
+    DistanceResult whole;  // the distance to the whole object: a lower bound (0 for an overlap)
     int zone, object;
   };
   // Distance from the zone to the part of the object the known space does not explain (at least
-  // `lower`), resolved up to `reach` (farther: `reach`, an underestimate).
-  DistanceResult distance_to_rest(const ConvexPolytope& zone, const ConvexPolytope& object, double lower,
+  // p.whole's), resolved up to `reach` (farther: `reach`, an underestimate).
+  DistanceResult distance_to_rest(const ConvexPolytope& zone, const ConvexPolytope& object, const Deferred& p,
                                   double reach, KnownSpace& known);
-  // The same, searching only the zone's box grown by reach (one step of distance_to_rest).
-  DistanceResult rest_within(const ConvexPolytope& zone, const ConvexPolytope& object, double reach,
-                             KnownSpace& known);
+  // The same, searching only the zone's box grown by reach (one step of distance_to_rest); false
+  // when the budget cannot pay for it (d untouched).
+  bool rest_within(const ConvexPolytope& zone, const ConvexPolytope& object, double reach, KnownSpace& known,
+                   DistanceResult& d);
+  // known.explains(p), charged to work_; ran out: counted as a fallback of `kind`.
+  bool explains(KnownSpace& known, const ConvexPolytope& p, int WorkBudget::Fallbacks::*kind);
   // Records d for zone n and object j when it is the best so far.
   void offer(const DistanceResult& d, int n, int j);
 
   Config config_;
   Result result_;
+  WorkBudget* work_ = nullptr;
+  bool short_ = false;  // the current pair's rest was not resolved in full (budget)
   PolytopeClipper clipper_;
   ConvexPolytope overlap_, near_part_;
   ReusableList<ConvexPolytope> rest_;  // pieces covering the near part's unexplained rest

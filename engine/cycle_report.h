@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/fused_object.h"
+#include "engine/work_budget.h"
 #include "engine/object_attribution.h"
 #include "kernels/convex_polytope.h"
 #include "kernels/vec3.h"
@@ -94,6 +95,11 @@ struct CycleReport {
   std::vector<int> fusion_tried, fusion_survived;  // per level of the search: intersections taken, non-empty
   int fusion_voxel_pruned = 0;  // partial tuples the voxel layer dropped
   int fusion_grouped = 0;       // fused pieces merged into a group's superset (FragmentGroups)
+  // The cycle's work budget (WorkBudget, engine key max_clips): geometric operations spent by
+  // fusion, fragment groups, the known space's tests and the distance stage together, and the
+  // conservative fallbacks taken where the budget could not pay.
+  int work_spent = 0;
+  WorkBudget::Fallbacks fallbacks;
   // The voxel layer: voxels marked by every sensor, and (self-check, should be 0) fused objects
   // other than covers with a vertex in a voxel not marked by every sensor.
   long voxels_marked = 0;

@@ -96,6 +96,7 @@ struct Engine::Impl {
   SafetyZones zones;
 
   Fusion fusion, known_fusion;
+  WorkBudget work;  // the cycle's geometric operations, shared by fusion, groups and distances
   KnownSpace known_space;
   FragmentGroups groups;
   std::unique_ptr<VoxelOccupancy> voxels;
@@ -125,6 +126,7 @@ struct Engine::Impl {
         space(sensors, config.clip_box),
         fusion(config.fusion),
         known_fusion(config.fusion),
+        work(config.fusion.max_clips),
         known_space({.tolerance = config.known_tolerance}),
         groups(config.fragment_groups),
         collision(),
@@ -369,6 +371,9 @@ void Engine::Impl::start_report(const CycleInput& in) {
   r.fused = r.robot_pieces = r.known = r.zones = 0;
   r.fusion_clips = r.fusion_covers = r.fusion_known_covers = r.fusion_voxel_pruned = r.voxel_misses = 0;
   r.fusion_grouped = 0;
+  r.work_spent = 0;
+  r.fallbacks = {};
+  work.reset();
   r.voxels_marked = 0;
   r.fusion_tried.clear();
   r.fusion_survived.clear();
@@ -528,7 +533,7 @@ void Engine::Impl::fuse() {
   CycleReport& r = report;
   KnownSpace* explained = with_known() ? &known_space : nullptr;
   if (voxels) voxels->combine();
-  fusion.fuse(hull_views, space.polytope(), fused, explained, Fusion::kAllLinks, voxels.get());
+  fusion.fuse(hull_views, space.polytope(), fused, explained, Fusion::kAllLinks, voxels.get(), &work);
   const Fusion::Stats& fs = fusion.stats();
   r.fusion_clips = fs.clips;
   r.fusion_covers = fs.covers;
@@ -536,7 +541,7 @@ void Engine::Impl::fuse() {
   r.fusion_tried.assign(fs.tried.begin(), fs.tried.end());
   r.fusion_survived.assign(fs.survived.begin(), fs.survived.end());
   r.fusion_voxel_pruned = fs.voxel_pruned;
-  r.fusion_grouped = groups.merge(hull_views, space.polytope(), fused, explained);
+  r.fusion_grouped = groups.merge(hull_views, space.polytope(), fused, explained, &work);
   if (voxels) {  // the second opinion: every vertex of an exact fused object lies in marked voxels
     r.voxels_marked = voxels->marked_count();
     for (const FusedObject& o : fused) {
@@ -555,7 +560,9 @@ void Engine::Impl::fuse() {
 bool Engine::Impl::check_collisions() {
   CycleReport& r = report;
   const auto zone_polytopes = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
-  const auto& c = collision.check(zone_polytopes, zones.sources, fused.items(), known_space);
+  const auto& c = collision.check(zone_polytopes, zones.sources, fused.items(), known_space, &work);
+  r.work_spent = work.spent();
+  r.fallbacks = work.fallbacks();
   r.min_distance = c.min_distance;
   r.closest_zone = c.closest_zone;
   r.closest_object = c.closest_object;

@@ -13,7 +13,7 @@ bool FragmentGroups::groupable(std::span<const std::span<const ShadowHull>> hull
 }
 
 int FragmentGroups::merge(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
-                          ReusableList<FusedObject>& objects, KnownSpace* known) {
+                          ReusableList<FusedObject>& objects, KnownSpace* known, WorkBudget* work) {
   if (!config_.merge) return 0;
   const int n = static_cast<int>(hulls.size());
   const int m = static_cast<int>(objects.size());
@@ -42,13 +42,17 @@ int FragmentGroups::merge(std::span<const std::span<const ShadowHull>> hulls, co
     Aabb box;
     for (size_t k = g; k < end; ++k) {
       const int j = order_[k];
-      explained_[j] = known && end - g > 1 && !objects[j].unexplained && known->explains(objects[j].polytope);
+      explained_[j] = known && end - g > 1 && !objects[j].unexplained && known->explains_paid(objects[j].polytope, work);
       if (explained_[j]) continue;
       if (first < 0) first = j;
       ++count;
       box.extend(objects[j].polytope.bounds());
     }
-    if (count >= 2) {
+    const std::vector<int>& members = key_[order_[g]];
+    const int clips = 1 + static_cast<int>(std::count_if(members.begin(), members.end(), [](int h) { return h >= 0; }));
+    if (count >= 2 && work && !work->pay(clips)) {
+      ++work->fallbacks().groups;
+    } else if (count >= 2) {
       acc_ = space;
       bool nonempty = clipper_.clip(acc_, box);
       const std::vector<int>& key = key_[first];
@@ -65,7 +69,9 @@ int FragmentGroups::merge(std::span<const std::span<const ShadowHull>> hulls, co
           ++merged;
         }
         FusedObject& o = objects[first];
-        std::swap(o.polytope, acc_);
+        // Copied, not swapped: acc_ and next_ keep their buffers, and a slot grows only when a
+        // larger polytope lands in it (no allocation per cycle once the sizes have been seen).
+        o.polytope = acc_;
         o.tuple.assign(key.begin(), key.end());
         o.group = true;
         o.unexplained = false;  // a new polytope: not asked

@@ -17,6 +17,7 @@
 #include "engine/fused_object.h"
 #include "engine/known_space.h"
 #include "engine/shadow_hull.h"
+#include "engine/work_budget.h"
 #include "kernels/intersect.h"
 #include "kernels/reusable_list.h"
 
@@ -35,8 +36,12 @@ class FragmentGroups {
 
   // Replaces each group of two or more pieces in `objects` by its superset (FusedObject::group;
   // its tuple keeps the unknown members, -1 elsewhere). Returns the pieces merged away.
+  // With `work` (the cycle's budget): each piece's containment test is charged its convex
+  // differences (out of budget: not explained, so merged — a superset either way), and a group's
+  // superset one clip per bound (the box and each unknown member); a group that cannot be paid
+  // for is not formed — its pieces stay as they are (exact) — and counted as a fallback.
   int merge(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
-            ReusableList<FusedObject>& objects, KnownSpace* known);
+            ReusableList<FusedObject>& objects, KnownSpace* known, WorkBudget* work = nullptr);
 
  private:
   bool groupable(std::span<const std::span<const ShadowHull>> hulls, const FusedObject& o) const;

@@ -14,8 +14,8 @@ Fusion::Fusion(const Config& config) : config_(config) {
 }
 
 Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
-                  ReusableList<FusedObject>& out, KnownSpace* known, int link_filter,
-                                   const VoxelOccupancy* voxels) {
+                            ReusableList<FusedObject>& out, KnownSpace* known, int link_filter,
+                            const VoxelOccupancy* voxels, WorkBudget* work) {
   out.clear();
   voxels_ = voxels;
   known_ = known && !known->empty() ? known : nullptr;
@@ -41,7 +41,13 @@ Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, 
   inside_.assign(n, 0);
   if (static_cast<int>(level_.size()) < n + 1) level_.resize(n + 1);
   if (static_cast<int>(candidates_.size()) < n) candidates_.resize(n);
-  stats_.clips = descend(0, config_.max_clips, true, false, out);
+  int budget = config_.max_clips;
+  if (work) budget = std::min(budget, work->allowance(static_cast<int>(config_.later_share * work->limit())));
+  stats_.clips = descend(0, budget, true, false, out);
+  if (work) {
+    work->charge(stats_.clips);
+    work->fallbacks().covers += stats_.covers;
+  }
   return Status::ok;
 }
 
@@ -79,8 +85,15 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
     ++stats_.survived[level];
     chosen_[sensor] = i;
     inside_[sensor] = h.link >= 0;
-    // From the second sensor on, an all-known intersection is usually compact enough to test.
-    const bool near_here = known_ && known_here && level >= 1 && known_->near_bodies(here);
+    int left_here = allowance - 1;
+    // From the second sensor on, an all-known intersection is usually compact enough to test
+    // (charged its differences; out of budget it is "not near", and the tuple goes on).
+    bool near_here = false;
+    if (known_ && known_here && level >= 1) {
+      near_here = known_->near_bodies_within(here, left_here);
+      spent += known_->last_differences();
+      left_here -= known_->last_differences();
+    }
     if (near_here && level + 1 == n) {
       ++stats_.pruned;
       continue;
@@ -90,14 +103,15 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
       ++stats_.voxel_pruned;
       continue;
     }
-    int left_here = allowance - 1;
     bool unexplained = false;
     if (last && known_ && !known_here) {
       // A complete mixed tuple the known space explains is the robot itself: the collision check
-      // would only skip it (and fragment groups keep it apart), so it is not emitted. Not charged:
-      // every emitted object gets at most this one test (later stages take the answer), bounded
-      // by KnownSpace::Config::max_differences.
-      if (known_->explains(here, inside_)) {
+      // would only skip it (and fragment groups keep it apart), so it is not emitted. Charged its
+      // differences; one that ran out is emitted unasked (the collision check asks again).
+      const bool explained = known_->explains_within(here, left_here, inside_);
+      spent += known_->last_differences();
+      left_here -= known_->last_differences();
+      if (explained) {
         ++stats_.explained;
         continue;
       }
@@ -121,7 +135,7 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
       continue;
     }
     FusedObject& o = out.push();
-    o.polytope = here;  // copy-assign reuses o's buffers
+    emit(o, here);
     o.tuple.assign(chosen_.begin(), chosen_.end());
     o.cover = o.group = false;
     o.unexplained = unexplained;
@@ -153,7 +167,7 @@ int Fusion::cover(int level, int budget, bool all_known, ReusableList<FusedObjec
     if (!clipper_.clip(cover_, box)) return spent;
   }
   FusedObject& o = out.push();
-  o.polytope = cover_;
+  emit(o, cover_);
   o.tuple.assign(chosen_.begin(), chosen_.end());  // -1 for the sensors not intersected
   o.cover = true;
   o.group = o.unexplained = false;
@@ -161,6 +175,15 @@ int Fusion::cover(int level, int budget, bool all_known, ReusableList<FusedObjec
   ++stats_.covers;
   stats_.known_covers += all_known && level > 0;
   return spent;
+}
+
+void Fusion::emit(FusedObject& o, const ConvexPolytope& p) {
+  const int vertices = static_cast<int>(p.vertices().size()), faces = p.face_count();
+  slot_vertices_ = std::max(slot_vertices_, vertices);
+  slot_faces_ = std::max(slot_faces_, faces);
+  // A closed polytope's faces list each edge twice: 2E = 2(V + F - 2) vertex indices (Euler).
+  o.polytope.reserve(slot_vertices_, slot_faces_, 2 * (slot_vertices_ + slot_faces_));
+  o.polytope = p;  // copy-assign reuses o's buffers
 }
 
 }  // namespace cellwatch

@@ -13,10 +13,14 @@
 // emitted instead (a *cover*, FusedObject::cover). The result stays conservative, never
 // overflows, and is exact (identical to full enumeration) whenever the budget suffices.
 // A test whether the known space wholly explains a mixed partial tuple (KnownSpace::explains, itself
-// bounded by its max_differences) costs one unit too; an explained one is dropped with its subtree.
-// A complete mixed tuple gets one uncharged test (each complete tuple cost a clip, and the collision
-// check would test it anyway): explained, it is not emitted (it is the robot itself); not, it is
-// emitted marked FusedObject::unexplained, so no later stage asks again.
+// bounded by its max_differences) costs one unit plus its convex differences; an explained one is
+// dropped with its subtree. A complete mixed tuple gets one test, charged its convex differences
+// (the collision check would test it anyway): explained, it is not emitted (it is the robot
+// itself); not, it is emitted marked FusedObject::unexplained, so no later stage asks again; a test
+// that ran out of budget leaves the question to the collision check. An all-known tuple's
+// near-the-bodies test is charged its differences too (out of budget: "not near", conservative).
+// With a WorkBudget (the cycle's, shared with the stages after fusion) fusion spends at most what
+// the budget has left less Config::later_share of its limit, and pays what it spent.
 // Budget split: a subtree may spend everything except a reserve of half a fair share for each
 // sibling still to come (so one heavy region cannot starve the rest, but usually ends exact).
 #pragma once
@@ -28,6 +32,7 @@
 #include "engine/known_space.h"
 #include "engine/shadow_hull.h"
 #include "engine/voxel_occupancy.h"
+#include "engine/work_budget.h"
 #include "kernels/intersect.h"
 #include "kernels/reusable_list.h"
 
@@ -39,6 +44,9 @@ class Fusion {
     // Clip operations per fuse() (>= 1). Every fused object costs at least one, except possibly
     // one cover of S itself, so fuse() returns at most max_clips + 1 objects.
     int max_clips = 20000;
+    // With a shared WorkBudget: the share of its limit left for fragment groups and the distance
+    // stage (fusion spends at most the budget's rest less this).
+    double later_share = 0.1;
   };
   // What the last fuse() did. Per level l of the search (the l-th sensor in the search order):
   // partial tuples tried (exact intersections) and non-empty.
@@ -64,10 +72,11 @@ class Fusion {
   // With `voxels` (marked from these hulls, combined), partial tuples whose box holds no voxel
   // marked by every sensor are dropped (no completion can be non-empty; counted in
   // stats().voxel_pruned, a test of at most the box's voxel rows, not charged) and covers are
-  // clipped to the box around the marked voxels they meet.
+  // clipped to the box around the marked voxels they meet. With `work`, the spending is bounded
+  // by it too and paid to it (covers counted as its fallbacks).
   Status fuse(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
               ReusableList<FusedObject>& out, KnownSpace* known = nullptr, int link_filter = kAllLinks,
-              const VoxelOccupancy* voxels = nullptr);
+              const VoxelOccupancy* voxels = nullptr, WorkBudget* work = nullptr);
   static constexpr int kAllLinks = -1000;
   const Stats& stats() const { return stats_; }
   // Partial tuples the last fuse() dropped as explained.
@@ -81,6 +90,10 @@ class Fusion {
   // Emits the partial tuple of `level` as a cover of all its completions; returns the clips spent.
   int cover(int level, int budget, bool all_known, ReusableList<FusedObject>& out);
   bool takes_part(const ShadowHull& h) const { return link_filter_ == kAllLinks || h.link == link_filter_; }
+  // Fills an output slot with p. Every slot is first reserved to the largest polytope any slot
+  // has received (with headroom): slots trade places when fragment groups compact the list, so a
+  // slot sized only for its own past would grow again whenever a larger one lands in it.
+  void emit(FusedObject& o, const ConvexPolytope& p);
 
   Config config_;
   PolytopeClipper clipper_;
@@ -93,6 +106,7 @@ class Fusion {
   std::vector<ConvexPolytope> level_;  // level_[k] = intersection of the first k+1 chosen hulls
   std::vector<std::vector<int>> candidates_;  // per level: hulls whose boxes meet the partial tuple
   ConvexPolytope cover_;
+  int slot_vertices_ = 0, slot_faces_ = 0;  // the largest polytope emitted so far
   const ConvexPolytope* space_ = nullptr;
   KnownSpace* known_ = nullptr;
   const VoxelOccupancy* voxels_ = nullptr;

@@ -164,7 +164,7 @@ void KnownSpace::uncovered(const ConvexPolytope& p, const Members& members, int 
 }
 
 bool KnownSpace::explains_within(const ConvexPolytope& p, int max_differences, std::span<const unsigned char> inside) {
-  budget_ = limit_ = std::min(max_differences, config_.max_differences);
+  budget_ = limit_ = std::max(0, std::min(max_differences, config_.max_differences));
   if (empty_) return false;
   if (!bodies_.empty()) {
     const Aabb box = bodies_bounds_.inflated(config_.tolerance);
@@ -188,16 +188,16 @@ bool KnownSpace::explains_within(const ConvexPolytope& p, int max_differences, s
   return true;
 }
 
-bool KnownSpace::near_bodies(const ConvexPolytope& p) {
+bool KnownSpace::near_bodies_within(const ConvexPolytope& p, int max_differences) {
+  budget_ = limit_ = std::max(0, std::min(max_differences, config_.max_differences));
   if (bodies_.empty()) return true;
-  budget_ = limit_ = config_.max_differences;
   used_.assign(bodies_.size(), 0);
   return covered(p, bodies_, 0);
 }
 
-void KnownSpace::unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out,
-                             std::span<const unsigned char> inside) {
-  budget_ = limit_ = config_.max_differences;
+void KnownSpace::unexplained_within(const ConvexPolytope& p, int max_differences, ReusableList<ConvexPolytope>& out,
+                                    std::span<const unsigned char> inside) {
+  budget_ = limit_ = std::max(0, std::min(max_differences, config_.max_differences));
   if (empty_) {
     out.push() = p;
     return;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/shadow_hull.h"
+#include "engine/work_budget.h"
 #include "kernels/convex_polytope.h"
 #include "kernels/intersect.h"
 #include "kernels/reusable_list.h"
@@ -45,6 +46,13 @@ class KnownSpace {
   }
   // The same with at most max_differences convex differences (fewer errs safe: "not explained").
   bool explains_within(const ConvexPolytope& p, int max_differences, std::span<const unsigned char> inside = {});
+  // explains(p) bounded by and charged to the cycle's budget (null: by max_differences alone).
+  bool explains_paid(const ConvexPolytope& p, WorkBudget* work) {
+    if (!work) return explains(p);
+    const bool explained = explains_within(p, work->left());
+    work->charge(last_differences());
+    return explained;
+  }
   // Convex differences the last explains took (its work: each clips a copy of p by a member's faces).
   int last_differences() const { return limit_ - std::max(budget_, 0); }
   // The last explains ran out of differences (its "not explained" may be the budget's).
@@ -56,10 +64,18 @@ class KnownSpace {
   // p ⊆ N (cheap: N is a union of boxes). A fused object made only of known-body hulls lies in K
   // by construction (each real known hull lies within its virtual segment's hull), so for such
   // objects this alone decides.
-  bool near_bodies(const ConvexPolytope& p);
+  bool near_bodies(const ConvexPolytope& p) { return near_bodies_within(p, config_.max_differences); }
+  // The same with at most max_differences convex differences (fewer errs safe: "not near").
+  bool near_bodies_within(const ConvexPolytope& p, int max_differences);
   // Appends convex pieces whose union covers p \ (K ∩ N) (pieces may overlap); `inside` as for
   // explains (a sensor whose union holds p leaves no piece).
-  void unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out, std::span<const unsigned char> inside = {});
+  void unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out, std::span<const unsigned char> inside = {}) {
+    unexplained_within(p, config_.max_differences, out, inside);
+  }
+  // The same with at most max_differences convex differences: when they run out, the pieces not
+  // yet decomposed are appended whole (a superset of their rest: conservative).
+  void unexplained_within(const ConvexPolytope& p, int max_differences, ReusableList<ConvexPolytope>& out,
+                          std::span<const unsigned char> inside = {});
 
  private:
   using Members = std::vector<const ConvexPolytope*>;

@@ -82,6 +82,9 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
                  {"known_covers", r.fusion_known_covers}, {"voxel_pruned", r.fusion_voxel_pruned}, {"grouped", r.fusion_grouped},
                  {"tried", r.fusion_tried},           {"survived", r.fusion_survived}};
   j["voxels"] = {{"marked", r.voxels_marked}, {"misses", r.voxel_misses}};
+  j["budget"] = {{"spent", r.work_spent},
+                 {"fallbacks", {{"covers", r.fallbacks.covers}, {"groups", r.fallbacks.groups},
+                                {"tests", r.fallbacks.tests}, {"pairs", r.fallbacks.pairs}}}};
   if (!r.camera_shift.empty()) {
     json shift = json::array();
     for (const double g : r.camera_shift) shift.push_back(number_or_null(g));

@@ -69,6 +69,11 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
     if (r.safe && std::isfinite(r.min_distance) && r.min_distance > truth.true_distance + 1e-6) ++unsound_;
   }
   clip_counts_.push_back(r.fusion_clips);
+  work_counts_.push_back(r.work_spent);
+  fallback_groups_ += r.fallbacks.groups;
+  fallback_tests_ += r.fallbacks.tests;
+  fallback_pairs_ += r.fallbacks.pairs;
+  fallback_cycles_ += r.fallbacks.groups + r.fallbacks.tests + r.fallbacks.pairs > 0;
   covers_ += r.fusion_covers;
   cover_cycles_ += r.fusion_covers > 0;
   known_cover_cycles_ += r.fusion_known_covers > 0;
@@ -180,6 +185,12 @@ void CycleLog::print_summary(double wall_s, std::FILE* out) {
                "fallback) %ld in %d cycles, all-known in %d; %.1f pieces per cycle merged into fragment groups\n",
                mean(clip_counts_), quantile(clip_counts_, 0.99), quantile(clip_counts_, 1.0), config_.max_clips, covers_,
                cover_cycles_, known_cover_cycles_, grouped_ / std::max(frames, 1));
+  std::fprintf(out,
+               "budget       operations per cycle (fusion, groups, known-space tests, distances): mean %.0f, p99 %.0f, "
+               "max %.0f (max_clips %d); fallbacks after fusion in %d cycles: %ld groups not formed, %ld objects "
+               "untested, %ld distance pairs at their lower bound\n",
+               mean(work_counts_), quantile(work_counts_, 0.99), quantile(work_counts_, 1.0), config_.max_clips,
+               fallback_cycles_, fallback_groups_, fallback_tests_, fallback_pairs_);
   if (config_.voxel_size > 0)
     std::fprintf(out,
                  "voxels       %.0f marked by every sensor per cycle (%.3g m); %.1f partial tuples pruned per cycle; "

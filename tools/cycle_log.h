@@ -85,9 +85,11 @@ class CycleLog {
   std::vector<double> engine_ms_, input_ms_, distances_;
   StageTimes stage_sum_;
   std::vector<CauseTally> causes_;
-  std::vector<double> fused_counts_, robot_piece_counts_, pseudo_counts_, clip_counts_;
+  std::vector<double> fused_counts_, robot_piece_counts_, pseudo_counts_, clip_counts_, work_counts_;
   int cover_cycles_ = 0, known_cover_cycles_ = 0;
   long covers_ = 0, voxel_misses_ = 0;
+  long fallback_groups_ = 0, fallback_tests_ = 0, fallback_pairs_ = 0;
+  int fallback_cycles_ = 0;  // cycles with a fallback after fusion (groups, tests, pairs)
   double voxel_pruned_ = 0, voxels_marked_ = 0, grouped_ = 0;
   std::map<std::string, int> unsafe_reasons_;
   int safe_ = 0, collisions_ = 0, cycles_with_pseudo_ = 0, unsound_ = 0;

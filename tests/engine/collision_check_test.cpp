@@ -122,6 +122,19 @@ struct RandomScene {
   }
 };
 
+// `count` random boxes, each overlapping one of the objects (so objects are partly explained).
+std::vector<FusedObject> overlapping_boxes(std::mt19937_64& rng, const std::vector<FusedObject>& objects, int count) {
+  std::uniform_real_distribution<double> s(0.1, 1.5), u(0, 1);
+  std::vector<FusedObject> boxes(count);
+  for (auto& k : boxes) {
+    const Aabb& b = objects[static_cast<size_t>(u(rng) * objects.size()) % objects.size()].polytope.bounds();
+    const Vec3 size = b.size();
+    const Vec3 lo = b.min + Vec3{u(rng) * size.x, u(rng) * size.y, u(rng) * size.z} - Vec3{0.5, 0.5, 0.5} * u(rng);
+    k = object(lo, lo + Vec3{s(rng), s(rng), s(rng)});
+  }
+  return boxes;
+}
+
 TEST(CollisionCheck, MatchesBruteForceWithoutKnownVolumes) {
   auto rng = testing::test_rng();
   std::uniform_int_distribution<int> nz(1, 6), no(0, 6);
@@ -158,21 +171,13 @@ TEST(CollisionCheck, MatchesBruteForceWithoutKnownVolumes) {
 // brute force over every pair, each object's whole rest decomposed.
 TEST(CollisionCheck, MatchesBruteForceWithPartlyExplainedObjects) {
   auto rng = testing::test_rng();
-  std::uniform_real_distribution<double> s(0.1, 1.5), u(0, 1);
   std::uniform_int_distribution<int> nz(1, 8), no(1, 5), nk(1, 4);
   int deferred_cases = 0;
   for (int iter = 0; iter < testing::property_cases(1000); ++iter) {
     const int z = nz(rng);
     const RandomScene scene(rng, 2, z, no(rng));
     const auto& [zones, refs, objects] = scene;
-    std::vector<FusedObject> known_boxes(nk(rng));
-    for (auto& k : known_boxes) {  // each overlaps some object, so objects are partly explained
-      const Aabb& b = objects[static_cast<size_t>(u(rng) * objects.size()) % objects.size()].polytope.bounds();
-      const Vec3 size = b.size();
-      const Vec3 lo = b.min + Vec3{u(rng) * size.x, u(rng) * size.y, u(rng) * size.z} - Vec3{0.5, 0.5, 0.5} * u(rng);
-      k = object(lo, lo + Vec3{s(rng), s(rng), s(rng)});
-    }
-    Known known(known_boxes);
+    Known known(overlapping_boxes(rng, objects, nk(rng)));
     CollisionCheck check;
     const auto r = check.check(zones, refs, objects, known.space);
     ASSERT_TRUE(r.ok);
@@ -211,6 +216,55 @@ TEST(CollisionCheck, MatchesBruteForceWithPartlyExplainedObjects) {
     }
   }
   EXPECT_GT(deferred_cases, testing::property_cases(1000) / 4);  // the rests were exercised
+}
+
+// The cycle's work budget (WorkBudget): against the same check with an unbounded budget, any
+// budget is kept, and what it cannot pay errs safe — a collision at the same or an earlier
+// configuration, or a distance no larger; a budget that covers the unbounded spending changes
+// nothing.
+TEST(CollisionCheck, ABudgetIsKeptAndErrsSafe) {
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> u(0, 1);
+  std::uniform_int_distribution<int> nz(1, 8), no(1, 5), nk(1, 4);
+  int short_cases = 0, needing = 0;
+  for (int iter = 0; iter < testing::property_cases(500); ++iter) {
+    const int z = nz(rng);
+    const RandomScene scene(rng, 2, z, no(rng));
+    const auto& [zones, refs, objects] = scene;
+    Known known(overlapping_boxes(rng, objects, nk(rng)));
+    CollisionCheck check;
+    WorkBudget unbounded(1 << 30);
+    const CollisionCheck::Result exact = check.check(zones, refs, objects, known.space, &unbounded);
+    ASSERT_TRUE(exact.ok);
+    ASSERT_EQ(unbounded.fallbacks().total(), 0);
+    const int needed = unbounded.spent();
+    const int limit = std::max(1, static_cast<int>(u(rng) * 1.5 * needed));
+    WorkBudget work(limit);
+    const CollisionCheck::Result& r = check.check(zones, refs, objects, known.space, &work);
+    ASSERT_TRUE(r.ok);
+    ASSERT_LE(work.spent(), limit) << "case " << iter;
+    short_cases += limit < needed;
+    needing += needed > 0;
+    // The first query that gets less than it took unbounded runs out: a fallback, counted.
+    if (limit < needed) {
+      EXPECT_GT(work.fallbacks().total(), 0) << "case " << iter;
+    }
+    if (exact.collision) {
+      ASSERT_TRUE(r.collision) << "case " << iter;
+      EXPECT_LE(r.collision_config, exact.collision_config) << "case " << iter;
+    } else if (!r.collision) {
+      EXPECT_LE(r.min_distance, exact.min_distance + 1e-9) << "case " << iter;
+    }
+    if (limit >= needed) {
+      EXPECT_EQ(work.fallbacks().total(), 0) << "case " << iter;
+      EXPECT_EQ(r.collision, exact.collision) << "case " << iter;
+      if (!exact.collision) {
+        EXPECT_EQ(r.min_distance, exact.min_distance) << "case " << iter;
+      }
+    }
+  }
+  EXPECT_GT(needing, testing::property_cases(500) / 2);
+  EXPECT_GT(short_cases, testing::property_cases(500) / 10);  // the fallbacks were exercised
 }
 
 }  // namespace

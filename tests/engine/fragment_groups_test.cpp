@@ -45,6 +45,19 @@ TEST(FragmentGroups, PiecesDifferingOnlyInKnownFragmentsBecomeOne) {
   for (const ConvexPolytope& p : pieces)
     for (const Vec3& v : p.vertices()) EXPECT_TRUE(out[0].polytope.contains(v, 1e-9));
   EXPECT_NEAR(out[0].polytope.volume(), 3.0, 1e-9);  // the box around the pieces, within the unknown hull
+  // With the cycle's budget: the group costs a clip per bound (the box, one unknown member); a
+  // budget that cannot pay for it leaves the pieces as they are and counts the fallback.
+  fusion.fuse(hulls, kSpace, out);
+  WorkBudget one(1);
+  EXPECT_EQ(groups.merge(hulls, kSpace, out, nullptr, &one), 0);
+  EXPECT_EQ(out.size(), 3u);
+  EXPECT_EQ(one.spent(), 0);
+  EXPECT_EQ(one.fallbacks().groups, 1);
+  WorkBudget two_clips(2);
+  EXPECT_EQ(groups.merge(hulls, kSpace, out, nullptr, &two_clips), 2);
+  EXPECT_EQ(out.size(), 1u);
+  EXPECT_EQ(two_clips.spent(), 2);
+  EXPECT_EQ(two_clips.fallbacks().total(), 0);
   FragmentGroups off({.merge = false});
   fusion.fuse(hulls, kSpace, out);
   EXPECT_EQ(off.merge(hulls, kSpace, out, nullptr), 0);
