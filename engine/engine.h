@@ -72,6 +72,9 @@ struct EngineConfig {
   CameraIntegrity::Config integrity;
   int threads = 0;             // worker threads for the per-sensor stage; 0: all cores
 
+  // fusion.max_clips is the whole cycle's work budget (WorkBudget: fusion, fragment groups, the
+  // known space's tests and the distance stage share it; fusion spends at most all but
+  // fusion.later_share of it).
   Fusion::Config fusion;
   // The voxel layer (VoxelOccupancy): edge length in metres, 0 turns it off. Fusion prunes with
   // it and tightens its covers; the report's self-check counts fused vertices outside it.
