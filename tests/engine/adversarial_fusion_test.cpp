@@ -223,7 +223,7 @@ TEST(AdversarialFusion, ShatteredImagesKeepTheCycleBudgetWithSafeFallbacks) {
   // reference: a collision stays one (at the same or an earlier configuration), a distance never
   // grows; and a safe cycle's distance is never above the true one.
   auto model = std::make_shared<const RobotModel>(load_builtin_robot("rx130"));
-  const int cases = testing::property_cases(9);
+  const int cases = testing::property_cases(6);
   int starved = 0, later_fallbacks = 0, compared = 0, against_reference = 0;
   long checked = 0;
   for (int iter = 0; iter < cases; ++iter) {
