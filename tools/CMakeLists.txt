@@ -56,8 +56,6 @@ add_executable(cellwatch
 )
 cellwatch_defaults(cellwatch COMPILE_QUICKLY)
 target_include_directories(cellwatch SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
-# CLI11 2.1 is header-only and costs ~10 s of compile per file that includes it (11 do): parsed once.
-target_precompile_headers(cellwatch PRIVATE <CLI/CLI.hpp>)
 target_compile_definitions(cellwatch PRIVATE CELLWATCH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cellwatch PRIVATE cellwatch_engine cellwatch_input nlohmann_json::nlohmann_json)
 set_target_properties(cellwatch PROPERTIES INSTALL_RPATH "${CELLWATCH_INSTALL_RPATH}")
