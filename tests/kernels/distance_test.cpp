@@ -284,7 +284,8 @@ TEST(Distance, OwnGjkAgreesWithFclAndTheExactDistance) {
     if (::testing::Test::HasFailure()) break;
   }
   std::printf("  %d separated pairs, FCL's GJK stopped early on %d\n", compared, fcl_early);
-  EXPECT_GT(compared, 100);
+  // About 60 % of the pairs are separated; a quarter of the cases is the floor at any scale.
+  EXPECT_GT(compared, testing::property_cases(2000) / 4);
 }
 
 TEST(Distance, OverlapAgreesWithIntersectionVolume) {
