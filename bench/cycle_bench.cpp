@@ -18,10 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "bench/recorded_cycles.h"
 #include "engine/engine.h"
 #include "engine/scenario.h"
-#include "robot/simulated_robot.h"
-#include "sensors/cell_simulation.h"
 #include "tests/kernels/allocation_counter.h"
 
 namespace cellwatch {
@@ -66,8 +65,7 @@ std::string cell_yaml(int sensors, int objects, int width, int height) {
 struct Setup {
   Scenario sc;
   std::unique_ptr<Engine> engine;
-  std::vector<std::vector<DepthImage>> frames;  // [frame][sensor]
-  std::vector<std::vector<double>> q, lookahead;
+  bench::RecordedCycles recorded;
 };
 
 Scenario scenario_from_text(const std::string& text) {
@@ -79,23 +77,13 @@ Scenario scenario_from_text(const std::string& text) {
 }
 
 std::unique_ptr<Setup> make_setup(int sensors, int objects, int width, int height, int threads) {
-  auto s = std::make_unique<Setup>(Setup{scenario_from_text(cell_yaml(sensors, objects, width, height)), {}, {}, {}, {}});
+  auto s = std::make_unique<Setup>(Setup{scenario_from_text(cell_yaml(sensors, objects, width, height)), {}, {}});
   s->sc.engine.threads = threads;
   // For cost comparisons in one build: zones at the samples only, or no camera integrity.
   if (std::getenv("CELLWATCH_BENCH_SAMPLED_ZONES")) s->sc.engine.swept_zones = false;
   if (std::getenv("CELLWATCH_BENCH_NO_INTEGRITY")) s->sc.engine.integrity.enabled = false;
   s->engine = std::make_unique<Engine>(s->sc.engine);
-  CellSimulation sim(s->sc.cell);
-  SimulatedRobot robot(sim, *s->sc.robot);
-  std::vector<IdImage> ids;
-  JointConfigurations la;
-  for (int k = 0; k < s->sc.cell.run.frames; ++k) {
-    s->frames.emplace_back();
-    sim.render_frame(k, s->frames.back(), ids, true);
-    s->q.emplace_back(robot.q().begin(), robot.q().end());
-    s->sc.robot->trajectory.lookahead(s->sc.cell.run.frame_time(k), s->sc.robot->lookahead, la);
-    s->lookahead.emplace_back(la[0].data(), la[0].data() + la.count() * la.dof());
-  }
+  s->recorded = bench::record_cycles(s->sc, true);
   return s;
 }
 
@@ -121,13 +109,10 @@ int bench_cycles() {
 void run_cycles(benchmark::State& state, int sensors, int objects, int width, int height, int threads) {
   auto setup = make_setup(sensors, objects, width, height, threads);
   Setup& s = *setup;
-  const int n = static_cast<int>(s.frames.size());
+  const int n = s.recorded.frames();
   std::vector<SensorFrame> inputs(sensors);
-  auto cycle = [&](long k) -> const CycleReport& {
-    const int f = static_cast<int>(k % n);
-    const double t = s.sc.cell.run.frame_time(static_cast<int>(k));  // time runs on; frames repeat
-    for (int i = 0; i < sensors; ++i) inputs[i] = {s.frames[f][i].pixels, t};
-    return s.engine->process({t, inputs, s.q[f], s.lookahead[f]});
+  auto cycle = [&](long k) -> const CycleReport& {  // time runs on; frames repeat
+    return s.engine->process(s.recorded.cycle(k, s.sc.cell.run.frame_time(static_cast<int>(k)), inputs));
   };
   long k = 0;
   for (; k < 2 * n; ++k) cycle(k);  // warm-up: every buffer at its working size

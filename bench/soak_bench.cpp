@@ -18,46 +18,13 @@
 
 #include <unistd.h>
 
+#include "bench/recorded_cycles.h"
 #include "engine/engine.h"
 #include "engine/scenario.h"
-#include "robot/simulated_robot.h"
-#include "sensors/cell_simulation.h"
 #include "tests/kernels/allocation_counter.h"
 
 namespace cellwatch {
 namespace {
-
-// One period of the scenario's input, faults applied by the simulation as `cellwatch run` does.
-struct Period {
-  std::vector<std::vector<std::vector<float>>> depth;  // [frame][sensor]; empty when dropped
-  std::vector<std::vector<double>> stamp_offset;       // [frame][sensor]: timestamp - frame time
-  std::vector<std::vector<double>> q, lookahead;       // reported joint state, flat lookahead
-};
-
-Period simulate(Scenario& sc) {
-  CellSimulation sim(sc.cell);
-  SimulatedRobot robot(sim, *sc.robot);
-  Period p;
-  std::vector<DepthImage> depth;
-  std::vector<IdImage> ids;
-  JointConfigurations la;
-  for (int k = 0; k < sc.cell.run.frames; ++k) {
-    sim.render_frame(k, depth, ids, true);
-    const double t = sc.cell.run.frame_time(k);
-    p.depth.emplace_back();
-    p.stamp_offset.emplace_back();
-    for (size_t i = 0; i < depth.size(); ++i) {
-      p.depth.back().push_back(depth[i].pixels);
-      p.stamp_offset.back().push_back(sim.frame_timestamp(static_cast<int>(i), k) - t);
-    }
-    std::vector<double> q(robot.q().begin(), robot.q().end());
-    sim.report_joints(k, q);
-    p.q.push_back(std::move(q));
-    sc.robot->trajectory.lookahead(t, sc.robot->lookahead, la);
-    p.lookahead.emplace_back(la[0].data(), la[0].data() + la.count() * la.dof());
-  }
-  return p;
-}
 
 double resident_mib() {
   std::ifstream statm("/proc/self/statm");
@@ -99,11 +66,11 @@ int soak(int argc, char** argv) {
     std::fprintf(stderr, "cellwatch_soak_bench: %s has no robot\n", scenario.c_str());
     return 2;
   }
-  const Period p = simulate(sc);
+  const bench::RecordedCycles p = bench::record_cycles(sc, true);
   sc.engine.threads = 1;  // one engine on one core: the latency of the cycle itself
   Engine engine(sc.engine);
   const int n = static_cast<int>(sc.cell.sensors.size());
-  const int frames = static_cast<int>(p.q.size());
+  const int frames = p.frames();
   std::vector<SensorFrame> inputs(static_cast<size_t>(n));
 
   std::FILE* out = csv.empty() ? nullptr : std::fopen(csv.c_str(), "w");
@@ -129,11 +96,9 @@ int soak(int argc, char** argv) {
   auto allocs0 = allocs_start;
   long unsafe = 0;
   for (long k = 0; k < cycles; ++k) {
-    const int f = static_cast<int>(k % frames);
-    const double t = static_cast<double>(k) / sc.cell.run.rate_hz;
-    for (int i = 0; i < n; ++i) inputs[static_cast<size_t>(i)] = {p.depth[f][i], t + p.stamp_offset[f][i]};
+    const CycleInput in = p.cycle(k, static_cast<double>(k) / sc.cell.run.rate_hz, inputs);
     const auto t0 = std::chrono::steady_clock::now();
-    const CycleReport& r = engine.process({t, inputs, p.q[f], p.lookahead[f]});
+    const CycleReport& r = engine.process(in);
     times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     if (!r.safe) ++unsafe, ++by_reason[static_cast<size_t>(r.reason)];
     if ((k + 1) % window != 0 && k + 1 != cycles) continue;

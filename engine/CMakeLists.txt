@@ -14,6 +14,7 @@ add_library(cellwatch_engine
   engine.cpp
   scenario.cpp
   ground_truth.cpp
+  simulated_input.cpp
   occupancy_map.cpp
 )
 cellwatch_defaults(cellwatch_engine)

@@ -220,7 +220,7 @@ struct Engine::Impl {
       v->reserve(n);
     report.collision_explain.reserve(n);
     report.closest_explain.reserve(n);
-    report.reason_text.reserve(256);
+    report.reason_text.reserve(512);
   }
 
   // The cycle's wall clock: each step's share is the time since the previous lap.
@@ -233,13 +233,24 @@ struct Engine::Impl {
   }
 
   // Marks the cycle unsafe with the reason; returns false (for `return fail(...)` in the steps).
-  // A view, so that the frequent reasons (collisions, written into a char buffer) allocate nothing.
-  bool fail(UnsafeReason why, int sensor, std::string_view text) {
+  // The text is written piece by piece (strings and numbers) into the report's reserved buffer, so
+  // that an unsafe cycle allocates nothing either: a fault must not make the cycle slower.
+  template <class... Parts>
+  bool fail(UnsafeReason why, int sensor, const Parts&... parts) {
     report.safe = false;
     report.reason = why;
     report.reason_sensor = sensor;
-    report.reason_text.assign(text);
+    report.reason_text.clear();
+    (append_part(report.reason_text, parts), ...);
     return false;
+  }
+  static void append_part(std::string& out, std::string_view text) { out.append(text); }
+  static void append_part(std::string& out, const char* text) { out.append(text); }
+  static void append_part(std::string& out, const std::string& text) { out.append(text); }
+  template <class Number>
+    requires std::is_arithmetic_v<Number>
+  static void append_part(std::string& out, Number x) {
+    append_number(out, static_cast<double>(x));
   }
 
   // The speed limit (zero in an unsafe cycle) and the cycle's total time.
@@ -391,36 +402,28 @@ bool Engine::Impl::check_input(const CycleInput& in) {
   if (config.robot) {
     const size_t dof = static_cast<size_t>(config.robot->dof());
     if (in.q_now.size() != dof)
-      return fail(UnsafeReason::joint_state, -1,
-                  "joint state: expected " + number_text(dof) + " values, got " + number_text(in.q_now.size()));
+      return fail(UnsafeReason::joint_state, -1, "joint state: expected ", dof, " values, got ", in.q_now.size());
     if (const size_t j = first_non_finite(in.q_now); j < dof)
-      return fail(UnsafeReason::joint_state, -1,
-                  "joint state: joint " + number_text(j + 1) + " of " + number_text(dof) + " is " +
-                      number_text(in.q_now[j]));
+      return fail(UnsafeReason::joint_state, -1, "joint state: joint ", j + 1, " of ", dof, " is ", in.q_now[j]);
     if (in.lookahead.size() % dof != 0)
-      return fail(UnsafeReason::joint_state, -1,
-                  "lookahead: expected a multiple of " + number_text(dof) + " values, got " +
-                      number_text(in.lookahead.size()));
+      return fail(UnsafeReason::joint_state, -1, "lookahead: expected a multiple of ", dof, " values, got ",
+                  in.lookahead.size());
     if (const size_t j = first_non_finite(in.lookahead); j < in.lookahead.size())
-      return fail(UnsafeReason::joint_state, -1,
-                  "lookahead: configuration " + number_text(j / dof + 1) + ", joint " + number_text(j % dof + 1) +
-                      " is " + number_text(in.lookahead[j]));
+      return fail(UnsafeReason::joint_state, -1, "lookahead: configuration ", j / dof + 1, ", joint ", j % dof + 1,
+                  " is ", in.lookahead[j]);
   }
   if (static_cast<int>(in.frames.size()) != n)
-    return fail(UnsafeReason::frame_missing, -1,
-                "expected " + number_text(n) + " frames, got " + number_text(in.frames.size()));
+    return fail(UnsafeReason::frame_missing, -1, "expected ", n, " frames, got ", in.frames.size());
   for (int i = 0; i < n; ++i) {
     const SensorFrame& f = in.frames[i];
     const std::string& name = sensors[i].name();
-    if (f.depth.empty()) return fail(UnsafeReason::frame_missing, i, "sensor " + name + ": no frame");
+    if (f.depth.empty()) return fail(UnsafeReason::frame_missing, i, "sensor ", name, ": no frame");
     if (static_cast<int>(f.depth.size()) != sensors[i].pixel_count())
-      return fail(UnsafeReason::frame_size, i,
-                  "sensor " + name + ": frame has " + number_text(f.depth.size()) + " pixels, expected " +
-                      number_text(sensors[i].pixel_count()));
+      return fail(UnsafeReason::frame_size, i, "sensor ", name, ": frame has ", f.depth.size(), " pixels, expected ",
+                  sensors[i].pixel_count());
     if (!std::isfinite(f.timestamp) || std::fabs(f.timestamp - in.time) > config.max_frame_age)
-      return fail(UnsafeReason::frame_stale, i,
-                  "sensor " + name + ": frame time " + number_text(f.timestamp) + " s is more than " +
-                      number_text(config.max_frame_age) + " s from the cycle time " + number_text(in.time));
+      return fail(UnsafeReason::frame_stale, i, "sensor ", name, ": frame time ", f.timestamp, " s is more than ",
+                  config.max_frame_age, " s from the cycle time ", in.time);
   }
   return true;
 }
@@ -440,10 +443,8 @@ bool Engine::Impl::place_robot(const CycleInput& in) {
   if (!config.swept_zones) zone_generator->generate(configurations, config.X_WB, zones);
   report.zones = zones.size();
   if (failed >= 0) {  // its zone is empty: unsafe, never free space
-    char text[160];
-    std::snprintf(text, sizeof text, "swept zone %d (link %d, configuration %d to %d) failed", failed,
-                  zones.sources[failed].link, zones.sources[failed].config - 1, zones.sources[failed].config);
-    fail(UnsafeReason::hull_failed, -1, text);
+    fail(UnsafeReason::hull_failed, -1, "swept zone ", failed, " (link ", zones.sources[failed].link,
+         ", configuration ", zones.sources[failed].config - 1, " to ", zones.sources[failed].config, ") failed");
   }
   robot_scene->set_configuration(in.q_now);
   if (body_links.empty()) return failed < 0;
@@ -480,17 +481,17 @@ bool Engine::Impl::check_integrity(const CycleInput& in) {
     if (integrity[i]->learned()) report.camera_shift[i] = c.shift_gain;
     if (c.verdict == CameraIntegrity::Verdict::ok) continue;
     const std::string& name = sensors[i].name();
-    const std::string counts = number_text(c.pixels) + " of " + number_text(c.of) + " pixels";
     switch (c.verdict) {
       case CameraIntegrity::Verdict::blinded:
-        return fail(UnsafeReason::camera_blinded, i, "sensor " + name + ": covered or blinded, " + counts +
-                                                         " without a valid reading or at minimum range");
+        return fail(UnsafeReason::camera_blinded, i, "sensor ", name, ": covered or blinded, ", c.pixels, " of ", c.of,
+                    " pixels without a valid reading or at minimum range");
       case CameraIntegrity::Verdict::moved:
-        return fail(UnsafeReason::camera_moved, i, "sensor " + name + ": moved since commissioning (the static cell "
-                                                       "fits a shifted image better: " + counts + "); recalibrate and restart");
+        return fail(UnsafeReason::camera_moved, i, "sensor ", name,
+                    ": moved since commissioning (the static cell fits a shifted image better: ", c.pixels, " of ",
+                    c.of, " pixels); recalibrate and restart");
       default:
-        return fail(UnsafeReason::robot_mismatch, i, "sensor " + name + ": sees through the robot at " + counts +
-                                                         " of its silhouette: the joint state (or the camera pose) is wrong");
+        return fail(UnsafeReason::robot_mismatch, i, "sensor ", name, ": sees through the robot at ", c.pixels, " of ",
+                    c.of, " pixels of its silhouette: the joint state (or the camera pose) is wrong");
     }
   }
   return true;
@@ -517,9 +518,9 @@ bool Engine::Impl::run_sensor_stages(const CycleInput& in) {
     r.robot_pixels[i] = outputs[i].robot_pixels;
     r.speck_pixels[i] = outputs[i].speck_pixels;
     if (status[i] == SensorStage::Status::frame_size)
-      return fail(UnsafeReason::frame_size, i, "sensor " + sensors[i].name() + ": image size mismatch");
+      return fail(UnsafeReason::frame_size, i, "sensor ", sensors[i].name(), ": image size mismatch");
     if (status[i] == SensorStage::Status::hull_failed)
-      return fail(UnsafeReason::hull_failed, i, "sensor " + sensors[i].name() + ": a shadow hull failed");
+      return fail(UnsafeReason::hull_failed, i, "sensor ", sensors[i].name(), ": a shadow hull failed");
     hull_views[i] = outputs[i].hulls.items();
     known_views[i] = outputs[i].known_hulls.items();
   }
@@ -580,10 +581,8 @@ bool Engine::Impl::check_collisions() {
   r.robot_pieces = c.skipped_known + fusion.stats().pruned + fusion.stats().explained;
   r.robot_piece = collision.inside_known();
   if (!c.ok) {
-    char text[160];
-    std::snprintf(text, sizeof text, "distance computation failed for zone %d and object %d", c.failed_zone,
-                  c.failed_object);
-    return fail(UnsafeReason::distance_failed, -1, text);
+    return fail(UnsafeReason::distance_failed, -1, "distance computation failed for zone ", c.failed_zone,
+                " and object ", c.failed_object);
   }
   if (c.collision) {
     r.collision = true;
@@ -591,10 +590,9 @@ bool Engine::Impl::check_collisions() {
     r.collision_zone = c.collision_zone;
     r.collision_object = c.collision_object;
     r.collision_link = zones.sources[c.collision_zone].link;
-    char text[160];
-    std::snprintf(text, sizeof text, "collision at configuration %d: zone %d (link %d) meets object %d",
-                  c.collision_config, c.collision_zone, zones.sources[c.collision_zone].link, c.collision_object);
-    return fail(UnsafeReason::collision, -1, text);
+    return fail(UnsafeReason::collision, -1, "collision at configuration ", c.collision_config, ": zone ",
+                c.collision_zone, " (link ", zones.sources[c.collision_zone].link, ") meets object ",
+                c.collision_object);
   }
   return true;
 }

@@ -43,7 +43,6 @@ add_executable(cellwatch
   cell_check.cpp
   stop_cause.cpp
   object_class.cpp
-  simulated_input.cpp
   simulated_cycle.cpp
   raster.cpp
   cell_picture.cpp

@@ -26,10 +26,6 @@ double mean(const std::vector<double>& v) {
 
 }  // namespace
 
-const char* truth_name(GroundTruth::Kind k) {
-  return k == GroundTruth::Kind::object ? "object" : k == GroundTruth::Kind::pseudo ? "pseudo" : "robot";
-}
-
 TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds,
                                std::vector<ObjectClass>& classes) {
   TruthCheck c;
@@ -40,9 +36,9 @@ TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, s
   c.robot_adjacent = counts.robot_adjacent;
   c.classes = classes;
   c.true_distance = truth.object_distance(r.safety_zones);
-  const int n = static_cast<int>(kinds.size());
-  if (r.collision && r.collision_object >= 0 && r.collision_object < n) c.collision = truth_name(kinds[r.collision_object]);
-  if (r.closest_object >= 0 && r.closest_object < n) c.closest = truth_name(kinds[r.closest_object]);
+  const int n = static_cast<int>(classes.size());
+  if (r.collision && r.collision_object >= 0 && r.collision_object < n) c.collision = classes[r.collision_object];
+  if (r.closest_object >= 0 && r.closest_object < n) c.closest = classes[r.closest_object];
   return c;
 }
 
@@ -91,7 +87,7 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
     if (std::isfinite(r.min_distance)) distances_.push_back(r.min_distance);
   } else {
     ++unsafe_reasons_[to_string(r.reason)];
-    StopExplanation why = explain_stop(r, config_.sensors, gt ? truth.collision : nullptr, link_names_);
+    StopExplanation why = explain_stop(r, config_.sensors, gt ? truth.collision : std::nullopt, link_names_);
     stop_cause = to_key(why.cause);
     CauseTally& tally = causes_[static_cast<size_t>(why.cause)];
     if (tally.cycles++ == 0) {
@@ -129,7 +125,8 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
                                  {"true_distance", gt ? truth.true_distance : NAN}};
     class_names_.clear();
     for (const ObjectClass c : truth.classes) class_names_.push_back(to_string(c));
-    const ReportTruth report_truth{truth.collision, truth.closest, class_names_};
+    const auto name = [](const std::optional<ObjectClass>& c) { return c ? to_string(*c) : nullptr; };
+    const ReportTruth report_truth{name(truth.collision), name(truth.closest), class_names_};
     const ReportLabel label{"stop_cause", stop_cause};
     CycleReport untimed;
     if (!config_.timing) {  // wall-clock times are the only thing that differs between equal runs

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -35,9 +36,8 @@ struct TruthCheck {
   int pseudo = -1;             // pseudo-objects (ObjectClass::pseudo); -1: no truth
   int robot_adjacent = -1;     // obstacles holding only the robot (ObjectClass::robot_adjacent)
   double true_distance = NAN;  // zones to the nearest unknown object wholly in S
-  // What the colliding and the closest object hold ("object", "pseudo", "robot"), or null.
-  const char* collision = nullptr;
-  const char* closest = nullptr;
+  // The colliding and the closest object's class (none: no such object or no truth).
+  std::optional<ObjectClass> collision, closest;
   std::span<const ObjectClass> classes;  // per fused object (the caller's vector)
 };
 TruthCheck check_against_truth(const GroundTruth& truth, const CycleReport& r, std::vector<GroundTruth::Kind>& kinds,

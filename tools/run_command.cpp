@@ -18,7 +18,7 @@
 #include "tools/cycle_log.h"
 #include "tools/fusion_provenance.h"
 #include "tools/reading_causes.h"
-#include "tools/simulated_input.h"
+#include "engine/simulated_input.h"
 
 namespace cellwatch::tools {
 

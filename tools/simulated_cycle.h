@@ -16,7 +16,7 @@
 #include "sensors/cell_simulation.h"
 #include "tools/cycle_log.h"
 #include "tools/object_class.h"
-#include "tools/simulated_input.h"
+#include "engine/simulated_input.h"
 
 namespace cellwatch::tools {
 

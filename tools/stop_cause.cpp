@@ -1,6 +1,5 @@
 #include "tools/stop_cause.h"
 
-#include <cstring>
 
 #include "tools/text_format.h"
 
@@ -150,14 +149,17 @@ std::string members_text(std::span<const SegmentExplanation> ex, std::span<const
   return text;
 }
 
-std::string truth_text(const char* truth) {
+std::string truth_text(std::optional<ObjectClass> truth) {
   if (!truth) return "";
-  return std::string("; ground truth: ") + (std::strcmp(truth, "object") == 0   ? "a real object"
-                                            : std::strcmp(truth, "pseudo") == 0 ? "no object (a pseudo-object)"
-                                                                                : "the robot only");
+  switch (*truth) {
+    case ObjectClass::true_object: return "; ground truth: a real object";
+    case ObjectClass::pseudo: return "; ground truth: no object (a pseudo-object)";
+    case ObjectClass::unknown: return "";
+    default: return "; ground truth: the robot only";
+  }
 }
 
-StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> sensors, const char* truth,
+StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> sensors, std::optional<ObjectClass> truth,
                              std::span<const std::string> link_names) {
   StopExplanation out;
   out.text = r.reason_text;
@@ -205,7 +207,7 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
 
   // A member whose shadow is a thin layer at the box's far side (a floor or wall inside the noise
   // band) names the cause even when ground truth finds the floor in the object: the layer touches it.
-  const bool is_true = truth && std::strcmp(truth, "object") == 0;
+  const bool is_true = truth == ObjectClass::true_object;
   if (band >= 0) {
     out.cause = StopCause::boundary_specks;
     out.sensor = ex[static_cast<size_t>(band)].sensor;
@@ -218,12 +220,12 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
                 : e.kind == SegmentKind::nearer_than_min ? StopCause::nearer_than_min
                 : e.kind == SegmentKind::in_front_of_box ? StopCause::in_front_of_box
                                                          : StopCause::no_reading;
-  } else if (near_known >= 0 && (!truth || std::strcmp(truth, "object") != 0)) {
+  } else if (near_known >= 0) {  // (not a true object: that came first)
     out.cause = StopCause::robot_adjacent;
     out.sensor = ex[static_cast<size_t>(near_known)].sensor;
-  } else if (truth && std::strcmp(truth, "robot") == 0) {
+  } else if (truth == ObjectClass::robot_adjacent || truth == ObjectClass::robot_piece) {
     out.cause = StopCause::robot_adjacent;
-  } else if (truth) {
+  } else if (truth == ObjectClass::pseudo) {
     out.cause = StopCause::pseudo_object;
   } else {
     out.cause = StopCause::unknown_object;

@@ -4,11 +4,13 @@
 // image and what they show; and what to change. Shared by `cellwatch run`'s summary and report.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 
 #include "engine/cycle_report.h"
 #include "sensors/sensor.h"
+#include "tools/object_class.h"
 
 namespace cellwatch::tools {
 
@@ -40,17 +42,17 @@ struct StopExplanation {
   std::string fix;     // what to change, with the sensor's key and numbers
 };
 
-// `truth`: what the colliding object holds in simulation ("object", "pseudo", "robot"), or null.
+// `truth`: the colliding object's class in simulation (tools/object_class.h), or none.
 // Call only for unsafe cycles.
 // `link_names`: the robot's links by index (may be empty: the text gives indices).
-StopExplanation explain_stop(const CycleReport& report, std::span<const Sensor> sensors, const char* truth,
+StopExplanation explain_stop(const CycleReport& report, std::span<const Sensor> sensors, std::optional<ObjectClass> truth,
                              std::span<const std::string> link_names = {});
 
 // A fused object's members in words: ": it is cam0's segment 4 — 1,975 pixels ..., intersected with
 // cam1's segment 2 — ..." (empty without members).
 std::string members_text(std::span<const SegmentExplanation> segments, std::span<const Sensor> sensors);
-// "; ground truth: a real object" (or a pseudo-object, the robot only); empty for null.
-std::string truth_text(const char* truth);
+// "; ground truth: a real object" (or a pseudo-object, the robot only); empty for none.
+std::string truth_text(std::optional<ObjectClass> truth);
 
 // Where a pixel box lies in the image, in words ("the top-left corner", "the bottom edge", "the centre").
 std::string image_region(const SegmentExplanation& segment, const Sensor& sensor);

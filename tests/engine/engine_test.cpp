@@ -138,6 +138,53 @@ TEST(Engine, NoHeapAllocationOnceWarmedUp) {
   EXPECT_GT(unsafe, 0);  // the unsafe path (collisions) is allocation-free too
 }
 
+// Bad input allocates nothing either (the reason text is written into the report's reserved
+// buffer): a camera that drops out or a corrupted joint state must not make the cycle slower.
+TEST(Engine, UnsafeInputAllocatesNothing) {
+  Rig rig("scenarios/paper_cell.yaml");
+  CycleInput in = rig.input(1, false);
+  std::vector<SensorFrame> frames(in.frames.begin(), in.frames.end());
+  const std::vector<SensorFrame> good = frames;
+  std::vector<double> q(in.q_now.begin(), in.q_now.end()), lookahead(in.lookahead.begin(), in.lookahead.end());
+  const std::vector<double> good_q = q, good_lookahead = lookahead;
+  in.frames = frames;
+  in.q_now = q;
+  in.lookahead = lookahead;
+  int unsafe = 0;
+  auto faults = [&] {
+    const auto reset = [&] {
+      frames = good;
+      q = good_q;
+      lookahead = good_lookahead;
+      in.frames = frames;
+    };
+    const auto run = [&] { unsafe += rig.engine.process(in).safe ? 0 : 1; };
+    in.frames = std::span<const SensorFrame>(frames.data(), 1);
+    run();  // a frame missing
+    reset();
+    frames[1].timestamp -= 0.5;
+    run();  // stale
+    reset();
+    frames[0].depth = frames[0].depth.first(100);
+    run();  // wrongly sized
+    reset();
+    q[2] = std::numeric_limits<double>::quiet_NaN();
+    run();  // a corrupted joint state
+    reset();
+    lookahead[7] = std::numeric_limits<double>::infinity();
+    run();
+    reset();
+    run();  // and good again
+  };
+  faults();
+  faults();
+  unsafe = 0;
+  const auto before = testing::allocation_count();
+  faults();
+  EXPECT_EQ(testing::allocation_count() - before, 0u) << (testing::counts_every_malloc() ? "malloc" : "operator new");
+  EXPECT_EQ(unsafe, 5);
+}
+
 TEST(Engine, TheRobotAloneIsNeverAnObstacle) {
   // Random configurations of a robot alone in a cell (floor and walls far away), 2 to 4 sensors
   // around it, noise-free: no collision, and no obstacle within known_extent of the robot.

@@ -131,7 +131,7 @@ TEST(ObjectAttribution, APersonsCollisionIsExplainedByMeasuredSegments) {
       EXPECT_EQ(e.sensor, static_cast<int>(i));
       ASSERT_EQ(e.segment, o.tuple[i]);
       EXPECT_EQ(e.pixels, rig.engine.hulls(static_cast<int>(i))[static_cast<size_t>(e.segment)].pixels);
-      const ObjectAttribution::SensorView v{&rig.engine.sensors()[i], rig.depth[i].pixels, rig.engine.labels(static_cast<int>(i)),
+      const ObjectAttribution::SensorView v{&rig.engine.sensors()[i], rig.depth()[i].pixels, rig.engine.labels(static_cast<int>(i)),
                                             rig.engine.hulls(static_cast<int>(i)), {}, {}, {}, {}, 0, 0};
       expect_matches_recount(e, v, e.segment);
       measured += e.kind == SegmentKind::surface || e.kind == SegmentKind::near_known || e.kind == SegmentKind::boundary_band;

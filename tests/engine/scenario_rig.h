@@ -4,10 +4,10 @@
 
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "engine/engine.h"
 #include "engine/scenario.h"
+#include "engine/simulated_input.h"
 #include "robot/simulated_robot.h"
 #include "sensors/cell_simulation.h"
 #include "tests/support/property.h"
@@ -20,30 +20,14 @@ struct ScenarioRig {
   Engine engine;
   CellSimulation sim;
   std::optional<SimulatedRobot> robot;
-  std::vector<DepthImage> depth;
-  std::vector<IdImage> ids;
-  std::vector<SensorFrame> frames;
-  JointConfigurations lookahead;
-  std::vector<double> q_reported;
+  SimulatedInput simulated;
 
-  explicit ScenarioRig(const std::string& file) : sc(load_scenario(source_path(file))), engine(sc.engine), sim(sc.cell) {
-    if (sc.robot) robot.emplace(sim, *sc.robot);
-  }
-  CycleInput input(int frame, bool noise) {
-    const double t = sc.cell.run.frame_time(frame);
-    sim.render_frame(frame, depth, ids, noise);
-    frames.clear();
-    for (size_t i = 0; i < depth.size(); ++i) frames.push_back({depth[i].pixels, sim.frame_timestamp(static_cast<int>(i), frame)});
-    CycleInput in{t, frames, {}, {}};
-    if (sc.robot) {
-      q_reported.assign(robot->q().begin(), robot->q().end());
-      sim.report_joints(frame, q_reported);  // the scenario's joint faults
-      in.q_now = q_reported;
-      sc.robot->trajectory.lookahead(t, sc.robot->lookahead, lookahead);
-      in.lookahead = {lookahead[0].data(), static_cast<size_t>(lookahead.count() * lookahead.dof())};
-    }
-    return in;
-  }
+  explicit ScenarioRig(const std::string& file)
+      : sc(load_scenario(source_path(file))), engine(sc.engine), sim(sc.cell), robot(sc.robot ? std::optional<SimulatedRobot>(std::in_place, sim, *sc.robot) : std::nullopt),
+        simulated(sc, sim, robot ? &*robot : nullptr) {}
+  // Frame `frame` rendered, with the scenario's faults (valid until the next call).
+  const CycleInput& input(int frame, bool noise) { return simulated.frame(frame, noise); }
+  const std::vector<DepthImage>& depth() const { return simulated.depth(); }
   const CycleReport& cycle(int frame, bool noise) { return engine.process(input(frame, noise)); }
 };
 

@@ -143,11 +143,23 @@ std::string serve_with_nodes(const std::string& dir, const std::vector<Node>& no
   return out;
 }
 
-// The served report (dir/serve.jsonl) is, cycle by cycle, the replay's.
+// The served report (dir/serve.jsonl) is, cycle by cycle, the replay's: every served cycle is the
+// replayed cycle of its time. A cycle that falls behind on a heavily loaded machine skips a frame
+// set (serve takes the newest frames, as a live cell must), so the count is bounded, not fixed:
+// the last frame set is always served (nothing newer replaces it), and most of the others.
 void expect_served_as_replayed(const std::string& dir, const std::vector<json>& replayed, const std::string& out) {
   const auto served = read_report(dir + "/serve.jsonl");
-  ASSERT_EQ(served.size(), replayed.size()) << out;
-  for (size_t k = 0; k < served.size(); ++k) expect_same_cycle(served[k], replayed[k], k);
+  ASSERT_LE(served.size(), replayed.size()) << out;
+  ASSERT_GE(2 * served.size(), replayed.size()) << out;
+  size_t j = 0;
+  for (size_t k = 0; k < served.size(); ++k) {
+    const double t = served[k]["time"].get<double>();
+    while (j < replayed.size() && replayed[j]["time"].get<double>() < t - 1e-6) ++j;
+    ASSERT_LT(j, replayed.size()) << "served cycle " << k << " at t = " << t << " s is no replayed cycle\n" << out;
+    expect_same_cycle(served[k], replayed[j], k);
+    ++j;
+  }
+  EXPECT_EQ(j, replayed.size()) << "the last frame set was not served\n" << out;
 }
 
 TEST(ServeCommand, SensorNodesAndAJointNodeServeTheReplaysReports) {

@@ -1,6 +1,7 @@
 // The cycle's input from a scenario's simulation: frame k rendered (noise and faults as
 // configured), each sensor's timestamp, the joint state the robot reports and its lookahead. What
-// `cellwatch run` feeds the engine every cycle and `picture` / `explain` feed it once.
+// `cellwatch run` feeds the engine every cycle, `picture` / `explain` once, the engine's scenario
+// tests and the cycle and soak benches (bench/recorded_cycles.h) too: one simulated input.
 #pragma once
 
 #include <span>
@@ -11,7 +12,7 @@
 #include "robot/simulated_robot.h"
 #include "sensors/cell_simulation.h"
 
-namespace cellwatch::tools {
+namespace cellwatch {
 
 class SimulatedInput {
  public:
@@ -38,4 +39,4 @@ class SimulatedInput {
   CycleInput input_;
 };
 
-}  // namespace cellwatch::tools
+}  // namespace cellwatch

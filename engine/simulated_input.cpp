@@ -1,6 +1,6 @@
-#include "tools/simulated_input.h"
+#include "engine/simulated_input.h"
 
-namespace cellwatch::tools {
+namespace cellwatch {
 
 SimulatedInput::SimulatedInput(const Scenario& scenario, CellSimulation& sim, const SimulatedRobot* robot)
     : sc_(scenario), sim_(sim), robot_(robot), frames_(scenario.cell.sensors.size()) {}
@@ -26,4 +26,4 @@ const CycleInput& SimulatedInput::frame(int k, bool noise) {
   return input_;
 }
 
-}  // namespace cellwatch::tools
+}  // namespace cellwatch
