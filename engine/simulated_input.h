@@ -21,6 +21,7 @@ class SimulatedInput {
 
   // Renders frame k and returns the engine's input (valid until the next call).
   const CycleInput& frame(int k, bool noise);
+  const CycleInput& input() const { return input_; }  // the last frame's
   double time() const { return input_.time; }
   const std::vector<DepthImage>& depth() const { return depth_; }
   const std::vector<IdImage>& ids() const { return ids_; }

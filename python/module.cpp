@@ -15,6 +15,7 @@
 #include "engine/engine.h"
 #include "engine/report_json.h"
 #include "engine/scenario.h"
+#include "engine/simulated_input.h"
 #include "robot/model_library.h"
 #include "robot/simulated_robot.h"
 #include "sensors/cell_simulation.h"
@@ -141,51 +142,56 @@ class PyEngine {
   std::vector<std::array<int, 3>> triangles_;
 };
 
-// A scenario's cell in simulation with its robot on its trajectory: depth frames as numpy arrays.
+// A scenario's cell in simulation with its robot on its trajectory: depth frames as numpy arrays,
+// with the scenario's injected faults (a dropped frame is None, the reported joint state is wrong)
+// as `cellwatch run` feeds them to the engine (engine/simulated_input.h).
 class PySimulation {
  public:
-  explicit PySimulation(std::shared_ptr<PyScenario> scenario) : scenario_(std::move(scenario)), sim_(scenario_->sc.cell) {
-    if (scenario_->sc.robot) robot_.emplace(sim_, *scenario_->sc.robot);
-  }
+  explicit PySimulation(std::shared_ptr<PyScenario> scenario)
+      : scenario_(std::move(scenario)),
+        sim_(scenario_->sc.cell),
+        robot_(scenario_->sc.robot ? std::optional<SimulatedRobot>(std::in_place, sim_, *scenario_->sc.robot)
+                                   : std::nullopt),
+        input_(scenario_->sc, sim_, robot_ ? &*robot_ : nullptr) {}
 
-  // Frame k: (time, [depth (h, w) float32 per sensor], [ids (h, w) int32 per sensor]).
+  // Frame k: (time, [depth (h, w) float32 per sensor], [ids (h, w) int32 per sensor]); None for a
+  // sensor whose frame the scenario's faults drop.
   py::tuple render(int frame, bool noise) {
-    sim_.render_frame(frame, depth_, ids_, noise);
+    const CycleInput& in = input_.frame(frame, noise);
     py::list depth, ids;
-    for (size_t i = 0; i < depth_.size(); ++i) {
-      depth.append(image(depth_[i]));
-      ids.append(image(ids_[i]));
+    for (size_t i = 0; i < input_.depth().size(); ++i) {
+      depth.append(image(input_.depth()[i]));
+      ids.append(image(input_.ids()[i]));
     }
-    return py::make_tuple(scenario_->sc.cell.run.frame_time(frame), depth, ids);
+    return py::make_tuple(in.time, depth, ids);
   }
 
-  // Frame k as Engine.process's arguments: (time, frames, q_now, lookahead (K, dof)).
+  // Frame k as Engine.process's arguments: (time, frames, q_now, lookahead (K, dof)); q_now is the
+  // joint state the robot reports (the scenario's joint faults included).
   py::tuple cycle(int frame, bool noise) {
     const py::tuple rendered = render(frame, noise);
-    const double t = scenario_->sc.cell.run.frame_time(frame);
-    if (!robot_) return py::make_tuple(t, rendered[1], py::none(), py::none());
-    const std::span<const double> q = robot_->q();
-    scenario_->sc.robot->trajectory.lookahead(t, scenario_->sc.robot->lookahead, lookahead_);
-    py::array_t<double> la({static_cast<py::ssize_t>(lookahead_.count()), static_cast<py::ssize_t>(lookahead_.dof())});
-    for (int k = 0; k < lookahead_.count(); ++k)
-      std::memcpy(la.mutable_data(k, 0), lookahead_[k].data(), lookahead_[k].size() * sizeof(double));
-    return py::make_tuple(t, rendered[1], py::array_t<double>(static_cast<py::ssize_t>(q.size()), q.data()), la);
+    const CycleInput& in = input_.input();
+    if (!robot_) return py::make_tuple(in.time, rendered[1], py::none(), py::none());
+    const py::ssize_t dof = static_cast<py::ssize_t>(in.q_now.size());
+    const py::ssize_t k = dof > 0 ? static_cast<py::ssize_t>(in.lookahead.size()) / dof : 0;
+    py::array_t<double> la({k, dof});
+    if (!in.lookahead.empty()) std::memcpy(la.mutable_data(), in.lookahead.data(), in.lookahead.size() * sizeof(double));
+    return py::make_tuple(in.time, rendered[1], py::array_t<double>(dof, in.q_now.data()), la);
   }
 
  private:
   template <class T>
-  static py::array_t<T> image(const Image<T>& im) {
+  static py::object image(const Image<T>& im) {
+    if (im.pixels.empty()) return py::none();  // a dropped frame
     py::array_t<T> a({static_cast<py::ssize_t>(im.height), static_cast<py::ssize_t>(im.width)});
-    if (!im.pixels.empty()) std::memcpy(a.mutable_data(), im.pixels.data(), im.pixels.size() * sizeof(T));
+    std::memcpy(a.mutable_data(), im.pixels.data(), im.pixels.size() * sizeof(T));
     return a;
   }
 
   std::shared_ptr<PyScenario> scenario_;
   CellSimulation sim_;
   std::optional<SimulatedRobot> robot_;
-  std::vector<DepthImage> depth_;
-  std::vector<IdImage> ids_;
-  JointConfigurations lookahead_;
+  SimulatedInput input_;
 };
 
 py::dict sensor_info(const Sensor& s) {

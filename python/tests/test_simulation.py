@@ -32,3 +32,24 @@ def test_cycle_arguments_follow_the_robot(paper_cell):
     _, _, q1, _ = sim.cycle(15)
     assert q0.shape == (scenario.robot_dof,) and la0.ndim == 2 and la0.shape[1] == scenario.robot_dof
     assert not np.allclose(q0, q1)  # the trajectory moves the robot within a second
+
+
+def test_cycle_carries_the_scenarios_faults():
+    # soak_cell drops cam1's frames at 2.0-2.4 s and reports NaN joints at 6.0-6.2 s: the engine
+    # must see a missing frame and a corrupted joint state, as `cellwatch run` gives them.
+    scenario = cellwatch.load_scenario(cellwatch.scenario_path("soak_cell"))
+    engine = cellwatch.Engine(scenario, threads=1)
+    sim = cellwatch.Simulation(scenario)
+    dropped = int(2.2 * scenario.rate_hz)
+    t, frames, q, la = sim.cycle(dropped)
+    assert frames[0] is not None and frames[1] is None
+    report = engine.process(t, frames, q, la)
+    assert not report.safe and report["reason_code"] == "frame_missing" and "cam1" in report.reason
+    _, depth, ids = sim.render(dropped)
+    assert depth[1] is None and ids[1].shape == depth[0].shape
+    t, frames, q, la = sim.cycle(int(6.1 * scenario.rate_hz))
+    assert np.isnan(q).any()
+    report = engine.process(t, frames, q, la)
+    assert not report.safe and report["reason_code"] == "joint_state"
+    _, frames, q, _ = sim.cycle(int(1.0 * scenario.rate_hz))
+    assert all(f is not None for f in frames) and np.isfinite(q).all()
