@@ -20,3 +20,10 @@ add_executable(cellwatch_soak_bench soak_bench.cpp ${PROJECT_SOURCE_DIR}/tests/k
 cellwatch_defaults(cellwatch_soak_bench)
 target_link_libraries(cellwatch_soak_bench PRIVATE cellwatch_engine)
 target_compile_definitions(cellwatch_soak_bench PRIVATE CELLWATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Each GJK variant's time per pair, on the scenarios' real pairs and the kernels bench's (README
+# "Geometry"); libccd's and FCL's GJKs are measured here and in the tests only, not in the product.
+add_executable(cellwatch_gjk_bench gjk_bench.cpp ${PROJECT_SOURCE_DIR}/tests/kernels/random_polytopes.cpp
+  ${PROJECT_SOURCE_DIR}/tests/kernels/fcl_oracle.cpp)
+cellwatch_defaults(cellwatch_gjk_bench)
+target_link_libraries(cellwatch_gjk_bench PRIVATE cellwatch_engine ccd fcl Eigen3::Eigen)
+target_compile_definitions(cellwatch_gjk_bench PRIVATE CELLWATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

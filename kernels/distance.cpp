@@ -30,6 +30,9 @@ namespace {
 
 constexpr unsigned kMaxIterations = 200;
 constexpr double kMprTolerance = 1e-10;
+// GJK's closest points nearer than this whose distance the certificate cannot confirm to within
+// kDistanceTolerance count as contact (see classify).
+constexpr double kContactBand = 1e-7;
 
 // A polytope as libccd sees it: its vertices, and their mean (an interior point, for MPR).
 struct Shape {
@@ -40,7 +43,6 @@ struct Shape {
   const Vec3* v;
   int n;
   Vec3 centre;
-  mutable Vec3 last_direction;  // the last direction GJK asked `a` for (see support_recording)
 };
 
 Vec3 to_vec(const ccd_vec3_t* c) { return {c->v[0], c->v[1], c->v[2]}; }
@@ -61,25 +63,13 @@ void support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
   to_ccd(s.v[support_index(s, to_vec(dir))], out);
 }
 
-// For the first object of ccdGJKIntersect: when GJK gives up, its last direction is the best
-// separating axis it found, which we check ourselves.
-void support_recording(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
-  static_cast<const Shape*>(obj)->last_direction = to_vec(dir);
-  support(obj, dir, out);
-}
-
 void centre(const void* obj, ccd_vec3_t* out) { to_ccd(static_cast<const Shape*>(obj)->centre, out); }
 
-void first_direction(const void* a, const void* b, ccd_vec3_t* dir) {
-  const Vec3 d = static_cast<const Shape*>(a)->centre - static_cast<const Shape*>(b)->centre;
-  to_ccd(squared_norm(d) > 0 ? d : Vec3{1, 0, 0}, dir);
-}
-
-ccd_t make_ccd(ccd_support_fn support_a) {
+// libccd for MPR penetration only (the overlap decision is the own GJK's).
+ccd_t make_ccd() {
   ccd_t ccd;
   CCD_INIT(&ccd);
-  ccd.first_dir = first_direction;
-  ccd.support1 = support_a;
+  ccd.support1 = support;
   ccd.support2 = support;
   ccd.center1 = centre;
   ccd.center2 = centre;
@@ -297,47 +287,31 @@ GjkDistance gjk_distance(const Shape& a, const Shape& b) {
   return r;
 }
 
-// Overlap decision shared by overlap(), distance() and penetration(), so that they always agree.
-// "disjoint" is certified: a separating axis with a gap above kDistanceTolerance was found.
+// Overlap decision shared by overlap(), distance() and penetration(), so that they always agree:
+// one certified GJK run. "disjoint" is certified: a separating axis with a gap above
+// kDistanceTolerance was found. (libccd's GJK intersection test ran in front of it until December
+// 2026; all it added was a contact band, now kContactBand, for twice the work on separated pairs:
+// bench/gjk_bench.cpp, README "Geometry".)
 struct Classification {
   OverlapStatus status = OverlapStatus::failed;
-  double lower = -Aabb::kInf;  // certified lower bound on the distance
-  Vec3 axis;                   // the axis of `lower` (from a towards b), unit, or zero
-  bool have_gjk = false;
   GjkDistance gjk;
 };
 
 Classification classify(const Shape& a, const Shape& b) {
   Classification c;
-  const ccd_t ccd = make_ccd(support_recording);
-  const bool intersecting = ccdGJKIntersect(&a, &b, &ccd);
-  // libccd answers "no intersection" also when it runs out of iterations or its direction
-  // vanishes, and "intersection" also for polytopes it considers touching (its tests compare
-  // unnormalised squared products with DBL_EPSILON): either way only a gap along its last search
-  // direction proves separation, and such a gap overrides its answer.
-  const double len = norm(a.last_direction);
-  if (len > 0) {
-    c.axis = a.last_direction / len;  // GJK's separating test: max a.d < min b.d
-    c.lower = gap_along(a, b, c.axis);
-  }
-  if (c.lower > kDistanceTolerance) {
-    c.status = OverlapStatus::disjoint;
-    return c;
-  }
-  if (intersecting) {
-    c.status = OverlapStatus::overlapping;
-    return c;
-  }
   c.gjk = gjk_distance(a, b);
-  c.have_gjk = true;
-  if (!c.gjk.converged) {
-    // Neither algorithm separates them by more than the tolerance: treat as in contact.
+  const GjkDistance& g = c.gjk;
+  if (!g.converged) {
+    c.status = OverlapStatus::overlapping;  // the origin is in GJK's simplex: contact or overlap
+  } else if (g.lower > kDistanceTolerance && g.upper - g.lower <= kDistanceTolerance) {
+    c.status = OverlapStatus::disjoint;  // certified and tight
+  } else if (g.upper <= kContactBand) {
+    // So close that the round-off of GJK's direction can tilt the certificate by more than the
+    // tolerance (face contact at nanometres): contact, conservatively.
     c.status = OverlapStatus::overlapping;
-  } else if (c.gjk.lower > kDistanceTolerance) {
-    c.status = OverlapStatus::disjoint;
-    c.lower = c.gjk.lower;
-    c.axis = (c.gjk.point_b - c.gjk.point_a) / c.gjk.upper;
-  } else if (c.gjk.upper <= kDistanceTolerance || c.gjk.upper - c.gjk.lower <= kDistanceTolerance) {
+  } else if (g.lower > kDistanceTolerance) {
+    c.status = OverlapStatus::disjoint;  // certified; GJK stalled above the bound
+  } else if (g.upper - g.lower <= kDistanceTolerance) {
     c.status = OverlapStatus::overlapping;  // touching within the tolerance (certified within 2x it)
   } else {
     c.status = OverlapStatus::failed;  // GJK claims a distance it cannot back with a separating axis
@@ -351,26 +325,17 @@ DistanceResult distance(const ConvexPolytope& a, const ConvexPolytope& b) {
   DistanceResult r;
   if (!usable(a) || !usable(b)) return r;
   const Shape sa(a), sb(b);
-  Classification c = classify(sa, sb);
+  const Classification c = classify(sa, sb);
   if (c.status != OverlapStatus::disjoint) {
     r.status = c.status == OverlapStatus::overlapping ? DistanceStatus::overlapping : DistanceStatus::failed;
     return r;
   }
-  if (!c.have_gjk) c.gjk = gjk_distance(sa, sb);
   r.status = DistanceStatus::separated;
-  if (!c.gjk.converged) {
-    // Separated (certified) but GJK distance did not converge: report the certified bound with the
-    // support points along its axis.
-    r.distance = c.lower;
-    r.point_a = sa.v[support_index(sa, c.axis)];
-    r.point_b = sb.v[support_index(sb, -c.axis)];
-    return r;
-  }
-  double lower = std::max(c.lower, c.gjk.lower), upper = c.gjk.upper;
   r.point_a = c.gjk.point_a;
   r.point_b = c.gjk.point_b;
   // GJK's closest points when they are certified to within the tolerance, else the lower bound
   // (also when round-off puts the witnesses' separation below the certified bound).
+  const double lower = c.gjk.lower, upper = c.gjk.upper;
   r.distance = upper - lower <= kDistanceTolerance ? std::max(upper, lower) : lower;
   return r;
 }
@@ -410,7 +375,7 @@ Penetration penetration(const ConvexPolytope& a, const ConvexPolytope& b) {
   const Classification c = classify(sa, sb);
   r.status = c.status;
   if (c.status != OverlapStatus::overlapping) return r;
-  const ccd_t ccd = make_ccd(support);
+  const ccd_t ccd = make_ccd();
   ccd_real_t depth = 0;
   ccd_vec3_t dir, pos;
   if (ccdMPRPenetration(&sa, &sb, &ccd, &depth, &dir, &pos) == 0) {
@@ -425,16 +390,14 @@ Penetration penetration(const ConvexPolytope& a, const ConvexPolytope& b) {
     }
   }
   // In contact without penetration (MPR reports touching or finds no portal): depth 0; a moves
-  // away from b along the best axis GJK found, else along the line between their centres.
-  Vec3 axis = c.axis;
+  // away from b along GJK's line between the nearly touching points, else between their centres.
+  Vec3 axis = c.gjk.converged ? c.gjk.point_b - c.gjk.point_a : Vec3{};
+  if (!(norm(axis) > 0)) axis = sb.centre - sa.centre;
   if (!(norm(axis) > 0)) {
-    const Vec3 d = sb.centre - sa.centre;
-    if (!(norm(d) > 0)) {
-      r.status = OverlapStatus::failed;
-      return r;
-    }
-    axis = normalized(d);
+    r.status = OverlapStatus::failed;
+    return r;
   }
+  axis = normalized(axis);
   r.depth = 0;
   r.direction = -axis;
   r.position = sa.v[support_index(sa, axis)];

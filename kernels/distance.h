@@ -1,20 +1,22 @@
-// Distance and overlap between convex polytopes: libccd GJK/MPR for overlap and penetration, an
-// own GJK (Gilbert's termination test) for the separation distance with witness points. A routine
-// that does not converge reports `failed`, which callers treat as unsafe (never as far).
+// Distance and overlap between convex polytopes: one own GJK (Gilbert's termination test) with a
+// separating-axis certificate for the overlap decision and the separation distance with witness
+// points; libccd's MPR for the penetration depth. A routine that does not converge reports
+// `failed`, which callers treat as unsafe (never as far).
 //
 // What is guaranteed. All three functions share one overlap decision, so they always agree:
 // "separated"/"disjoint" is reported only with a certificate, a separating axis u along which the
 // gap min_b(b.u) - max_a(a.u) over the vertices exceeds kDistanceTolerance (that gap is an exact
 // lower bound on the distance, up to the round-off of the dot products). Polytopes closer than
 // that always count as overlapping (touching is contact, conservatively), and so may polytopes a
-// little further apart: libccd's GJK reports contact when unnormalised squared products fall below
-// DBL_EPSILON, i.e. within about 1.5e-8 m / l of the origin, l being the length of a Minkowski-
-// difference edge (about the polytopes' size in metres), unless its last search direction
-// separates them by more than kDistanceTolerance, and so do polytopes whose GJK distance is
-// certified to within kDistanceTolerance but whose bound does not exceed it. The reported distance
-// is GJK's |point_b - point_a| when it is within kDistanceTolerance of the certified lower bound;
-// otherwise (GJK stalled) the lower bound itself. So distance <= true distance +
-// kDistanceTolerance always, and distance > kDistanceTolerance whenever separated.
+// little further apart: those whose GJK closest points are within 1e-7 m while the certificate does
+// not confirm their distance to within kDistanceTolerance (at such gaps the round-off of GJK's
+// direction can tilt the axis by more than the tolerance over a face; libccd's GJK, which decided
+// this before, called contact within about 1.5e-8 m / size), and those whose GJK distance is
+// certified to within kDistanceTolerance but whose bound does not exceed it (at most 2
+// kDistanceTolerance apart). The reported distance is GJK's |point_b - point_a| when it is within
+// kDistanceTolerance of the certified lower bound; otherwise (GJK stalled) the lower bound itself.
+// So distance <= true distance + kDistanceTolerance always, and distance > kDistanceTolerance
+// whenever separated.
 #pragma once
 
 #include "kernels/convex_polytope.h"
@@ -50,8 +52,7 @@ enum class OverlapStatus {
 };
 const char* to_string(OverlapStatus status);
 
-// GJK intersection test (libccd's ccdGJKIntersect; its "no intersection" is checked against the
-// separating axis it stopped on, and the GJK distance decides when that axis does not certify).
+// The overlap decision of distance() (the same GJK run), without the witness points.
 OverlapStatus overlap(const ConvexPolytope& a, const ConvexPolytope& b);
 
 struct Penetration {
@@ -62,8 +63,8 @@ struct Penetration {
 };
 namespace detail {
 // The GJK distance run distance() builds on, for validation tests (against FCL's GJK and the
-// exact distance): status separated with `distance` = |point_b - point_a| when the run finished;
-// failed otherwise (contact, no convergence, unusable input).
+// exact distance) and bench/gjk_bench.cpp: status separated with `distance` = |point_b - point_a|
+// when the run finished; failed otherwise (contact, no convergence, unusable input).
 DistanceResult own_gjk(const ConvexPolytope& a, const ConvexPolytope& b);
 }  // namespace detail
 

@@ -20,6 +20,15 @@ void support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
 
 }  // namespace
 
+bool ccd_gjk_intersect(const ConvexPolytope& a, const ConvexPolytope& b) {
+  ccd_t ccd;
+  CCD_INIT(&ccd);
+  ccd.support1 = support;
+  ccd.support2 = support;
+  ccd.max_iterations = 200;
+  return ccdGJKIntersect(&a, &b, &ccd) != 0;
+}
+
 FclDistance fcl_gjk_distance(const ConvexPolytope& a, const ConvexPolytope& b) {
   FclDistance r;
   double dist = -1;
