@@ -236,12 +236,15 @@ bool reduce_simplex(SimplexVertex* s, int& n, Vec3& v, Vec3& pa, Vec3& pb) {
 // bounds the distance from above); `lower` is the best certified gap along a search direction.
 struct GjkDistance {
   bool converged = false;
+  bool decided = false;  // stopped at a proof of separation, without closest points (see own_gjk)
   double upper = 0, lower = -Aabb::kInf;
   Vec3 point_a, point_b;
 };
 
-// The own GJK from the direction `v` (a guess of a - b at the closest points).
-GjkDistance own_gjk(const Shape& a, const Shape& b, Vec3 v) {
+// The own GJK from the direction `v` (a guess of a - b at the closest points). With `decide_only`
+// (overlap() and penetration() need no distance) it stops as soon as the bound exceeds
+// kContactBand: the full run's bound would only grow, so classify() decides the same either way.
+GjkDistance own_gjk(const Shape& a, const Shape& b, Vec3 v, bool decide_only = false) {
   GjkDistance r;
   if (!(squared_norm(v) > 0)) v = a.centre - b.centre;
   if (!(squared_norm(v) > 0)) v = {1, 0, 0};
@@ -256,6 +259,12 @@ GjkDistance own_gjk(const Shape& a, const Shape& b, Vec3 v) {
     const SimplexVertex w{Vec3{}, a.v[support_index(a, u)], b.v[support_index(b, -u)]};
     // Gilbert's bound: the support planes along u, certified exactly by gap_along.
     lower = std::max(lower, gap_along(a, b, u));
+    if (decide_only && lower > kContactBand) {
+      r.converged = r.decided = true;
+      r.lower = lower;
+      r.upper = std::max(len, lower);  // |v|, v a point of the Minkowski difference
+      return r;
+    }
     if (n > 0 && len - lower <= 0.5 * kDistanceTolerance) break;
     bool repeated = false;
     for (int i = 0; i < n; ++i) repeated |= s[i].a == w.a && s[i].b == w.b;
@@ -277,10 +286,11 @@ GjkDistance own_gjk(const Shape& a, const Shape& b, Vec3 v) {
 
 // The distance run: the own GJK from the centres' difference, its bound polished where the
 // closest features are parallel (measured: FCL's GJK in front of it, as before, changed nothing
-// on the oracle suites and was no faster).
-GjkDistance gjk_distance(const Shape& a, const Shape& b) {
-  GjkDistance r = own_gjk(a, b, a.centre - b.centre);
-  if (r.converged && r.upper > 0 && r.upper - r.lower > kDistanceTolerance) {
+// on the oracle suites and was no faster; without the polish, face contacts at 0.1 um are not
+// certified to within kDistanceTolerance).
+GjkDistance gjk_distance(const Shape& a, const Shape& b, bool decide_only) {
+  GjkDistance r = own_gjk(a, b, a.centre - b.centre, decide_only);
+  if (r.converged && !r.decided && r.upper > 0 && r.upper - r.lower > kDistanceTolerance) {
     const Vec3 u = (r.point_b - r.point_a) / r.upper;
     r.lower = std::max(r.lower, polished_gap(a, b, u, 2 * (r.upper - r.lower)));
   }
@@ -297,9 +307,9 @@ struct Classification {
   GjkDistance gjk;
 };
 
-Classification classify(const Shape& a, const Shape& b) {
+Classification classify(const Shape& a, const Shape& b, bool decide_only) {
   Classification c;
-  c.gjk = gjk_distance(a, b);
+  c.gjk = gjk_distance(a, b, decide_only);
   const GjkDistance& g = c.gjk;
   if (!g.converged) {
     c.status = OverlapStatus::overlapping;  // the origin is in GJK's simplex: contact or overlap
@@ -325,7 +335,7 @@ DistanceResult distance(const ConvexPolytope& a, const ConvexPolytope& b) {
   DistanceResult r;
   if (!usable(a) || !usable(b)) return r;
   const Shape sa(a), sb(b);
-  const Classification c = classify(sa, sb);
+  const Classification c = classify(sa, sb, false);
   if (c.status != OverlapStatus::disjoint) {
     r.status = c.status == OverlapStatus::overlapping ? DistanceStatus::overlapping : DistanceStatus::failed;
     return r;
@@ -365,14 +375,14 @@ DistanceResult own_gjk(const ConvexPolytope& a, const ConvexPolytope& b) {
 OverlapStatus overlap(const ConvexPolytope& a, const ConvexPolytope& b) {
   if (!usable(a) || !usable(b)) return OverlapStatus::failed;
   const Shape sa(a), sb(b);
-  return classify(sa, sb).status;
+  return classify(sa, sb, true).status;
 }
 
 Penetration penetration(const ConvexPolytope& a, const ConvexPolytope& b) {
   Penetration r;
   if (!usable(a) || !usable(b)) return r;
   const Shape sa(a), sb(b);
-  const Classification c = classify(sa, sb);
+  const Classification c = classify(sa, sb, true);
   r.status = c.status;
   if (c.status != OverlapStatus::overlapping) return r;
   const ccd_t ccd = make_ccd();
