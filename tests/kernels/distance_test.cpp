@@ -19,8 +19,9 @@ using testing::Rng;
 using testing::uniform;
 
 constexpr double kTol = kDistanceTolerance;
-// libccd's GJK may call polytopes this close "touching" (about 1.5e-8 m / size; sizes here are at
-// least 0.1 m): such pairs may be reported as overlapping.
+// distance() may call polytopes this close "touching" (its contact band is 1e-7 m; libccd's GJK,
+// which decided this until December 2026, about 1.5e-8 m / size, sizes here at least 0.1 m): such
+// pairs may be reported as overlapping.
 constexpr double kContact = 2e-7;
 
 ConvexPolytope aabb(const Vec3& lo, const Vec3& hi) { return ConvexPolytope::box(Aabb::from_min_max(lo, hi)); }
@@ -149,7 +150,7 @@ void check_distance(const ConvexPolytope& a, const ConvexPolytope& b, Rng& rng, 
   // Zero exactly when overlap() says overlapping, in both orders.
   EXPECT_EQ(ab.status == DistanceStatus::overlapping, o == OverlapStatus::overlapping);
   EXPECT_EQ(ba.status == DistanceStatus::overlapping, overlap(b, a) == OverlapStatus::overlapping);
-  // Overlapping only when (nearly) in contact; the orders agree except in libccd's contact band.
+  // Overlapping only when (nearly) in contact; the orders agree except in the contact band.
   if (ab.status != ba.status) {
     EXPECT_LE(exact, kContact);
   }
