@@ -30,6 +30,9 @@ namespace {
 
 constexpr unsigned kMaxIterations = 200;
 constexpr double kMprTolerance = 1e-10;
+// GJK's closest points nearer than this whose distance the certificate cannot confirm to within
+// kDistanceTolerance count as contact (see classify).
+constexpr double kContactBand = 1e-7;
 
 // A polytope as libccd sees it: its vertices, and their mean (an interior point, for MPR).
 struct Shape {
@@ -40,7 +43,6 @@ struct Shape {
   const Vec3* v;
   int n;
   Vec3 centre;
-  mutable Vec3 last_direction;  // the last direction GJK asked `a` for (see support_recording)
 };
 
 Vec3 to_vec(const ccd_vec3_t* c) { return {c->v[0], c->v[1], c->v[2]}; }
@@ -61,25 +63,13 @@ void support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
   to_ccd(s.v[support_index(s, to_vec(dir))], out);
 }
 
-// For the first object of ccdGJKIntersect: when GJK gives up, its last direction is the best
-// separating axis it found, which we check ourselves.
-void support_recording(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
-  static_cast<const Shape*>(obj)->last_direction = to_vec(dir);
-  support(obj, dir, out);
-}
-
 void centre(const void* obj, ccd_vec3_t* out) { to_ccd(static_cast<const Shape*>(obj)->centre, out); }
 
-void first_direction(const void* a, const void* b, ccd_vec3_t* dir) {
-  const Vec3 d = static_cast<const Shape*>(a)->centre - static_cast<const Shape*>(b)->centre;
-  to_ccd(squared_norm(d) > 0 ? d : Vec3{1, 0, 0}, dir);
-}
-
-ccd_t make_ccd(ccd_support_fn support_a) {
+// libccd for MPR penetration only (the overlap decision is the own GJK's).
+ccd_t make_ccd() {
   ccd_t ccd;
   CCD_INIT(&ccd);
-  ccd.first_dir = first_direction;
-  ccd.support1 = support_a;
+  ccd.support1 = support;
   ccd.support2 = support;
   ccd.center1 = centre;
   ccd.center2 = centre;
@@ -246,12 +236,15 @@ bool reduce_simplex(SimplexVertex* s, int& n, Vec3& v, Vec3& pa, Vec3& pb) {
 // bounds the distance from above); `lower` is the best certified gap along a search direction.
 struct GjkDistance {
   bool converged = false;
+  bool decided = false;  // stopped at a proof of separation, without closest points (see own_gjk)
   double upper = 0, lower = -Aabb::kInf;
   Vec3 point_a, point_b;
 };
 
-// The own GJK from the direction `v` (a guess of a - b at the closest points).
-GjkDistance own_gjk(const Shape& a, const Shape& b, Vec3 v) {
+// The own GJK from the direction `v` (a guess of a - b at the closest points). With `decide_only`
+// (overlap() and penetration() need no distance) it stops as soon as the bound exceeds
+// kContactBand: the full run's bound would only grow, so classify() decides the same either way.
+GjkDistance own_gjk(const Shape& a, const Shape& b, Vec3 v, bool decide_only = false) {
   GjkDistance r;
   if (!(squared_norm(v) > 0)) v = a.centre - b.centre;
   if (!(squared_norm(v) > 0)) v = {1, 0, 0};
@@ -266,6 +259,12 @@ GjkDistance own_gjk(const Shape& a, const Shape& b, Vec3 v) {
     const SimplexVertex w{Vec3{}, a.v[support_index(a, u)], b.v[support_index(b, -u)]};
     // Gilbert's bound: the support planes along u, certified exactly by gap_along.
     lower = std::max(lower, gap_along(a, b, u));
+    if (decide_only && lower > kContactBand) {
+      r.converged = r.decided = true;
+      r.lower = lower;
+      r.upper = std::max(len, lower);  // |v|, v a point of the Minkowski difference
+      return r;
+    }
     if (n > 0 && len - lower <= 0.5 * kDistanceTolerance) break;
     bool repeated = false;
     for (int i = 0; i < n; ++i) repeated |= s[i].a == w.a && s[i].b == w.b;
@@ -287,57 +286,42 @@ GjkDistance own_gjk(const Shape& a, const Shape& b, Vec3 v) {
 
 // The distance run: the own GJK from the centres' difference, its bound polished where the
 // closest features are parallel (measured: FCL's GJK in front of it, as before, changed nothing
-// on the oracle suites and was no faster).
-GjkDistance gjk_distance(const Shape& a, const Shape& b) {
-  GjkDistance r = own_gjk(a, b, a.centre - b.centre);
-  if (r.converged && r.upper > 0 && r.upper - r.lower > kDistanceTolerance) {
+// on the oracle suites and was no faster; without the polish, face contacts at 0.1 um are not
+// certified to within kDistanceTolerance).
+GjkDistance gjk_distance(const Shape& a, const Shape& b, bool decide_only) {
+  GjkDistance r = own_gjk(a, b, a.centre - b.centre, decide_only);
+  if (r.converged && !r.decided && r.upper > 0 && r.upper - r.lower > kDistanceTolerance) {
     const Vec3 u = (r.point_b - r.point_a) / r.upper;
     r.lower = std::max(r.lower, polished_gap(a, b, u, 2 * (r.upper - r.lower)));
   }
   return r;
 }
 
-// Overlap decision shared by overlap(), distance() and penetration(), so that they always agree.
-// "disjoint" is certified: a separating axis with a gap above kDistanceTolerance was found.
+// Overlap decision shared by overlap(), distance() and penetration(), so that they always agree:
+// one certified GJK run. "disjoint" is certified: a separating axis with a gap above
+// kDistanceTolerance was found. (libccd's GJK intersection test ran in front of it until December
+// 2026; all it added was a contact band, now kContactBand, for twice the work on separated pairs:
+// bench/gjk_bench.cpp, README "Geometry".)
 struct Classification {
   OverlapStatus status = OverlapStatus::failed;
-  double lower = -Aabb::kInf;  // certified lower bound on the distance
-  Vec3 axis;                   // the axis of `lower` (from a towards b), unit, or zero
-  bool have_gjk = false;
   GjkDistance gjk;
 };
 
-Classification classify(const Shape& a, const Shape& b) {
+Classification classify(const Shape& a, const Shape& b, bool decide_only) {
   Classification c;
-  const ccd_t ccd = make_ccd(support_recording);
-  const bool intersecting = ccdGJKIntersect(&a, &b, &ccd);
-  // libccd answers "no intersection" also when it runs out of iterations or its direction
-  // vanishes, and "intersection" also for polytopes it considers touching (its tests compare
-  // unnormalised squared products with DBL_EPSILON): either way only a gap along its last search
-  // direction proves separation, and such a gap overrides its answer.
-  const double len = norm(a.last_direction);
-  if (len > 0) {
-    c.axis = a.last_direction / len;  // GJK's separating test: max a.d < min b.d
-    c.lower = gap_along(a, b, c.axis);
-  }
-  if (c.lower > kDistanceTolerance) {
-    c.status = OverlapStatus::disjoint;
-    return c;
-  }
-  if (intersecting) {
+  c.gjk = gjk_distance(a, b, decide_only);
+  const GjkDistance& g = c.gjk;
+  if (!g.converged) {
+    c.status = OverlapStatus::overlapping;  // the origin is in GJK's simplex: contact or overlap
+  } else if (g.lower > kDistanceTolerance && g.upper - g.lower <= kDistanceTolerance) {
+    c.status = OverlapStatus::disjoint;  // certified and tight
+  } else if (g.upper <= kContactBand) {
+    // So close that the round-off of GJK's direction can tilt the certificate by more than the
+    // tolerance (face contact at nanometres): contact, conservatively.
     c.status = OverlapStatus::overlapping;
-    return c;
-  }
-  c.gjk = gjk_distance(a, b);
-  c.have_gjk = true;
-  if (!c.gjk.converged) {
-    // Neither algorithm separates them by more than the tolerance: treat as in contact.
-    c.status = OverlapStatus::overlapping;
-  } else if (c.gjk.lower > kDistanceTolerance) {
-    c.status = OverlapStatus::disjoint;
-    c.lower = c.gjk.lower;
-    c.axis = (c.gjk.point_b - c.gjk.point_a) / c.gjk.upper;
-  } else if (c.gjk.upper <= kDistanceTolerance || c.gjk.upper - c.gjk.lower <= kDistanceTolerance) {
+  } else if (g.lower > kDistanceTolerance) {
+    c.status = OverlapStatus::disjoint;  // certified; GJK stalled above the bound
+  } else if (g.upper - g.lower <= kDistanceTolerance) {
     c.status = OverlapStatus::overlapping;  // touching within the tolerance (certified within 2x it)
   } else {
     c.status = OverlapStatus::failed;  // GJK claims a distance it cannot back with a separating axis
@@ -351,26 +335,17 @@ DistanceResult distance(const ConvexPolytope& a, const ConvexPolytope& b) {
   DistanceResult r;
   if (!usable(a) || !usable(b)) return r;
   const Shape sa(a), sb(b);
-  Classification c = classify(sa, sb);
+  const Classification c = classify(sa, sb, false);
   if (c.status != OverlapStatus::disjoint) {
     r.status = c.status == OverlapStatus::overlapping ? DistanceStatus::overlapping : DistanceStatus::failed;
     return r;
   }
-  if (!c.have_gjk) c.gjk = gjk_distance(sa, sb);
   r.status = DistanceStatus::separated;
-  if (!c.gjk.converged) {
-    // Separated (certified) but GJK distance did not converge: report the certified bound with the
-    // support points along its axis.
-    r.distance = c.lower;
-    r.point_a = sa.v[support_index(sa, c.axis)];
-    r.point_b = sb.v[support_index(sb, -c.axis)];
-    return r;
-  }
-  double lower = std::max(c.lower, c.gjk.lower), upper = c.gjk.upper;
   r.point_a = c.gjk.point_a;
   r.point_b = c.gjk.point_b;
   // GJK's closest points when they are certified to within the tolerance, else the lower bound
   // (also when round-off puts the witnesses' separation below the certified bound).
+  const double lower = c.gjk.lower, upper = c.gjk.upper;
   r.distance = upper - lower <= kDistanceTolerance ? std::max(upper, lower) : lower;
   return r;
 }
@@ -400,17 +375,17 @@ DistanceResult own_gjk(const ConvexPolytope& a, const ConvexPolytope& b) {
 OverlapStatus overlap(const ConvexPolytope& a, const ConvexPolytope& b) {
   if (!usable(a) || !usable(b)) return OverlapStatus::failed;
   const Shape sa(a), sb(b);
-  return classify(sa, sb).status;
+  return classify(sa, sb, true).status;
 }
 
 Penetration penetration(const ConvexPolytope& a, const ConvexPolytope& b) {
   Penetration r;
   if (!usable(a) || !usable(b)) return r;
   const Shape sa(a), sb(b);
-  const Classification c = classify(sa, sb);
+  const Classification c = classify(sa, sb, true);
   r.status = c.status;
   if (c.status != OverlapStatus::overlapping) return r;
-  const ccd_t ccd = make_ccd(support);
+  const ccd_t ccd = make_ccd();
   ccd_real_t depth = 0;
   ccd_vec3_t dir, pos;
   if (ccdMPRPenetration(&sa, &sb, &ccd, &depth, &dir, &pos) == 0) {
@@ -425,16 +400,14 @@ Penetration penetration(const ConvexPolytope& a, const ConvexPolytope& b) {
     }
   }
   // In contact without penetration (MPR reports touching or finds no portal): depth 0; a moves
-  // away from b along the best axis GJK found, else along the line between their centres.
-  Vec3 axis = c.axis;
+  // away from b along GJK's line between the nearly touching points, else between their centres.
+  Vec3 axis = c.gjk.converged ? c.gjk.point_b - c.gjk.point_a : Vec3{};
+  if (!(norm(axis) > 0)) axis = sb.centre - sa.centre;
   if (!(norm(axis) > 0)) {
-    const Vec3 d = sb.centre - sa.centre;
-    if (!(norm(d) > 0)) {
-      r.status = OverlapStatus::failed;
-      return r;
-    }
-    axis = normalized(d);
+    r.status = OverlapStatus::failed;
+    return r;
   }
+  axis = normalized(axis);
   r.depth = 0;
   r.direction = -axis;
   r.position = sa.v[support_index(sa, axis)];
