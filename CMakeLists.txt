@@ -11,6 +11,8 @@ option(CELLWATCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(CELLWATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(CELLWATCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CELLWATCH_BUILD_PYTHON "Build the Python bindings (python/, pybind11)" ON)
+set(CELLWATCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Where the cellwatch Python package goes, relative to the prefix (`cellwatch analyze` looks there too)")
 # libFuzzer harnesses (tests/fuzz/, clang only: scripts/fuzz configures this in build-fuzz):
 # every library instrumented for coverage, ASan and UBSan; nothing but the libraries and harnesses.
 option(CELLWATCH_FUZZ "Build the libFuzzer harnesses instead of the tests (clang)" OFF)

@@ -19,9 +19,9 @@ if(NOT Python_EXECUTABLE)
 endif()
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 CONFIG REQUIRED)
-
-set(CELLWATCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
-    "Where the cellwatch Python package goes, relative to the prefix")
+# `cellwatch analyze` runs cellwatch.analyze with the interpreter the extension is built for.
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/tools/analyze_command.cpp DIRECTORY ${PROJECT_SOURCE_DIR}/tools APPEND
+             PROPERTY COMPILE_DEFINITIONS CELLWATCH_PYTHON_EXECUTABLE="${Python_EXECUTABLE}")
 
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/cellwatch)
 pybind11_add_module(cellwatch_python MODULE NO_EXTRAS module.cpp)

@@ -27,6 +27,7 @@ add_custom_command(
 
 add_executable(cellwatch
   main.cpp
+  command_line.cpp
   commands.cpp
   run_command.cpp
   cycle_log.cpp
@@ -48,6 +49,7 @@ add_executable(cellwatch
   raster.cpp
   cell_picture.cpp
   explain_command.cpp
+  analyze_command.cpp
   progress.cpp
   reading_causes.cpp
   view_command.cpp
@@ -55,7 +57,13 @@ add_executable(cellwatch
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
 )
 cellwatch_defaults(cellwatch COMPILE_QUICKLY)
+# CLI11 is included by tools/command_line.cpp only: each file including it costs ~8 s of compile.
 target_include_directories(cellwatch SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
+# `cellwatch analyze` finds the Python package beside the executable, in the build tree or the install.
+file(RELATIVE_PATH python_build_dir ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_BINARY_DIR}/python)
+file(RELATIVE_PATH python_install_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${CELLWATCH_PYTHON_INSTALL_DIR})
+set_property(SOURCE analyze_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             CELLWATCH_PYTHON_BUILD_DIR="${python_build_dir}" CELLWATCH_PYTHON_INSTALL_DIR="${python_install_dir}")
 target_compile_definitions(cellwatch PRIVATE CELLWATCH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cellwatch PRIVATE cellwatch_engine cellwatch_input nlohmann_json::nlohmann_json)
 set_target_properties(cellwatch PROPERTIES INSTALL_RPATH "${CELLWATCH_INSTALL_RPATH}")

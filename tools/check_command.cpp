@@ -1,7 +1,5 @@
 // cellwatch check CELL.yaml: commissioning. Lists every configuration problem at once (exit 2),
 // then the warnings of tools/cell_check.h with their numbers and fixes.
-#include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -10,6 +8,7 @@
 #include "engine/scenario.h"
 #include "sensors/config_error.h"
 #include "tools/cell_check.h"
+#include "tools/command_line.h"
 
 namespace cellwatch::tools {
 
@@ -39,19 +38,19 @@ void check(const CheckArgs& a) {
 
 }  // namespace
 
-void add_check_command(CLI::App& app) {
+void add_check_command(CommandLine& app) {
   auto args = std::make_shared<CheckArgs>();
-  auto* cmd = app.add_subcommand(
+  Command cmd = app.add_command(
       "check",
       "Commissioning: validate a scenario (every problem at once), then warn with numbers and the fix about what will "
       "cost safe cycles: pixels without a reading, a clip box in a surface's noise band, zones outside S, a small S, "
       "non-square pixels, the cycle time against run.rate_hz.");
-  cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--cycles", args->cycles, "Cycles timed for the cycle-time estimate (default 5, 0: none)")
-      ->check(CLI::Range(0, 1000));
-  cmd->add_option("--frames", args->frames, "Frames over the run at which the cell is looked at (default 4)")
-      ->check(CLI::Range(1, 1000));
-  cmd->callback([args] { check(*args); });
+  cmd.add_option("scenario", args->scenario, "Scenario YAML file").required().check(Check::existing_file());
+  cmd.add_option("--cycles", args->cycles, "Cycles timed for the cycle-time estimate (default 5, 0: none)")
+      .check(Check::range(0, 1000));
+  cmd.add_option("--frames", args->frames, "Frames over the run at which the cell is looked at (default 4)")
+      .check(Check::range(1, 1000));
+  cmd.callback([args] { check(*args); });
 }
 
 }  // namespace cellwatch::tools

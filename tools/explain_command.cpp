@@ -4,8 +4,6 @@
 // ground truth; the stop's cause and fix; the commissioning warnings of `cellwatch check` about the
 // sensors named. With --out, per sensor its depth image with the object's segments highlighted and
 // the cell's top and side views (tools/cell_picture.h) with the object marked.
-#include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +15,7 @@
 #include "sensors/config_error.h"
 #include "tools/cell_check.h"
 #include "tools/cell_picture.h"
+#include "tools/command_line.h"
 #include "tools/raster.h"
 #include "tools/simulated_cycle.h"
 #include "tools/stop_cause.h"
@@ -133,22 +132,22 @@ void explain(const ExplainArgs& a) {
 
 }  // namespace
 
-void add_explain_command(CLI::App& app) {
+void add_explain_command(CommandLine& app) {
   auto args = std::make_shared<ExplainArgs>();
-  auto* cmd = app.add_subcommand(
+  Command cmd = app.add_command(
       "explain",
       "Run one cycle of a scenario and say in words why it is safe or not: the colliding (or closest) fused object's "
       "segments per sensor, their kinds and pixels, its ground truth, the cause and its fix, and cellwatch check's "
       "warnings; with --out, per sensor its image with the segments highlighted and the cell's top and side views.");
-  cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")
-      ->required()
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--out", args->out, "Write the pictures into this directory (created)");
-  cmd->add_option("--zoom", args->zoom, "Pixels per sensor pixel in the sensor pictures (default: about 640 wide)")
-      ->check(CLI::Range(1, 64));
-  cmd->add_flag("--no-noise", args->no_noise, "Noise-free sensors");
-  cmd->callback([args] { explain(*args); });
+  cmd.add_option("scenario", args->scenario, "Scenario YAML file").required().check(Check::existing_file());
+  cmd.add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")
+      .required()
+      .check(Check::non_negative());
+  cmd.add_option("--out", args->out, "Write the pictures into this directory (created)");
+  cmd.add_option("--zoom", args->zoom, "Pixels per sensor pixel in the sensor pictures (default: about 640 wide)")
+      .check(Check::range(1, 64));
+  cmd.add_flag("--no-noise", args->no_noise, "Noise-free sensors");
+  cmd.callback([args] { explain(*args); });
 }
 
 }  // namespace cellwatch::tools

@@ -1,20 +1,16 @@
 // cellwatch: run a cell scenario, render sensors, inspect robots, benchmark.
-#include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <exception>
 
 #include "sensors/config_error.h"
+#include "tools/command_line.h"
 #include "tools/commands.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"cellwatch: multi-depth-camera collision detection for robot workcells"};
-  app.require_subcommand(1);
+  cellwatch::tools::CommandLine app{"cellwatch: multi-depth-camera collision detection for robot workcells"};
   for (int i = 0; i < cellwatch::tools::kCommandCount; ++i) cellwatch::tools::kCommands[i](app);
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return app.run(argc, argv);
   } catch (const cellwatch::ConfigError& e) {
     std::fprintf(stderr, "cellwatch: error: %s\n", e.what());
     return 2;
@@ -22,5 +18,4 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cellwatch: error: %s\n", e.what());
     return 1;
   }
-  return 0;
 }

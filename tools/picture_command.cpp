@@ -1,14 +1,13 @@
 // cellwatch picture SCENARIO --frame N --out FILE.png: one cycle seen from above and from the side
 // (tools/cell_picture.h): the surveilled space, the sensors, the true objects (simulation ground
 // truth), the fused objects coloured by their class, the known volumes and the safety zones.
-#include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "engine/occupancy_map.h"
 #include "tools/cell_picture.h"
+#include "tools/command_line.h"
 #include "tools/simulated_cycle.h"
 #include "tools/text_format.h"
 
@@ -46,28 +45,28 @@ void picture(const PictureArgs& a) {
 
 }  // namespace
 
-void add_picture_command(CLI::App& app) {
+void add_picture_command(CommandLine& app) {
   auto args = std::make_shared<PictureArgs>();
-  auto* cmd = app.add_subcommand(
+  Command cmd = app.add_command(
       "picture",
       "Run one cycle of a scenario and draw it from above and from the side as a PNG with a legend and scale bars: "
       "the surveilled space, sensors, true objects, fused objects (by the simulation's ground truth: red real, violet "
       "pseudo-objects, brown robot-adjacent leftovers), known volumes and safety zones.");
-  cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--out", args->out, "Output PNG file")->required();
-  cmd->add_option("--size", args->size, "Size of the views in pixels (their width or the top view's height, the longer)")
-      ->capture_default_str()
-      ->check(CLI::Range(16, 16384));
-  cmd->add_flag("--no-noise", args->no_noise, "Noise-free sensors");
-  cmd->add_option("--octomap", args->octomap,
+  cmd.add_option("scenario", args->scenario, "Scenario YAML file").required().check(Check::existing_file());
+  cmd.add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")
+      .show_default()
+      .check(Check::non_negative());
+  cmd.add_option("--out", args->out, "Output PNG file").required();
+  cmd.add_option("--size", args->size, "Size of the views in pixels (their width or the top view's height, the longer)")
+      .show_default()
+      .check(Check::range(16, 16384));
+  cmd.add_flag("--no-noise", args->no_noise, "Noise-free sensors");
+  cmd.add_option("--octomap", args->octomap,
                   "Also write the frame's rays as an OctoMap occupancy tree (.bt) over S's bounds (diagnostic)");
-  cmd->add_option("--resolution", args->resolution, "Octomap voxel size, metres")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  cmd->callback([args] { picture(*args); });
+  cmd.add_option("--resolution", args->resolution, "Octomap voxel size, metres")
+      .show_default()
+      .check(Check::positive());
+  cmd.callback([args] { picture(*args); });
 }
 
 }  // namespace cellwatch::tools

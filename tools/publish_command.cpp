@@ -5,8 +5,6 @@
 //   publish SCENARIO --joints        the robot's joint states along the scenario's trajectory.
 // Per sensor sensor_msgs/Image (32FC1, metres) and sensor_msgs/CameraInfo, and
 // sensor_msgs/JointState, stamped with the recording's or the simulation's times, in real time.
-#include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -26,6 +24,7 @@
 #include "sensors/image_io.h"
 #include "sensors/joint_log.h"
 #include "sensors/live_topics.h"
+#include "tools/command_line.h"
 #include "tools/recording.h"
 #include "tools/ros_dds.h"
 #include "tools/simulated_cell.h"
@@ -262,34 +261,34 @@ void publish(const PublishArgs& a) {
 
 }  // namespace
 
-void add_publish_command(CLI::App& app) {
+void add_publish_command(CommandLine& app) {
   auto args = std::make_shared<PublishArgs>();
-  auto* cmd = app.add_subcommand(
+  Command cmd = app.add_command(
       "publish",
       "Publish depth images and joint states over DDS in real time, ROS 2 wire-compatible: a recording (DIR), or one "
       "simulated camera (SCENARIO --sensor NAME) or the simulated robot's joint states (SCENARIO --joints). Images: "
       "sensor_msgs/Image 32FC1 on /NAME/depth/image_rect_raw with sensor_msgs/CameraInfo on /NAME/depth/camera_info; "
       "joints: sensor_msgs/JointState on /joint_states.");
-  cmd->add_option("source", args->source, "Recording directory, or scenario YAML file")->required()->check(CLI::ExistingPath);
-  cmd->add_option("--sensor", args->sensor, "With a scenario: the camera this node simulates");
-  cmd->add_flag("--joints", args->joints, "With a scenario: publish the robot's joint states");
-  cmd->add_option("--frames", args->frames, "With a scenario: frames to publish (default: run.frames)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--start", args->start, "With a scenario: first frame (default 0)")->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--no-noise", args->no_noise, "With a scenario: noise-free camera");
-  cmd->add_option("--domain", args->domain, "DDS domain (ROS_DOMAIN_ID), default 0")->check(CLI::Range(0, 232));
-  cmd->add_option("--wait", args->wait_s, "Seconds to wait for subscribers before publishing (default 10)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--speed", args->speed, "Playback speed: 1 is real time (default), 0.5 half as fast")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--at", args->at,
+  cmd.add_option("source", args->source, "Recording directory, or scenario YAML file").required().check(Check::existing_path());
+  cmd.add_option("--sensor", args->sensor, "With a scenario: the camera this node simulates");
+  cmd.add_flag("--joints", args->joints, "With a scenario: publish the robot's joint states");
+  cmd.add_option("--frames", args->frames, "With a scenario: frames to publish (default: run.frames)")
+      .check(Check::positive());
+  cmd.add_option("--start", args->start, "With a scenario: first frame (default 0)").check(Check::non_negative());
+  cmd.add_flag("--no-noise", args->no_noise, "With a scenario: noise-free camera");
+  cmd.add_option("--domain", args->domain, "DDS domain (ROS_DOMAIN_ID), default 0").check(Check::range(0, 232));
+  cmd.add_option("--wait", args->wait_s, "Seconds to wait for subscribers before publishing (default 10)")
+      .check(Check::positive());
+  cmd.add_option("--speed", args->speed, "Playback speed: 1 is real time (default), 0.5 half as fast")
+      .check(Check::positive());
+  cmd.add_option("--at", args->at,
                   "Publish the first frame at this system-clock time (seconds since 1970), so that several nodes keep "
                   "step (default: once subscribed)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--encoding", args->encoding,
+      .check(Check::positive());
+  cmd.add_option("--encoding", args->encoding,
                   "Depth images as 32FC1 (float metres, default) or 16UC1 (millimetres, 0 = invalid, as RealSense)")
-      ->check(CLI::IsMember({"32FC1", "16UC1"}));
-  cmd->callback([args] { publish(*args); });
+      .check(Check::member({"32FC1", "16UC1"}));
+  cmd.callback([args] { publish(*args); });
 }
 
 }  // namespace cellwatch::tools

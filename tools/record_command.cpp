@@ -3,8 +3,6 @@
 // robot's joint states over time (sensors/joint_log.h) — what `cellwatch replay` reads, as a real
 // cell's cameras and controller would deliver it — and the objects' true poses per frame
 // (sensors/truth_log.h), which a real cell does not have.
-#include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -20,6 +18,7 @@
 #include "sensors/frame_set.h"
 #include "sensors/joint_log.h"
 #include "sensors/truth_log.h"
+#include "tools/command_line.h"
 #include "tools/progress.h"
 #include "tools/recording.h"
 #include "tools/simulated_cell.h"
@@ -80,28 +79,28 @@ void record(const RecordArgs& a) {
 
 }  // namespace
 
-void add_record_command(CLI::App& app) {
+void add_record_command(CommandLine& app) {
   auto args = std::make_shared<RecordArgs>();
-  auto* cmd = app.add_subcommand(
+  Command cmd = app.add_command(
       "record",
       "Simulate a scenario and write it as a recording: a frame set (per-sensor calibration, frames.yaml, one depth "
       "image per sensor per frame), the robot's joint states (joint_states.csv) and the objects' true poses "
       "(ground_truth.yaml/.csv), for `cellwatch replay`.");
-  cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--out", args->out, "Directory of the frame set (created; an existing recording is not overwritten)")
-      ->required();
-  cmd->add_option("--frames", args->frames, "Frames to record (default: the scenario's run.frames)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--start", args->start, "First frame (default 0)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--format", args->format,
+  cmd.add_option("scenario", args->scenario, "Scenario YAML file").required().check(Check::existing_file());
+  cmd.add_option("--out", args->out, "Directory of the frame set (created; an existing recording is not overwritten)")
+      .required();
+  cmd.add_option("--frames", args->frames, "Frames to record (default: the scenario's run.frames)")
+      .check(Check::positive());
+  cmd.add_option("--start", args->start, "First frame (default 0)").check(Check::non_negative());
+  cmd.add_option("--format", args->format,
                   "Depth files: png (16-bit millimetres, 0 = invalid, as real tools write) or npy (float32 metres, "
                   "exact)")
-      ->check(CLI::IsMember({"png", "npy"}));
-  cmd->add_flag("--no-noise", args->no_noise, "Noise-free sensors");
-  cmd->add_flag("--no-ground-truth", args->no_ground_truth,
+      .check(Check::member({"png", "npy"}));
+  cmd.add_flag("--no-noise", args->no_noise, "Noise-free sensors");
+  cmd.add_flag("--no-ground-truth", args->no_ground_truth,
                 "Do not write the objects' true poses (ground_truth.yaml, ground_truth.csv)");
-  cmd->add_flag("--overwrite", args->overwrite, "Replace a recording already in --out");
-  cmd->callback([args] { record(*args); });
+  cmd.add_flag("--overwrite", args->overwrite, "Replace a recording already in --out");
+  cmd.callback([args] { record(*args); });
 }
 
 }  // namespace cellwatch::tools

@@ -2,7 +2,6 @@
 // frame (objects and the robot at its trajectory's configuration), as files a program reads (16-bit
 // depth PNG in millimetres, id PNG, calibration) and a picture a person reads (false-colour depth
 // with object outlines).
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +18,7 @@
 #include "sensors/config_error.h"
 #include "sensors/depth_picture.h"
 #include "sensors/image_io.h"
+#include "tools/command_line.h"
 
 namespace cellwatch::tools {
 
@@ -102,25 +102,25 @@ void render(const RenderArgs& a) {
 
 }  // namespace
 
-void add_render_command(CLI::App& app) {
+void add_render_command(CommandLine& app) {
   auto args = std::make_shared<RenderArgs>();
-  auto* cmd = app.add_subcommand(
+  Command cmd = app.add_command(
       "render",
       "Render one frame of a scenario's simulated sensors. Writes per sensor: NAME_depth.png (16-bit, "
       "millimetres, 0 = invalid), NAME_ids.png (16-bit, object id + 1, 0 = nothing), NAME_color.png "
       "(false colour: indigo near, dark red far, black invalid, white object outlines) and NAME.yaml (calibration).");
-  cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--out", args->out, "Output directory (created if missing)")->required();
-  cmd->add_flag("--no-noise", args->no_noise, "Exact depth, without the sensors' noise models");
-  cmd->add_option("--scale", args->scale, "Upscaling of the colour picture (default: to >= 480 pixels wide)")
-      ->check(CLI::Range(1, 64));
-  cmd->add_option("--colour-range", args->colour_range,
+  cmd.add_option("scenario", args->scenario, "Scenario YAML file").required().check(Check::existing_file());
+  cmd.add_option("--frame", args->frame, "Frame number (time = frame / run.rate_hz)")
+      .show_default()
+      .check(Check::non_negative());
+  cmd.add_option("--out", args->out, "Output directory (created if missing)").required();
+  cmd.add_flag("--no-noise", args->no_noise, "Exact depth, without the sensors' noise models");
+  cmd.add_option("--scale", args->scale, "Upscaling of the colour picture (default: to >= 480 pixels wide)")
+      .check(Check::range(1, 64));
+  cmd.add_option("--colour-range", args->colour_range,
                   "NEAR FAR: metres mapped to the colour map's ends (default: 1st..99th percentile of the valid depths)")
-      ->expected(2);
-  cmd->callback([args] { render(*args); });
+      .expected(2);
+  cmd.callback([args] { render(*args); });
 }
 
 }  // namespace cellwatch::tools

@@ -4,8 +4,6 @@
 // calibrations, which must match the cell file's. Each cycle takes every sensor's latest frame not
 // newer than the cycle time; what is missing, unreadable or stale makes that cycle unsafe with a
 // reason, as on a live cell. Report, summary and --dump are `cellwatch run`'s (tools/cycle_log.h).
-#include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -21,6 +19,7 @@
 #include "sensors/joint_log.h"
 #include "sensors/number_text.h"
 #include "sensors/truth_log.h"
+#include "tools/command_line.h"
 #include "tools/cycle_log.h"
 #include "tools/recorded_input.h"
 #include "tools/recording.h"
@@ -183,34 +182,34 @@ void replay(const ReplayArgs& a) {
 
 }  // namespace
 
-void add_replay_command(CLI::App& app) {
+void add_replay_command(CommandLine& app) {
   auto args = std::make_shared<ReplayArgs>();
-  auto* cmd = app.add_subcommand(
+  Command cmd = app.add_command(
       "replay",
       "Run every surveillance cycle on a recording (frame set and joint states, e.g. from `cellwatch record`): the "
       "cell file gives clip box, robot, margins and engine; the sensors are the recording's calibrations. Writes the "
       "same report and summary as `cellwatch run`.");
-  cmd->add_option("cell", args->cell, "Cell YAML file (a scenario file; its sensors must match the recording's)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  cmd->add_option("dir", args->dir, "Recording: the frame set's directory")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--frames", args->frames, "Cycles to run (default: all)")->check(CLI::PositiveNumber);
-  cmd->add_option("--start", args->start, "First recorded frame (or, with --rate, first cycle) (default 0)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--rate", args->rate_hz,
+  cmd.add_option("cell", args->cell, "Cell YAML file (a scenario file; its sensors must match the recording's)")
+      .required()
+      .check(Check::existing_file());
+  cmd.add_option("dir", args->dir, "Recording: the frame set's directory").required().check(Check::existing_directory());
+  cmd.add_option("--frames", args->frames, "Cycles to run (default: all)").check(Check::positive());
+  cmd.add_option("--start", args->start, "First recorded frame (or, with --rate, first cycle) (default 0)")
+      .check(Check::non_negative());
+  cmd.add_option("--rate", args->rate_hz,
                   "Cycles at this rate from the first frame's time (default: one cycle per recorded frame, at its time)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--report", args->report, "Write the JSON Lines report here");
-  cmd->add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone (vertices, faces) to the report");
-  cmd->add_option("--lookahead", args->lookahead,
+      .check(Check::positive());
+  cmd.add_option("--report", args->report, "Write the JSON Lines report here");
+  cmd.add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone (vertices, faces) to the report");
+  cmd.add_option("--lookahead", args->lookahead,
                   "Future configurations from the cell file's trajectory (default) or from the joint log's later "
                   "samples (offline the future is known)")
-      ->check(CLI::IsMember({"trajectory", "log"}));
-  cmd->add_flag("--no-ground-truth", args->no_ground_truth,
+      .check(Check::member({"trajectory", "log"}));
+  cmd.add_flag("--no-ground-truth", args->no_ground_truth,
                 "Skip the ground-truth analysis even when the recording has one (ground_truth.yaml)");
-  cmd->add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the cell's, 0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->callback([args] { replay(*args); });
+  cmd.add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the cell's, 0 = all cores)")
+      .check(Check::non_negative());
+  cmd.callback([args] { replay(*args); });
 }
 
 }  // namespace cellwatch::tools

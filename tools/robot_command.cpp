@@ -1,6 +1,5 @@
 // `cellwatch robot MODEL --q ...`: every link's pose and the tool pose as JSON, for checking a model
 // by hand (against a CAD model, the robot's pendant or another tool's forward kinematics).
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -11,6 +10,7 @@
 #include "robot/model_library.h"
 #include "robot/robot_model.h"
 #include "sensors/config_error.h"
+#include "tools/command_line.h"
 
 namespace cellwatch::tools {
 
@@ -55,22 +55,22 @@ json robot_json(const RobotModel& model, const std::vector<double>& q, const Pos
 
 }  // namespace
 
-void add_robot_command(CLI::App& app) {
+void add_robot_command(CommandLine& app) {
   struct Options {
     std::string model;
     std::vector<double> q;
     std::vector<double> base;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("robot", "Print a robot model's link and tool poses for a configuration as JSON");
-  cmd->add_option("model", opts->model, "builtin:rx130|rx160|ur5e|ur10e, or a URDF file")->required();
-  cmd->add_option("--q", opts->q, "joint values in the model's joint order, rad or m (default: all 0); "
+  Command cmd = app.add_command("robot", "Print a robot model's link and tool poses for a configuration as JSON");
+  cmd.add_option("model", opts->model, "builtin:rx130|rx160|ur5e|ur10e, or a URDF file").required();
+  cmd.add_option("--q", opts->q, "joint values in the model's joint order, rad or m (default: all 0); "
                                   "write --q=-0.5,1 when the first value is negative")
-      ->delimiter(',');
-  cmd->add_option("--base", opts->base, "base pose x,y,z,roll,pitch,yaw (m, rad; default: identity)")
-      ->delimiter(',')
-      ->expected(6);
-  cmd->callback([opts] {
+      .delimiter(',');
+  cmd.add_option("--base", opts->base, "base pose x,y,z,roll,pitch,yaw (m, rad; default: identity)")
+      .delimiter(',')
+      .expected(6);
+  cmd.callback([opts] {
     const RobotModel model = load_robot_model(opts->model);
     std::vector<double> q = opts->q;
     if (q.empty()) q.assign(model.dof(), 0.0);

@@ -1,7 +1,5 @@
 // cellwatch run SCENARIO: simulate the cell's sensors, run every surveillance cycle, write the
 // JSON Lines report and print a summary a person can read.
-#include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -15,6 +13,7 @@
 #include "sensors/cell_simulation.h"
 #include "sensors/config_error.h"
 #include "tools/cell_check.h"
+#include "tools/command_line.h"
 #include "tools/cycle_log.h"
 #include "tools/fusion_provenance.h"
 #include "tools/reading_causes.h"
@@ -103,27 +102,27 @@ void run(const RunArgs& a) {
 
 }  // namespace
 
-void add_run_command(CLI::App& app) {
+void add_run_command(CommandLine& app) {
   auto args = std::make_shared<RunArgs>();
-  auto* cmd = app.add_subcommand(
+  Command cmd = app.add_command(
       "run",
       "Simulate a scenario's sensors and run every surveillance cycle: writes the JSON Lines report (one object per "
       "cycle) and prints a summary (cycle times, safety, distances, collisions, pseudo-objects against the "
       "simulation's ground truth).");
-  cmd->add_option("scenario", args->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--frames", args->frames, "Frames to run (default: the scenario's run.frames)")->check(CLI::PositiveNumber);
-  cmd->add_option("--report", args->report, "Write the JSON Lines report here");
-  cmd->add_option("--start", args->start, "First frame to run (default 0)")->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--fusion-stats", args->fusion_stats,
+  cmd.add_option("scenario", args->scenario, "Scenario YAML file").required().check(Check::existing_file());
+  cmd.add_option("--frames", args->frames, "Frames to run (default: the scenario's run.frames)").check(Check::positive());
+  cmd.add_option("--report", args->report, "Write the JSON Lines report here");
+  cmd.add_option("--start", args->start, "First frame to run (default 0)").check(Check::non_negative());
+  cmd.add_flag("--fusion-stats", args->fusion_stats,
                 "Print where fusion's tuples and fused objects come from (per sensor, segment kind, true object)");
-  cmd->add_flag("--no-timing", args->no_timing,
+  cmd.add_flag("--no-timing", args->no_timing,
                 "Write every stage time in the report as 0, so that equal runs give byte-identical reports");
-  cmd->add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone (vertices, faces) to the report");
-  cmd->add_flag("--no-noise", args->no_noise, "Noise-free sensors");
-  cmd->add_flag("--no-ground-truth", args->no_ground_truth, "Skip the ground-truth analysis (pseudo-objects, soundness)");
-  cmd->add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the scenario's, 0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->callback([args] { run(*args); });
+  cmd.add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone (vertices, faces) to the report");
+  cmd.add_flag("--no-noise", args->no_noise, "Noise-free sensors");
+  cmd.add_flag("--no-ground-truth", args->no_ground_truth, "Skip the ground-truth analysis (pseudo-objects, soundness)");
+  cmd.add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the scenario's, 0 = all cores)")
+      .check(Check::non_negative());
+  cmd.callback([args] { run(*args); });
 }
 
 }  // namespace cellwatch::tools

@@ -5,8 +5,6 @@
 // /NAME/depth/camera_info, /joint_states); it runs a cycle on every new frame set or at a fixed
 // rate, and publishes the report (std_msgs/String, the JSON line), the velocity scale
 // (std_msgs/Float64) and the verdict (std_msgs/Bool) under the `live.reports` prefix (/cellwatch).
-#include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -27,6 +25,7 @@
 #include "sensors/image_io.h"
 #include "sensors/joint_log.h"
 #include "sensors/number_text.h"
+#include "tools/command_line.h"
 #include "tools/cycle_log.h"
 #include "tools/recorded_input.h"
 #include "tools/recording.h"
@@ -178,31 +177,31 @@ void serve(const ServeArgs& a) {
 
 }  // namespace
 
-void add_serve_command(CLI::App& app) {
+void add_serve_command(CommandLine& app) {
   auto args = std::make_shared<ServeArgs>();
-  auto* cmd = app.add_subcommand(
+  Command cmd = app.add_command(
       "serve",
       "Run the surveillance cycle on live depth images and joint states over DDS (ROS 2 wire-compatible): subscribes "
       "to /NAME/depth/image_rect_raw, /NAME/depth/camera_info per sensor and /joint_states; publishes "
       "/cellwatch/report (the JSON line), /cellwatch/velocity_scale and /cellwatch/safe (the cell file's live "
       "section renames them).");
-  cmd->add_option("cell", args->cell, "Cell YAML file (a scenario file: sensors, clip box, robot, engine)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--domain", args->domain, "DDS domain (ROS_DOMAIN_ID), default 0")->check(CLI::Range(0, 232));
-  cmd->add_option("--cycles", args->cycles, "Stop after this many cycles (default: on SIGINT/SIGTERM)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--idle", args->idle_s, "Stop when no frame has arrived for this many seconds (default: never)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--report", args->report, "Also write the JSON Lines report here");
-  cmd->add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone to the report");
-  cmd->add_option("--rate", args->rate_hz,
+  cmd.add_option("cell", args->cell, "Cell YAML file (a scenario file: sensors, clip box, robot, engine)")
+      .required()
+      .check(Check::existing_file());
+  cmd.add_option("--domain", args->domain, "DDS domain (ROS_DOMAIN_ID), default 0").check(Check::range(0, 232));
+  cmd.add_option("--cycles", args->cycles, "Stop after this many cycles (default: on SIGINT/SIGTERM)")
+      .check(Check::positive());
+  cmd.add_option("--idle", args->idle_s, "Stop when no frame has arrived for this many seconds (default: never)")
+      .check(Check::positive());
+  cmd.add_option("--report", args->report, "Also write the JSON Lines report here");
+  cmd.add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone to the report");
+  cmd.add_option("--rate", args->rate_hz,
                   "Cycle at this fixed rate (Hz) on every sensor's latest frame instead of on every new frame set "
                   "(default: the cell's live.rate_hz)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the cell's, 0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->callback([args] { serve(*args); });
+      .check(Check::positive());
+  cmd.add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the cell's, 0 = all cores)")
+      .check(Check::non_negative());
+  cmd.callback([args] { serve(*args); });
 }
 
 }  // namespace cellwatch::tools

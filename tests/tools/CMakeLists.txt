@@ -25,3 +25,13 @@ add_dependencies(cellwatch_view_command_tests cellwatch)
 cellwatch_test(cellwatch_explain_command_tests SOURCES explain_command_test.cpp LIBS cellwatch_sensors)
 target_compile_definitions(cellwatch_explain_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>")
 add_dependencies(cellwatch_explain_command_tests cellwatch)
+# `cellwatch analyze`: the Python package's cellwatch.analyze (skipped without the package; in a
+# sanitizer build the extension would need the ASan runtime preloaded, as python.pytest does).
+cellwatch_test(cellwatch_analyze_command_tests SOURCES analyze_command_test.cpp LIBS nlohmann_json::nlohmann_json PNG::PNG
+               PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+target_compile_definitions(cellwatch_analyze_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>"
+  CELLWATCH_TEST_ANALYZE=$<AND:$<BOOL:${CELLWATCH_BUILD_PYTHON}>,$<NOT:$<BOOL:${CELLWATCH_SANITIZE}>>>)
+add_dependencies(cellwatch_analyze_command_tests cellwatch)
+if(CELLWATCH_BUILD_PYTHON)
+  add_dependencies(cellwatch_analyze_command_tests cellwatch_python)
+endif()
