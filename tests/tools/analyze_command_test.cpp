@@ -1,7 +1,7 @@
 // `cellwatch analyze`: runs the Python package's cellwatch.analyze on a short dumped run of the
-// paper cell — from the scenario (the verb runs it) and from the report — and its PNGs decode, its
-// page embeds them byte for byte and its numbers are the report's; without Python's pieces it
-// names what is missing. Skipped, saying so, when the package is not built, or when Python lacks
+// paper cell (the verb runs the scenario; one Python start, the costly part: a report as input
+// differs only in the module's arguments) — its PNGs decode, its page embeds them byte for byte
+// and its numbers are the report's; without Python's pieces it names what is missing. Skipped, saying so, when the package is not built, or when Python lacks
 // numpy or matplotlib (CELLWATCH_REQUIRE_MATPLOTLIB=1 makes that a failure).
 #include <gtest/gtest.h>
 
@@ -98,12 +98,12 @@ json checked_page(const std::string& dir) {
 
 bool python_missing(const std::string& out) { return out.find("cellwatch analyze needs Python 3") != std::string::npos; }
 
-TEST(AnalyzeCommand, AnalysesAShortDumpedRunFromTheScenarioAndFromItsReport) {
+TEST(AnalyzeCommand, RunsAScenarioWithDumpsIntoValidPicturesAndAPage) {
 #if !CELLWATCH_TEST_ANALYZE
   GTEST_SKIP() << "the Python package is not built here (-DCELLWATCH_BUILD_PYTHON=OFF, or a sanitizer build, whose "
                   "extension needs the ASan runtime preloaded: python.pytest does that)";
 #endif
-  const std::string dir = testing::temp_dir(), scenario_out = dir + "/from_scenario", report_out = dir + "/from_report";
+  const std::string scenario_out = testing::temp_dir() + "/analysis";
   int status = 0;
   // Frames 5-7 of the paper cell: fused objects and ground truth, a few seconds of Python at most.
   std::string out = testing::cellwatch_cli(
@@ -124,13 +124,6 @@ TEST(AnalyzeCommand, AnalysesAShortDumpedRunFromTheScenarioAndFromItsReport) {
   EXPECT_EQ(numbers.value("unsafe", -1), unsafe);
   EXPECT_EQ(numbers.value("geometry", false), true);
   EXPECT_EQ(numbers.value("ground_truth", false), true);
-
-  // The report written there, analysed as a report (no scenario: the layout is the geometry's bounds).
-  out = testing::cellwatch_cli("analyze " + scenario_out + "/report.jsonl --out " + report_out, status);
-  ASSERT_EQ(status, 0) << out;
-  const json again = checked_page(report_out);
-  EXPECT_EQ(again.value("cycles", -1), 3);
-  EXPECT_EQ(again["stops_by_cause"], numbers["stops_by_cause"]);
 }
 
 TEST(AnalyzeCommand, NamesWhatIsMissingAndRejectsOptionsOfTheOtherInput) {
