@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "kernels/shift_cost.h"
 #include "sensors/config_error.h"
 #include "sensors/image.h"
 #include "sensors/number_text.h"
@@ -13,7 +14,6 @@ namespace cellwatch {
 
 namespace {
 
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 // A reading this close above the minimum range counts as "at minimum range" (a covered lens).
 constexpr double kMinRangeBand = 1.05;
 // Virtual depth steps larger than this between neighbours are a silhouette edge (mixed pixels).
@@ -50,8 +50,8 @@ CameraIntegrity::CameraIntegrity(const Sensor& sensor, const Config& config, dou
   lo_.assign(n, std::numeric_limits<float>::infinity());
   hi_.assign(n, -std::numeric_limits<float>::infinity());
   count_.assign(n, 0);
-  ref_.assign(n, kNaN);
-  stable_.assign(n, 0);
+  ref_.assign(n, std::numeric_limits<float>::infinity());
+  inv_tol_.assign(n, 0.0f);
 }
 
 bool CameraIntegrity::near_known(std::span<const std::int32_t> ids, int u, int v) const {
@@ -68,9 +68,9 @@ const CameraIntegrity::Result& CameraIntegrity::check(std::span<const float> dep
   result_ = Result{};
   if (!config_.enabled || depth.size() != sensor_->center_rays().size()) return result_;
   const float blind_below = static_cast<float>(kMinRangeBand * min_range_);
-  int bad = 0;
-  for (const float d : depth) bad += !valid(d) || d < blind_below;
+  // valid(d) && d >= blind_below; blind_below > min_range_
   const int n = static_cast<int>(depth.size());
+  const int bad = n - count_in_range(depth, blind_below, max_range_);
   if (learned() && n - bad < (1 - config_.blinded_fraction) * reference_valid_) {
     result_ = {Verdict::blinded, bad, n, 0};
     return result_;
@@ -135,31 +135,21 @@ void CameraIntegrity::learn(std::span<const float> depth, std::span<const std::i
   for (size_t p = 0; p < ref_.size(); ++p) {
     if (count_[p] != config_.learn_frames) continue;
     ref_[p] = sum_[p] / static_cast<float>(count_[p]);
-    stable_[p] = hi_[p] - lo_[p] <= 2 * (noise_ / rf[p] + noise_per_m_ * ref_[p]);
+    const double tol = noise_ / rf[p] + noise_per_m_ * ref_[p];
+    const bool stable = hi_[p] - lo_[p] <= 2 * tol;
+    inv_tol_[p] = stable ? static_cast<float>(tol > 0 ? 1 / tol : std::numeric_limits<float>::max()) : 0.0f;
   }
 }
 
 // The truncated cost of the frame against the reference unshifted and shifted by one pixel in each
-// direction, over the stable reference pixels away from the image border and the known bodies.
+// direction, over the stable reference pixels away from the image border and the known bodies
+// (kernels/shift_cost.h: one SIMD pass).
 void CameraIntegrity::check_shift(std::span<const float> depth, std::span<const std::int32_t> ids) {
-  const auto& rf = sensor_->center_rays().range_factor;
-  std::array<double, 9> cost{};
-  int compared = 0;
-  for (int v = 1; v + 1 < height_; v += config_.stride) {
-    for (int u = 1; u + 1 < width_; u += config_.stride) {
-      const size_t p = static_cast<size_t>(v) * width_ + u;
-      const float d = depth[p];
-      if (!stable_[p] || !valid(d) || near_known(ids, u, v)) continue;
-      const double tol = noise_ / rf[p] + noise_per_m_ * ref_[p];
-      ++compared;
-      int k = 0;
-      for (int dv = -1; dv <= 1; ++dv)
-        for (int du = -1; du <= 1; ++du, ++k) {
-          const float r = ref_[static_cast<size_t>(v + dv) * width_ + (u + du)];
-          cost[k] += std::isnan(r) ? 1.0 : std::min(std::fabs(d - r) / tol, 1.0);
-        }
-    }
-  }
+  const ShiftCostInput in{{width_, height_}, depth, ref_, inv_tol_, ids, kNoId, min_range_, max_range_, config_.stride};
+  ShiftCosts costs;
+  shift_costs(in, costs);
+  const std::array<double, 9>& cost = costs.cost;
+  const int compared = costs.compared;
   double best = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 9; ++k)
     if (k != 4) best = std::min(best, cost[k]);

@@ -81,8 +81,8 @@ class CameraIntegrity {
   Result result_, moved_result_;
   std::vector<float> sum_, lo_, hi_;
   std::vector<std::uint8_t> count_;
-  std::vector<float> ref_;             // learned mean (NaN: not learned every frame)
-  std::vector<std::uint8_t> stable_;   // the learned readings stayed within the tolerance
+  std::vector<float> ref_;      // learned mean (+inf: not learned every frame; costs 1 as a shift target)
+  std::vector<float> inv_tol_;  // 1 / tolerance where the learned readings stayed within it, else 0
 };
 
 }  // namespace cellwatch

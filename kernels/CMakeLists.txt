@@ -21,6 +21,8 @@ add_library(cellwatch_kernels
   shadow_interval.cpp
   shadow_interval_reference.cpp
   segment_labels.cpp
+  shift_cost.cpp
+  shift_cost_reference.cpp
 )
 cellwatch_defaults(cellwatch_kernels)
 cellwatch_install_library(cellwatch_kernels kernels)
@@ -30,5 +32,6 @@ target_link_libraries(cellwatch_kernels PUBLIC $<BUILD_INTERFACE:cellwatch_flags
 # transformations need plain products: no fused multiply-add contraction.
 set_source_files_properties(
   exact_predicates.cpp depth_filters.cpp depth_filters_reference.cpp shadow_interval.cpp shadow_interval_reference.cpp
+  shift_cost.cpp shift_cost_reference.cpp
   largest_dot.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
