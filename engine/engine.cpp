@@ -83,6 +83,7 @@ struct Engine::Impl {
   std::vector<std::unique_ptr<CameraIntegrity>> integrity;
   std::vector<SensorStage::Output> outputs;
   std::vector<SensorStage::Status> status;
+  std::vector<std::array<double, 3>> sensor_ms;  // per sensor: virtual image, integrity, stage
 
   std::unique_ptr<RobotScene> robot_scene;
   // Virtual images of the static known objects, rendered once (ids after the robot's links).
@@ -160,6 +161,7 @@ struct Engine::Impl {
     }
     outputs.resize(n);
     status.resize(n);
+    sensor_ms.resize(n);
     hull_views.resize(n);
     if (config.voxel_size > 0) {
       voxels = std::make_unique<VoxelOccupancy>(VoxelOccupancy::Config{.voxel = config.voxel_size});
@@ -258,9 +260,10 @@ struct Engine::Impl {
   void start_report(const CycleInput& in);
   bool check_input(const CycleInput& in);
   bool place_robot(const CycleInput& in);
-  void render_virtual_images();
-  bool check_integrity(const CycleInput& in);
-  bool run_sensor_stages(const CycleInput& in);
+  void run_per_sensor(const CycleInput& in);
+  void split_per_sensor_time(double section_ms);
+  bool check_integrity();
+  bool collect_sensor_stages();
   void explain_known();
   void fuse();
   bool check_collisions();
@@ -330,14 +333,10 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   const bool input_ok = check_input(in) && place_robot(in);
   r.stage_ms.zones = lap();
   if (!input_ok) return finish(dt);
-  render_virtual_images();
-  r.stage_ms.virtual_images = lap();
-  const bool intact = check_integrity(in);
-  r.stage_ms.integrity = lap();
-  if (!intact) return finish(dt);
-  const bool stages_ok = run_sensor_stages(in);
-  r.stage_ms.sensors = lap();
-  if (!stages_ok) return finish(dt);
+  run_per_sensor(in);
+  split_per_sensor_time(lap());
+  if (!check_integrity()) return finish(dt);
+  if (!collect_sensor_stages()) return finish(dt);
   explain_known();
   r.stage_ms.known = lap();
   fuse();
@@ -457,24 +456,59 @@ bool Engine::Impl::place_robot(const CycleInput& in) {
 
 bool Engine::Impl::with_known() const { return robot_scene || !static_depth.empty(); }
 
-void Engine::Impl::render_virtual_images() {
-  if (!with_known()) return;
+// Per sensor, in one parallel section: its virtual image, camera integrity, then both passes of
+// the sensor stage and its voxel marks. One section instead of three: 4 sensors on 2 threads
+// balance over all of their work, with one wait instead of three. A sensor whose integrity fails
+// still runs its stage (wasted only in that unsafe cycle: check_integrity then stops the cycle
+// before any stage output is used; the stage keeps no state between cycles).
+void Engine::Impl::run_per_sensor(const CycleInput& in) {
   const int n = static_cast<int>(sensors.size());
-  arena.execute([&] { tbb::parallel_for(0, n, [&](int i) { render_known(i); }); });
-}
-
-// Every camera still sees what its calibration says (per sensor, in parallel; a step of its own in
-// stage_ms). The first sensor with a verdict makes the cycle unsafe.
-bool Engine::Impl::check_integrity(const CycleInput& in) {
-  if (!config.integrity.enabled) return true;
-  const int n = static_cast<int>(sensors.size());
+  const bool with = with_known();
   arena.execute([&] {
     tbb::parallel_for(0, n, [&](int i) {
-      const bool with = with_known();
-      integrity[i]->check(in.frames[i].depth, with ? std::span<const float>(virtual_depth[i].pixels) : std::span<const float>(),
-                          with ? std::span<const std::int32_t>(virtual_links[i].pixels) : std::span<const std::int32_t>());
+      auto t = Clock::now();
+      const auto step = [&t] {
+        const auto now = Clock::now();
+        const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+        t = now;
+        return ms;
+      };
+      if (with) render_known(i);
+      sensor_ms[i][0] = step();
+      if (config.integrity.enabled)
+        integrity[i]->check(in.frames[i].depth, with ? std::span<const float>(virtual_depth[i].pixels) : std::span<const float>(),
+                            with ? std::span<const std::int32_t>(virtual_links[i].pixels) : std::span<const std::int32_t>());
+      sensor_ms[i][1] = step();
+      SensorStage::Input input{in.frames[i].depth, {}, {}};
+      if (with) {
+        input.virtual_depth = virtual_depth[i].pixels;
+        input.virtual_links = virtual_links[i].pixels;
+      }
+      status[i] = stages[i]->run(input, outputs[i]);
+      if (voxels) voxels->mark(i, outputs[i].hulls.items());
+      sensor_ms[i][2] = step();
     });
   });
+}
+
+// stage_ms of the per-sensor section: its wall time in the shares of the three steps' time summed
+// over the sensors (so the steps still add up to the cycle).
+void Engine::Impl::split_per_sensor_time(double section_ms) {
+  double sum[3] = {0, 0, 0};
+  for (const auto& ms : sensor_ms)
+    for (int k = 0; k < 3; ++k) sum[k] += ms[k];
+  const double all = sum[0] + sum[1] + sum[2];
+  const double share = all > 0 ? section_ms / all : 0;
+  report.stage_ms.virtual_images = sum[0] * share;
+  report.stage_ms.integrity = sum[1] * share;
+  report.stage_ms.sensors = all > 0 ? sum[2] * share : section_ms;
+}
+
+// Every camera still sees what its calibration says (checked per sensor in run_per_sensor). The
+// first sensor with a verdict makes the cycle unsafe.
+bool Engine::Impl::check_integrity() {
+  if (!config.integrity.enabled) return true;
+  const int n = static_cast<int>(sensors.size());
   for (int i = 0; i < n; ++i) {
     const CameraIntegrity::Result& c = integrity[i]->result();
     if (integrity[i]->learned()) report.camera_shift[i] = c.shift_gain;
@@ -496,21 +530,10 @@ bool Engine::Impl::check_integrity(const CycleInput& in) {
   return true;
 }
 
-// A and B per sensor, in parallel: both passes of the sensor stage, then the voxel marks.
-bool Engine::Impl::run_sensor_stages(const CycleInput& in) {
+// A and B per sensor (run in run_per_sensor): the stages' results into the report.
+bool Engine::Impl::collect_sensor_stages() {
   CycleReport& r = report;
   const int n = static_cast<int>(sensors.size());
-  arena.execute([&] {
-    tbb::parallel_for(0, n, [&](int i) {
-      SensorStage::Input input{in.frames[i].depth, {}, {}};
-      if (with_known()) {
-        input.virtual_depth = virtual_depth[i].pixels;
-        input.virtual_links = virtual_links[i].pixels;
-      }
-      status[i] = stages[i]->run(input, outputs[i]);
-      if (voxels) voxels->mark(i, outputs[i].hulls.items());
-    });
-  });
   for (int i = 0; i < n; ++i) {
     r.segments[i] = static_cast<int>(outputs[i].hulls.size());
     r.hidden_pixels[i] = outputs[i].hidden_pixels;

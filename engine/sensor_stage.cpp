@@ -109,17 +109,21 @@ SensorStage::Status SensorStage::virtual_pass(const Input& in, Output& out) {
   }
   shadow_intervals(clip_, sensor_.center_rays().range_factor, vdepth, virtual_shadow_, virtual_);
   virtual_near0_.swap(virtual_.near_depth);
-  virtual_links0_.assign(in.virtual_links.begin(), in.virtual_links.end());
-  for (size_t p = 0; p < virtual_links0_.size(); ++p)
-    if (virtual_links0_[p] < 0 || virtual_near0_[p] == kInf) {
-      virtual_near0_[p] = kInf;
-      virtual_links0_[p] = -1;
-    }
-  virtual_near_ = virtual_near0_;
-  virtual_links_ = virtual_links0_;
+  virtual_links0_.resize(in.virtual_links.size());
+  for (size_t p = 0; p < virtual_links0_.size(); ++p) {  // one pass, branch-free
+    const bool none = in.virtual_links[p] < 0 || virtual_near0_[p] == kInf;
+    virtual_near0_[p] = none ? kInf : virtual_near0_[p];
+    virtual_links0_[p] = none ? -1 : in.virtual_links[p];
+  }
+  // The first dilation reads the undilated images (kept for the real pass): no copy before it.
   const int passes = (config_.dilate_footprints ? 1 : 0) + config_.extra_known_dilations;
+  if (passes == 0) {
+    virtual_near_ = virtual_near0_;
+    virtual_links_ = virtual_links0_;
+  }
   for (int k = 0; k < passes; ++k) {
-    dilate_footprints(virtual_near_, virtual_links_, shape_, dilation_depth_, dilation_links_);
+    dilate_footprints(k == 0 ? virtual_near0_ : virtual_near_, k == 0 ? virtual_links0_ : virtual_links_, shape_,
+                      dilation_depth_, dilation_links_);
     virtual_near_.swap(dilation_depth_);
     virtual_links_.swap(dilation_links_);
   }
