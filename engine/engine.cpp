@@ -486,7 +486,10 @@ void Engine::Impl::run_per_sensor(const CycleInput& in) {
         input.virtual_links = virtual_links[i].pixels;
       }
       status[i] = stages[i]->run(input, outputs[i]);
-      if (voxels) voxels->mark(i, outputs[i].hulls.items());
+      if (voxels) {  // this cycle's hulls only: the layer keeps nothing from the last cycle
+        voxels->clear(i);
+        voxels->mark(i, outputs[i].hulls.items());
+      }
       sensor_ms[i][2] = step();
     });
   });

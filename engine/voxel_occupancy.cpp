@@ -75,9 +75,8 @@ bool VoxelOccupancy::index_range(const Aabb& box, int lo[3], int hi[3]) const {
   return true;
 }
 
-void VoxelOccupancy::clear() {
-  for (auto& bits : sensor_bits_) std::fill(bits.begin(), bits.end(), 0);
-  std::fill(all_.begin(), all_.end(), 0);
+void VoxelOccupancy::clear(int sensor) {
+  std::fill(sensor_bits_[sensor].begin(), sensor_bits_[sensor].end(), 0);
 }
 
 void VoxelOccupancy::mark(int sensor, std::span<const ShadowHull> hulls) {

@@ -36,8 +36,8 @@ class VoxelOccupancy {
   // The grid over `bounds` for `sensors` sensors, everything unmarked (buffers are kept when the
   // grid stays the same size).
   void reset(const Aabb& bounds, int sensors);
-  // Everything unmarked (the next cycle).
-  void clear();
+  // Everything unmarked for `sensor` (its next cycle: marks add up otherwise).
+  void clear(int sensor);
   // Marks every voxel that meets one of `hulls` for `sensor` (one thread per sensor is fine).
   void mark(int sensor, std::span<const ShadowHull> hulls);
   // The AND over the sensors (after every mark).

@@ -185,6 +185,16 @@ TEST(Engine, UnsafeInputAllocatesNothing) {
   EXPECT_EQ(unsafe, 5);
 }
 
+// The voxel layer is this cycle's: an engine that ran other frames before marks exactly the
+// voxels a fresh one marks (marks that added up over cycles would hide pruning and self-check).
+TEST(Engine, TheVoxelLayerKeepsNothingFromTheLastCycle) {
+  Rig warm("scenarios/paper_cell.yaml"), fresh("scenarios/paper_cell.yaml");
+  for (int f = 0; f < 300; f += 60) warm.cycle(f, false);
+  const long marked = warm.cycle(330, false).voxels_marked;
+  EXPECT_GT(marked, 0);
+  EXPECT_EQ(fresh.cycle(330, false).voxels_marked, marked);
+}
+
 TEST(Engine, TheRobotAloneIsNeverAnObstacle) {
   // Random configurations of a robot alone in a cell (floor and walls far away), 2 to 4 sensors
   // around it, noise-free: no collision, and no obstacle within known_extent of the robot.

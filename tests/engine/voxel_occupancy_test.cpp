@@ -128,6 +128,19 @@ TEST(VoxelOccupancy, AndOverSensorsAndBoxQueries) {
   EXPECT_FALSE(grid.marked({0.2, 0.8, 0.5}));  // only sensor 0
   EXPECT_TRUE(grid.marked({0.5, 0.2, 0.5}));   // both
   EXPECT_EQ(grid.marked_count(), 2 * 4 * 10);  // x voxels 4..5, y 0..3, every z
+  {  // The next cycle starts unmarked: the marks of the last one do not add up.
+    VoxelOccupancy next = grid;
+    next.clear(0);
+    next.mark(0, std::span<const ShadowHull>(&b, 1));
+    next.clear(1);
+    next.mark(1, std::span<const ShadowHull>(&a, 1));
+    next.combine();
+    EXPECT_FALSE(next.marked(0, {0.2, 0.8, 0.5}));
+    EXPECT_EQ(next.marked_count(), 2 * 4 * 10);
+    next.clear(1);
+    next.combine();
+    EXPECT_EQ(next.marked_count(), 0);
+  }
   EXPECT_FALSE(grid.any_marked(Aabb::from_min_max({0.05, 0.5, 0.1}, {0.3, 0.9, 0.9})));
   EXPECT_TRUE(grid.any_marked(Aabb::from_min_max({0.05, 0.05, 0.1}, {0.45, 0.9, 0.9})));
   const Aabb m = grid.marked_bounds(Aabb::from_min_max({0, 0, 0}, {1, 1, 1}));
