@@ -35,6 +35,7 @@ void KnownSpace::set(std::span<const std::span<const ShadowHull>> virtual_hulls,
   }
   if (pieces_.size() < largest + 1) pieces_.resize(largest + 1);
   used_.reserve(largest);
+  near_.reserve(largest);
 }
 
 bool KnownSpace::explains(const Vec3& p_W) const {
@@ -119,12 +120,23 @@ int KnownSpace::best_member(const ConvexPolytope& p, const Members& members, boo
   return best;
 }
 
-bool KnownSpace::vertices_covered(const ConvexPolytope& p, const Members& members) const {
-  for (const Vec3& v : p.vertices()) {
+bool KnownSpace::vertices_covered(const ConvexPolytope& p, const Members& members) {
+  // The members whose box meets p's, once per query (not per vertex); each vertex asks first the
+  // member that held the vertex before it (neighbouring vertices usually share one). The same
+  // answer: whether some member holds a vertex does not depend on the order they are asked in.
+  const Aabb box = p.bounds();
+  near_.clear();
+  for (const ConvexPolytope* c : members)
+    if (c->bounds().inflated(config_.tolerance).intersects(box)) near_.push_back(c);
+  const auto vertices = p.vertices();
+  if (near_.empty()) return vertices.empty();
+  size_t last = 0;
+  for (const Vec3& v : vertices) {
+    if (within(*near_[last], v, config_.tolerance)) continue;
     bool in = false;
-    for (const ConvexPolytope* c : members) {
-      in = c->bounds().inflated(config_.tolerance).intersects(p.bounds()) && within(*c, v, config_.tolerance);
-      if (in) break;
+    for (size_t k = 0; k < near_.size() && !in; ++k) {
+      in = k != last && within(*near_[k], v, config_.tolerance);
+      if (in) last = k;
     }
     if (!in) return false;
   }
@@ -173,9 +185,19 @@ bool KnownSpace::explains_within(const ConvexPolytope& p, int max_differences, s
   // Necessary for coverage, and cheap beside a decomposition: every vertex lies in a member of
   // every set. Most unexplained tuples fail here, in one of the later sets, before the earlier
   // sets are decomposed.
+  // The set that failed the last query is asked first (tuples of one region fail at the same
+  // sensor): a conjunction of the same tests, so the same answer.
   if (!bodies_.empty() && !vertices_covered(p, bodies_)) return false;
-  for (size_t i = 0; i < sensors_.size(); ++i)
-    if (!(i < inside.size() && inside[i]) && !vertices_covered(p, sensors_[i])) return false;
+  const size_t n = sensors_.size();
+  const size_t first = last_failed_ < n ? last_failed_ : 0;
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = (first + k) % n;
+    if (i < inside.size() && inside[i]) continue;
+    if (!vertices_covered(p, sensors_[i])) {
+      last_failed_ = i;
+      return false;
+    }
+  }
   if (!bodies_.empty()) {
     used_.assign(bodies_.size(), 0);
     if (!covered(p, bodies_, 0)) return false;

@@ -83,7 +83,7 @@ class KnownSpace {
   int best_member(const ConvexPolytope& p, const Members& members, bool& inside_one, bool& every_vertex);
   bool covered(const ConvexPolytope& p, const Members& members, int depth);
   // Every vertex of p lies in some member (a necessary condition of covered()).
-  bool vertices_covered(const ConvexPolytope& p, const Members& members) const;
+  bool vertices_covered(const ConvexPolytope& p, const Members& members);
   void uncovered(const ConvexPolytope& p, const Members& members, int depth, ReusableList<ConvexPolytope>& out);
   // Convex pieces covering p \ c: p ∩ {beyond face i of c} ∩ {inside faces before i}.
   void difference(const ConvexPolytope& p, const ConvexPolytope& c, ReusableList<ConvexPolytope>& out);
@@ -95,6 +95,8 @@ class KnownSpace {
   bool empty_ = true;
   std::vector<unsigned char> used_;                   // per member of the set being tested
   std::vector<unsigned char> vertex_hit_;
+  Members near_;             // vertices_covered(): the members whose box meets p's
+  size_t last_failed_ = 0;   // the sensor whose vertex test failed the last explains
   int budget_ = 0;  // differences left in the current query
   int limit_ = 0;   // differences the current query started with
   std::vector<ReusableList<ConvexPolytope>> pieces_;  // per recursion depth

@@ -333,13 +333,27 @@ PolytopeClipper::Result PolytopeClipper::cut(const Plane& plane, double toleranc
   }
   live_vertices_ = static_cast<int>(vertices);
   end_cut();
-  // Garbage (dead vertices, stale indices and incidences) beyond the live size: compact. Until
-  // then bounds_ stays as it was: a superset, since new vertices lie on old edges.
+  // Garbage (dead vertices, stale indices and incidences) beyond the live size: compact.
   if (x_.size() > 2 * static_cast<size_t>(live_vertices_) + 64 || pool_.size() > 3 * static_cast<size_t>(live_indices_) + 256 ||
       incidence_.size() > 4 * static_cast<size_t>(live_indices_) + 256) {
     compact();
+  } else {
+    refit_bounds();
   }
   return Result::clipped;
+}
+
+void PolytopeClipper::refit_bounds() {
+  // Dead vertices repeat a live vertex's coordinates, so the arrays' extremes are the live
+  // vertices' (one vectorisable pass, like the distance pass).
+  const int n = static_cast<int>(x_.size());
+  const double *x = x_.data(), *y = y_.data(), *z = z_.data();
+  double lx = x[0], ly = y[0], lz = z[0], hx = x[0], hy = y[0], hz = z[0];
+  for (int i = 1; i < n; ++i) {
+    lx = std::min(lx, x[i]), ly = std::min(ly, y[i]), lz = std::min(lz, z[i]);
+    hx = std::max(hx, x[i]), hy = std::max(hy, y[i]), hz = std::max(hz, z[i]);
+  }
+  bounds_ = Aabb::from_min_max({lx, ly, lz}, {hx, hy, hz});
 }
 
 PolytopeClipper::Result PolytopeClipper::cut_or_keep(const Plane& plane, double tolerance) {

@@ -62,6 +62,10 @@ class PolytopeClipper {
   void load(const ConvexPolytope& p);
   void store(ConvexPolytope& out);
   void compact();
+  // bounds_ = the live vertices' box, after a cut: the next cuts' box test (which can only skip a
+  // distance pass that would find every vertex inside, or every one outside) then rejects more
+  // planes, with the same results as the full pass.
+  void refit_bounds();
   void rebuild_incidence();
   int add_vertex(const Vec3& p);
   Vec3 vertex(int i) const { return {x_[i], y_[i], z_[i]}; }
@@ -79,7 +83,7 @@ class PolytopeClipper {
   std::vector<Face> face_;
   std::vector<int> face_mark_;     // per face: the cut that last visited it
   std::vector<int> pool_, spare_pool_;
-  Aabb bounds_;  // holds every live vertex (possibly loosely)
+  Aabb bounds_;  // the live vertices' box (refitted after every cut)
   int live_vertices_ = 0, live_faces_ = 0, cut_count_ = 0;
   long live_indices_ = 0;
 
