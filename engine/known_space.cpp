@@ -15,6 +15,22 @@ bool within(const ConvexPolytope& c, const Vec3& v, double tolerance) {
   return true;
 }
 
+// within(c, v, tolerance), asking first the plane that excluded the previous vertex (`hint`,
+// updated): neighbouring vertices are usually excluded by the same face. The same answer, since
+// v is inside only if no plane excludes it, whatever the order.
+bool within_hinted(const ConvexPolytope& c, const Vec3& v, double tolerance, size_t& hint) {
+  if (c.empty()) return false;
+  const auto planes = c.planes();
+  if (hint < planes.size() && planes[hint].signed_distance(v) > tolerance) return false;
+  for (size_t k = 0; k < planes.size(); ++k) {
+    if (k != hint && planes[k].signed_distance(v) > tolerance) {
+      hint = k;
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 void KnownSpace::set(std::span<const std::span<const ShadowHull>> virtual_hulls, std::span<const ConvexPolytope> bodies) {
@@ -102,8 +118,9 @@ int KnownSpace::best_member(const ConvexPolytope& p, const Members& members, boo
     const ConvexPolytope& c = *members[m];
     if (!c.bounds().inflated(config_.tolerance).intersects(p.bounds())) continue;
     int count = 0;
+    size_t hint = 0;
     for (size_t v = 0; v < vertices.size(); ++v) {
-      if (!within(c, vertices[v], config_.tolerance)) continue;
+      if (!within_hinted(c, vertices[v], config_.tolerance, hint)) continue;
       ++count;
       vertex_hit_[v] = 1;
     }
@@ -130,13 +147,13 @@ bool KnownSpace::vertices_covered(const ConvexPolytope& p, const Members& member
     if (c->bounds().inflated(config_.tolerance).intersects(box)) near_.push_back(c);
   const auto vertices = p.vertices();
   if (near_.empty()) return vertices.empty();
-  size_t last = 0;
+  size_t last = 0, hint = 0;
   for (const Vec3& v : vertices) {
-    if (within(*near_[last], v, config_.tolerance)) continue;
+    if (within_hinted(*near_[last], v, config_.tolerance, hint)) continue;
     bool in = false;
     for (size_t k = 0; k < near_.size() && !in; ++k) {
       in = k != last && within(*near_[k], v, config_.tolerance);
-      if (in) last = k;
+      if (in) last = k, hint = 0;
     }
     if (!in) return false;
   }
