@@ -35,6 +35,7 @@ add_executable(cellwatch
   serve_command.cpp
   publish_command.cpp
   fusion_provenance.cpp
+  true_points.cpp
   picture_command.cpp
   render_command.cpp
   version_command.cpp

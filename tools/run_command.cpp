@@ -19,6 +19,7 @@
 #include "tools/fusion_provenance.h"
 #include "tools/reading_causes.h"
 #include "tools/simulated_input.h"
+#include "tools/true_points.h"
 
 namespace cellwatch::tools {
 
@@ -35,6 +36,7 @@ struct RunArgs {
   bool no_ground_truth = false;
   bool no_timing = false;
   int threads = -1;
+  int true_points = 0;
 };
 
 void run(const RunArgs& a) {
@@ -68,6 +70,8 @@ void run(const RunArgs& a) {
   std::vector<std::string> object_names;
   for (const SceneObject& o : sc.cell.objects) object_names.push_back(o.name());
   FusionProvenance provenance(std::move(object_names));
+  std::optional<TruePoints> true_points;
+  if (a.true_points > 0 && ground_truth) true_points.emplace(sc.cell, sc.engine.known_objects, TruePoints::Config{a.true_points});
   const auto wall0 = Clock::now();
 
   for (int k = a.start; k < a.start + frames; ++k) {
@@ -84,6 +88,7 @@ void run(const RunArgs& a) {
       check = check_against_truth(truth, r, kinds, classes);
     }
     if (a.fusion_stats) provenance.add(*engine, r, input.ids(), kinds);
+    if (true_points) true_points->add(t, *engine, r);
     // Why it stopped: the colliding object's segments, their no-reading pixels named by the
     // simulation (beyond range, nearer than the minimum).
     const CycleReport* line = &r;
@@ -98,6 +103,7 @@ void run(const RunArgs& a) {
   }
   log.print_summary(ms_between(wall0, Clock::now()) / 1000, stdout);
   if (a.fusion_stats) provenance.print(stdout);
+  if (true_points) true_points->print(stdout);
   if (!a.report.empty()) std::printf("\nreport: %s (%d lines%s)\n", a.report.c_str(), frames, a.dump ? ", with geometry" : "");
 }
 
@@ -121,6 +127,10 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone (vertices, faces) to the report");
   cmd->add_flag("--no-noise", args->no_noise, "Noise-free sensors");
   cmd->add_flag("--no-ground-truth", args->no_ground_truth, "Skip the ground-truth analysis (pseudo-objects, soundness)");
+  cmd->add_option("--true-points", args->true_points,
+                  "Per cycle, sample this many points in each part of every unknown true object and count those in S "
+                  "outside every fused object (the summary's `true points` lines; default 0: off)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the scenario's, 0 = all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([args] { run(*args); });

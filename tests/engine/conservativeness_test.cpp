@@ -2,6 +2,7 @@
 // distance it reports to a zone never exceeds the true one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -80,8 +81,21 @@ std::string explain_miss(const testing::RandomCell& cell, const Fused& f, const 
   return why.empty() ? "\n  every sensor covers it: the fusion lost it" : why;
 }
 
-void expect_every_true_point_covered(const SensorStage::Config& config, double capability, int cases) {
-  long checked = 0;
+// Depth noise of a test: sigma + sigma_per_m x depth, margins of noise_sigmas sigma.
+struct TestNoise {
+  double sigma = 0, sigma_per_m = 0, noise_sigmas = 0;
+  bool on() const { return sigma > 0 || sigma_per_m > 0; }
+  // With noise the guarantee is statistical: at most this share of the true points may lie outside
+  // every fused object — the chance that one reading errs past its margin (a point is missed only
+  // where its sensor's readings around it all err that far).
+  double bound() const { return on() ? testing::normal_tail(noise_sigmas) : 0.0; }
+};
+
+// Noise-free (the default), every true point in S lies in a fused object; with noise at most
+// noise.bound() of them may not.
+void expect_every_true_point_covered(const SensorStage::Config& config, double capability, int cases,
+                                     const TestNoise& noise = {}) {
+  long checked = 0, missed = 0;
   int scenes = 0, too_small = 0, selected = 0;
   for (int iter = 0; iter < cases; ++iter) {
     if (!testing::property_case_selected(iter)) continue;
@@ -91,6 +105,7 @@ void expect_every_true_point_covered(const SensorStage::Config& config, double c
     Fused fused{SurveilledSpace(cell.sensors, cell.clip_box), {}, {}, {}};
     if (fused.space.polytope().empty()) continue;
     ++scenes;
+    if (noise.on()) testing::add_noise(cell.depth, cell.sensors, noise.sigma, noise.sigma_per_m, rng());
     fuse_cell(cell, config, fused);
     std::vector<Vec3> samples;
     for (size_t k = 0; k < cell.objects.size(); ++k) {
@@ -107,6 +122,10 @@ void expect_every_true_point_covered(const SensorStage::Config& config, double c
         ++checked;
         bool covered = false;
         for (const FusedObject& o : fused.objects) covered = covered || o.polytope.contains(p, 1e-6);
+        if (noise.on()) {
+          missed += !covered;
+          continue;
+        }
         ASSERT_TRUE(covered) << testing::case_label(iter) << ": object " << k << " (" << to_string(cell.objects[k].shape.type)
                              << ") point (" << p.x << ", " << p.y << ", " << p.z << ") is in S but in no fused object ("
                              << fused.objects.size() << " fused, " << cell.sensors.size() << " sensors)"
@@ -116,8 +135,15 @@ void expect_every_true_point_covered(const SensorStage::Config& config, double c
   }
   EXPECT_GT(scenes, selected / 2);
   EXPECT_GT(checked, 100 * selected);
-  std::printf("seed %llu: %d scenes, %ld true points in S checked, %d objects below the detection capability\n",
+  EXPECT_LE(static_cast<double>(missed), noise.bound() * static_cast<double>(checked))
+      << missed << " of " << checked << " true points in S lie outside every fused object";
+  std::printf("seed %llu: %d scenes, %ld true points in S checked, %d objects below the detection capability",
               static_cast<unsigned long long>(testing::property_seed()), scenes, checked, too_small);
+  if (noise.on())
+    std::printf("; noise %g + %g/m, margins %g sigma: %ld outside every fused object (rate %.3g, bound %.3g)", noise.sigma,
+                noise.sigma_per_m, noise.noise_sigmas, missed, static_cast<double>(missed) / std::max(checked, 1L),
+                noise.bound());
+  std::printf("\n");
 }
 
 TEST(Conservativeness, EveryTruePointInsideSIsInsideSomeFusedObject) {
@@ -131,6 +157,17 @@ TEST(Conservativeness, WithoutSpeckRemovalToo) {
   config.noise_margin = 0;
   config.speck_pixels = 0;
   expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(3000));
+}
+
+TEST(Conservativeness, WithNoiseTheMissRateStaysInsideTheStatisticalBound) {
+  // Gaussian depth noise (a good time-of-flight camera's: 5 mm + 3 mm/m) with 3-sigma margins, no
+  // mean filter: at most normal_tail(3) = 0.135 % of the true points in S may be missed.
+  const TestNoise noise{0.005, 0.003, 3};
+  SensorStage::Config config;
+  config.noise_margin = static_cast<float>(noise.noise_sigmas * noise.sigma);
+  config.noise_margin_per_m = static_cast<float>(noise.noise_sigmas * noise.sigma_per_m);
+  config.known_margin_per_m = config.noise_margin_per_m;
+  expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(40), noise);
 }
 
 TEST(Conservativeness, ReportedDistanceNeverExceedsTheTrueDistance) {
@@ -181,20 +218,21 @@ TEST(Conservativeness, ReportedDistanceNeverExceedsTheTrueDistance) {
               static_cast<unsigned long long>(testing::property_seed()), selected, compared);
 }
 
-TEST(Conservativeness, WithARobotInTheCellEveryTruePointIsAnObstacleOrExplained) {
-  // The known-space path: objects near a robot at a random configuration (noise-free, 2 to 4
-  // cameras). Every true point in S lies in a fused object, or in the space the known bodies
-  // explain (hidden from every sensor by the robot and within known_extent of it) — nowhere else
-  // may a removal step (speck removal, holes joining the robot, the robot split) lose it.
-  long checked = 0, explained = 0;
+// The known-space path: objects near a robot at a random configuration (2 to 4 cameras). Every
+// true point in S lies in a fused object, or in the space the known bodies explain (hidden from
+// every sensor by the robot and within known_extent of it) — nowhere else may a removal step
+// (speck removal, holes joining the robot, the robot split) lose it; with noise, at most
+// noise.bound() of the points.
+void expect_robot_cells_covered(int cases_per_model, const TestNoise& noise = {}) {
+  long checked = 0, explained = 0, missed = 0;
   int scenes = 0, too_small = 0;
   for (const char* name : {"rx130", "ur10e"}) {
     auto model = std::make_shared<const RobotModel>(load_builtin_robot(name));
-    const int cases = testing::property_cases(500);
-    for (int iter = 0; iter < cases; ++iter) {
+    for (int iter = 0; iter < cases_per_model; ++iter) {
       if (!testing::property_case_selected(iter)) continue;
       auto rng = testing::case_rng(iter);
-      const testing::RobotCell cell = testing::random_robot_cell(rng, model, 1 + static_cast<int>(rng() % 4));
+      testing::RobotCell cell = testing::random_robot_cell(rng, model, 1 + static_cast<int>(rng() % 4));
+      if (noise.on()) testing::add_noise(cell, noise.sigma, noise.sigma_per_m, noise.noise_sigmas, rng());
       Engine engine(cell.config);
       std::vector<SensorFrame> frames;
       for (const DepthImage& d : cell.depth) frames.push_back({d.pixels, 0.0});
@@ -225,6 +263,10 @@ TEST(Conservativeness, WithARobotInTheCellEveryTruePointIsAnObstacleOrExplained)
           bool covered = engine.explained(p);
           explained += covered;
           for (const FusedObject& f : r.fused_objects) covered = covered || f.polytope.contains(p, 1e-6);
+          if (noise.on()) {
+            missed += !covered;
+            continue;
+          }
           if (!covered && std::getenv("DBG")) {
             for (size_t i = 0; i < engine.sensors().size(); ++i) {
               const Sensor& sen = engine.sensors()[i];
@@ -256,9 +298,26 @@ TEST(Conservativeness, WithARobotInTheCellEveryTruePointIsAnObstacleOrExplained)
     }
   }
   EXPECT_GT(checked, 20 * scenes);
+  EXPECT_LE(static_cast<double>(missed), noise.bound() * static_cast<double>(checked))
+      << missed << " of " << checked << " true points in S are neither in a fused object nor explained";
   std::printf("seed %llu: %d robot cells, %ld true points in S checked (%ld explained by the robot), %d objects "
-              "below the detection capability\n",
+              "below the detection capability",
               static_cast<unsigned long long>(testing::property_seed()), scenes, checked, explained, too_small);
+  if (noise.on())
+    std::printf("; noise %g + %g/m, margins %g sigma: %ld neither covered nor explained (rate %.3g, bound %.3g)",
+                noise.sigma, noise.sigma_per_m, noise.noise_sigmas, missed,
+                static_cast<double>(missed) / std::max(checked, 1L), noise.bound());
+  std::printf("\n");
+}
+
+TEST(Conservativeness, WithARobotInTheCellEveryTruePointIsAnObstacleOrExplained) {
+  expect_robot_cells_covered(testing::property_cases(500));  // noise-free
+}
+
+TEST(Conservativeness, WithARobotAndNoiseTheMissRateStaysInsideTheStatisticalBound) {
+  // The robot cells with Gaussian depth noise (4 mm + 3 mm/m) and the margins derived from it:
+  // 3 sigma noise margin, known margin 3 sigma more and 1 cm (README "What is guaranteed").
+  expect_robot_cells_covered(testing::property_cases(10), TestNoise{0.004, 0.003, 3});
 }
 
 }  // namespace

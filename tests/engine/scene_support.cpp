@@ -7,6 +7,7 @@
 #include "robot/robot_model.h"
 #include "robot/robot_scene.h"
 #include "sensors/look_at.h"
+#include "sensors/noise_model.h"
 #include "sensors/raycast_scene.h"
 
 namespace cellwatch::testing {
@@ -161,6 +162,32 @@ RobotCell random_robot_cell(std::mt19937_64& rng, std::shared_ptr<const RobotMod
   for (int i = 0; i < n; ++i) scene.render(Sensor(c.sensors[i]), cell.depth[i], ids);
   return cell;
 }
+
+void add_noise(std::vector<DepthImage>& depth, std::span<const Sensor> sensors, double sigma, double sigma_per_m,
+               std::uint64_t seed) {
+  NoiseConfig noise;
+  noise.sigma = sigma;
+  noise.sigma_per_m = sigma_per_m;
+  DepthImage scratch;
+  for (size_t i = 0; i < depth.size(); ++i) apply_noise(noise, sensors[i], seed, 0, depth[i], scratch);
+}
+
+void add_noise(RobotCell& cell, double sigma, double sigma_per_m, double noise_sigmas, std::uint64_t seed) {
+  std::vector<Sensor> sensors;
+  for (const Sensor::Config& c : cell.config.sensors) sensors.emplace_back(c);
+  add_noise(cell.depth, sensors, sigma, sigma_per_m, seed);
+  for (SensorStage::Config& s : cell.config.sensor_stages) {
+    s.noise_margin = static_cast<float>(noise_sigmas * sigma);
+    s.noise_margin_per_m = static_cast<float>(noise_sigmas * sigma_per_m);
+    s.known_margin = static_cast<float>(s.noise_margin + 3 * sigma + 0.01);
+    s.known_margin_per_m = static_cast<float>(s.noise_margin_per_m + 3 * sigma_per_m);
+    // The zones must reach beyond what the known volumes may hide (checked at load), wherever the
+    // robot can be: at most 8 m from these cameras.
+    cell.config.safety_margin = std::max(cell.config.safety_margin, s.known_margin + 8.0 * s.known_margin_per_m + 0.01);
+  }
+}
+
+double normal_tail(double k) { return 0.5 * std::erfc(k / std::sqrt(2.0)); }
 
 Vec3 random_point_in(std::mt19937_64& rng, const ConvexPolytope& p, int power) {
   std::uniform_real_distribution<double> w(0, 1);

@@ -61,6 +61,19 @@ struct RobotCell {
 };
 RobotCell random_robot_cell(std::mt19937_64& rng, std::shared_ptr<const RobotModel> model, int objects);
 
+// Gaussian depth noise (sigma + sigma_per_m x depth) on every image of the cell, and its margins
+// as the scenario loader derives them without the mean filter: the noise margin noise_sigmas
+// sigma, the known margin that plus 3 sigma and 1 cm calibration error (README "What is
+// guaranteed"), with the safety margin raised above the known margin where needed. The noise is
+// seeded per cell by `seed`.
+void add_noise(std::vector<DepthImage>& depth, std::span<const Sensor> sensors, double sigma, double sigma_per_m,
+               std::uint64_t seed);
+void add_noise(RobotCell& cell, double sigma, double sigma_per_m, double noise_sigmas, std::uint64_t seed);
+
+// One-sided tail of the standard normal beyond k sigma: the chance that one reading errs farther
+// than a k-sigma margin (the statistical bound of the noise margins).
+double normal_tail(double k);
+
 // A random point inside p: a convex combination of its vertices with weights w^power, w uniform in
 // [0, 1] (a higher power puts more points near the vertices, edges and faces).
 Vec3 random_point_in(std::mt19937_64& rng, const ConvexPolytope& p, int power = 1);
