@@ -42,7 +42,9 @@ void TruePoints::add(double t, const Engine& engine, const CycleReport& r) {
     if (!sampled_object_[j]) continue;
     const SceneObject& o = cell_.objects[j];
     Tally& tally = per_object_[o.name()];
+    int part_index = -1;
     for (const PlacedShape& part : o.primitives(t)) {
+      ++part_index;
       points_.clear();
       part.shape.sample_interior(rng_, config_.points_per_part, points_);
       for (const Vec3& p_P : points_) {
@@ -65,6 +67,7 @@ void TruePoints::add(double t, const Engine& engine, const CycleReport& r) {
         ++unexplained_;
         ++unexplained_here;
         unexplained_safe_ += r.safe;
+        if (first_.object.empty()) first_ = {o.name(), part_index, t, p, part.signed_distance(p), r.safe};
       }
     }
   }
@@ -89,6 +92,10 @@ void TruePoints::print(std::FILE* out) const {
                "in %d cycles, %d of them safe\n",
                unexplained_, rate(unexplained_, sampled_), upper_bound(unexplained_, sampled_), unexplained_safe_,
                cycles_unexplained_, safe_cycles_unexplained_);
+  if (!first_.object.empty())
+    std::fprintf(out, "  first not explained: t = %.4g s (%s cycle), %s part %d, point (%.3f, %.3f, %.3f), %.3f m inside the part\n",
+                 first_.t, first_.safe ? "safe" : "unsafe", first_.object.c_str(), first_.part, first_.p.x, first_.p.y,
+                 first_.p.z, -first_.depth);
   for (const auto& [name, tally] : per_object_)
     if (tally.sampled > 0)
       std::fprintf(out, "  %-12s %9ld sampled, %6ld outside, %6ld not explained\n", name.c_str(), tally.sampled,

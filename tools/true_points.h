@@ -47,6 +47,14 @@ class TruePoints {
   std::mt19937_64 rng_;
   std::vector<Vec3> points_;
   std::map<std::string, Tally> per_object_;
+  struct Miss {  // the first point neither in a fused object nor explained (for a closer look)
+    std::string object;
+    int part = -1;
+    double t = 0;
+    Vec3 p{};
+    double depth = 0;  // signed distance to the part's surface (< 0: inside)
+    bool safe = false;
+  } first_;
   long sampled_ = 0, outside_ = 0, unexplained_ = 0, outside_safe_ = 0, unexplained_safe_ = 0;
   int cycles_ = 0, stopped_ = 0, cycles_with_miss_ = 0, safe_cycles_with_miss_ = 0, cycles_unexplained_ = 0,
       safe_cycles_unexplained_ = 0;
