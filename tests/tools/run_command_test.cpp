@@ -151,6 +151,21 @@ TEST(RunCommand, CountsArePerCycle) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(RunCommand, TruePointsCountTheWorkersPointsInS) {
+  // Two cycles while the worker is in the cell: the `true points` lines count sampled points in S
+  // and name the objects they come from (the count of misses is measured, not asserted: README
+  // "Noise, measured").
+  const std::string cell = testing::source_path("scenarios/paper_cell.yaml");
+  int status = 0;
+  const std::string out = run(cell + " --start 330 --frames 2 --true-points 50 --no-timing", status);
+  ASSERT_EQ(status, 0) << out;
+  const size_t at = out.find("\ntrue points  ");
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_GT(std::stol(out.substr(at + 14)), 0) << out;
+  EXPECT_NE(out.find("  worker "), std::string::npos) << out;
+  EXPECT_NE(out.find("outside every fused object: "), std::string::npos) << out;
+}
+
 // Values a command cannot use are errors naming the option, before any work (not a summary of
 // nothing, a silently ignored thread count or a 1x1 picture).
 TEST(RunCommand, BadCommandLineValuesAreErrorsNamingTheOption) {
