@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "kernels/enclosed_components.h"
+#include "kernels/flying_pixel_resolution.h"
 #include "kernels/footprint_dilation.h"
 
 namespace cellwatch {
@@ -48,26 +49,6 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
 float SensorStage::near_keep() const {
   // The footprint slope pulls every near depth towards the sensor by that many footprint widths.
   return static_cast<float>(std::max(0.0, 1.0 - config_.footprint_slope / focal_));
-}
-
-void SensorStage::resolve_flying_pixels(std::span<const float> depth, std::vector<float>& rejected) const {
-  // A mixed pixel's footprint holds the foreground and the background. Footprint dilation already
-  // starts it at the foreground neighbour's depth, so the pixel itself takes the background's
-  // (its farthest valid neighbour): its in-between depth never spreads to the neighbours. Marking
-  // it invalid instead would occupy its whole ray.
-  const int w = shape_.width, h = shape_.height;
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const size_t p = static_cast<size_t>(v) * w + u;
-      if (!(is_positive_finite(depth[p]) && !is_positive_finite(rejected[p]))) continue;
-      float far = depth[p];
-      for (int y = std::max(0, v - 1); y <= std::min(h - 1, v + 1); ++y)
-        for (int x = std::max(0, u - 1); x <= std::min(w - 1, u + 1); ++x) {
-          const float d = depth[static_cast<size_t>(y) * w + x];
-          if (is_positive_finite(d) && d > far) far = d;
-        }
-      rejected[p] = far;
-    }
 }
 
 SensorStage::Status SensorStage::run(const Input& in, Output& out) {
@@ -135,7 +116,7 @@ SensorStage::Status SensorStage::virtual_pass(const Input& in, Output& out) {
 std::span<const float> SensorStage::filter_real(std::span<const float> depth) {
   if (config_.reject_flying_pixels) {
     reject_flying_pixels(depth, shape_, config_.flying_pixels, filtered_a_);
-    resolve_flying_pixels(depth, filtered_a_);
+    resolve_flying_pixels(depth, shape_, filtered_a_, flying_bound_);
     depth = filtered_a_;
   }
   if (config_.mean_filter) {

@@ -42,7 +42,9 @@ class SensorStage {
     float known_margin_per_m = 0.0f;
     // Flying (mixed) pixels of time-of-flight sensors lie between a foreground edge and the
     // background. Found by kernels/depth_filters.h's rule, they take their background neighbour's
-    // depth; the footprint dilation covers the foreground part of their footprint.
+    // depth where footprint dilation covers what they may hold without them, and keep their
+    // reading elsewhere (kernels/flying_pixel_resolution.h: the filter never makes a footprint
+    // start farther than the raw image would).
     bool reject_flying_pixels = false;
     FlyingPixelConfig flying_pixels;
     bool mean_filter = false;
@@ -117,8 +119,6 @@ class SensorStage {
   // Segment keys of the dilated real image: the virtual segment where the pixel is a known body's,
   // else unknown or hidden.
   void key_real_pixels(bool with_robot, Output& out);
-  // Gives every pixel the flying-pixel filter rejected the depth of its farthest valid neighbour.
-  void resolve_flying_pixels(std::span<const float> depth, std::vector<float>& rejected) const;
   // The factor that pulls near depths by footprint_slope (ShadowConfig::near_keep).
   float near_keep() const;
   // Segments the occupied pixels of `near` split by `key` and builds one hull per segment. A hull's
@@ -137,7 +137,7 @@ class SensorStage {
   double focal_;  // pixels per unit of depth across a footprint (the smaller focal length)
   std::vector<size_t> component_;  // a small component's pixels (speck removal, holes)
 
-  std::vector<float> filtered_a_, filtered_b_;
+  std::vector<float> filtered_a_, filtered_b_, flying_bound_;
   ShadowIntervals real_, virtual_;
   std::vector<float> near_, virtual_near0_, virtual_near_, real_near_;  // before / after dilation
   std::vector<std::int32_t> virtual_links0_, virtual_links_;            // before / after dilation

@@ -74,7 +74,8 @@ objects:
 
 # How the engine reads these sensors (README "Scenario files", engine section). The paper's best
 # filters: a 3x3 mean on depth (edge-preserving: neighbours beyond the noise band do not mix) and
-# speck removal in place of its 3x3 open; flying pixels resolved to their background. Margins follow from each sensor's noise: 3 sigma (halved
+# speck removal in place of its 3x3 open; flying pixels resolved to their background where footprint
+# dilation covers them without their reading (kernels/flying_pixel_resolution.h). Margins follow from each sensor's noise: 3 sigma (halved
 # by the mean) plus, for the known volumes, another 3 sigma and 1 cm calibration error.
 # The conveyor and the table are known: they, and the space they hide, are not obstacles (the
 # paper's known objects besides the robot). The boxes on the table, the parcel and the worker are not.

@@ -159,6 +159,15 @@ TEST(Conservativeness, WithoutSpeckRemovalToo) {
   expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(3000));
 }
 
+TEST(Conservativeness, WithTheFlyingPixelFilterToo) {
+  // Noise-free images hold no mixed pixels, but steep surfaces seen at a grazing angle lie
+  // between their neighbours too: the filter must leave what footprint dilation needs of them.
+  SensorStage::Config config;
+  config.noise_margin = 0;
+  config.reject_flying_pixels = true;
+  expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(1000));
+}
+
 TEST(Conservativeness, WithNoiseTheMissRateStaysInsideTheStatisticalBound) {
   // Gaussian depth noise (a good time-of-flight camera's: 5 mm + 3 mm/m) with 3-sigma margins, no
   // mean filter: at most normal_tail(3) = 0.135 % of the true points in S may be missed.

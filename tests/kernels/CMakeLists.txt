@@ -13,7 +13,7 @@ cellwatch_test(cellwatch_kernels_tests
 cellwatch_test(cellwatch_image_kernels_tests
   SOURCES image_kernels_support.cpp allocation_counter.cpp depth_filters_test.cpp
     mask_morphology_test.cpp shadow_interval_test.cpp segment_labels_test.cpp footprint_dilation_test.cpp
-    enclosed_components_test.cpp shift_cost_test.cpp
+    enclosed_components_test.cpp shift_cost_test.cpp flying_pixel_resolution_test.cpp
   LIBS cellwatch_kernels)
 
 # A binary that also loads libqhullcpp: the hull must fail safely there (see convex_hull.cpp).
