@@ -14,7 +14,11 @@ using nlohmann::json;
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-json mesh(const ConvexPolytope& p) {
+json mesh(const ConvexPolytope& p, MeshSink* geometry) {
+  if (geometry) {
+    const std::vector<std::array<int, 3>> t = p.triangles();
+    return {{"vertices", geometry->vertices(p.vertices())}, {"faces", geometry->faces(t)}};
+  }
   json vertices = json::array(), faces = json::array();
   for (const Vec3& v : p.vertices()) vertices.push_back({v.x, v.y, v.z});
   for (const auto& t : p.triangles()) faces.push_back({t[0], t[1], t[2]});
@@ -23,7 +27,7 @@ json mesh(const ConvexPolytope& p) {
 
 json point(const Vec3& p) { return {p.x, p.y, p.z}; }
 
-json cell_geometry(const Engine& engine) {
+json cell_geometry(const Engine& engine, MeshSink* geometry) {
   const Aabb& box = engine.config().clip_box;
   json sensors = json::array();
   for (const Sensor& s : engine.sensors()) {
@@ -35,10 +39,10 @@ json cell_geometry(const Engine& engine) {
                        {"width", s.width()},
                        {"height", s.height()},
                        {"max_range", s.max_range()},
-                       {"frustum", mesh(s.frustum())}});
+                       {"frustum", mesh(s.frustum(), geometry)}});
   }
   return {{"clip_box", {{"min", point(box.min)}, {"max", point(box.max)}}},
-          {"surveilled_space", mesh(engine.surveilled_space())},
+          {"surveilled_space", mesh(engine.surveilled_space(), geometry)},
           {"sensors", std::move(sensors)}};
 }
 
@@ -79,7 +83,7 @@ const char* to_string(UnsafeReason r) {
 }
 
 std::string to_json_line(const CycleReport& r, bool dump, std::span<const ReportExtra> extra, const ReportTruth* truth,
-                         std::span<const ReportLabel> labels, const Engine* cell) {
+                         std::span<const ReportLabel> labels, const Engine* cell, MeshSink* geometry) {
   json j;
   j["frame"] = r.frame;
   j["time"] = r.time;
@@ -122,7 +126,7 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
   if (dump) {
     json fused = json::array(), known = json::array(), zones = json::array();
     for (const FusedObject& o : r.fused_objects) {
-      json m = mesh(o.polytope);
+      json m = mesh(o.polytope, geometry);
       m["tuple"] = o.tuple;
       m["cover"] = o.cover;
       m["group"] = o.group;
@@ -131,13 +135,13 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
       if (truth && k < truth->objects.size()) m["class"] = truth->objects[k];
       fused.push_back(std::move(m));
     }
-    for (const FusedObject& k : r.known_volumes) known.push_back(mesh(k.polytope));
-    for (const ConvexPolytope& z : r.safety_zones) zones.push_back(mesh(z));
+    for (const FusedObject& k : r.known_volumes) known.push_back(mesh(k.polytope, geometry));
+    for (const ConvexPolytope& z : r.safety_zones) zones.push_back(mesh(z, geometry));
     j["fused_objects"] = std::move(fused);
     j["known_volumes"] = std::move(known);
     j["safety_zones"] = std::move(zones);
     j["closest_points"] = r.closest_zone >= 0 ? json{point(r.closest_point_zone), point(r.closest_point_object)} : json(nullptr);
-    if (cell) j["cell"] = cell_geometry(*cell);
+    if (cell) j["cell"] = cell_geometry(*cell, geometry);
   }
   return j.dump();
 }

@@ -11,6 +11,10 @@ target_include_directories(cellwatch_ros_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR
 add_library(cellwatch_input STATIC recorded_input.cpp live_input.cpp ros_dds.cpp)
 cellwatch_defaults(cellwatch_input)
 target_link_libraries(cellwatch_input PUBLIC cellwatch_ros_types cellwatch_engine)
+# The dump's geometry file (writer and reader), also for the tests.
+add_library(cellwatch_geometry_file STATIC geometry_file.cpp)
+cellwatch_defaults(cellwatch_geometry_file)
+target_link_libraries(cellwatch_geometry_file PUBLIC cellwatch_engine)
 
 # `cellwatch view`'s page, script and three.js, compiled in (tools/viewer_assets.h).
 set(viewer_names page script three three_license)
@@ -65,6 +69,6 @@ file(RELATIVE_PATH python_install_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTA
 set_property(SOURCE analyze_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
              CELLWATCH_PYTHON_BUILD_DIR="${python_build_dir}" CELLWATCH_PYTHON_INSTALL_DIR="${python_install_dir}")
 target_compile_definitions(cellwatch PRIVATE CELLWATCH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(cellwatch PRIVATE cellwatch_engine cellwatch_input nlohmann_json::nlohmann_json)
+target_link_libraries(cellwatch PRIVATE cellwatch_engine cellwatch_input cellwatch_geometry_file nlohmann_json::nlohmann_json)
 set_target_properties(cellwatch PROPERTIES INSTALL_RPATH "${CELLWATCH_INSTALL_RPATH}")
 install(TARGETS cellwatch RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

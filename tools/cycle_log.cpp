@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "engine/report_json.h"
 #include "sensors/config_error.h"
@@ -50,6 +51,10 @@ CycleLog::CycleLog(Config config)
   if (!config_.report.empty()) {
     report_.open(config_.report);
     if (!report_) throw ConfigError(config_.report + ": cannot write the report");
+    if (config_.dump) {
+      geometry_ = std::make_unique<GeometryFileWriter>(geometry_path(config_.report));
+      geometry_name_ = std::filesystem::path(geometry_->path()).filename().string();
+    }
   }
 }
 
@@ -127,7 +132,10 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
     for (const ObjectClass c : truth.classes) class_names_.push_back(to_string(c));
     const auto name = [](const std::optional<ObjectClass>& c) { return c ? to_string(*c) : nullptr; };
     const ReportTruth report_truth{name(truth.collision), name(truth.closest), class_names_};
-    const ReportLabel label{"stop_cause", stop_cause};
+    ReportLabel labels[2] = {};
+    int label_count = 0;
+    if (stop_cause) labels[label_count++] = {"stop_cause", stop_cause};
+    if (geometry_ && !cell_written_) labels[label_count++] = {"geometry", geometry_name_.c_str()};
     CycleReport untimed;
     if (!config_.timing) {  // wall-clock times are the only thing that differs between equal runs
       untimed = r;
@@ -136,10 +144,12 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
     report_ << to_json_line(config_.timing ? r : untimed, config_.dump,
                             config_.ground_truth ? std::span<const ReportExtra>(extra) : std::span<const ReportExtra>(),
                             gt ? &report_truth : nullptr,
-                            stop_cause ? std::span<const ReportLabel>(&label, 1) : std::span<const ReportLabel>(),
-                            cell_written_ ? nullptr : config_.engine)
+                            std::span<const ReportLabel>(labels, static_cast<size_t>(label_count)),
+                            cell_written_ ? nullptr : config_.engine, geometry_.get())
             << '\n';
     cell_written_ = true;
+    // The blocks a line refers to reach the file no later than the line (a reader may follow).
+    if (geometry_) geometry_->flush();
   }
 }
 

@@ -20,6 +20,7 @@
 #include "engine/scenario.h"
 #include "robot/robot_model.h"
 #include "sensors/sensor.h"
+#include "tools/geometry_file.h"
 #include "tools/object_class.h"
 #include "tools/progress.h"
 #include "tools/stop_cause.h"
@@ -51,7 +52,7 @@ class CycleLog {
     int max_clips = 0;              // the fusion budget (printed beside the clips)
     double voxel_size = 0;          // 0: no voxel line
     std::string report;             // JSON Lines file ("" = none)
-    bool dump = false;              // geometry in the report
+    bool dump = false;              // geometry: its meshes in the report's geometry file (geometry_path)
     const char* input = "simulation";  // what the input time measures ("simulation", "reading")
     std::span<const Sensor> sensors;   // for the stop explanations (must outlive the log)
     const RobotModel* robot = nullptr;  // names the links in them (null: indices)
@@ -86,6 +87,8 @@ class CycleLog {
   Progress progress_;
   std::vector<std::string> link_names_;
   std::ofstream report_;
+  std::unique_ptr<GeometryFileWriter> geometry_;  // with dump and a report
+  std::string geometry_name_;                     // its file name, on the report's first line
   bool cell_written_ = false;
   int added_ = 0;
   std::vector<double> engine_ms_, input_ms_, distances_;

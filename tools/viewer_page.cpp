@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string_view>
 #include <utility>
 
 #include "sensors/config_error.h"
+#include "tools/geometry_file.h"
 #include "tools/viewer_assets.h"
 
 namespace cellwatch::tools {
@@ -19,32 +22,53 @@ namespace {
 
 using nlohmann::json;
 
-// Millimetre integers: the page draws, it does not measure, and they keep it a third of the size.
-json compact_mesh(const json& m, const std::string& where) {
+// A mesh of the report: its arrays inline, or ids of blocks in the report's geometry file.
+struct Mesh {
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 3>> faces;
+};
+Mesh read_mesh(const json& m, const GeometryFile* geometry, const std::string& where) {
   const json& vertices = m.at("vertices");
   const json& faces = m.at("faces");
-  json v = json::array(), f = json::array();
+  Mesh out;
+  if (vertices.is_number_integer() || faces.is_number_integer()) {
+    if (!geometry) throw ConfigError(where + ": the mesh refers to a geometry file, but the report's first line names none");
+    out.vertices = geometry->vertices(vertices.get<long>());
+    out.faces = geometry->faces(faces.get<long>());
+    return out;
+  }
   for (const json& p : vertices) {
     if (!p.is_array() || p.size() != 3) throw ConfigError(where + ".vertices: a vertex is not [x, y, z]: " + p.dump());
-    for (const json& x : p) v.push_back(std::lround(x.get<double>() * 1000));
+    out.vertices.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
   }
-  const long n = static_cast<long>(vertices.size());
   for (const json& t : faces) {
     if (!t.is_array() || t.size() != 3) throw ConfigError(where + ".faces: a face is not [i, j, k]: " + t.dump());
-    for (const json& i : t) {
-      const long k = i.get<long>();
+    out.faces.push_back({t[0].get<int>(), t[1].get<int>(), t[2].get<int>()});
+  }
+  return out;
+}
+
+// Millimetre integers: the page draws, it does not measure, and they keep it a third of the size.
+json compact_mesh(const json& m, const GeometryFile* geometry, const std::string& where) {
+  const Mesh mesh = read_mesh(m, geometry, where);
+  json v = json::array(), f = json::array();
+  for (const Vec3& p : mesh.vertices)
+    for (const double x : {p.x, p.y, p.z}) v.push_back(std::lround(x * 1000));
+  const long n = static_cast<long>(mesh.vertices.size());
+  for (const auto& t : mesh.faces)
+    for (const int k : t) {
       if (k < 0 || k >= n)
         throw ConfigError(where + ".faces: index " + std::to_string(k) + " is outside the " + std::to_string(n) + " vertices");
       f.push_back(k);
     }
-  }
   return {{"v", std::move(v)}, {"f", std::move(f)}};
 }
 
-json meshes(const json& line, const char* key, const std::string& where) {
+json meshes(const json& line, const char* key, const GeometryFile* geometry, const std::string& where) {
   json out = json::array();
   const json& list = line.at(key);
-  for (size_t i = 0; i < list.size(); ++i) out.push_back(compact_mesh(list[i], where + ": " + key + "[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < list.size(); ++i)
+    out.push_back(compact_mesh(list[i], geometry, where + ": " + key + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -57,7 +81,7 @@ json pick(const json& object, std::initializer_list<const char*> keys) {
 }
 
 // What the page shows of one cycle: its verdict and numbers, and its geometry (explanations left out).
-json page_cycle(const json& line, const std::string& where) {
+json page_cycle(const json& line, const GeometryFile* geometry, const std::string& where) {
   if (!line.contains("fused_objects") || !line.contains("safety_zones"))
     throw ConfigError(where + ": no geometry in the line (write the report with `cellwatch run ... --dump`)");
   json c;
@@ -70,26 +94,26 @@ json page_cycle(const json& line, const std::string& where) {
   json fused = json::array();
   const json& objects = line.at("fused_objects");
   for (size_t j = 0; j < objects.size(); ++j) {
-    json m = compact_mesh(objects[j], where + ": fused_objects[" + std::to_string(j) + "]");
+    json m = compact_mesh(objects[j], geometry, where + ": fused_objects[" + std::to_string(j) + "]");
     if (objects[j].contains("class")) m["class"] = objects[j]["class"];
     m["cover"] = objects[j].value("cover", false);
     fused.push_back(std::move(m));
   }
   c["fused"] = std::move(fused);
-  c["known"] = meshes(line, "known_volumes", where);
-  c["zones"] = meshes(line, "safety_zones", where);
+  c["known"] = meshes(line, "known_volumes", geometry, where);
+  c["zones"] = meshes(line, "safety_zones", geometry, where);
   return c;
 }
 
-json page_cell(const json& cell, const std::string& where) {
+json page_cell(const json& cell, const GeometryFile* geometry, const std::string& where) {
   json sensors = json::array();
   for (const json& s : cell.at("sensors")) {
     json out = pick(s, {"name", "position", "rotation", "width", "height", "max_range"});
-    out["frustum"] = compact_mesh(s.at("frustum"), where + ": cell.sensors." + s.value("name", "?") + ".frustum");
+    out["frustum"] = compact_mesh(s.at("frustum"), geometry, where + ": cell.sensors." + s.value("name", "?") + ".frustum");
     sensors.push_back(std::move(out));
   }
   return {{"clip_box", cell.at("clip_box")},
-          {"surveilled_space", compact_mesh(cell.at("surveilled_space"), where + ": cell.surveilled_space")},
+          {"surveilled_space", compact_mesh(cell.at("surveilled_space"), geometry, where + ": cell.surveilled_space")},
           {"sensors", std::move(sensors)}};
 }
 
@@ -148,6 +172,7 @@ ViewerPage::Written ViewerPage::write(const std::string& report_path, const std:
 
   Written w;
   json cell;
+  std::optional<GeometryFile> geometry;  // named by the first line of a report written with --dump
   std::string text;
   long line_number = 0;
   int in_window = 0;  // cycles at or after the start frame
@@ -158,12 +183,17 @@ ViewerPage::Written ViewerPage::write(const std::string& report_path, const std:
     try {
       const json line = json::parse(text);
       if (!line.is_object()) throw ConfigError(where + ": not a JSON object");
-      if (line.contains("cell") && cell.is_null()) cell = page_cell(line["cell"], where);
+      if (line.contains("geometry") && !geometry) {
+        const std::filesystem::path dir = std::filesystem::path(report_path).parent_path();
+        geometry.emplace((dir / line["geometry"].get<std::string>()).string());
+      }
+      const GeometryFile* g = geometry ? &*geometry : nullptr;
+      if (line.contains("cell") && cell.is_null()) cell = page_cell(line["cell"], g, where);
       if (!line.value("pseudo_objects", json(nullptr)).is_null()) w.truth = true;
       if (line.at("frame").get<long>() < config_.start) continue;
       if (config_.frames >= 0 && in_window >= config_.frames) break;
       if (in_window++ % config_.every != 0) continue;
-      out << (w.cycles++ ? "," : "") << script_json(page_cycle(line, where));
+      out << (w.cycles++ ? "," : "") << script_json(page_cycle(line, g, where));
     } catch (const json::exception& e) {
       throw ConfigError(where + ": " + e.what());
     }

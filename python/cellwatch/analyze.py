@@ -34,6 +34,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.path import Path  # noqa: E402
 
+from .geometry import read_report  # noqa: E402
+
 # The report's stop causes grouped as the issue names them.
 CAUSE_GROUPS = {
     "true_object": "true object",
@@ -48,12 +50,6 @@ CAUSE_GROUPS = {
 }
 STAGES = ["zones", "virtual", "sensors", "known", "fusion", "distance", "explain", "velocity"]
 HEAT_CELL = 0.05  # metres per heat-map cell
-
-
-def read_report(path):
-    """The report's lines as dicts."""
-    with open(path, encoding="utf-8") as f:
-        return [json.loads(line) for line in f if line.strip()]
 
 
 def polytope_volume(vertices, faces):

@@ -11,6 +11,7 @@ import re
 import numpy as np
 import pytest
 
+import cellwatch
 from cellwatch import analyze
 
 # Frames 250-259 are stops, most of them by the worker (a true object).
@@ -25,7 +26,7 @@ def analysed(paper_cell, cli, tmp_path_factory):
     rc, _, err = cli("run", paper_cell, "--start", START, "--frames", FRAMES, "--dump", "--report", report)
     assert rc == 0, err
     assert analyze.main([str(report), "--out", str(out), "--scenario", paper_cell]) == 0
-    lines = [json.loads(s) for s in report.read_text().splitlines()]
+    lines = cellwatch.read_report(report)
     return out, lines
 
 

@@ -1,8 +1,6 @@
 """The bindings against the command line: same scenario, same frames => the same report lines,
 the same dumped geometry, the same error messages."""
 
-import json
-
 import numpy as np
 import pytest
 
@@ -27,8 +25,9 @@ def test_report_equals_the_command_lines(python_run, paper_cell, cli, tmp_path):
     out = tmp_path / "run.jsonl"
     rc, _, err = cli("run", paper_cell, "--frames", FRAMES, "--report", out, "--dump", "--no-ground-truth")
     assert rc == 0, err
-    lines = [json.loads(s) for s in out.read_text().splitlines()]
+    lines = cellwatch.read_report(out)  # the meshes from the geometry file beside it
     assert len(lines) == FRAMES
+    assert lines[0].pop("geometry") == "run.geom"
     for report, line in zip(python_run, lines):
         geometry = {k: line.pop(k) for k in ("fused_objects", "known_volumes", "safety_zones")}
         for k in ("closest_points", "cell"):  # the dump's viewer keys (the cell: first line only)
@@ -40,16 +39,17 @@ def test_report_equals_the_command_lines(python_run, paper_cell, cli, tmp_path):
         for mine, theirs in zip(report.fused_objects, geometry["fused_objects"]):
             assert mine.vertices.dtype == np.float64 and mine.vertices.shape[1] == 3
             assert mine.faces.dtype == np.int32 and mine.faces.shape[1] == 3
-            np.testing.assert_array_equal(mine.vertices, np.array(theirs["vertices"]).reshape(-1, 3))
-            np.testing.assert_array_equal(mine.faces, np.array(theirs["faces"]).reshape(-1, 3))
+            assert theirs["vertices"].dtype == np.float64 and theirs["faces"].dtype == np.int32
+            np.testing.assert_array_equal(mine.vertices.view(np.uint64), theirs["vertices"].view(np.uint64))  # bit for bit
+            np.testing.assert_array_equal(mine.faces, theirs["faces"])
             assert (mine.tuple, mine.cover, mine.group, mine.robot_piece) == (
                 theirs["tuple"], theirs["cover"], theirs["group"], theirs["robot_piece"])
         for key in ("known_volumes", "safety_zones"):
             mine = getattr(report, key)
             assert len(mine) == len(geometry[key])
             for m, t in zip(mine, geometry[key]):
-                np.testing.assert_array_equal(m.vertices, np.array(t["vertices"]).reshape(-1, 3))
-                np.testing.assert_array_equal(m.faces, np.array(t["faces"]).reshape(-1, 3))
+                np.testing.assert_array_equal(m.vertices.view(np.uint64), t["vertices"].view(np.uint64))
+                np.testing.assert_array_equal(m.faces, t["faces"])
 
 
 def test_counts_match_geometry(python_run):

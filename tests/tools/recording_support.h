@@ -14,6 +14,7 @@
 #include "tests/support/property.h"
 #include "tests/support/temp_dir.h"
 #include "tests/tools/cellwatch_cli.h"
+#include "tests/tools/report_geometry.h"
 
 namespace cellwatch::testing {
 
@@ -38,6 +39,7 @@ inline std::vector<nlohmann::json> read_report(const std::string& path) {
     j.erase("stage_ms");
     lines.push_back(std::move(j));
   }
+  inline_geometry(lines, path);
   return lines;
 }
 

@@ -15,6 +15,7 @@
 #include "tests/support/property.h"
 #include "tests/support/temp_dir.h"
 #include "tests/tools/cellwatch_cli.h"
+#include "tests/tools/report_geometry.h"
 
 namespace cellwatch {
 namespace {
@@ -40,11 +41,20 @@ TEST(RunCommand, ReportAndDumpFollowTheDesign) {
   ASSERT_EQ(status, 0) << out;
   for (const char* line : {"cycles ", "stages ", "safe ", "collisions ", "min distance", "pseudo ", "soundness "})
     EXPECT_NE(out.find(line), std::string::npos) << "summary line '" << line << "' missing:\n" << out;
-  std::ifstream in(report);
-  std::string line;
+  std::vector<nlohmann::json> lines;
+  {
+    std::ifstream in(report);
+    std::string text;
+    while (std::getline(in, text)) lines.push_back(nlohmann::json::parse(text));
+  }
+  // The meshes are in the geometry file beside the report, named by the first line.
+  ASSERT_FALSE(lines.empty());
+  const auto geometry = report.parent_path() / report.stem().concat(".geom");
+  EXPECT_EQ(lines[0].value("geometry", ""), geometry.filename().string());
+  EXPECT_TRUE(lines[0]["safety_zones"][0]["vertices"].is_number_integer()) << "an id, not the array";
+  testing::inline_geometry(lines, report.string());
   int n = 0;
-  while (std::getline(in, line)) {
-    const auto j = nlohmann::json::parse(line);
+  for (const nlohmann::json& j : lines) {
     EXPECT_EQ(j["frame"], n);
     EXPECT_NEAR(j["time"].get<double>(), n / 15.0, 1e-12);
     for (const char* key : {"safe", "reason", "min_distance", "closest", "collision", "velocity_scale", "ssm_speed_mps",
@@ -78,6 +88,7 @@ TEST(RunCommand, ReportAndDumpFollowTheDesign) {
   }
   EXPECT_EQ(n, 4);
   std::filesystem::remove(report);
+  std::filesystem::remove(geometry);
 }
 
 TEST(RunCommand, ReportsAreByteIdenticalAcrossThreadsAndRuns) {
@@ -88,21 +99,26 @@ TEST(RunCommand, ReportsAreByteIdenticalAcrossThreadsAndRuns) {
 #else
   const int frames = 12;
 #endif
-  const auto dir = std::filesystem::temp_directory_path();
-  const std::string base = "cellwatch_determinism_" + std::to_string(::getpid());
-  std::string reports[3];
+  const auto tmp = std::filesystem::temp_directory_path() / ("cellwatch_determinism_" + std::to_string(::getpid()));
+  std::string reports[3], geometry[3];
   const char* threads[3] = {"1", "2", "2"};
+  const auto read = [](const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
   for (int k = 0; k < 3; ++k) {
-    const auto path = dir / (base + "_" + std::to_string(k) + ".jsonl");
+    // One directory per run, the same file names: the report names its geometry file.
+    const auto dir = tmp / std::to_string(k);
+    std::filesystem::create_directories(dir);
     int status = 0;
     const std::string out = run(testing::source_path("scenarios/paper_cell.yaml") + " --frames " + std::to_string(frames) +
-                                    " --dump --no-timing --threads " + threads[k] + " --report " + path.string(),
+                                    " --dump --no-timing --threads " + threads[k] + " --report " + (dir / "run.jsonl").string(),
                                 status);
     ASSERT_EQ(status, 0) << out;
-    std::ifstream in(path, std::ios::binary);
-    reports[k].assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    std::filesystem::remove(path);
+    reports[k] = read(dir / "run.jsonl");
+    geometry[k] = read(dir / "run.geom");
   }
+  std::filesystem::remove_all(tmp);
   ASSERT_EQ(std::count(reports[0].begin(), reports[0].end(), '\n'), frames);
   EXPECT_NE(reports[0].find("\"fused_objects\""), std::string::npos);
   // Not EXPECT_EQ on the texts: megabytes in a failure message.
@@ -111,6 +127,9 @@ TEST(RunCommand, ReportsAreByteIdenticalAcrossThreadsAndRuns) {
   };
   EXPECT_TRUE(reports[0] == reports[1]) << "1 vs 2 threads differ at byte " << first_difference(reports[0], reports[1]);
   EXPECT_TRUE(reports[1] == reports[2]) << "two runs differ at byte " << first_difference(reports[1], reports[2]);
+  EXPECT_GT(geometry[0].size(), 16u);
+  EXPECT_TRUE(geometry[0] == geometry[1]) << "1 vs 2 threads: geometry differs at byte " << first_difference(geometry[0], geometry[1]);
+  EXPECT_TRUE(geometry[1] == geometry[2]) << "two runs: geometry differs at byte " << first_difference(geometry[1], geometry[2]);
 }
 
 TEST(RunCommand, ConfigurationErrorsNameTheFileAndExitNonZero) {
