@@ -246,9 +246,8 @@ struct Engine::Impl {
     (append_part(report.reason_text, parts), ...);
     return false;
   }
+  // Literals, C strings and std::strings alike (they convert to a view; numbers take the overload below).
   static void append_part(std::string& out, std::string_view text) { out.append(text); }
-  static void append_part(std::string& out, const char* text) { out.append(text); }
-  static void append_part(std::string& out, const std::string& text) { out.append(text); }
   template <class Number>
     requires std::is_arithmetic_v<Number>
   static void append_part(std::string& out, Number x) {

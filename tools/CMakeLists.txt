@@ -35,6 +35,7 @@ add_executable(cellwatch
   commands.cpp
   run_command.cpp
   cycle_log.cpp
+  report_options.cpp
   record_command.cpp
   replay_command.cpp
   serve_command.cpp

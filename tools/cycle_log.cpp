@@ -153,6 +153,22 @@ void CycleLog::add(const CycleReport& r, long frame, double t, double input_ms, 
   }
 }
 
+void CycleLog::print_report_file(std::FILE* out) {
+  if (!report_.is_open()) return;
+  report_.flush();
+  std::fprintf(out, "\nreport: %s (%d lines", config_.report.c_str(), added_);
+  if (geometry_) {
+    geometry_->flush();
+    std::error_code ec;
+    const auto report_bytes = std::filesystem::file_size(config_.report, ec);
+    const auto geometry_bytes = std::filesystem::file_size(geometry_->path(), ec);
+    if (!ec && added_ > 0)
+      std::fprintf(out, ", with geometry in %s: %ld arrays; %.1f kB per cycle with the report", geometry_->path().c_str(),
+                   geometry_->blocks(), static_cast<double>(report_bytes + geometry_bytes) / added_ / 1000);
+  }
+  std::fprintf(out, ")\n");
+}
+
 void CycleLog::print_summary(double wall_s, std::FILE* out) {
   progress_.finish();
   const int frames = added_;

@@ -69,6 +69,8 @@ class CycleLog {
   void add(const CycleReport& r, long frame, double t, double input_ms, double engine_ms, const TruthCheck& truth);
   // The summary (after the last cycle); wall_s: the whole loop's wall-clock time.
   void print_summary(double wall_s, std::FILE* out);
+  // "report: FILE (N lines)" and with dump its geometry file's name and size; nothing without a report.
+  void print_report_file(std::FILE* out);
   int cycles() const { return added_; }
 
  private:

@@ -20,6 +20,7 @@
 #include "sensors/number_text.h"
 #include "sensors/truth_log.h"
 #include "tools/command_line.h"
+#include "tools/report_options.h"
 #include "tools/cycle_log.h"
 #include "tools/recorded_input.h"
 #include "tools/recording.h"
@@ -34,10 +35,8 @@ struct ReplayArgs {
   int frames = -1;
   int start = 0;
   double rate_hz = 0;
-  std::string report;
-  bool dump = false;
+  ReportOptions out;
   bool no_ground_truth = false;
-  int threads = -1;
   std::string lookahead = "trajectory";
 };
 
@@ -103,7 +102,7 @@ void replay(const ReplayArgs& a) {
   const int n = static_cast<int>(recorded.size());
   // The recording's calibrations are what the images were taken with.
   for (int i = 0; i < n; ++i) sc.engine.sensors[static_cast<size_t>(i)] = set.sensors()[static_cast<size_t>(recorded[static_cast<size_t>(i)])].config();
-  const std::unique_ptr<Engine> engine = make_engine(sc, a.cell, a.threads, a.dump);
+  const std::unique_ptr<Engine> engine = make_engine(sc, a.cell, a.out.threads, a.out.dump);
   const bool log_lookahead = a.lookahead == "log";
 
   std::optional<JointLog> joints;
@@ -140,7 +139,7 @@ void replay(const ReplayArgs& a) {
   auto cycle_time = [&](int c) { return a.rate_hz > 0 ? set.time(0) + (a.start + c) / a.rate_hz : set.time(a.start + c); };
   auto cycle_frame = [&](int c) { return a.rate_hz > 0 ? static_cast<long>(a.start + c) : set.frame_number(a.start + c); };
 
-  CycleLog log({cycles, truth_log.has_value(), sc.engine.fusion.max_clips, sc.engine.voxel_size, a.report, a.dump, "reading",
+  CycleLog log({cycles, truth_log.has_value(), sc.engine.fusion.max_clips, sc.engine.voxel_size, a.out.report, a.out.dump, "reading",
                 engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr, true, true, engine.get()});
   std::printf("cellwatch replay %s %s: %d cycles (%s), %d sensor%s", a.cell.c_str(), a.dir.c_str(), cycles,
               a.rate_hz > 0 ? ("at " + number_text(a.rate_hz, 4) + " Hz").c_str() : "one per recorded frame", n,
@@ -177,7 +176,7 @@ void replay(const ReplayArgs& a) {
     log.add(r, cycle_frame(c), t, ms_between(s0, s1), ms_between(s1, s2), check);
   }
   log.print_summary(ms_between(wall0, Clock::now()) / 1000, stdout);
-  if (!a.report.empty()) std::printf("\nreport: %s (%d lines%s)\n", a.report.c_str(), cycles, a.dump ? ", with geometry" : "");
+  log.print_report_file(stdout);
 }
 
 }  // namespace
@@ -199,16 +198,13 @@ void add_replay_command(CommandLine& app) {
   cmd.add_option("--rate", args->rate_hz,
                   "Cycles at this rate from the first frame's time (default: one cycle per recorded frame, at its time)")
       .check(Check::positive());
-  cmd.add_option("--report", args->report, "Write the JSON Lines report here");
-  cmd.add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone (vertices, faces) to the report");
   cmd.add_option("--lookahead", args->lookahead,
                   "Future configurations from the cell file's trajectory (default) or from the joint log's later "
                   "samples (offline the future is known)")
       .check(Check::member({"trajectory", "log"}));
   cmd.add_flag("--no-ground-truth", args->no_ground_truth,
                 "Skip the ground-truth analysis even when the recording has one (ground_truth.yaml)");
-  cmd.add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the cell's, 0 = all cores)")
-      .check(Check::non_negative());
+  add_report_options(cmd, args->out, "cell");
   cmd.callback([args] { replay(*args); });
 }
 

@@ -15,6 +15,7 @@
 #include "sensors/config_error.h"
 #include "tools/cell_check.h"
 #include "tools/command_line.h"
+#include "tools/report_options.h"
 #include "tools/cycle_log.h"
 #include "tools/fusion_provenance.h"
 #include "tools/reading_causes.h"
@@ -29,18 +30,16 @@ struct RunArgs {
   int frames = -1;
   int start = 0;
   bool fusion_stats = false;
-  std::string report;
-  bool dump = false;
+  ReportOptions out;
   bool no_noise = false;
   bool no_ground_truth = false;
   bool no_timing = false;
-  int threads = -1;
   int true_points = 0;
 };
 
 void run(const RunArgs& a) {
   Scenario sc = load_scenario(a.scenario);
-  const std::unique_ptr<Engine> engine = make_engine(sc, a.scenario, a.threads, a.dump);
+  const std::unique_ptr<Engine> engine = make_engine(sc, a.scenario, a.out.threads, a.out.dump);
   CellSimulation sim(sc.cell);
   std::optional<SimulatedRobot> robot;
   if (sc.robot) robot.emplace(sim, *sc.robot);
@@ -48,7 +47,7 @@ void run(const RunArgs& a) {
 
   const int frames = a.frames >= 0 ? a.frames : sc.cell.run.frames;
   const bool ground_truth = !a.no_ground_truth;
-  CycleLog log({frames, ground_truth, sc.engine.fusion.max_clips, sc.engine.voxel_size, a.report, a.dump, "simulation",
+  CycleLog log({frames, ground_truth, sc.engine.fusion.max_clips, sc.engine.voxel_size, a.out.report, a.out.dump, "simulation",
                 engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr, true, !a.no_timing, engine.get()});
   const int n = static_cast<int>(sc.cell.sensors.size());
   std::printf("cellwatch run %s: %d frames at %.4g Hz, %d sensor%s", a.scenario.c_str(), frames,
@@ -103,7 +102,7 @@ void run(const RunArgs& a) {
   log.print_summary(ms_between(wall0, Clock::now()) / 1000, stdout);
   if (a.fusion_stats) provenance.print(stdout);
   if (true_points) true_points->print(stdout);
-  if (!a.report.empty()) std::printf("\nreport: %s (%d lines%s)\n", a.report.c_str(), frames, a.dump ? ", with geometry" : "");
+  log.print_report_file(stdout);
 }
 
 }  // namespace
@@ -117,21 +116,18 @@ void add_run_command(CommandLine& app) {
       "simulation's ground truth).");
   cmd.add_option("scenario", args->scenario, "Scenario YAML file").required().check(Check::existing_file());
   cmd.add_option("--frames", args->frames, "Frames to run (default: the scenario's run.frames)").check(Check::positive());
-  cmd.add_option("--report", args->report, "Write the JSON Lines report here");
   cmd.add_option("--start", args->start, "First frame to run (default 0)").check(Check::non_negative());
   cmd.add_flag("--fusion-stats", args->fusion_stats,
                 "Print where fusion's tuples and fused objects come from (per sensor, segment kind, true object)");
   cmd.add_flag("--no-timing", args->no_timing,
                 "Write every stage time in the report as 0, so that equal runs give byte-identical reports");
-  cmd.add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone (vertices, faces) to the report");
   cmd.add_flag("--no-noise", args->no_noise, "Noise-free sensors");
   cmd.add_flag("--no-ground-truth", args->no_ground_truth, "Skip the ground-truth analysis (pseudo-objects, soundness)");
   cmd.add_option("--true-points", args->true_points,
                  "Per cycle, sample this many points in each part of every unknown true object and count those in S "
                  "outside every fused object (the summary's `true points` lines; default 0: off)")
       .check(Check::non_negative());
-  cmd.add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the scenario's, 0 = all cores)")
-      .check(Check::non_negative());
+  add_report_options(cmd, args->out, "scenario");
   cmd.callback([args] { run(*args); });
 }
 

@@ -26,6 +26,7 @@
 #include "sensors/joint_log.h"
 #include "sensors/number_text.h"
 #include "tools/command_line.h"
+#include "tools/report_options.h"
 #include "tools/cycle_log.h"
 #include "tools/recorded_input.h"
 #include "tools/recording.h"
@@ -41,9 +42,7 @@ struct ServeArgs {
   int domain = 0;
   int cycles = -1;
   double idle_s = 0;
-  std::string report;
-  bool dump = false;
-  int threads = -1;
+  ReportOptions out;
   double rate_hz = 0;  // 0: the cell's live.rate_hz
 };
 
@@ -52,7 +51,7 @@ void on_signal(int) { g_stop = true; }
 
 void serve(const ServeArgs& a) {
   Scenario sc = load_scenario(a.cell);
-  const std::unique_ptr<Engine> engine = make_engine(sc, a.cell, a.threads, a.dump);
+  const std::unique_ptr<Engine> engine = make_engine(sc, a.cell, a.out.threads, a.out.dump);
   const std::span<const Sensor> sensors = engine->sensors();
   const size_t n = sensors.size();
   const double max_age = sc.engine.max_frame_age;
@@ -65,8 +64,8 @@ void serve(const ServeArgs& a) {
   const dds_entity_t scale_writer = node.writer(&std_msgs_msg_dds__Float64__desc, topics.reports + "/velocity_scale");
   const dds_entity_t safe_writer = node.writer(&std_msgs_msg_dds__Bool__desc, topics.reports + "/safe");
 
-  CycleLog log({a.cycles > 0 ? a.cycles : 1500, false, sc.engine.fusion.max_clips, sc.engine.voxel_size, a.report,
-                a.dump, "waiting", engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr, a.cycles > 0, true,
+  CycleLog log({a.cycles > 0 ? a.cycles : 1500, false, sc.engine.fusion.max_clips, sc.engine.voxel_size, a.out.report,
+                a.out.dump, "waiting", engine->sensors(), sc.robot ? sc.robot->model.get() : nullptr, a.cycles > 0, true,
                 engine.get()});
   std::printf("cellwatch serve %s on domain %d: %zu sensor%s", a.cell.c_str(), a.domain, n, n == 1 ? "" : "s");
   for (size_t i = 0; i < n; ++i) std::printf(" %s (%s)", sensors[i].name().c_str(), topics.sensors[i].image.c_str());
@@ -153,7 +152,7 @@ void serve(const ServeArgs& a) {
     const auto s1 = Clock::now();
     const CycleReport& r = explain_input(engine->process(in), status, problem, joint_problem, explained);
     const auto s2 = Clock::now();
-    const std::string line = to_json_line(r, a.dump);
+    const std::string line = to_json_line(r, a.out.dump);
     std_msgs_msg_dds__String_ text{const_cast<char*>(line.c_str())};
     dds_write(report_writer, &text);
     std_msgs_msg_dds__Float64_ scale{r.velocity_scale};
@@ -172,7 +171,7 @@ void serve(const ServeArgs& a) {
     std::printf("latency      newest frame received -> report published: median %.2f ms, p99 %.2f ms, max %.2f ms\n",
                 at(0.5), at(0.99), latency_ms.back());
   }
-  if (!a.report.empty()) std::printf("\nreport: %s (%d lines)\n", a.report.c_str(), cycles);
+  log.print_report_file(stdout);
 }
 
 }  // namespace
@@ -193,14 +192,11 @@ void add_serve_command(CommandLine& app) {
       .check(Check::positive());
   cmd.add_option("--idle", args->idle_s, "Stop when no frame has arrived for this many seconds (default: never)")
       .check(Check::positive());
-  cmd.add_option("--report", args->report, "Also write the JSON Lines report here");
-  cmd.add_flag("--dump", args->dump, "Add every fused object, known volume and safety zone to the report");
   cmd.add_option("--rate", args->rate_hz,
                   "Cycle at this fixed rate (Hz) on every sensor's latest frame instead of on every new frame set "
                   "(default: the cell's live.rate_hz)")
       .check(Check::positive());
-  cmd.add_option("--threads", args->threads, "Worker threads for the per-sensor stage (default: the cell's, 0 = all cores)")
-      .check(Check::non_negative());
+  add_report_options(cmd, args->out, "cell");
   cmd.callback([args] { serve(*args); });
 }
 

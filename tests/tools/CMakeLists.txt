@@ -18,7 +18,7 @@ target_compile_definitions(cellwatch_serve_command_tests PRIVATE CELLWATCH_BINAR
 add_dependencies(cellwatch_serve_command_tests cellwatch)
 cellwatch_test(cellwatch_live_input_tests SOURCES live_input_test.cpp LIBS cellwatch_input)
 # The page of `cellwatch view`, opened in headless Chromium (skipped, and reported as skipped, without it).
-cellwatch_test(cellwatch_view_command_tests SOURCES view_command_test.cpp LIBS nlohmann_json::nlohmann_json PNG::PNG
+cellwatch_test(cellwatch_view_command_tests SOURCES view_command_test.cpp LIBS nlohmann_json::nlohmann_json PNG::PNG cellwatch_geometry_file
                PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 target_compile_definitions(cellwatch_view_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>")
 add_dependencies(cellwatch_view_command_tests cellwatch)
@@ -27,7 +27,7 @@ target_compile_definitions(cellwatch_explain_command_tests PRIVATE CELLWATCH_BIN
 add_dependencies(cellwatch_explain_command_tests cellwatch)
 # `cellwatch analyze`: the Python package's cellwatch.analyze (skipped without the package; in a
 # sanitizer build the extension would need the ASan runtime preloaded, as python.pytest does).
-cellwatch_test(cellwatch_analyze_command_tests SOURCES analyze_command_test.cpp LIBS nlohmann_json::nlohmann_json PNG::PNG
+cellwatch_test(cellwatch_analyze_command_tests SOURCES analyze_command_test.cpp LIBS nlohmann_json::nlohmann_json PNG::PNG cellwatch_geometry_file
                PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 target_compile_definitions(cellwatch_analyze_command_tests PRIVATE CELLWATCH_BINARY="$<TARGET_FILE:cellwatch>"
   CELLWATCH_TEST_ANALYZE=$<AND:$<BOOL:${CELLWATCH_BUILD_PYTHON}>,$<NOT:$<BOOL:${CELLWATCH_SANITIZE}>>>)

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
-#include <png.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -15,9 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/png_image.h"
 #include "tests/support/property.h"
 #include "tests/support/temp_dir.h"
 #include "tests/tools/cellwatch_cli.h"
+#include "tests/tools/report_geometry.h"
 
 namespace cellwatch {
 namespace {
@@ -51,24 +52,6 @@ std::string base64(const std::string& bytes) {
   return out;
 }
 
-// Width and height of a PNG that decodes completely (0 x 0 when it does not).
-std::pair<int, int> png_size(const std::string& path) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  if (!png_image_begin_read_from_file(&image, path.c_str())) return {0, 0};
-  image.format = PNG_FORMAT_RGB;
-  std::vector<unsigned char> pixels(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, pixels.data(), 0, nullptr)) return {0, 0};
-  return {static_cast<int>(image.width), static_cast<int>(image.height)};
-}
-
-std::vector<json> read_report(const std::string& path) {
-  std::vector<json> lines;
-  std::ifstream in(path);
-  for (std::string text; std::getline(in, text);) lines.push_back(json::parse(text));
-  return lines;
-}
-
 const char* const kPictures[] = {"pseudo_rate.png",     "heat_pseudo_top.png", "heat_pseudo_side.png",
                                  "heat_stops_top.png",  "heat_stops_side.png", "causes.png",
                                  "fig5.png"};
@@ -81,7 +64,8 @@ json checked_page(const std::string& dir) {
   EXPECT_NE(page.find("</html>"), std::string::npos) << "index.html is cut short";
   for (const char* name : kPictures) {
     const std::string path = dir + "/" + name;
-    const auto [w, h] = png_size(path);
+    const testing::RgbImage png = testing::read_png_rgb(path);
+    const int w = png.width, h = png.height;
     EXPECT_GT(w, 100) << name << " does not decode as a PNG";
     EXPECT_GT(h, 100) << name;
     EXPECT_NE(page.find("src=\"data:image/png;base64," + base64(read_text(path)) + "\""), std::string::npos)
@@ -113,7 +97,7 @@ TEST(AnalyzeCommand, RunsAScenarioWithDumpsIntoValidPicturesAndAPage) {
     FAIL() << "CELLWATCH_REQUIRE_MATPLOTLIB is set (CI): " << out;
   if (python_missing(out)) GTEST_SKIP() << out;
   ASSERT_EQ(status, 0) << out;
-  const std::vector<json> lines = read_report(scenario_out + "/report.jsonl");
+  const std::vector<json> lines = testing::read_report_lines(scenario_out + "/report.jsonl");
   ASSERT_EQ(lines.size(), 3u) << "the scenario is run with --start 5 --frames 3";
   EXPECT_NEAR(lines[0]["time"].get<double>(), 5.0 / 15, 1e-6) << "frame 5 at the paper cell's 15 Hz";
   EXPECT_TRUE(lines[2].contains("fused_objects")) << "the scenario is run with --dump";

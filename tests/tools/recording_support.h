@@ -31,15 +31,8 @@ inline void write_text(const std::string& path, const std::string& text) {
 
 // The report's lines without the timings (the only thing two runs of one cycle may differ in).
 inline std::vector<nlohmann::json> read_report(const std::string& path) {
-  std::vector<nlohmann::json> lines;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    nlohmann::json j = nlohmann::json::parse(line);
-    j.erase("stage_ms");
-    lines.push_back(std::move(j));
-  }
-  inline_geometry(lines, path);
+  std::vector<nlohmann::json> lines = read_report_lines(path);
+  for (nlohmann::json& j : lines) j.erase("stage_ms");
   return lines;
 }
 

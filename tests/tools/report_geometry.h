@@ -1,10 +1,11 @@
-// A dumped report's meshes put back inline ({"vertices": [[x,y,z],...], "faces": [[i,j,k],...]})
+// A report's lines as JSON, a dumped report's meshes put back inline ({"vertices": [[x,y,z],...], "faces": [[i,j,k],...]})
 // from its geometry file (tools/geometry_file.h), so a test reads every report the same way.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,6 +41,16 @@ inline void inline_geometry(std::vector<nlohmann::json>& lines, const std::strin
       for (nlohmann::json& s : line["cell"]["sensors"]) inline_mesh(s["frustum"], *g);
     }
   }
+}
+
+// The report's lines, its meshes inline.
+inline std::vector<nlohmann::json> read_report_lines(const std::string& path) {
+  std::vector<nlohmann::json> lines;
+  std::ifstream in(path);
+  for (std::string text; std::getline(in, text);)
+    if (!text.empty()) lines.push_back(nlohmann::json::parse(text));
+  inline_geometry(lines, path);
+  return lines;
 }
 
 }  // namespace cellwatch::testing

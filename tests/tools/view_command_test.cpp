@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
-#include <png.h>
 
 #include <cmath>
 #include <cstdio>
@@ -15,9 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/png_image.h"
 #include "tests/support/property.h"
 #include "tests/support/temp_dir.h"
 #include "tests/tools/cellwatch_cli.h"
+#include "tests/tools/report_geometry.h"
 
 namespace cellwatch {
 namespace {
@@ -29,14 +30,6 @@ std::string read_text(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-std::vector<json> read_report(const std::string& path) {
-  std::vector<json> lines;
-  std::ifstream in(path);
-  std::string text;
-  while (std::getline(in, text)) lines.push_back(json::parse(text));
-  return lines;
 }
 
 // The text between `begin` and the next `end` after it ("" when absent).
@@ -68,24 +61,6 @@ std::string chromium_path() {
   return "";
 }
 
-struct Rgb {
-  int width = 0, height = 0;
-  std::vector<unsigned char> pixels;  // RGB, row-major
-};
-
-Rgb read_png(const std::string& path) {
-  png_image image{};
-  image.version = PNG_IMAGE_VERSION;
-  Rgb out;
-  if (!png_image_begin_read_from_file(&image, path.c_str())) return out;
-  image.format = PNG_FORMAT_RGB;
-  out.pixels.resize(PNG_IMAGE_SIZE(image));
-  if (!png_image_finish_read(&image, nullptr, out.pixels.data(), 0, nullptr)) return {};
-  out.width = static_cast<int>(image.width);
-  out.height = static_cast<int>(image.height);
-  return out;
-}
-
 TEST(ViewCommand, HeadlessChromiumShowsTheReportsObjectsAtAFrame) {
   const std::string chromium = chromium_path();
   if (chromium.empty() && std::getenv("CELLWATCH_REQUIRE_CHROMIUM"))
@@ -104,7 +79,7 @@ TEST(ViewCommand, HeadlessChromiumShowsTheReportsObjectsAtAFrame) {
   ASSERT_EQ(status, 0) << out;
   EXPECT_NE(out.find("3 cycles, ground truth"), std::string::npos) << out;
 
-  const std::vector<json> lines = read_report(report);
+  const std::vector<json> lines = testing::read_report_lines(report);
   ASSERT_EQ(lines.size(), 3u);
   const json& line = lines[2];
   const long frame = line["frame"].get<long>();
@@ -156,7 +131,7 @@ TEST(ViewCommand, HeadlessChromiumShowsTheReportsObjectsAtAFrame) {
 
   // The screenshot shows the scene: in the 3-D view (left of the side panel, above the timeline)
   // a good share of pixels is not the page's background, and the fused objects' red or violet is there.
-  const Rgb image = read_png(shot);
+  const testing::RgbImage image = testing::read_png_rgb(shot);
   ASSERT_EQ(image.width, 1000) << shot;
   ASSERT_EQ(image.height, 640) << shot;
   int drawn = 0, coloured = 0, total = 0;
