@@ -33,8 +33,12 @@ Mesh read_mesh(const json& m, const GeometryFile* geometry, const std::string& w
   Mesh out;
   if (vertices.is_number_integer() || faces.is_number_integer()) {
     if (!geometry) throw ConfigError(where + ": the mesh refers to a geometry file, but the report's first line names none");
-    out.vertices = geometry->vertices(vertices.get<long>());
-    out.faces = geometry->faces(faces.get<long>());
+    try {
+      out.vertices = geometry->vertices(vertices.get<long>());
+      out.faces = geometry->faces(faces.get<long>());
+    } catch (const ConfigError& e) {
+      throw ConfigError(where + ": " + e.what());  // which line and mesh asked for the block
+    }
     return out;
   }
   for (const json& p : vertices) {

@@ -26,7 +26,8 @@ class ViewerPage {
   explicit ViewerPage(Config config);
   // Reads the report and writes the page. Throws ConfigError naming the file (and line, and key)
   // for a report that cannot be read, is not JSON Lines, has no geometry (not written with
-  // --dump), holds a face whose index is outside its vertices, or has no cycle in the selection;
+  // --dump), holds a face whose index is outside its vertices, refers to a geometry file it does
+  // not name or to a block that file does not hold, or has no cycle in the selection;
   // and when the page cannot be written.
   Written write(const std::string& report_path, const std::string& html_path) const;
 

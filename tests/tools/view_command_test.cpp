@@ -19,6 +19,7 @@
 #include "tests/support/temp_dir.h"
 #include "tests/tools/cellwatch_cli.h"
 #include "tests/tools/report_geometry.h"
+#include "tools/geometry_file.h"
 
 namespace cellwatch {
 namespace {
@@ -227,6 +228,28 @@ TEST(ViewCommand, BadReportsAreErrorsNamingTheFileLineAndKey) {
   out = testing::cellwatch_cli("view " + path + " --out " + dir + "/b.html", status);
   EXPECT_NE(status, 0);
   EXPECT_NE(out.find(path + ":1: fused_objects[0].faces: index 9 is outside the 4 vertices"), std::string::npos) << out;
+
+  // Meshes in a geometry file: none named, or an id it does not hold.
+  json refs = json::parse(read_text(write_report(dir, 1)));
+  refs["fused_objects"][0]["vertices"] = 0;
+  refs["fused_objects"][0]["faces"] = 7;
+  std::ofstream(path) << refs.dump() << "\n";
+  out = testing::cellwatch_cli("view " + path + " --out " + dir + "/b.html", status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find(path + ":1: fused_objects[0]: the mesh refers to a geometry file, but the report's first line names none"),
+            std::string::npos) << out;
+  {
+    tools::GeometryFileWriter w(dir + "/bad.geom");
+    const Vec3 v[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    const std::array<int, 3> f[1] = {{0, 1, 2}};
+    w.vertices(v);
+    w.faces(f);
+  }
+  refs["geometry"] = "bad.geom";
+  std::ofstream(path) << refs.dump() << "\n";
+  out = testing::cellwatch_cli("view " + path + " --out " + dir + "/b.html", status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(out.find(path + ":1: fused_objects[0]: " + dir + "/bad.geom: no block 7 (the file has 2)"), std::string::npos) << out;
 
   std::ofstream(path) << "{\"frame\": 0, \n";
   out = testing::cellwatch_cli("view " + path + " --out " + dir + "/c.html", status);
