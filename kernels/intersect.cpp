@@ -28,6 +28,34 @@ bool inside_all(const ConvexPolytope& p, const ConvexPolytope& q, double toleran
   return true;
 }
 
+// True when some plane of q has every vertex of p more than `margin` beyond it. Clipping p by
+// q's planes in order then ends empty at that plane at the latest: whatever the cuts before it
+// keep, every vertex is a vertex of p or a point on one of its edges, so still beyond it (the
+// margin covers their round-off), and a cut with no vertex inside returns empty. Saying so
+// first skips those cuts and gives the same answer.
+bool separated(const ConvexPolytope& p, const ConvexPolytope& q, double margin) {
+  const Aabb& box = p.bounds();
+  const Vec3 centre = box.center(), half = 0.5 * box.size();
+  for (const Plane& pl : q.planes()) {
+    if (!finite_plane(pl)) continue;  // the clipping skips it too
+    const Vec3& n = pl.normal;
+    const double reach = std::fabs(n.x) * half.x + std::fabs(n.y) * half.y + std::fabs(n.z) * half.z;
+    const double mid = dot(n, centre) - pl.offset;
+    // Written so that a NaN counts as not beyond (the clipping keeps such a vertex).
+    if (!(mid + reach > margin)) continue;  // the whole box is not beyond
+    if (mid - reach > margin) return true;
+    bool beyond = true;
+    for (const Vec3& v : p.vertices()) {
+      if (!(pl.signed_distance(v) > margin)) {
+        beyond = false;
+        break;
+      }
+    }
+    if (beyond) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void PolytopeClipper::load(const ConvexPolytope& p) {
@@ -417,6 +445,9 @@ bool PolytopeClipper::intersect(const ConvexPolytope& a, const ConvexPolytope& b
     out = other;
     return true;
   }
+  // Beyond 2 tolerances a cut finds no vertex inside its pushed plane's band; 1e-12 m more
+  // covers the round-off of the cut vertices (and a zero tolerance).
+  if (separated(subject, other, 2 * tolerance + 1e-12)) return false;
   load(subject);
   for (const Plane& pl : other.planes()) {
     if (cut_or_keep(pl, tolerance) == Result::empty) return false;
