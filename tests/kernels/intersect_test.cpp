@@ -481,6 +481,61 @@ TEST(Intersect, AdversarialPairsAgainstOracles) {
   report(tally);
 }
 
+// intersect() answers "empty" before any cut when a plane of the other polytope has every vertex
+// of the clipped one beyond it by 2 tolerances. Oracle: the plane-by-plane clip (clip() per plane,
+// no such shortcut) must agree on emptiness for gaps on both sides of that margin, including the
+// tolerance bands where touching polytopes give a sliver; the full oracle check runs as well.
+TEST(Intersect, FaceSeparatedPairsAnswerAsThePlaneByPlaneClip) {
+  auto rng = testing::test_rng();
+  PolytopeClipper clipper, oracle;
+  Tally tally;
+  const double gaps[] = {-kTol, 0, 0.25 * kTol, 0.5 * kTol, kTol, 1.5 * kTol, 2 * kTol, 2 * kTol + 1e-12, 2 * kTol + 2e-12,
+                         3 * kTol, 1e-6, 0.05};
+  for (int i = 0; i < testing::property_cases(400); ++i) {
+    const auto first = testing::random_polytope(rng, {}, uniform(rng, 0.2, 2));
+    const auto second = testing::random_polytope(rng, {}, uniform(rng, 0.2, 2));
+    // Put `loose`'s vertex nearest to one of `fixed`'s faces at the gap above the face's centre
+    // (small gaps touch: a sliver; larger ones are apart).
+    const ConvexPolytope& fixed = i % 2 == 0 ? first : second;
+    const ConvexPolytope& loose = i % 2 == 0 ? second : first;
+    const int face = static_cast<int>(rng() % fixed.face_count());
+    const Plane pl = fixed.plane(face);
+    Vec3 centre{};
+    for (const int v : fixed.face(face)) centre = centre + fixed.vertices()[v];
+    centre = (1.0 / static_cast<double>(fixed.face(face).size())) * centre;
+    Vec3 nearest = loose.vertices()[0];
+    for (const Vec3& v : loose.vertices())
+      if (pl.signed_distance(v) < pl.signed_distance(nearest)) nearest = v;
+    const double gap = gaps[i % std::size(gaps)];
+    const ConvexPolytope moved = testing::translated(loose, centre + gap * pl.normal - nearest);
+    // Both argument orders (intersect() clips the cheaper one, so either may be the clipped).
+    const ConvexPolytope& p = i % 4 < 2 ? moved : fixed;
+    const ConvexPolytope& q = i % 4 < 2 ? fixed : moved;
+
+    ConvexPolytope out;
+    const bool nonempty = clipper.intersect(p, q, out);
+    // The same choice of the clipped polytope as intersect(): the cheaper one.
+    const bool clip_p = p.vertices().size() * q.planes().size() <= q.vertices().size() * p.planes().size();
+    ConvexPolytope expected = clip_p ? p : q;
+    const ConvexPolytope& by = clip_p ? q : p;
+    bool expected_nonempty = true;
+    for (const Plane& plane : by.planes()) {
+      if (!oracle.clip(expected, plane)) {
+        expected_nonempty = false;
+        break;
+      }
+    }
+    ASSERT_EQ(nonempty, expected_nonempty) << "case " << i << ", gap " << gap;
+    if (nonempty) {
+      EXPECT_EQ(out.vertices().size(), expected.vertices().size()) << "case " << i;
+    }
+    check_intersection(p, q, rng, tally);
+    if (::testing::Test::HasFailure()) break;
+  }
+  report(tally);
+  EXPECT_GT(tally.empty, tally.cases / 4);
+}
+
 TEST(Intersect, ChainedClipsStayValid) {
   // Fusion intersects one object with several sensors' hulls in turn.
   auto rng = testing::test_rng();
