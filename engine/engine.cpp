@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <array>
@@ -94,6 +95,7 @@ struct Engine::Impl {
   std::vector<IdImage> virtual_links;
   JointConfigurations configurations;
   SafetyZones zones;
+  int zone_failed = -1;  // the swept zone that failed in this cycle's zone task (-1: none)
 
   Fusion fusion, known_fusion;
   WorkBudget work;  // the cycle's geometric operations, shared by fusion, groups and distances
@@ -270,7 +272,9 @@ struct Engine::Impl {
   // The steps of the cycle, in order (DESIGN.md); each returns false when the cycle is unsafe.
   void start_report(const CycleInput& in);
   bool check_input(const CycleInput& in);
-  bool place_robot(const CycleInput& in);
+  void place_robot(const CycleInput& in);
+  int generate_zones();
+  bool join_zones();
   void run_per_sensor(const CycleInput& in);
   void split_per_sensor_time(double section_ms);
   bool check_integrity();
@@ -341,17 +345,33 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   last_time = in.time;
   CycleReport& r = report;
 
-  const bool input_ok = check_input(in) && place_robot(in);
-  r.stage_ms.zones = lap();
-  if (!input_ok) return finish(dt);
-  run_per_sensor(in);
-  split_per_sensor_time(lap());
-  if (!check_integrity()) return finish(dt);
-  if (!collect_sensor_stages()) return finish(dt);
-  explain_known();
-  r.stage_ms.known = lap();
-  fuse();
-  r.stage_ms.fusion = lap();
+  if (!check_input(in)) {
+    r.stage_ms.zones = lap();
+    return finish(dt);
+  }
+  place_robot(in);
+  // The safety zones depend on the joint state only: they are generated in a task beside the
+  // per-sensor section and fusion (which leave a core idle in their serial parts) and joined
+  // before the distance step, the first that reads them.
+  bool ok = true;
+  arena.execute([&] {
+    tbb::task_group zone_task;
+    zone_task.run([&] { zone_failed = generate_zones(); });
+    r.stage_ms.zones = lap();
+    run_per_sensor(in);
+    split_per_sensor_time(lap());
+    ok = check_integrity() && collect_sensor_stages();
+    if (ok) {
+      explain_known();
+      r.stage_ms.known = lap();
+      fuse();
+      r.stage_ms.fusion = lap();
+    }
+    zone_task.wait();
+  });
+  r.stage_ms.zones += lap();  // the wait for the zone task beyond the steps above
+  if (!join_zones() || !ok) return finish(dt);
+  r.safety_zones = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
   r.safe = check_collisions();
   r.stage_ms.distance = lap();
   if (r.safe || r.collision) explain_objects(in);
@@ -427,32 +447,46 @@ bool Engine::Impl::check_input(const CycleInput& in) {
   return true;
 }
 
-// Safety zones at q_now (configuration 0) and over the motion to every lookahead configuration
-// (swept: nothing between two samples goes unchecked); the robot's scene and its known bodies at
-// q_now. Returns false when a swept zone failed (the cycle is unsafe).
-bool Engine::Impl::place_robot(const CycleInput& in) {
-  if (!config.robot) return true;
+// The robot at q_now: its scene (for the virtual images) and its known bodies; the joint
+// configurations of the safety zones (q_now, then every lookahead configuration).
+void Engine::Impl::place_robot(const CycleInput& in) {
+  if (!config.robot) return;
   const int dof = config.robot->dof();
   const int k = 1 + static_cast<int>(in.lookahead.size()) / dof;
   configurations.resize(k, dof);
   std::copy(in.q_now.begin(), in.q_now.end(), configurations[0].begin());
   for (int c = 1; c < k; ++c)
     std::copy_n(in.lookahead.begin() + static_cast<std::ptrdiff_t>(c - 1) * dof, dof, configurations[c].begin());
-  const int failed = config.swept_zones ? zone_generator->generate_swept(configurations, config.X_WB, zones) : -1;
-  if (!config.swept_zones) zone_generator->generate(configurations, config.X_WB, zones);
-  report.zones = zones.size();
-  if (failed >= 0) {  // its zone is empty: unsafe, never free space
-    fail(UnsafeReason::hull_failed, -1, "swept zone ", failed, " (link ", zones.sources[failed].link,
-         ", configuration ", zones.sources[failed].config - 1, " to ", zones.sources[failed].config, ") failed");
-  }
   robot_scene->set_configuration(in.q_now);
-  if (body_links.empty()) return failed < 0;
+  if (body_links.empty()) return;
   config.robot->link_poses(in.q_now, config.X_WB, X_WL);
   for (size_t b = 0; b < body_links.size(); ++b) {
     bodies[b] = link_bodies_L[b];  // copy-assignment reuses the capacity
     bodies[b].transform(X_WL[body_links[b]]);
   }
-  return failed < 0;
+}
+
+// Safety zones at q_now (configuration 0) and over the motion to every lookahead configuration
+// (swept: nothing between two samples goes unchecked). Runs in the zone task: touches only the
+// zone generator and `zones`. Returns the zone that failed, or -1.
+int Engine::Impl::generate_zones() {
+  if (!config.robot) return -1;
+  if (config.swept_zones) return zone_generator->generate_swept(configurations, config.X_WB, zones);
+  zone_generator->generate(configurations, config.X_WB, zones);
+  return -1;
+}
+
+// After the zone task: a failed zone makes the cycle unsafe (its zone is empty: never free
+// space). It outranks the reason of any step after it, as when the zones ran first; the report
+// then also holds what those steps measured.
+bool Engine::Impl::join_zones() {
+  report.zones = zones.size();
+  if (zone_failed >= 0) {
+    const int z = zone_failed;
+    return fail(UnsafeReason::hull_failed, -1, "swept zone ", z, " (link ", zones.sources[z].link,
+                ", configuration ", zones.sources[z].config - 1, " to ", zones.sources[z].config, ") failed");
+  }
+  return true;
 }
 
 bool Engine::Impl::with_known() const { return robot_scene || !static_depth.empty(); }
@@ -465,33 +499,32 @@ bool Engine::Impl::with_known() const { return robot_scene || !static_depth.empt
 void Engine::Impl::run_per_sensor(const CycleInput& in) {
   const int n = static_cast<int>(sensors.size());
   const bool with = with_known();
-  arena.execute([&] {
-    tbb::parallel_for(0, n, [&](int i) {
-      auto t = Clock::now();
-      const auto step = [&t] {
-        const auto now = Clock::now();
-        const double ms = std::chrono::duration<double, std::milli>(now - t).count();
-        t = now;
-        return ms;
-      };
-      if (with) render_known(i);
-      sensor_ms[i][0] = step();
-      if (config.integrity.enabled)
-        integrity[i]->check(in.frames[i].depth, with ? std::span<const float>(virtual_depth[i].pixels) : std::span<const float>(),
-                            with ? std::span<const std::int32_t>(virtual_links[i].pixels) : std::span<const std::int32_t>());
-      sensor_ms[i][1] = step();
-      SensorStage::Input input{in.frames[i].depth, {}, {}};
-      if (with) {
-        input.virtual_depth = virtual_depth[i].pixels;
-        input.virtual_links = virtual_links[i].pixels;
-      }
-      status[i] = stages[i]->run(input, outputs[i]);
-      if (voxels) {  // this cycle's hulls only: the layer keeps nothing from the last cycle
-        voxels->clear(i);
-        voxels->mark(i, outputs[i].hulls.items());
-      }
-      sensor_ms[i][2] = step();
-    });
+  // Runs inside process()'s arena (beside the zone task).
+  tbb::parallel_for(0, n, [&](int i) {
+    auto t = Clock::now();
+    const auto step = [&t] {
+      const auto now = Clock::now();
+      const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+      t = now;
+      return ms;
+    };
+    if (with) render_known(i);
+    sensor_ms[i][0] = step();
+    if (config.integrity.enabled)
+      integrity[i]->check(in.frames[i].depth, with ? std::span<const float>(virtual_depth[i].pixels) : std::span<const float>(),
+                          with ? std::span<const std::int32_t>(virtual_links[i].pixels) : std::span<const std::int32_t>());
+    sensor_ms[i][1] = step();
+    SensorStage::Input input{in.frames[i].depth, {}, {}};
+    if (with) {
+      input.virtual_depth = virtual_depth[i].pixels;
+      input.virtual_links = virtual_links[i].pixels;
+    }
+    status[i] = stages[i]->run(input, outputs[i]);
+    if (voxels) {  // this cycle's hulls only: the layer keeps nothing from the last cycle
+      voxels->clear(i);
+      voxels->mark(i, outputs[i].hulls.items());
+    }
+    sensor_ms[i][2] = step();
   });
 }
 
@@ -589,7 +622,6 @@ void Engine::Impl::fuse() {
   }
   r.fused = static_cast<int>(fused.size());
   r.fused_objects = fused.items();
-  r.safety_zones = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
 }
 
 // C: distance and collision.
