@@ -99,37 +99,75 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
 }
 
 SensorStage::Status SensorStage::virtual_pass(const Input& in, Output& out) {
-  // Known objects: the virtual image, one segment (or more) per link. It goes through the same
-  // depth filter as the real one, so that the two stay comparable pixel by pixel (a mean blends
-  // neighbouring links alike in both).
-  std::span<const float> vdepth = in.virtual_depth;
-  if (config_.mean_filter) {
-    depth_mean_3x3(vdepth, shape_, config_.mean, filtered_b_);
-    vdepth = filtered_b_;
-  }
-  shadow_intervals(clip_, sensor_.center_rays().range_factor, vdepth, virtual_shadow_, virtual_);
-  virtual_near0_.swap(virtual_.near_depth);
-  virtual_links0_.resize(in.virtual_links.size());
-  for (size_t p = 0; p < virtual_links0_.size(); ++p) {  // one pass, branch-free
-    const bool none = in.virtual_links[p] < 0 || virtual_near0_[p] == kInf;
-    virtual_near0_[p] = none ? kInf : virtual_near0_[p];
-    virtual_links0_[p] = none ? -1 : in.virtual_links[p];
-  }
-  // The first dilation reads the undilated images (kept for the real pass): no copy before it.
-  const int passes = (config_.dilate_footprints ? 1 : 0) + config_.extra_known_dilations;
-  if (passes == 0) {
-    virtual_near_ = virtual_near0_;
-    virtual_links_ = virtual_links0_;
-  }
-  for (int k = 0; k < passes; ++k) {
-    dilate_footprints(k == 0 ? virtual_near0_ : virtual_near_, k == 0 ? virtual_links0_ : virtual_links_, shape_,
-                      dilation_depth_, dilation_links_);
-    virtual_near_.swap(dilation_depth_);
-    virtual_links_.swap(dilation_links_);
-  }
+  // Known objects: the virtual image, one segment (or more) per link.
+  place_known_window(known_near_depths(in));
   const Status s = segment_and_hull(virtual_near_, virtual_links_, nullptr, out.known_hulls);
   virtual_labels_.assign(labels_.begin(), labels_.end());
   return s;
+}
+
+ImageWindow SensorStage::known_near_depths(const Input& in) {
+  // A pixel whose link is none is none after masking, and each later step reaches one pixel
+  // (the mean, each dilation): outside the known pixels' bounding box grown by that reach, every
+  // result is none (near +inf, link -1). Inside, the window holds every pixel a result reads, and
+  // the kernels' "no neighbour beyond the image" at the window's edge equals the none there.
+  const int passes = (config_.dilate_footprints ? 1 : 0) + config_.extra_known_dilations;
+  const ImageWindow win =
+      bounding_window(shape_, std::max(passes, 1), [&](size_t p) { return in.virtual_links[p] >= 0; });
+  if (win.empty()) return win;
+  const ImageShape ws = win.shape();
+  const int w = shape_.width;
+  // The same depth filter as the real image gets, so that the two stay comparable pixel by pixel
+  // (a mean blends neighbouring links alike in both).
+  copy_from_window<float>(in.virtual_depth, w, win, win_depth_);
+  std::span<const float> vdepth = win_depth_;
+  if (config_.mean_filter) {
+    depth_mean_3x3(vdepth, ws, config_.mean, filtered_b_);
+    vdepth = filtered_b_;
+  }
+  copy_from_window<float>(clip_.t_in, w, win, win_clip_.t_in);
+  copy_from_window<float>(clip_.t_out, w, win, win_clip_.t_out);
+  copy_from_window<float>(sensor_.center_rays().range_factor, w, win, win_range_);
+  shadow_intervals(win_clip_, win_range_, vdepth, virtual_shadow_, virtual_);
+  win_near0_.swap(virtual_.near_depth);
+  copy_from_window<std::int32_t>(in.virtual_links, w, win, win_links_in_);
+  win_links0_.resize(win_links_in_.size());
+  for (size_t p = 0; p < win_links0_.size(); ++p) {  // one pass, branch-free
+    const bool none = win_links_in_[p] < 0 || win_near0_[p] == kInf;
+    win_near0_[p] = none ? kInf : win_near0_[p];
+    win_links0_[p] = none ? -1 : win_links_in_[p];
+  }
+  // The first dilation reads the undilated images (kept for the real pass): no copy before it.
+  if (passes == 0) {
+    win_near_ = win_near0_;
+    win_links_ = win_links0_;
+  }
+  for (int k = 0; k < passes; ++k) {
+    dilate_footprints(k == 0 ? win_near0_ : win_near_, k == 0 ? win_links0_ : win_links_, ws, dilation_depth_,
+                      dilation_links_);
+    win_near_.swap(dilation_depth_);
+    win_links_.swap(dilation_links_);
+  }
+  return win;
+}
+
+void SensorStage::place_known_window(const ImageWindow& win) {
+  // The full images hold data only in the last window: clear that, then copy this one in.
+  const size_t n = shape_.pixels();
+  const int w = shape_.width;
+  if (virtual_near_.size() != n) {
+    for (auto* d : {&virtual_near0_, &virtual_near_}) d->assign(n, kInf);
+    for (auto* l : {&virtual_links0_, &virtual_links_}) l->assign(n, -1);
+  } else {
+    for (auto* d : {&virtual_near0_, &virtual_near_}) fill_window(placed_, w, kInf, std::span<float>(*d));
+    for (auto* l : {&virtual_links0_, &virtual_links_}) fill_window(placed_, w, std::int32_t{-1}, std::span<std::int32_t>(*l));
+  }
+  placed_ = win;
+  if (win.empty()) return;
+  copy_into_window<float>(win_near0_, win, w, virtual_near0_);
+  copy_into_window<float>(win_near_, win, w, virtual_near_);
+  copy_into_window<std::int32_t>(win_links0_, win, w, virtual_links0_);
+  copy_into_window<std::int32_t>(win_links_, win, w, virtual_links_);
 }
 
 std::span<const float> SensorStage::filter_real(std::span<const float> depth) {

@@ -18,6 +18,7 @@
 #include "engine/shadow_hull.h"
 #include "engine/shadow_hull_builder.h"
 #include "kernels/depth_filters.h"
+#include "kernels/image_window.h"
 #include "kernels/reusable_list.h"
 #include "kernels/segment_labels.h"
 #include "kernels/shadow_interval.h"
@@ -105,10 +106,18 @@ class SensorStage {
   const ShadowIntervals& intervals() const { return real_; }
   std::span<const float> near_depth() const { return real_near_; }  // after dilation
   std::span<const std::int32_t> labels() const { return labels_; }
+  // The last virtual pass's known near depths and links, after dilation (full images).
+  std::span<const float> virtual_near_depth() const { return virtual_near_; }
+  std::span<const std::int32_t> virtual_link_ids() const { return virtual_links_; }
 
  private:
   // The steps of run(), in order.
   Status virtual_pass(const Input& in, Output& out);
+  // The virtual pass's per-pixel steps (mean, intervals, masking, dilations) on the compact window
+  // around the known bodies' pixels; returns the window.
+  ImageWindow known_near_depths(const Input& in);
+  // The window's results into the full images (none outside it).
+  void place_known_window(const ImageWindow& win);
   std::span<const float> filter_real(std::span<const float> depth);  // flying pixels, mean
   // Small depth-continuous components in front of everything around them are removed, small
   // unknown components enclosed by known pixels join them (see speck_pixels).
@@ -145,6 +154,11 @@ class SensorStage {
   std::vector<std::int32_t> dilation_links_;
   std::vector<std::uint8_t> mask_, classes_;
   std::vector<std::int32_t> key_, labels_, virtual_labels_;
+  // The virtual pass's compact window images, and the window the full images hold data in.
+  std::vector<float> win_depth_, win_range_, win_near0_, win_near_;
+  std::vector<std::int32_t> win_links_in_, win_links0_, win_links_;
+  RayBoxClip win_clip_;
+  ImageWindow placed_;
 };
 
 }  // namespace cellwatch

@@ -7,8 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
 #include <string>
 
+#include "kernels/footprint_dilation.h"
 #include "sensors/look_at.h"
 #include "sensors/raycast_scene.h"
 #include "sensors/shape.h"
@@ -282,6 +286,94 @@ TEST(SensorStageSpecks, AnIsolatedOutlierInFreeSpaceIsStillRemoved) {
       ASSERT_EQ(stage.run({d.pixels, {}, {}}, out), SensorStage::Status::ok);
       EXPECT_EQ(out.hulls.size(), at_border ? 1u : 0u) << (at_border ? "at the border" : "inside");
       EXPECT_EQ(out.speck_pixels, at_border ? 0 : 2);
+    }
+  }
+}
+
+// The virtual pass on the full image, step by step (the oracle of the windowed pass).
+void full_image_known_near(const Cell& cell, const SensorStage::Config& c, std::span<const float> vdepth,
+                           std::span<const std::int32_t> links, std::vector<float>& near,
+                           std::vector<std::int32_t>& ids) {
+  const ImageShape shape{cell.sensor.width(), cell.sensor.height()};
+  const RayGrid& rays = cell.sensor.center_rays();
+  RayBoxClip clip;
+  clip_rays_to_box(PixelRays{rays.x_W, rays.y_W, rays.z_W, rays.range_factor}, cell.sensor.origin_W(), cell.clip_box,
+                   clip);
+  std::vector<float> mean;
+  if (c.mean_filter) {
+    depth_mean_3x3(vdepth, shape, c.mean, mean);
+    vdepth = mean;
+  }
+  const float keep = static_cast<float>(
+      std::max(0.0, 1.0 - c.footprint_slope / std::min(cell.sensor.intrinsics().fx, cell.sensor.intrinsics().fy)));
+  const ShadowConfig sc{.noise_margin = c.known_margin,
+                        .noise_margin_per_m = c.known_margin_per_m,
+                        .min_range = 0,
+                        .max_range = std::numeric_limits<float>::infinity(),
+                        .invalid_is_empty = true,
+                        .near_keep = keep};
+  ShadowIntervals iv;
+  shadow_intervals(clip, rays.range_factor, vdepth, sc, iv);
+  near = iv.near_depth;
+  ids.assign(links.begin(), links.end());
+  for (size_t p = 0; p < near.size(); ++p)
+    if (ids[p] < 0 || near[p] == std::numeric_limits<float>::infinity()) {
+      near[p] = std::numeric_limits<float>::infinity();
+      ids[p] = -1;
+    }
+  std::vector<float> d;
+  std::vector<std::int32_t> k;
+  for (int pass = 0; pass < (c.dilate_footprints ? 1 : 0) + c.extra_known_dilations; ++pass) {
+    reference::dilate_footprints(near, ids, shape, d, k);
+    near.swap(d);
+    ids.swap(k);
+  }
+}
+
+TEST(SensorStageKnown, WindowedVirtualPassEqualsTheFullImageOne) {
+  // The virtual pass runs on the window around the known pixels only; its near depths and links
+  // must be those of the same steps on the whole image, bit for bit, as the window moves over the
+  // image (touching every border) from one run of a stage to the next.
+  Cell cell(DepthKind::radial, Shape::sphere(0.2), true);
+  const int w = cell.sensor.width(), h = cell.sensor.height();
+  std::vector<SensorStage::Config> configs(4);
+  configs[1].mean_filter = true;
+  configs[1].mean.gate_abs = 0.05f;
+  configs[2].extra_known_dilations = 0;
+  configs[3].dilate_footprints = false;
+  configs[3].extra_known_dilations = 2;
+  configs[3].mean_filter = true;
+  std::vector<float> vdepth(static_cast<size_t>(w) * h), real(vdepth.size(), 3.0f), near;
+  std::vector<std::int32_t> links(vdepth.size()), ids;
+  for (const SensorStage::Config& c : configs) {
+    SensorStage stage(cell.sensor, 0, cell.clip_box, c);
+    SensorStage::Output out;
+    for (int k = 0; k < testing::property_cases(60); ++k) {
+      auto rng = testing::case_rng(k);
+      std::uniform_real_distribution<float> depth(1.0f, 4.0f);
+      std::fill(vdepth.begin(), vdepth.end(), std::numeric_limits<float>::infinity());
+      std::fill(links.begin(), links.end(), -1);
+      const int blobs = static_cast<int>(rng() % 4);  // 0: no known pixel at all
+      for (int b = 0; b < blobs; ++b) {
+        const int x0 = static_cast<int>(rng() % w), y0 = static_cast<int>(rng() % h);
+        const int x1 = std::min(w, x0 + 1 + static_cast<int>(rng() % (w / 2))),
+                  y1 = std::min(h, y0 + 1 + static_cast<int>(rng() % (h / 2)));
+        for (int y = y0; y < y1; ++y)
+          for (int x = x0; x < x1; ++x) {
+            const size_t p = static_cast<size_t>(y) * w + x;
+            vdepth[p] = depth(rng);
+            links[p] = rng() % 16 == 0 ? -1 : b;  // holes inside a body's silhouette too
+          }
+      }
+      ASSERT_EQ(stage.run({real, vdepth, links}, out), SensorStage::Status::ok);
+      full_image_known_near(cell, c, vdepth, links, near, ids);
+      const auto got = stage.virtual_near_depth();
+      const auto got_ids = stage.virtual_link_ids();
+      ASSERT_EQ(got.size(), near.size());
+      size_t differ = 0;
+      for (size_t p = 0; p < near.size(); ++p)
+        differ += std::memcmp(&got[p], &near[p], sizeof(float)) != 0 || got_ids[p] != ids[p];
+      EXPECT_EQ(differ, 0u) << testing::case_label(k) << ", " << blobs << " bodies";
     }
   }
 }
