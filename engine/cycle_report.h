@@ -31,12 +31,19 @@ enum class UnsafeReason {
 const char* to_string(UnsafeReason reason);
 
 // Wall-clock milliseconds of the cycle's steps, in cycle order; they add up to `total` (up to the
-// few microseconds between the steps). Parallel steps count their wall time, not their CPU time.
+// few microseconds between the steps). Each counts wall time, not CPU time. Per sensor, the
+// virtual image, camera integrity, the sensor stage and the voxel marks run in one parallel
+// section (one task per sensor); `virtual_images`, `integrity` and `sensors` are that section's
+// wall time split in the shares of the three parts' thread time summed over the sensors. The
+// safety zones are generated in a task beside the steps after the section (integrity verdicts,
+// known space, fusion) and joined before `distance`: their time is hidden in those steps' wall
+// time, and `zones` holds only what the cycle spent on them on its own path.
 struct StageTimes {
-  double zones = 0;           // input checks, safety zones, the robot's pose (scene and known bodies)
-  double virtual_images = 0;  // virtual depth images of the known bodies (per sensor, in parallel)
-  double integrity = 0;       // camera integrity (per sensor, in parallel)
-  double sensors = 0;         // the per-sensor stage (in parallel) and the voxel marks
+  double zones = 0;           // input checks, the robot's pose (scene and known bodies), and the
+                              // wait for the zone task at its join (0 when it finished first)
+  double virtual_images = 0;  // share of the per-sensor section: virtual depth images of the known bodies
+  double integrity = 0;       // share of the per-sensor section: camera integrity
+  double sensors = 0;         // share of the per-sensor section: the sensor stage and the voxel marks
   double known = 0;           // the space the known bodies explain (and the reported known volumes)
   double fusion = 0;          // fusion, fragment groups, the voxel self-check
   double distance = 0;        // distance and collision check
