@@ -350,16 +350,17 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
     return finish(dt);
   }
   place_robot(in);
+  r.stage_ms.zones = lap();
   // The safety zones depend on the joint state only: they are generated in a task beside the
-  // per-sensor section and fusion (which leave a core idle in their serial parts) and joined
-  // before the distance step, the first that reads them.
+  // serial steps after the per-sensor section (integrity verdicts, known space, fusion: a core is
+  // idle there, while the section keeps both busy) and joined before the distance step, the first
+  // that reads them.
   bool ok = true;
   arena.execute([&] {
-    tbb::task_group zone_task;
-    zone_task.run([&] { zone_failed = generate_zones(); });
-    r.stage_ms.zones = lap();
     run_per_sensor(in);
     split_per_sensor_time(lap());
+    tbb::task_group zone_task;
+    zone_task.run([&] { zone_failed = generate_zones(); });
     ok = check_integrity() && collect_sensor_stages();
     if (ok) {
       explain_known();
@@ -499,7 +500,7 @@ bool Engine::Impl::with_known() const { return robot_scene || !static_depth.empt
 void Engine::Impl::run_per_sensor(const CycleInput& in) {
   const int n = static_cast<int>(sensors.size());
   const bool with = with_known();
-  // Runs inside process()'s arena (beside the zone task).
+  // Runs inside process()'s arena.
   tbb::parallel_for(0, n, [&](int i) {
     auto t = Clock::now();
     const auto step = [&t] {
