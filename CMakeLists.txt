@@ -13,13 +13,17 @@ option(CELLWATCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CELLWATCH_BUILD_PYTHON "Build the Python bindings (python/, pybind11)" ON)
 set(CELLWATCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
     "Where the cellwatch Python package goes, relative to the prefix (`cellwatch analyze` looks there too)")
-# libFuzzer harnesses (tests/fuzz/, clang only: scripts/fuzz configures this in build-fuzz):
-# every library instrumented for coverage, ASan and UBSan; nothing but the libraries and harnesses.
-option(CELLWATCH_FUZZ "Build the libFuzzer harnesses instead of the tests (clang)" OFF)
+# libFuzzer (clang only): the harnesses of tests/fuzz/ become libFuzzer programs and the libraries
+# they fuzz get libFuzzer's coverage instrumentation; implies CELLWATCH_SANITIZE. Everything else
+# builds as usual, so one build runs the tests under ASan+UBSan and fuzzes (CI's sanitizer stage,
+# scripts/fuzz).
+option(CELLWATCH_FUZZ "Build the libFuzzer harnesses as fuzzers, with ASan and UBSan (clang)" OFF)
 if(CELLWATCH_FUZZ)
-  set(CELLWATCH_BUILD_TESTS OFF)
-  set(CELLWATCH_BUILD_BENCH OFF)
-  set(CELLWATCH_BUILD_PYTHON OFF)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CELLWATCH_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "-DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  set(CELLWATCH_SANITIZE ON)
 endif()
 # Shared libraries, so that installed code finds its data relative to itself (data_directory())
 # and the Python extension and C++ programs share one copy of the engine.
@@ -43,9 +47,6 @@ endif()
 
 # Dependencies point one way: tools, bench -> engine -> robot -> sensors -> kernels.
 foreach(dir kernels sensors robot engine tools bench tests python examples)
-  if(CELLWATCH_FUZZ AND NOT dir MATCHES "^(kernels|sensors|robot|engine)$")
-    continue()
-  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     if((dir STREQUAL "tests" AND NOT CELLWATCH_BUILD_TESTS) OR
        (dir STREQUAL "bench" AND NOT CELLWATCH_BUILD_BENCH) OR
@@ -56,8 +57,8 @@ foreach(dir kernels sensors robot engine tools bench tests python examples)
   endif()
 endforeach()
 
-if(CELLWATCH_FUZZ)
+# The fuzzers without the tests (tests/ adds tests/fuzz otherwise).
+if(CELLWATCH_FUZZ AND NOT CELLWATCH_BUILD_TESTS)
   add_subdirectory(tests/fuzz)
-else()
-  cellwatch_install_package()
 endif()
+cellwatch_install_package()

@@ -10,12 +10,6 @@ if(CELLWATCH_SANITIZE)
                          -fno-sanitize-recover=undefined)
   target_link_options(cellwatch_flags INTERFACE -fsanitize=address,undefined)
 endif()
-if(CELLWATCH_FUZZ)
-  # Coverage feedback for libFuzzer in every library; the harnesses add -fsanitize=fuzzer.
-  target_compile_options(cellwatch_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
-                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
-  target_link_options(cellwatch_flags INTERFACE -fsanitize=address,undefined)
-endif()
 # Source root on the include path: headers are included as "kernels/aabb.h", "engine/engine.h".
 target_include_directories(cellwatch_flags INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -13,7 +13,6 @@ namespace {
 constexpr std::int32_t kUnknownKey = -1;
 constexpr std::int32_t kHiddenKey = -2;
 constexpr auto kEmpty = static_cast<std::uint8_t>(PixelClass::kEmpty);
-constexpr auto kSurface = static_cast<std::uint8_t>(PixelClass::kSurface);
 constexpr auto kHidden = static_cast<std::uint8_t>(PixelClass::kHidden);
 constexpr float kInf = std::numeric_limits<float>::infinity();
 }  // namespace

@@ -27,7 +27,9 @@ double LargestDot(double nx, double ny, double nz, const double* x, const double
                              hn::Mul(vz, hn::LoadU(d, z + i)));
     best = hn::Max(best, dot);
   }
-  double result = hn::GetLane(hn::MaxOfLanes(d, best));
+  // Only a vector that held dots is reduced: Highway 1.0's EMU128 MaxOfLanes starts from the lowest
+  // finite double, so an all -inf vector (no full vector, e.g. count 0) would give that, not -inf.
+  double result = i > 0 ? hn::GetLane(hn::MaxOfLanes(d, best)) : kLow;
   for (; i < count; ++i) result = std::max(result, (nx * x[i] + ny * y[i]) + nz * z[i]);
   return result;
 }
