@@ -15,8 +15,8 @@ set(CELLWATCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
     "Where the cellwatch Python package goes, relative to the prefix (`cellwatch analyze` looks there too)")
 # libFuzzer (clang only): the harnesses of tests/fuzz/ become libFuzzer programs and the libraries
 # they fuzz get libFuzzer's coverage instrumentation; implies CELLWATCH_SANITIZE. Everything else
-# builds as usual, so one build runs the tests under ASan+UBSan and fuzzes (CI's sanitizer stage,
-# scripts/fuzz).
+# builds as usual, so one build runs the tests under ASan+UBSan and fuzzes (scripts/fuzz; README
+# "Test" says why CI's sanitizer stage stays GCC).
 option(CELLWATCH_FUZZ "Build the libFuzzer harnesses as fuzzers, with ASan and UBSan (clang)" OFF)
 if(CELLWATCH_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

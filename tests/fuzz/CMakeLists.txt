@@ -1,6 +1,6 @@
 # One libFuzzer harness per input parser (and the cycle itself), tests/fuzz/<target>_fuzz.cpp, each
 # defining LLVMFuzzerTestOneInput; seeds and regression inputs in corpus/<target>/.
-#   CELLWATCH_FUZZ=ON (clang: CI's sanitizer stage, scripts/fuzz): fuzz_<target> is a libFuzzer
+#   CELLWATCH_FUZZ=ON (clang, scripts/fuzz): fuzz_<target> is a libFuzzer
 #   program, and the libraries it fuzzes carry libFuzzer's coverage instrumentation.
 #   otherwise (GCC): fuzz_<target> replays its corpus (corpus_replay_main.cpp).
 # Either way the ctest test fuzz.<target> runs every seed and past crash once under the build's

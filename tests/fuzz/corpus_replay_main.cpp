@@ -1,4 +1,4 @@
-// Corpus replay for builds without libFuzzer (GCC: the CI's Release build, any non-fuzz build): feeds
+// Corpus replay for builds without libFuzzer (GCC: the CI's Release and ASan+UBSan builds): feeds
 // every file of the directories (or files) given to LLVMFuzzerTestOneInput once, in name order,
 // so every seed and every past crash runs under the build's sanitizers as a ctest test.
 #include <algorithm>
