@@ -11,6 +11,10 @@ namespace cellwatch::tools {
 
 namespace {
 
+// The pixel index of a coordinate clamped to [-1, n] first (NaN to -1): casting a far or unset
+// bound (the 1e30 of a row no edge crosses) to int is undefined.
+int pixel_index(double v, int n) { return static_cast<int>(v > -1.0 ? std::min(v, static_cast<double>(n)) : -1.0); }
+
 // 3x5 glyphs, rows top to bottom, '#' set.
 struct Glyph {
   char c;
@@ -77,7 +81,7 @@ void Raster::fill_hull(std::span<const Pixel2> points, const Rgb& c, double alph
   if (poly.size() < 3) return;
   double y0 = 1e30, y1 = -1e30;
   for (const auto& [x, y] : poly) y0 = std::min(y0, y), y1 = std::max(y1, y);
-  for (int y = std::max(0, static_cast<int>(y0)); y <= std::min(h_ - 1, static_cast<int>(y1)); ++y) {
+  for (int y = std::max(0, pixel_index(y0, h_)); y <= std::min(h_ - 1, pixel_index(y1, h_)); ++y) {
     const double yc = y + 0.5;
     double xl = 1e30, xr = -1e30;
     for (size_t i = 0; i < poly.size(); ++i) {
@@ -87,7 +91,7 @@ void Raster::fill_hull(std::span<const Pixel2> points, const Rgb& c, double alph
       const double x = ax + (yc - ay) / (by - ay) * (bx - ax);
       xl = std::min(xl, x), xr = std::max(xr, x);
     }
-    for (int x = std::max(0, static_cast<int>(xl)); x <= std::min(w_ - 1, static_cast<int>(xr)); ++x) blend(x, y, c, alpha);
+    for (int x = std::max(0, pixel_index(xl, w_)); x <= std::min(w_ - 1, pixel_index(xr, w_)); ++x) blend(x, y, c, alpha);
   }
 }
 
