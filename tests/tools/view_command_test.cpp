@@ -187,9 +187,9 @@ std::string write_report(const std::string& dir, int count, bool dump = true) {
                  {"closest", {{"zone", 0}, {"object", 0}, {"explain", {{"segments", json::array()}}}}},
                  {"collision", nullptr}, {"counts", {{"fused", 1}, {"known", 0}, {"zones", 1}}}};
     if (dump) {
-      line["fused_objects"] = {tetrahedron()};
+      line["fused_objects"] = json::array({tetrahedron()});
       line["known_volumes"] = json::array();
-      line["safety_zones"] = {tetrahedron()};
+      line["safety_zones"] = json::array({tetrahedron()});
       line["closest_points"] = {{0, 0, 0}, {1, 1, 1}};
     }
     out << line.dump() << "\n";
