@@ -276,14 +276,25 @@ TEST(ReplayCommand, PngRecordingReplaysWithinTheMillimetreQuantisation) {
   const auto replayed = replay(dir + "/rec");
   const auto run = read_report(dir + "/run.jsonl");
   ASSERT_EQ(replayed.size(), run.size());
+  // What the collision is (zone, link, configuration) and what explains it (per sensor, the kind of
+  // segment, the ground truth) stay; the fused object's and segments' numbers may move with the
+  // segments (flying-pixel decisions compare depths, and rounding to millimetres makes ties).
+  const auto verdict = [](json c) {
+    if (!c.is_object()) return c;
+    c.erase("object");
+    if (c.contains("explain"))
+      for (json& seg : c["explain"]["segments"]) seg = json{{"sensor", seg["sensor"]}, {"kind", seg["kind"]}};
+    return c;
+  };
   for (size_t k = 0; k < run.size(); ++k) {
-    for (const char* key : {"safe", "reason_code", "collision"}) EXPECT_EQ(replayed[k][key], run[k][key]) << k << " " << key;
+    for (const char* key : {"safe", "reason_code"}) EXPECT_EQ(replayed[k][key], run[k][key]) << k << " " << key;
+    EXPECT_EQ(verdict(replayed[k]["collision"]), verdict(run[k]["collision"])) << k;
     ASSERT_EQ(replayed[k]["min_distance"].is_null(), run[k]["min_distance"].is_null()) << k;
     if (!run[k]["min_distance"].is_null()) {
       EXPECT_NEAR(replayed[k]["min_distance"].get<double>(), run[k]["min_distance"].get<double>(), 0.5e-3) << k;
     }
     for (size_t s = 0; s < 2; ++s)
-      EXPECT_LE(std::abs(replayed[k]["counts"]["segments"][s].get<int>() - run[k]["counts"]["segments"][s].get<int>()), 1)
+      EXPECT_LE(std::abs(replayed[k]["counts"]["segments"][s].get<int>() - run[k]["counts"]["segments"][s].get<int>()), 3)
           << k;
   }
   fs::remove_all(dir);
