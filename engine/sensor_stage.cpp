@@ -75,13 +75,13 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
     real_near_ = near_;
   }
   key_real_pixels(with_robot, out);
-  return segment_and_hull(real_near_, key_, with_robot ? &out.known_hulls : nullptr, out.hulls);
+  return segment_and_hull(real_near_, fringe_joined(), key_, with_robot ? &out.known_hulls : nullptr, out.hulls);
 }
 
 SensorStage::Status SensorStage::virtual_pass(const Input& in, Output& out) {
   // Known objects: the virtual image, one segment (or more) per link.
   place_known_window(known_near_depths(in));
-  const Status s = segment_and_hull(virtual_near_, virtual_links_, nullptr, out.known_hulls);
+  const Status s = segment_and_hull(virtual_near_, virtual_near_, virtual_links_, nullptr, out.known_hulls);
   virtual_labels_.assign(labels_.begin(), labels_.end());
   return s;
 }
@@ -153,7 +153,7 @@ void SensorStage::place_known_window(const ImageWindow& win) {
 std::span<const float> SensorStage::filter_real(std::span<const float> depth) {
   if (config_.reject_flying_pixels) {
     reject_flying_pixels(depth, shape_, config_.flying_pixels, filtered_a_);
-    resolve_flying_pixels(depth, shape_, filtered_a_, flying_bound_);
+    resolve_flying_pixels(depth, shape_, filtered_a_, flying_bound_, kept_flying_);
     depth = filtered_a_;
   }
   if (config_.mean_filter) {
@@ -161,6 +161,34 @@ std::span<const float> SensorStage::filter_real(std::span<const float> depth) {
     depth = filtered_b_;
   }
   return depth;
+}
+
+std::span<const float> SensorStage::fringe_joined() {
+  // A rejected flying pixel m that kept its reading (most often a mix of a surface and what lies
+  // behind it) spreads that reading into its window by the dilation: a fringe one pixel wide
+  // beyond the surface's edge, too far from the surface to be depth-continuous with it. Alone it
+  // would be a segment of its own (one more hull per sensor: more tuples and fragments in fusion).
+  // For connectivity only, the pixels of m's window whose near depth is m's reading take the
+  // nearest near depth of the window, where that pixel has their key: they join the surface's
+  // segment (never a known body's, keys still split). Hulls are built from the true near depths,
+  // and a segment's hull holds every one of its pixels' shadows, so merging keeps the obstacles
+  // conservative.
+  if (kept_flying_.empty()) return real_near_;
+  join_t_.assign(real_near_.begin(), real_near_.end());
+  for (const std::uint32_t m : kept_flying_) {
+    const float reading = near_[m];
+    if (!(reading > 0 && reading < kInf)) continue;  // outside the box, or occupied from the centre
+    size_t nearest = m;
+    any_in_window_3x3(shape_, m, [&](size_t q) {
+      if (near_[q] > 0 && near_[q] < near_[nearest]) nearest = q;
+      return false;
+    });
+    any_in_window_3x3(shape_, m, [&](size_t p) {
+      if (real_near_[p] == reading && key_[p] == key_[nearest]) join_t_[p] = std::min(join_t_[p], near_[nearest]);
+      return false;
+    });
+  }
+  return join_t_;
 }
 
 void SensorStage::key_real_pixels(bool with_robot, Output& out) {
@@ -266,11 +294,12 @@ void SensorStage::join_known_holes(Output& out) {
                             });
 }
 
-SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, std::span<const std::int32_t> key,
+SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, std::span<const float> t,
+                                                  std::span<const std::int32_t> key,
                                                   const ReusableList<ShadowHull>* key_hulls,
                                                   ReusableList<ShadowHull>& hulls) {
   classify_near_depths(near, classes_);
-  const LabelInputs inputs{shape_, classes_, near, classes_, key};  // a class is nonzero in a segment
+  const LabelInputs inputs{shape_, classes_, t, classes_, key};  // a class is nonzero in a segment
   labeller_.label(inputs, labels_);
   const auto segments = labeller_.segments();
   for (size_t s = 0; s < segments.size(); ++s) {

@@ -130,9 +130,13 @@ class SensorStage {
   void key_real_pixels(bool with_robot, Output& out);
   // The factor that pulls near depths by footprint_slope (ShadowConfig::near_keep).
   float near_keep() const;
-  // Segments the occupied pixels of `near` split by `key` and builds one hull per segment. A hull's
-  // link is its key (>= 0), or with key_hulls the link of key_hulls[key - 1].
-  Status segment_and_hull(std::span<const float> near, std::span<const std::int32_t> key,
+  // The continuity image of the real pass's segmentation: the dilated near depths, with the
+  // fringe of kept flying pixels joined to the surface beside them.
+  std::span<const float> fringe_joined();
+  // Segments the occupied pixels of `near` by continuity of `t`, split by `key`, and builds one
+  // hull per segment. A hull's link is its key (>= 0), or with key_hulls the link of
+  // key_hulls[key - 1].
+  Status segment_and_hull(std::span<const float> near, std::span<const float> t, std::span<const std::int32_t> key,
                           const ReusableList<ShadowHull>* key_hulls, ReusableList<ShadowHull>& hulls);
 
   const Sensor& sensor_;
@@ -146,7 +150,8 @@ class SensorStage {
   double focal_;  // pixels per unit of depth across a footprint (the smaller focal length)
   std::vector<size_t> component_;  // a small component's pixels (speck removal, holes)
 
-  std::vector<float> filtered_a_, filtered_b_, flying_bound_;
+  std::vector<float> filtered_a_, filtered_b_, flying_bound_, join_t_;
+  std::vector<std::uint32_t> kept_flying_;  // rejected flying pixels that kept their reading
   ShadowIntervals real_, virtual_;
   std::vector<float> near_, virtual_near0_, virtual_near_, real_near_;  // before / after dilation
   std::vector<std::int32_t> virtual_links0_, virtual_links_;            // before / after dilation

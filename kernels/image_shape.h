@@ -20,6 +20,21 @@ struct ImageShape {
   friend bool operator==(const ImageShape&, const ImageShape&) = default;
 };
 
+// Calls visit(q) for every pixel q of the 3x3 window around pixel p (p included), clipped to the
+// image, in raster order, until visit returns true; returns whether one did. The scalar passes
+// that look at a few pixels' windows (flying-pixel resolution) share this one clipping.
+template <class Visit>
+bool any_in_window_3x3(const ImageShape& shape, std::size_t p, const Visit& visit) {
+  const std::size_t w = static_cast<std::size_t>(shape.width), h = static_cast<std::size_t>(shape.height);
+  const std::size_t u = p % w, v = p / w;
+  const std::size_t x0 = u > 0 ? u - 1 : 0, x1 = u + 1 < w ? u + 1 : u;
+  const std::size_t y0 = v > 0 ? v - 1 : 0, y1 = v + 1 < h ? v + 1 : v;
+  for (std::size_t y = y0; y <= y1; ++y)
+    for (std::size_t x = x0; x <= x1; ++x)
+      if (visit(y * w + x)) return true;
+  return false;
+}
+
 // True when `buffer` holds exactly one element per pixel of `shape`.
 template <class T>
 bool fits(const ImageShape& shape, std::span<const T> buffer) {

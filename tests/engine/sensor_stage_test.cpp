@@ -378,5 +378,59 @@ TEST(SensorStageKnown, WindowedVirtualPassEqualsTheFullImageOne) {
   }
 }
 
+TEST(SensorStageFlyingPixels, TheFringeOfKeptMixedPixelsJoinsTheSurfaceItBorders) {
+  // A box seen from above with a column of mixed pixels beyond its right edge (halfway between
+  // its top and the floor beyond S): the resolution keeps some of them (nothing else in their
+  // windows is as near), and dilation spreads their readings one pixel farther. That fringe is
+  // depth-discontinuous with the box top, yet it is labelled as part of the box's segment, so the
+  // stage makes one unknown hull; without the filter (no kept pixels, nothing joined) the mixed
+  // column is a segment of its own. The object stays covered either way.
+  for (const DepthKind kind : {DepthKind::radial, DepthKind::planar}) {
+    Cell cell(kind, Shape::box({0.45, 0.35, 0.5}), false);
+    Pose X_WO;
+    DepthImage depth;
+    IdImage ids;
+    const double cx = cell.sensor.intrinsics().cx, cy = cell.sensor.intrinsics().cy;
+    ASSERT_GT(place(cell, cx, cy, 2.6, X_WO, depth, ids), 100);
+    int mixed = 0;
+    for (int y = 0; y < depth.height; ++y) {
+      int last = -1;
+      for (int x = 0; x < depth.width; ++x)
+        if (ids.at(x, y) == kObject) last = x;
+      if (last < 0 || last + 1 >= depth.width || ids.at(last + 1, y) != kRoom) continue;
+      depth.at(last + 1, y) = 0.5f * (depth.at(last, y) + depth.at(last + 1, y));
+      ++mixed;
+    }
+    ASSERT_GT(mixed, 8);
+    SensorStage::Config config;
+    config.noise_margin = 0;
+    for (const bool filter : {true, false}) {
+      config.reject_flying_pixels = filter;
+      SensorStage stage(cell.sensor, 0, cell.clip_box, config);
+      SensorStage::Output out;
+      ASSERT_EQ(stage.run({depth.pixels, {}, {}}, out), SensorStage::Status::ok);
+      const std::string what = std::string(to_string(kind)) + (filter ? ", filter on" : ", filter off");
+      if (filter) {
+        // The fringe exists: pixels beyond the mixed column whose near depth is farther than the
+        // box top's by more than the labeller's jump.
+        int fringe = 0;
+        const auto near = stage.near_depth();
+        const auto labels = stage.labels();
+        const int w = depth.width;
+        const float box_near = near[static_cast<size_t>(std::lround(cy)) * w + static_cast<int>(std::lround(cx))];
+        for (size_t p = 0; p < near.size(); ++p)
+          if (labels[p] > 0 && near[p] < std::numeric_limits<float>::infinity() &&
+              near[p] > box_near + 0.2f)
+            ++fringe;
+        EXPECT_GT(fringe, 3) << what;
+        EXPECT_EQ(out.hulls.size(), 1u) << what;
+      } else {
+        EXPECT_GE(out.hulls.size(), 2u) << what;
+      }
+      expect_covered(cell, X_WO, out, what);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cellwatch
