@@ -105,10 +105,8 @@ ImageWindow SensorStage::known_near_depths(const Input& in) {
     depth_mean_3x3(vdepth, ws, config_.mean, filtered_b_);
     vdepth = filtered_b_;
   }
-  copy_from_window<float>(clip_.t_in, w, win, win_clip_.t_in);
-  copy_from_window<float>(clip_.t_out, w, win, win_clip_.t_out);
-  copy_from_window<float>(sensor_.center_rays().range_factor, w, win, win_range_);
-  shadow_intervals(win_clip_, win_range_, vdepth, virtual_shadow_, virtual_);
+  // The static clip and range factors are read in place at the window.
+  shadow_intervals(clip_, sensor_.center_rays().range_factor, w, win, vdepth, virtual_shadow_, virtual_);
   win_near0_.swap(virtual_.near_depth);
   copy_from_window<std::int32_t>(in.virtual_links, w, win, win_links_in_);
   win_links0_.resize(win_links_in_.size());

@@ -155,9 +155,8 @@ class SensorStage {
   std::vector<std::uint8_t> mask_, classes_;
   std::vector<std::int32_t> key_, labels_, virtual_labels_;
   // The virtual pass's compact window images, and the window the full images hold data in.
-  std::vector<float> win_depth_, win_range_, win_near0_, win_near_;
+  std::vector<float> win_depth_, win_near0_, win_near_;
   std::vector<std::int32_t> win_links_in_, win_links0_, win_links_;
-  RayBoxClip win_clip_;
   ImageWindow placed_;
 };
 

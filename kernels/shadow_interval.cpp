@@ -226,11 +226,15 @@ bool prepare_clip(const PixelRays& rays, RayBoxClip& out) {
 bool prepare_shadow(std::span<const float> range_factor, std::span<const float> depth,
                     std::size_t pixels, ShadowIntervals& out) {
   if (range_factor.size() != pixels || depth.size() != pixels) return false;
+  size_shadow(pixels, out);
+  return true;
+}
+
+void size_shadow(std::size_t pixels, ShadowIntervals& out) {
   out.t_near.resize(pixels);
   out.t_far.resize(pixels);
   out.near_depth.resize(pixels);
   out.cls.resize(pixels);
-  return true;
 }
 
 bool prepare_shadow(const PixelRays& rays, std::span<const float> depth, ShadowIntervals& out) {
@@ -257,6 +261,30 @@ bool shadow_intervals(const RayBoxClip& clip, std::span<const float> range_facto
   HWY_DYNAMIC_DISPATCH(ClassifyClipped)(config, clip.t_in.data(), clip.t_out.data(),
                                         range_factor.data(), depth.data(), n, out.t_near.data(),
                                         out.t_far.data(), out.near_depth.data(), out.cls.data());
+  return true;
+}
+
+bool shadow_intervals(const RayBoxClip& clip, std::span<const float> range_factor, int width,
+                      const ImageWindow& win, std::span<const float> depth, const ShadowConfig& config,
+                      ShadowIntervals& out) {
+  const std::size_t n = clip.t_in.size();
+  const ImageShape ws = win.shape();
+  const bool inside = width > 0 && n % static_cast<std::size_t>(width) == 0 && win.x0 >= 0 && win.y0 >= 0 &&
+                      !win.empty() && win.x1 <= width &&
+                      static_cast<std::size_t>(win.y1) <= n / static_cast<std::size_t>(width);
+  if (!inside || clip.t_out.size() != n || range_factor.size() != n) return false;
+  if (depth.size() != ws.pixels()) return false;
+  detail::size_shadow(ws.pixels(), out);
+  const std::size_t rw = static_cast<std::size_t>(ws.width);
+  for (int v = 0; v < ws.height; ++v) {
+    const std::size_t from = static_cast<std::size_t>(win.y0 + v) * static_cast<std::size_t>(width) +
+                             static_cast<std::size_t>(win.x0);
+    const std::size_t to = static_cast<std::size_t>(v) * rw;
+    HWY_DYNAMIC_DISPATCH(ClassifyClipped)(config, clip.t_in.data() + from, clip.t_out.data() + from,
+                                          range_factor.data() + from, depth.data() + to, rw,
+                                          out.t_near.data() + to, out.t_far.data() + to,
+                                          out.near_depth.data() + to, out.cls.data() + to);
+  }
   return true;
 }
 

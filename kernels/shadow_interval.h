@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "kernels/aabb.h"
+#include "kernels/image_window.h"
 #include "kernels/vec3.h"
 
 namespace cellwatch {
@@ -77,6 +78,13 @@ bool clip_rays_to_box(const PixelRays& rays, const Vec3& origin_W, const Aabb& b
 bool shadow_intervals(const RayBoxClip& clip, std::span<const float> range_factor,
                       std::span<const float> depth, const ShadowConfig& config,
                       ShadowIntervals& out);
+// The same for the window `win` of an image `width` pixels wide: `clip` and `range_factor` are the
+// full image's, read in place row by row (no copy of the static clip per cycle); `depth` and `out`
+// are window-sized (compact, win.shape()). Pixel for pixel equal to the full-image call. False,
+// doing nothing, when the window is not inside the image or a size differs.
+bool shadow_intervals(const RayBoxClip& clip, std::span<const float> range_factor, int width,
+                      const ImageWindow& win, std::span<const float> depth, const ShadowConfig& config,
+                      ShadowIntervals& out);
 
 // Clip and classify in one pass (for moving sensors, or to save the clip's memory traffic).
 bool shadow_intervals(const PixelRays& rays, const Vec3& origin_W, const Aabb& box_W,
@@ -111,6 +119,7 @@ bool prepare_clip(const PixelRays& rays, RayBoxClip& out);
 bool prepare_shadow(std::span<const float> range_factor, std::span<const float> depth,
                     std::size_t pixels, ShadowIntervals& out);
 bool prepare_shadow(const PixelRays& rays, std::span<const float> depth, ShadowIntervals& out);
+void size_shadow(std::size_t pixels, ShadowIntervals& out);
 }  // namespace detail
 
 }  // namespace cellwatch

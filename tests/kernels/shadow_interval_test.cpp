@@ -259,6 +259,47 @@ TEST_P(ShadowInterval, MatchesDoubleOracleAndReferenceOnRandomScenes) {
   for (std::size_t c : counts) EXPECT_GT(c, static_cast<std::size_t>(scenes / 4));
 }
 
+// The windowed call (clip and range factors read in place) against the full-image call's window,
+// bit for bit, over random images and windows touching every border; windows beyond the image fail.
+TEST_P(ShadowInterval, WindowEqualsTheFullImageCallsWindow) {
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> u(0, 1);
+  Rays rays;
+  std::vector<float> depth, part;
+  ShadowIntervals full, win;
+  RayBoxClip clip;
+  const Aabb box = Aabb::from_min_max({-1, -1, 1}, {1.5, 1, 4});
+  for (int iter = 0; iter < testing::property_cases(200); ++iter) {
+    const int w = 1 + static_cast<int>(u(rng) * 40), h = 1 + static_cast<int>(u(rng) * 20);
+    rays = {};
+    depth.clear();
+    for (int i = 0; i < w * h; ++i) {
+      rays.add({u(rng) * 2 - 1, u(rng) * 2 - 1, 0.2 + u(rng)}, static_cast<float>(1.0 + u(rng) * 0.3));
+      depth.push_back(u(rng) < 0.1 ? kNaN : static_cast<float>(u(rng) * 5));
+    }
+    const ShadowConfig config{.noise_margin = 0.03f, .near_keep = 0.97f};
+    ASSERT_TRUE(clip_rays_to_box(rays.view(), {0.1, 0, 0}, box, clip));
+    ASSERT_TRUE(shadow_intervals(clip, rays.factor, depth, config, full));
+    const int x0 = static_cast<int>(u(rng) * w), y0 = static_cast<int>(u(rng) * h);
+    const ImageWindow window{x0, y0, x0 + 1 + static_cast<int>(u(rng) * (w - x0)),
+                             y0 + 1 + static_cast<int>(u(rng) * (h - y0))};
+    copy_from_window<float>(depth, w, window, part);
+    ASSERT_TRUE(shadow_intervals(clip, rays.factor, w, window, part, config, win)) << "iteration " << iter;
+    std::vector<float> expected;
+    const int n = window.shape().width;  // for the failure message
+    for (auto [got, all] : {std::pair{&win.t_near, &full.t_near}, {&win.t_far, &full.t_far},
+                            {&win.near_depth, &full.near_depth}}) {
+      copy_from_window<float>(*all, w, window, expected);
+      ASSERT_TRUE(same_bits(expected, *got, n)) << "iteration " << iter;
+    }
+    std::vector<std::uint8_t> expected_cls;
+    copy_from_window<std::uint8_t>(full.cls, w, window, expected_cls);
+    ASSERT_TRUE(same_values<std::uint8_t>(expected_cls, win.cls, n)) << "iteration " << iter;
+    EXPECT_FALSE(shadow_intervals(clip, rays.factor, w, {x0, y0, w + 1, y0 + 1}, part, config, win));
+    EXPECT_FALSE(shadow_intervals(clip, rays.factor, w, {x0, y0, x0 + 1, h + 1}, part, config, win));
+  }
+}
+
 TEST_P(ShadowInterval, RejectBadBuffersAndDoNotAllocateAfterWarmUp) {
   Rays rays;
   for (int i = 0; i < 1000; ++i) rays.add({1, 0.001 * i, 0.5});
