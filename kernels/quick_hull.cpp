@@ -240,12 +240,16 @@ void QuickHull::group_coplanar_faces() {
     const double d = faces_[seed].offset;
     for (size_t q = static_cast<size_t>(begin); q < group_faces_.size(); ++q) {
       const int f = group_faces_[q];
-      for (const int g : faces_[f].adj) {
+      for (int k = 0; k < 3; ++k) {
+        const int g = faces_[f].adj[k];
         const Face& other = faces_[g];
         if (other.group >= 0 || !(dot(n, other.normal) > 0)) continue;
-        bool coplanar = true;
-        for (const int v : other.v) coplanar = coplanar && std::fabs(dot(n, p_[v]) - d) <= tau_;
-        if (!coplanar) continue;
+        // Only the vertex across the shared edge needs the test: the edge's two are f's, which
+        // passed it (the seed's own lie within a few eps * scale of its plane, far below tau_).
+        const int a = faces_[f].v[k], b = faces_[f].v[(k + 1) % 3];
+        int apex = other.v[0];
+        for (const int v : other.v) apex = v != a && v != b ? v : apex;
+        if (!(std::fabs(dot(n, p_[apex]) - d) <= tau_)) continue;
         faces_[g].group = group;
         group_faces_.push_back(g);
       }

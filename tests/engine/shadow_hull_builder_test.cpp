@@ -264,8 +264,17 @@ std::vector<PixelBox> segment_boxes(const Sensor& sensor, std::span<const std::i
 // engine), rebuilt from the engine's labels and near depths by a builder with the engine's hull
 // configuration (with `block` when > 0): check(builder, engine's hull, rebuilt hull, status, sensor,
 // the bounds the engine clips hulls to).
+// The segment a check is called for (for checks that build it again, another way).
+struct PaperCellSegment {
+  const Sensor* sensor = nullptr;
+  const std::int32_t* labels = nullptr;
+  const float* near_depth = nullptr;
+  std::int32_t label = 0;
+  PixelBox box;
+};
+
 template <class Check>
-void for_each_paper_cell_segment(int frame_count, int block, const Check& check) {
+void for_each_paper_cell_segment(int frame_count, int block, const Check& check, PaperCellSegment* current = nullptr) {
   testing::ScenarioRig rig("scenarios/paper_cell.yaml");
   const Engine& engine = rig.engine;
   const int n = static_cast<int>(engine.sensors().size());
@@ -288,6 +297,9 @@ void for_each_paper_cell_segment(int frame_count, int block, const Check& check)
         ConvexPolytope hull;
         const HullStatus status = builders[i]->build(labels.data(), engine.near_depth(i).data(),
                                                      static_cast<std::int32_t>(h + 1), boxes[h], hull);
+        if (current != nullptr)
+          *current = {&engine.sensors()[i], labels.data(), engine.near_depth(i).data(),
+                      static_cast<std::int32_t>(h + 1), boxes[h]};
         check(*builders[i], hulls[h].polytope, hull, status, i, engine.surveilled_bounds());
       }
     }
@@ -343,6 +355,43 @@ TEST(ShadowHullBuilderPooled, ContainsEveryPixelShadowAndTheUnpooledHull) {
     }
     if (::testing::Test::HasFailure()) break;
   }
+}
+
+// Real segments: the reduction (rows, columns, diagonals) keeps the hull. qhull's hull of every
+// near and far point, unreduced, is the oracle: the own hull of the reduced points has its volume
+// (within the reduction's epsilon) and holds every one of those points.
+TEST(ShadowHullBuilder, ReductionKeepsQhullsHullOfAllPointsOnPaperCellSegments) {
+  PaperCellSegment seg;
+  std::vector<std::optional<ShadowHullBuilder>> unreduced;
+  long hulls = 0, reduced_points = 0, all_points = 0;
+  const int frame_count = testing::property_cases(15);
+  for_each_paper_cell_segment(
+      frame_count, 0,
+      [&](const ShadowHullBuilder& builder, const ConvexPolytope&, const ConvexPolytope& hull, HullStatus status, int i,
+          const Aabb& bounds) {
+        if (unreduced.size() <= static_cast<size_t>(i)) unreduced.resize(i + 1);
+        if (!unreduced[i]) unreduced[i].emplace(*seg.sensor, bounds, ShadowHullBuilder::Config{.reduce_points = false});
+        ConvexPolytope own_all, oracle;
+        unreduced[i]->build(seg.labels, seg.near_depth, seg.label, seg.box, own_all);
+        const auto points = unreduced[i]->last_points();
+        const HullStatus expected = convex_hull(points, oracle);
+        if (status != HullStatus::ok || expected != HullStatus::ok) {
+          EXPECT_EQ(status, expected) << "sensor " << i;
+          return;
+        }
+        const double slack = 1e-6 * std::max(1.0, oracle.volume());
+        EXPECT_NEAR(hull.volume(), oracle.volume(), slack) << "sensor " << i;
+        double outside = 0;
+        for (const Vec3& p : points) outside = std::max(outside, hull.max_plane_distance(p));
+        EXPECT_LE(outside, 1e-6) << "sensor " << i;  // the reduction's epsilon is 1e-7 m
+        ++hulls;
+        reduced_points += builder.last_point_count();
+        all_points += static_cast<long>(points.size());
+      },
+      &seg);
+  EXPECT_GT(hulls, frame_count);
+  std::printf("[ reduction ] paper cell segments: %ld hulls, %.1f of %.1f points kept on average\n", hulls,
+              static_cast<double>(reduced_points) / std::max(hulls, 1L), static_cast<double>(all_points) / std::max(hulls, 1L));
 }
 
 TEST(ShadowHullBuilderPooled, ContainsTheUnpooledHullOnPaperCellSegments) {
