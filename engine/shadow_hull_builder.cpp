@@ -170,7 +170,10 @@ HullStatus ShadowHullBuilder::build(std::span<const PixelRun> runs, const float*
       ++near_before_reduction_;
     }
   }
-  if (config_.reduce_points) reduce_near_points(bw, bh);
+  if (config_.reduce_points) {
+    for (int j = 0; j <= bh; ++j) reduce_line(true, j, bw);
+    for (int i = 0; i <= bw; ++i) reduce_line(false, i, bh);
+  }
 
   const Pose& X_WS = sensor_.X_WS();
   for (size_t local = 0; local < keep_.size(); ++local)
@@ -195,60 +198,26 @@ bool ShadowHullBuilder::removable(size_t local) const {
   return corner_depth_[local] <= exit;  // false for NaN: the ray misses the box
 }
 
-void ShadowHullBuilder::reduce_near_points(int bw, int bh) {
-  const int cw = box_corner_columns_;
-  const auto local = [cw](int i, int j) { return static_cast<size_t>(j) * cw + i; };
-  // Rows and columns: the plane of a row of corner rays projects one-to-one onto (x_S, z_S), a
-  // column's onto (y_S, z_S).
-  const Vec3 x{1, 0, 0}, y{0, 1, 0}, z{0, 0, 1};
-  for (int j = 0; j <= bh; ++j) {
-    line_.clear();
-    for (int i = 0; i <= bw; ++i) line_.push_back(local(i, j));
-    reduce_line(x, z);
-  }
-  for (int i = 0; i <= bw; ++i) {
-    line_.clear();
-    for (int j = 0; j <= bh; ++j) line_.push_back(local(i, j));
-    reduce_line(y, z);
-  }
-  // Diagonals and anti-diagonals: corners (i + s, j +- s) lie on one image line (the sensor is a
-  // pinhole), so their rays span one plane through the centre, taken in an orthonormal basis of
-  // it. Corners clamped to the image's far edge (pooled blocks) are off that line: left out.
-  const int k = block_, w = sensor_.width(), h = sensor_.height();
-  const int i_end = std::min(bw, w / k - box_.u0), j_end = std::min(bh, h / k - box_.v0);  // unclamped
-  if (i_end < 2 || j_end < 2) return;
-  const auto ray = [&](size_t c) {
-    const int i = static_cast<int>(c % cw), j = static_cast<int>(c / cw);
-    return corner_dir_S_[static_cast<size_t>(box_.v0 + j) * corner_columns_ + (box_.u0 + i)];
+void ShadowHullBuilder::reduce_line(bool along_rows, int fixed, int count) {
+  // 2D coordinates in the line's plane through the optical centre: (x_S, z_S) for a row of corners,
+  // (y_S, z_S) for a column; that plane projects one-to-one onto those axes.
+  auto coords = [&](size_t local, double& a, double& z) {
+    const Vec3& p = near_S_[local];
+    a = along_rows ? p.x : p.y;
+    z = p.z;
   };
-  for (const int step : {1, -1}) {
-    // The lines i - step j = d, each over j with i = d + step j.
-    const int d_lo = step > 0 ? -j_end : 0, d_hi = step > 0 ? i_end : i_end + j_end;
-    for (int d = d_lo; d <= d_hi; ++d) {
-      line_.clear();
-      for (int j = 0; j <= j_end; ++j) {
-        const int i = d + step * j;
-        if (i >= 0 && i <= i_end) line_.push_back(local(i, j));
-      }
-      if (line_.size() < 3) continue;
-      const Vec3 e1 = ray(line_.front());
-      reduce_line(e1, normalized(cross(cross(e1, ray(line_.back())), e1)));
-    }
-  }
-}
-
-void ShadowHullBuilder::reduce_line(const Vec3& e1, const Vec3& e2) {
-  // 2D coordinates in the line's plane through the optical centre (the centre at the origin).
   chain_.clear();
-  chain_a_.clear();
-  chain_z_.clear();
-  for (const size_t c : line_) {
+  for (int s = 0; s <= count; ++s) {
+    const size_t c = along_rows ? static_cast<size_t>(fixed) * box_corner_columns_ + s
+                                : static_cast<size_t>(s) * box_corner_columns_ + fixed;
     if (!keep_[c]) continue;
-    const double cx = dot(near_S_[c], e1), cz = dot(near_S_[c], e2);
     while (chain_.size() >= 2) {
-      const size_t b = chain_.back(), last = chain_.size() - 1;
+      const size_t b = chain_.back(), a = chain_[chain_.size() - 2];
       if (!removable(b)) break;
-      const double ax = chain_a_[last - 1], az = chain_z_[last - 1], bx = chain_a_[last], bz = chain_z_[last];
+      double ax, az, bx, bz, cx, cz;
+      coords(a, ax, az);
+      coords(b, bx, bz);
+      coords(c, cx, cz);
       const double s_b = cross2(cx - ax, cz - az, bx - ax, bz - az);
       const double s_o = cross2(cx - ax, cz - az, -ax, -az);
       if (s_o == 0) break;
@@ -259,12 +228,8 @@ void ShadowHullBuilder::reduce_line(const Vec3& e1, const Vec3& e2) {
       if (ahead > 0 && ahead * ahead > eps * eps * ((cx - ax) * (cx - ax) + (cz - az) * (cz - az))) break;
       keep_[b] = 0;
       chain_.pop_back();
-      chain_a_.pop_back();
-      chain_z_.pop_back();
     }
     chain_.push_back(c);
-    chain_a_.push_back(cx);
-    chain_z_.push_back(cz);
   }
 }
 

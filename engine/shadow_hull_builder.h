@@ -12,13 +12,11 @@
 // Every ray of every footprint enters the hull at or before its measured surface and stays in it
 // up to the box exit, so the hull contains each pixel's shadow inside the box (see DESIGN.md).
 //
-// Point reduction (exact, optional): corner rays of one image line (a row, column, diagonal or
-// anti-diagonal of corners) lie in one plane through the optical centre. In that plane, a near
-// point lying behind the chord between two other near points of the line — on the far side from
-// the centre — is inside the hull of those two and of its own box exit, so it can be dropped. A
-// monotone-chain pass per row, then per column, then per diagonal and anti-diagonal keeps only the
-// near-side convex chains: flat and concave surfaces shrink to their outline, and of a noisy
-// surface mostly the points convex in all four directions remain.
+// Point reduction (exact, optional): corner rays of one image row (or column) lie in one plane
+// through the optical centre. In that plane, a near point lying behind the chord between two
+// other near points of the row — on the far side from the centre — is inside the hull of those two
+// and of its own box exit, so it can be dropped. A monotone-chain pass per row and then per column
+// keeps only the near-side convex chains: flat and concave surfaces shrink to their outline.
 // Points are dropped only when their ray meets the box and they lie before its exit (the premise of
 // the argument). Slack: a point within `reduction_epsilon` in front of a chord counts as on it.
 //
@@ -90,12 +88,9 @@ class ShadowHullBuilder {
   // Smallest near depth per block of the segment box (block_depth_), each pixel row's extent (row_lo_,
   // row_hi_) and whether a pixel starts at the optical centre: the one pass over the pixels.
   bool pool(std::span<const PixelRun> runs, const float* near_depth, const PixelBox& box);
-  // Monotone-chain passes over the kept near points of every corner row, column, diagonal and
-  // anti-diagonal of the current segment box (bw x bh blocks).
-  void reduce_near_points(int bw, int bh);
-  // One pass over line_ (corners on one image line, in order), in the orthonormal basis (e1, e2)
-  // of the plane their rays span.
-  void reduce_line(const Vec3& e1, const Vec3& e2);
+  // One monotone-chain pass over the kept near points of one corner row (or column) of the
+  // current segment box.
+  void reduce_line(bool along_rows, int fixed, int count);
   bool removable(size_t local) const;
   void add_far_points(const PixelBox& box);
   HullStatus hull_of_points(ConvexPolytope& out);
@@ -121,8 +116,7 @@ class ShadowHullBuilder {
   std::vector<Vec3> near_S_;               // near point per corner of the segment box, sensor frame
   PixelBox box_;                           // the segment box of the current build, in blocks
   int box_corner_columns_ = 0;
-  std::vector<size_t> line_, chain_;
-  std::vector<double> chain_a_, chain_z_;  // the chain's points in the line's plane
+  std::vector<size_t> chain_;
   std::vector<Vec3> points_;
   std::vector<Point2> footprint_;          // footprint outline per corner row, image coordinates
   std::vector<int> hull2d_;                // its 2-D hull

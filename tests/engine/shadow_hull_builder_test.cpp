@@ -357,7 +357,7 @@ TEST(ShadowHullBuilderPooled, ContainsEveryPixelShadowAndTheUnpooledHull) {
   }
 }
 
-// Real segments: the reduction (rows, columns, diagonals) keeps the hull. qhull's hull of every
+// Real segments: the exact reduction (rows, columns) keeps the hull. qhull's hull of every
 // near and far point, unreduced, is the oracle: the own hull of the reduced points has its volume
 // (within the reduction's epsilon) and holds every one of those points.
 TEST(ShadowHullBuilder, ReductionKeepsQhullsHullOfAllPointsOnPaperCellSegments) {
