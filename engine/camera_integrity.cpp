@@ -21,12 +21,12 @@ constexpr float kEdgeJump = 0.05f;
 
 }  // namespace
 
-CameraIntegrity::CameraIntegrity(const Sensor& sensor, const Config& config, double noise_margin,
-                                 double noise_margin_per_m, double known_margin, double known_margin_per_m)
+CameraIntegrity::CameraIntegrity(const Sensor& sensor, const Config& config, double tolerance, double tolerance_per_m,
+                                 double known_margin, double known_margin_per_m)
     : sensor_(&sensor),
       config_(config),
-      noise_(noise_margin),
-      noise_per_m_(noise_margin_per_m),
+      tol_(tolerance),
+      tol_per_m_(tolerance_per_m),
       known_(known_margin),
       known_per_m_(known_margin_per_m),
       min_range_(static_cast<float>(sensor.min_range())),
@@ -45,6 +45,9 @@ CameraIntegrity::CameraIntegrity(const Sensor& sensor, const Config& config, dou
     throw ConfigError(where + "shift_gain and shift_fraction must be >= 0 and stride >= 1, got " +
                       number_text(config.shift_gain) + ", " + number_text(config.shift_fraction) + ", " +
                       number_text(config.stride));
+  if (!(tolerance >= 0) || !(tolerance_per_m >= 0 && tolerance_per_m < 1))
+    throw ConfigError(where + "sensor " + sensor.name() + ": reference tolerance must be >= 0 (per metre in [0, 1)), got " +
+                      number_text(tolerance) + " + " + number_text(tolerance_per_m) + "/m");
   const size_t n = static_cast<size_t>(sensor.pixel_count());
   sum_.assign(n, 0.0f);
   lo_.assign(n, std::numeric_limits<float>::infinity());
@@ -135,7 +138,7 @@ void CameraIntegrity::learn(std::span<const float> depth, std::span<const std::i
   for (size_t p = 0; p < ref_.size(); ++p) {
     if (count_[p] != config_.learn_frames) continue;
     ref_[p] = sum_[p] / static_cast<float>(count_[p]);
-    const double tol = noise_ / rf[p] + noise_per_m_ * ref_[p];
+    const double tol = tol_ / rf[p] + tol_per_m_ * ref_[p];
     const bool stable = hi_[p] - lo_[p] <= 2 * tol;
     inv_tol_[p] = stable ? static_cast<float>(tol > 0 ? 1 / tol : std::numeric_limits<float>::max()) : 0.0f;
   }

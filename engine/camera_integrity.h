@@ -11,9 +11,9 @@
 //    than the known margin - nothing can be seen through a known body, so the joint state (or
 //    the camera's pose) is wrong;
 //  - moved: the static cell, learned from the first learn_frames frames (per pixel: the mean of
-//    readings that stayed within twice the noise margin, known bodies excluded), is compared with
-//    the frame at its own position and shifted by one pixel in each of the 8 directions (a
-//    truncated cost: per pixel min(|d - ref| / noise margin, 1)). A camera that moved by about half
+//    readings that stayed within twice the reference tolerance, known bodies excluded), is compared
+//    with the frame at its own position and shifted by one pixel in each of the 8 directions (a
+//    truncated cost: per pixel min(|d - ref| / tolerance, 1)). A camera that moved by about half
 //    a pixel or more fits a shifted reference better than the unshifted one; objects that enter
 //    or leave cost the same under every shift. Latched: it stays unsafe until the engine is made
 //    anew (re-commissioning learns a new reference).
@@ -50,9 +50,10 @@ class CameraIntegrity {
     int pixels = 0, of = 0;  // the pixels behind the verdict, out of how many checked
     double shift_gain = 0;   // (unshifted - best shifted cost) / pixels compared; > 0 fits a shift
   };
-  // Margins in metres of range + per metre of range, as SensorStage::Config: the noise margin
-  // (3 sigma) is the reference tolerance, the known margin the silhouette's.
-  CameraIntegrity(const Sensor& sensor, const Config& config, double noise_margin, double noise_margin_per_m,
+  // Margins in metres of range + per metre of range, as SensorStage::Config: the reference
+  // tolerance (EngineConfig::integrity_tolerance: 3 sigma of the filtered noise whatever
+  // noise_sigmas, which the shift thresholds were measured at), the known margin the silhouette's.
+  CameraIntegrity(const Sensor& sensor, const Config& config, double tolerance, double tolerance_per_m,
                   double known_margin, double known_margin_per_m);
 
   // One frame with the known bodies' virtual image (NaN / kNoId where none). Never throws,
@@ -72,7 +73,7 @@ class CameraIntegrity {
 
   const Sensor* sensor_;
   Config config_;
-  double noise_, noise_per_m_, known_, known_per_m_;
+  double tol_, tol_per_m_, known_, known_per_m_;
   float min_range_, max_range_;
   int width_, height_;
   int learned_ = 0;

@@ -138,6 +138,10 @@ struct Engine::Impl {
     if (config.sensor_stages.size() != 1 && static_cast<int>(config.sensor_stages.size()) != n)
       throw ConfigError("engine: " + number_text(config.sensor_stages.size()) + " sensor stage settings for " +
                         number_text(n) + " sensors (give one for all, or one per sensor)");
+    const size_t tolerances = config.integrity_tolerance.size();
+    if (tolerances > 1 && static_cast<int>(tolerances) != n)
+      throw ConfigError("engine: " + number_text(tolerances) + " integrity tolerances for " + number_text(n) +
+                        " sensors (give none, one for all, or one per sensor)");
     for (int i = 0; i < n; ++i) {
       const SensorStage::Config& sc = config.sensor_stages.size() == 1 ? config.sensor_stages[0] : config.sensor_stages[i];
       if (!(sc.noise_margin >= 0) || !(sc.noise_margin_per_m >= 0 && sc.noise_margin_per_m < 1))
@@ -158,8 +162,11 @@ struct Engine::Impl {
                             "may hide)");
       }
       stages.push_back(std::make_unique<SensorStage>(sensors[i], i, space.bounds(), sc));
-      integrity.push_back(std::make_unique<CameraIntegrity>(sensors[i], config.integrity, sc.noise_margin,
-                                                            sc.noise_margin_per_m, sc.known_margin, sc.known_margin_per_m));
+      const EngineConfig::ReferenceTolerance tol =
+          tolerances == 0 ? EngineConfig::ReferenceTolerance{sc.noise_margin, sc.noise_margin_per_m}
+                          : config.integrity_tolerance[tolerances == 1 ? 0 : i];
+      integrity.push_back(std::make_unique<CameraIntegrity>(sensors[i], config.integrity, tol.margin, tol.margin_per_m,
+                                                            sc.known_margin, sc.known_margin_per_m));
     }
     outputs.resize(n);
     status.resize(n);

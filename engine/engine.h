@@ -70,6 +70,16 @@ struct EngineConfig {
   // Per sensor and cycle: moved, covered or blinded cameras, and joint states the robot's
   // pixels contradict (CameraIntegrity; margins from each sensor's stage settings).
   CameraIntegrity::Config integrity;
+  // Per sensor (same order; one entry applies to every sensor; empty: each sensor's noise
+  // margin): the static reference's tolerance in the moved test, metres + per metre of range.
+  // Apart from the noise margin because integrity compares the raw frames, and the shift
+  // thresholds hold only at the tolerance they were measured at: a 2-sigma noise margin made it
+  // 1 sigma of the raw noise, half the pixels' costs saturated and the unshifted fit led the best
+  // shift by only 3.4 standard deviations of its noise, a false `camera_moved` in 1500 cycles.
+  struct ReferenceTolerance {
+    double margin = 0, margin_per_m = 0;
+  };
+  std::vector<ReferenceTolerance> integrity_tolerance;
   int threads = 0;             // worker threads for the per-sensor stage; 0: all cores
 
   // fusion.max_clips is the whole cycle's work budget (WorkBudget: fusion, fragment groups, the

@@ -96,7 +96,13 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   float nm = 0, nm_per_m = 0, km = 0, km_per_m = 0;
   const bool explicit_noise = read_margin(e["noise_margin"], nm, nm_per_m);
   const bool explicit_known = read_margin(e["known_margin"], km, km_per_m);
+  // Camera integrity's reference tolerance: reference_sigmas of each sensor's noise whatever
+  // noise_sigmas (EngineConfig::integrity_tolerance); an explicit noise margin is used as given.
+  const ConfigNode g = e["integrity"];
+  const double reference_sigmas =
+      g.exists() && !g.is_scalar() && g.has("reference_sigmas") ? g["reference_sigmas"].as_non_negative() : 3.0;
   c.sensor_stages.clear();
+  c.integrity_tolerance.clear();
   for (size_t i = 0; i < cell.sensors.size(); ++i) {
     SensorStage::Config s = base;
     // A mean over at least 4 valid pixels halves the standard deviation.
@@ -106,6 +112,11 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
     s.noise_margin_per_m = explicit_noise ? nm_per_m : static_cast<float>(noise_sigmas * sigma_per_m);
     s.known_margin = explicit_known ? km : static_cast<float>(s.noise_margin + match_sigmas * sigma + calibration);
     s.known_margin_per_m = explicit_known ? km_per_m : static_cast<float>(s.noise_margin_per_m + match_sigmas * sigma_per_m);
+    // Rounded through float like the noise margin: at reference_sigmas = noise_sigmas the same tolerance.
+    c.integrity_tolerance.push_back(
+        explicit_noise ? EngineConfig::ReferenceTolerance{nm, nm_per_m}
+                       : EngineConfig::ReferenceTolerance{static_cast<float>(reference_sigmas * sigma),
+                                                          static_cast<float>(reference_sigmas * sigma_per_m)});
     if (base.mean_filter) {
       // Edge-preserving: neighbours beyond the noise band do not mix into a pixel.
       s.mean.gate_abs = static_cast<float>(3 * cell.noise[i].sigma + 0.01);
@@ -126,12 +137,12 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   c.velocity = read_velocity(e["velocity"]);
   c.static_link_zones = e.get("static_link_zones", false);
   c.swept_zones = e.get("swept_zones", c.swept_zones);
-  if (const ConfigNode g = e["integrity"]; g.exists()) {
+  if (g.exists()) {
     if (g.is_scalar()) {
       c.integrity.enabled = g.as_bool();
     } else {
       g.check_keys({"enabled", "learn_frames", "blinded_fraction", "mismatch_pixels", "mismatch_fraction", "shift_gain",
-                    "shift_fraction", "stride"});
+                    "shift_fraction", "stride", "reference_sigmas"});
       CameraIntegrity::Config& i = c.integrity;
       i.enabled = g.get("enabled", i.enabled);
       i.learn_frames = g.get("learn_frames", i.learn_frames);

@@ -23,8 +23,11 @@
 //   swept_zones: true              # zones cover the motion between lookahead samples (false: samples only)
 //   sweep_tolerance: 0.01          # m: swept zones use links inflated by safety_margin + this
 //   integrity: {enabled: true, learn_frames: 5, blinded_fraction: 0.5, mismatch_pixels: 8,
-//               mismatch_fraction: 0.005, shift_gain: 6, shift_fraction: 0.002, stride: 1}
-//                                  # camera integrity (engine/camera_integrity.h); `integrity: false` turns it off
+//               mismatch_fraction: 0.005, shift_gain: 6, shift_fraction: 0.002, stride: 1,
+//               reference_sigmas: 3}
+//                                  # camera integrity (engine/camera_integrity.h); `integrity: false` turns it off;
+//                                  # reference_sigmas: the moved test's tolerance in sigmas, whatever noise_sigmas
+//                                  # (halved by the mean filter like the noise margin; an explicit noise_margin is used as given)
 //   known_extent: 0.4              # m: known volumes are cut to within this of their bodies (inf: not)
 //   velocity: {stop_distance: 0.05, full_speed_distance: 1.5, max_scale_rate: 2.0, max_speed: 2.0,
 //              human_speed: 1.6, reaction_time: 0.1, stopping_time: 0.3, braking_deceleration: 2.5,

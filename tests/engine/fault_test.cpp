@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,8 @@
 #include "sensors/fault_schedule.h"
 #include "tests/engine/scenario_rig.h"
 #include "tests/support/errors.h"
+#include "tests/support/property.h"
+#include "tests/support/temp_dir.h"
 
 namespace cellwatch {
 namespace {
@@ -44,6 +48,42 @@ TEST(Faults, JointOffsetIsSeenAsRobotMismatch) { expect_fault(18, 18, 19, Unsafe
 TEST(Faults, MovedCameraStaysUnsafeUntilRecommissioned) {
   // The camera is back at frame 22; the verdict holds (its reference can no longer be trusted).
   expect_fault(21, 22, 22, UnsafeReason::camera_moved, "cam0");
+}
+
+// No camera moves, and the engine's noise margins are 2 sigma: the moved test's per-pixel gain
+// (CycleReport::camera_shift) must stay far enough below its detection threshold that 1500 cycles
+// of two cameras give no false `camera_moved`. 5.5 standard deviations: a normal tail of 2e-8
+// per shift and cycle, 5e-4 for the paper cell's 8 shifts x 2 cameras x 1500 cycles. When the
+// reference tolerance followed the 2-sigma noise margin (1 sigma of the raw readings), cam0 stood
+// 3.4 deviations below (4.4 over these cycles) and latched at cycle 343; at 3 sigma it stands 7.5.
+TEST(Faults, NoFalseMoveWithTwoSigmaNoiseMargins) {
+  std::ifstream file(testing::source_path("scenarios/paper_cell.yaml"));
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string yaml = text.str();
+  const size_t engine = yaml.find("\nengine:\n");
+  ASSERT_NE(engine, std::string::npos);
+  yaml.insert(engine + 9, "  noise_sigmas: 2\n");  // the paper cell names no files: its copy runs anywhere
+  const std::string path = testing::temp_dir() + "/paper_cell_s2.yaml";
+  std::ofstream(path) << yaml;
+  testing::ScenarioRig rig(path);
+  const int learn = rig.sc.engine.integrity.learn_frames, frames = testing::property_cases(40);
+  const double threshold = rig.sc.engine.integrity.shift_fraction;  // per pixel: the lower of the two
+  std::vector<std::vector<double>> gains(rig.sc.engine.sensors.size());
+  for (int k = 0; k < learn + frames; ++k) {
+    const CycleReport& r = rig.cycle(k, true);
+    ASSERT_NE(r.reason, UnsafeReason::camera_moved) << "frame " << k << ": " << r.reason_text;
+    for (size_t i = 0; k >= learn && i < gains.size(); ++i) gains[i].push_back(r.camera_shift[i]);
+  }
+  for (size_t i = 0; i < gains.size(); ++i) {
+    const std::vector<double>& g = gains[i];
+    double mean = 0, var = 0;
+    for (double x : g) mean += x / static_cast<double>(g.size());
+    for (double x : g) var += (x - mean) * (x - mean) / static_cast<double>(g.size() - 1);
+    const double deviations = (threshold - mean) / std::sqrt(var);
+    EXPECT_GT(deviations, 5.5) << rig.sc.engine.sensors[i].name << ": gain per pixel " << mean << " +- " << std::sqrt(var)
+                               << ", threshold " << threshold;
+  }
 }
 
 TEST(Faults, UnknownKeysAndBadValuesAreErrors) {

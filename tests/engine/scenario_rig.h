@@ -22,8 +22,9 @@ struct ScenarioRig {
   std::optional<SimulatedRobot> robot;
   SimulatedInput simulated;
 
+  // `file` relative to the source tree, or absolute (a test's own copy).
   explicit ScenarioRig(const std::string& file)
-      : sc(load_scenario(source_path(file))), engine(sc.engine), sim(sc.cell), robot(sc.robot ? std::optional<SimulatedRobot>(std::in_place, sim, *sc.robot) : std::nullopt),
+      : sc(load_scenario(file.starts_with('/') ? file : source_path(file))), engine(sc.engine), sim(sc.cell), robot(sc.robot ? std::optional<SimulatedRobot>(std::in_place, sim, *sc.robot) : std::nullopt),
         simulated(sc, sim, robot ? &*robot : nullptr) {}
   // Frame `frame` rendered, with the scenario's faults (valid until the next call).
   const CycleInput& input(int frame, bool noise) { return simulated.frame(frame, noise); }
