@@ -67,6 +67,12 @@ TEST(Faults, NoFalseMoveWithTwoSigmaNoiseMargins) {
   const std::string path = testing::temp_dir() + "/paper_cell_s2.yaml";
   std::ofstream(path) << yaml;
   testing::ScenarioRig rig(path);
+  // The tolerance is 3 sigma of the filtered noise (sigma 1 cm + 5 mm/m, halved by the mean)
+  // while the noise margins are 2.
+  ASSERT_EQ(rig.sc.engine.integrity_tolerance.size(), 2u);
+  EXPECT_FLOAT_EQ(rig.sc.engine.integrity_tolerance[0].margin, 0.015f);
+  EXPECT_FLOAT_EQ(rig.sc.engine.integrity_tolerance[0].margin_per_m, 0.0075f);
+  EXPECT_FLOAT_EQ(rig.sc.engine.sensor_stages[0].noise_margin, 0.01f);
   const int learn = rig.sc.engine.integrity.learn_frames, frames = testing::property_cases(40);
   const double threshold = rig.sc.engine.integrity.shift_fraction;  // per pixel: the lower of the two
   std::vector<std::vector<double>> gains(rig.sc.engine.sensors.size());

@@ -52,7 +52,7 @@ engine:
   swept_zones: true
   sweep_tolerance: 0.01
   integrity: {enabled: true, learn_frames: 5, blinded_fraction: 0.5, mismatch_pixels: 8,
-              mismatch_fraction: 0.005, shift_gain: 6, shift_fraction: 0.002, stride: 1}
+              mismatch_fraction: 0.005, shift_gain: 6, shift_fraction: 0.002, stride: 1, reference_sigmas: 3}
   max_frame_age: 0.1
   max_clips: 20000
   voxel_size: 0.05
