@@ -166,11 +166,13 @@ std::span<const float> SensorStage::fringe_joined() {
   // behind it) spreads that reading into its window by the dilation: a fringe one pixel wide
   // beyond the surface's edge, too far from the surface to be depth-continuous with it. Alone it
   // would be a segment of its own (one more hull per sensor: more tuples and fragments in fusion).
-  // For connectivity only, the pixels of m's window whose near depth is m's reading take the
-  // nearest near depth of the window, where that pixel has their key: they join the surface's
-  // segment (never a known body's, keys still split). Hulls are built from the true near depths,
-  // and a segment's hull holds every one of its pixels' shadows, so merging keeps the obstacles
-  // conservative.
+  // In a second continuity image, the pixels of m's window whose near depth is m's reading take
+  // the nearest near depth of the window, where that pixel has their key; pixels continuous in
+  // either image are connected, so the fringe joins the surface's segment and stays joined to
+  // whatever it touched before (connections only add: segments only merge, never split; a
+  // replacing image split fringes off their neighbours, measured worse). Keys still split.
+  // Hulls are built from the true near depths, and a segment's hull holds every one of its
+  // pixels' shadows, so merging keeps the obstacles conservative.
   if (kept_flying_.empty()) return real_near_;
   join_t_.assign(real_near_.begin(), real_near_.end());
   for (const std::uint32_t m : kept_flying_) {
@@ -297,7 +299,9 @@ SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, s
                                                   const ReusableList<ShadowHull>* key_hulls,
                                                   ReusableList<ShadowHull>& hulls) {
   classify_near_depths(near, classes_);
-  const LabelInputs inputs{shape_, classes_, t, classes_, key};  // a class is nonzero in a segment
+  // A class is nonzero in a segment; `t` connects beside `near` (where it is another image).
+  const LabelInputs inputs{shape_, classes_, near, classes_, key,
+                           t.data() != near.data() ? t : std::span<const float>{}};
   labeller_.label(inputs, labels_);
   const auto segments = labeller_.segments();
   for (size_t s = 0; s < segments.size(); ++s) {

@@ -130,11 +130,11 @@ class SensorStage {
   void key_real_pixels(bool with_robot, Output& out);
   // The factor that pulls near depths by footprint_slope (ShadowConfig::near_keep).
   float near_keep() const;
-  // The continuity image of the real pass's segmentation: the dilated near depths, with the
-  // fringe of kept flying pixels joined to the surface beside them.
+  // The real pass's second continuity image: the dilated near depths, with the fringe of kept
+  // flying pixels at the depth of the surface beside them (real_near_ itself when there is none).
   std::span<const float> fringe_joined();
-  // Segments the occupied pixels of `near` by continuity of `t`, split by `key`, and builds one
-  // hull per segment. A hull's link is its key (>= 0), or with key_hulls the link of
+  // Segments the occupied pixels of `near` by continuity of `near` or of `t`, split by `key`, and
+  // builds one hull per segment. A hull's link is its key (>= 0), or with key_hulls the link of
   // key_hulls[key - 1].
   Status segment_and_hull(std::span<const float> near, std::span<const float> t, std::span<const std::int32_t> key,
                           const ReusableList<ShadowHull>* key_hulls, ReusableList<ShadowHull>& hulls);

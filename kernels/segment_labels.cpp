@@ -34,7 +34,8 @@ struct Adjacency {
     constexpr auto kHidden = static_cast<std::uint8_t>(PixelClass::kHidden);
     if (kCls && (in.cls[a] == kHidden || in.cls[b] == kHidden)) return true;
     if (!kT) return true;
-    return depth_continuous(in.t[a], in.t[b], jump_abs, jump_rel);
+    return depth_continuous(in.t[a], in.t[b], jump_abs, jump_rel) ||
+           (!in.t_also.empty() && depth_continuous(in.t_also[a], in.t_also[b], jump_abs, jump_rel));
   }
 };
 
@@ -71,7 +72,7 @@ bool Labeller::label(const LabelInputs& in, std::vector<std::int32_t>& labels) {
   const std::size_t n = in.shape.pixels();
   const auto optional_fits = [&](const auto& image) { return image.empty() || image.size() == n; };
   if (!fits(in.shape, in.mask) || !optional_fits(in.t) || !optional_fits(in.cls) ||
-      !optional_fits(in.key) || n > static_cast<std::size_t>(INT32_MAX))
+      !optional_fits(in.key) || !optional_fits(in.t_also) || n > static_cast<std::size_t>(INT32_MAX))
     return false;
   if (parent_.size() != n) {
     parent_.resize(n);

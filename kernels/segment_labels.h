@@ -6,8 +6,8 @@
 //     image, -1 for none; pixels with different keys are never connected), and
 //   - either is PixelClass::kHidden (when a class image is given: an unknown ray joins whatever
 //     occludes it), or |t(a) - t(b)| <= jump_abs + jump_rel * min(t(a), t(b)) (when a t image is
-//     given: t is the ray parameter where the pixel's occupied interval starts, t_near). Non-finite
-//     t never passes this test.
+//     given: t is the ray parameter where the pixel's occupied interval starts, t_near), or the
+//     same holds for their values in t_also (when given). Non-finite t never passes this test.
 // Labels: 0 = background, 1..n in raster order of each segment's first pixel.
 #pragma once
 
@@ -28,6 +28,9 @@ struct LabelInputs {
   std::span<const float> t;            // continuity value per pixel; empty: no depth rule
   std::span<const std::uint8_t> cls;   // PixelClass per pixel; empty: no pixel is hidden
   std::span<const std::int32_t> key;   // split key per pixel; empty: one key for all
+  // A second continuity image (with t only): two pixels are also connected when this one's values
+  // pass the depth rule. Connections only add, so segments only merge. Empty: none.
+  std::span<const float> t_also = {};
 };
 
 // The depth rule above for two pixels' t values (also for callers that need the labeller's

@@ -27,8 +27,11 @@ std::vector<std::int32_t> flood_fill(const LabelInputs& in, const Labeller::Conf
     if (!in.key.empty() && in.key[a] != in.key[b]) return false;
     if (!in.cls.empty() && (in.cls[a] == kHidden || in.cls[b] == kHidden)) return true;
     if (in.t.empty()) return true;
-    const float nearer = in.t[a] < in.t[b] ? in.t[a] : in.t[b];
-    return std::fabs(in.t[a] - in.t[b]) <= config.jump_abs + config.jump_rel * nearer;
+    const auto passes = [&](std::span<const float> t) {
+      const float nearer = t[a] < t[b] ? t[a] : t[b];
+      return std::fabs(t[a] - t[b]) <= config.jump_abs + config.jump_rel * nearer;
+    };
+    return passes(in.t) || (!in.t_also.empty() && passes(in.t_also));
   };
   std::vector<std::int32_t> labels(in.shape.pixels(), 0);
   std::int32_t next = 0;
@@ -131,6 +134,11 @@ TEST(Labeller, MatchesFloodFillOnRandomImages) {
     labeller = Labeller(config);
     LabelInputs in{shape, mask, {}, {}, {}};
     if (u(rng) < 0.8) in.t = t;
+    // A second continuity image: the first with some pixels pulled nearer (as the stage's fringe join).
+    std::vector<float> t_also = t;
+    for (float& v : t_also)
+      if (u(rng) < 0.2) v *= static_cast<float>(0.5 + 0.5 * u(rng));
+    if (!in.t.empty() && u(rng) < 0.5) in.t_also = t_also;
     if (u(rng) < 0.5) in.cls = cls;
     if (u(rng) < 0.5) in.key = key;
     ASSERT_TRUE(labeller.label(in, labels));
