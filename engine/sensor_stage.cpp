@@ -81,7 +81,7 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
 SensorStage::Status SensorStage::virtual_pass(const Input& in, Output& out) {
   // Known objects: the virtual image, one segment (or more) per link.
   place_known_window(known_near_depths(in));
-  const Status s = segment_and_hull(virtual_near_, virtual_near_, virtual_links_, nullptr, out.known_hulls);
+  const Status s = segment_and_hull(virtual_near_, {}, virtual_links_, nullptr, out.known_hulls);
   virtual_labels_.assign(labels_.begin(), labels_.end());
   return s;
 }
@@ -173,7 +173,7 @@ std::span<const float> SensorStage::fringe_joined() {
   // replacing image split fringes off their neighbours, measured worse). Keys still split.
   // Hulls are built from the true near depths, and a segment's hull holds every one of its
   // pixels' shadows, so merging keeps the obstacles conservative.
-  if (kept_flying_.empty()) return real_near_;
+  if (kept_flying_.empty()) return {};
   join_t_.assign(real_near_.begin(), real_near_.end());
   for (const std::uint32_t m : kept_flying_) {
     const float reading = near_[m];
@@ -294,14 +294,12 @@ void SensorStage::join_known_holes(Output& out) {
                             });
 }
 
-SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, std::span<const float> t,
+SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, std::span<const float> t_also,
                                                   std::span<const std::int32_t> key,
                                                   const ReusableList<ShadowHull>* key_hulls,
                                                   ReusableList<ShadowHull>& hulls) {
   classify_near_depths(near, classes_);
-  // A class is nonzero in a segment; `t` connects beside `near` (where it is another image).
-  const LabelInputs inputs{shape_, classes_, near, classes_, key,
-                           t.data() != near.data() ? t : std::span<const float>{}};
+  const LabelInputs inputs{shape_, classes_, near, classes_, key, t_also};  // a class is nonzero in a segment
   labeller_.label(inputs, labels_);
   const auto segments = labeller_.segments();
   for (size_t s = 0; s < segments.size(); ++s) {
