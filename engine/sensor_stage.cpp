@@ -299,7 +299,8 @@ SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, s
                                                   const ReusableList<ShadowHull>* key_hulls,
                                                   ReusableList<ShadowHull>& hulls) {
   classify_near_depths(near, classes_);
-  const LabelInputs inputs{shape_, classes_, near, classes_, key, t_also};  // a class is nonzero in a segment
+  // A class is nonzero in a segment. The real pass (key_hulls given) joins each known key's pixels.
+  const LabelInputs inputs{shape_, classes_, near, classes_, key, t_also, key_hulls && config_.join_known_segments};
   labeller_.label(inputs, labels_);
   const auto segments = labeller_.segments();
   for (size_t s = 0; s < segments.size(); ++s) {

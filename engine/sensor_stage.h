@@ -82,6 +82,11 @@ class SensorStage {
     Labeller::Config segmentation{.jump_abs = 0.1f, .jump_rel = 0.02f};
     bool invalid_is_empty = false;  // UNSAFE: see ShadowConfig
     ShadowHullBuilder::Config hull;
+    // Adjacent real pixels keyed to one virtual segment are one real segment whatever their depths
+    // (noise and depth steps along a body would split it into fragments): each such pixel's shadow
+    // lies in the virtual segment's, so the hull of the joined fragments still does, and it holds
+    // theirs. Fewer known-body hulls, fewer tuples in fusion.
+    bool join_known_segments = true;
   };
 
   enum class Status { ok, frame_size, hull_failed };

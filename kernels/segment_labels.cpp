@@ -31,6 +31,7 @@ struct Adjacency {
 
   bool operator()(std::size_t a, std::size_t b) const {
     if (kKey && in.key[a] != in.key[b]) return false;
+    if (kKey && in.join_keys && in.key[a] >= 0) return true;
     constexpr auto kHidden = static_cast<std::uint8_t>(PixelClass::kHidden);
     if (kCls && (in.cls[a] == kHidden || in.cls[b] == kHidden)) return true;
     if (!kT) return true;

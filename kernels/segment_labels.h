@@ -8,6 +8,8 @@
 //     occludes it), or |t(a) - t(b)| <= jump_abs + jump_rel * min(t(a), t(b)) (when a t image is
 //     given: t is the ray parameter where the pixel's occupied interval starts, t_near), or the
 //     same holds for their values in t_also (when given). Non-finite t never passes this test.
+// With join_keys, two 4-adjacent pixels of the same key >= 0 are connected whatever their t
+// (negative keys follow the rules above).
 // Labels: 0 = background, 1..n in raster order of each segment's first pixel.
 #pragma once
 
@@ -31,6 +33,7 @@ struct LabelInputs {
   // A second continuity image (with t only): two pixels are also connected when this one's values
   // pass the depth rule. Connections only add, so segments only merge. Empty: none.
   std::span<const float> t_also = {};
+  bool join_keys = false;
 };
 
 // The depth rule above for two pixels' t values (also for callers that need the labeller's

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "kernels/footprint_dilation.h"
+#include "kernels/intersect.h"
 #include "sensors/look_at.h"
 #include "sensors/raycast_scene.h"
 #include "sensors/shape.h"
@@ -263,6 +264,65 @@ TEST(SensorStageKnown, AnObjectPeekingOutFromBehindAKnownBodyIsKept) {
       }
     }
   EXPECT_GT(placed, 8);
+}
+
+TEST(SensorStageKnown, ARealKnownBodySplitByDepthStepsIsOneHullInsideItsVirtualHull) {
+  // The real image of the known body reads 0.3 m farther in a band of columns across it (as
+  // multipath or a mixed reading may): still known pixels (no nearer than the virtual surface), but
+  // three depth-continuous pieces. With join_known_segments they are one real segment: one hull,
+  // holding each piece's hull (as built without the join) and lying in the virtual segment's hull,
+  // as every real known hull must (tuples of known hulls only are then known space by construction).
+  int split_cases = 0;
+  for (const DepthKind kind : {DepthKind::radial, DepthKind::planar}) {
+    Cell cell(kind, Shape::sphere(0.1), true);
+    const double cx = cell.sensor.intrinsics().cx, cy = cell.sensor.intrinsics().cy;
+    cell.scene.set_pose(cell.known, Pose{cell.sensor.X_WS().R, cell.at_image(cx, cy, 2.6)});
+    cell.scene.set_enabled(cell.object, false);
+    cell.scene.commit();
+    DepthImage depth, vdepth;
+    IdImage ids, vids;
+    cell.scene.render(cell.sensor, vdepth, vids);
+    depth = vdepth;
+    const int w = cell.sensor.width(), band = static_cast<int>(std::lround(cx));
+    for (int y = 0; y < cell.sensor.height(); ++y)
+      for (int x = band - 1; x <= band + 1; ++x)
+        if (vids.at(x, y) == kKnown) depth.pixels[static_cast<size_t>(y) * w + x] += 0.3f;
+    std::vector<std::int32_t> links(vids.pixels.size());
+    for (size_t p = 0; p < links.size(); ++p) links[p] = vids.pixels[p] == kKnown ? 0 : -1;
+    for (const Variant& v : variants()) {
+      const std::string what = std::string(to_string(kind)) + ", " + v.name;
+      SensorStage::Config split_config = v.config;
+      split_config.join_known_segments = false;
+      SensorStage joined(cell.sensor, 0, cell.clip_box, v.config), split(cell.sensor, 0, cell.clip_box, split_config);
+      SensorStage::Output j, s;
+      ASSERT_EQ(joined.run({depth.pixels, vdepth.pixels, links}, j), SensorStage::Status::ok);
+      ASSERT_EQ(split.run({depth.pixels, vdepth.pixels, links}, s), SensorStage::Status::ok);
+      ASSERT_EQ(j.known_hulls.size(), 1u) << what;
+      const ConvexPolytope& virtual_hull = j.known_hulls[0].polytope;
+      std::vector<const ConvexPolytope*> known_j, known_s;
+      for (const ShadowHull& h : j.hulls)
+        if (h.link >= 0) known_j.push_back(&h.polytope);
+      for (const ShadowHull& h : s.hulls)
+        if (h.link >= 0) known_s.push_back(&h.polytope);
+      ASSERT_EQ(known_j.size(), 1u) << what;
+      if (known_s.size() < 2) continue;  // a filter took the band out (flying-pixel rejection)
+      ++split_cases;
+      EXPECT_EQ(j.robot_pixels, s.robot_pixels) << what;
+      // Compared inside the clip box (a near point beyond the box exit is no part of a shadow there).
+      PolytopeClipper clipper;
+      ConvexPolytope in_box = *known_j[0];
+      ASSERT_TRUE(clipper.clip(in_box, cell.clip_box)) << what;
+      for (const Vec3& p : in_box.vertices())
+        EXPECT_TRUE(virtual_hull.contains(p, 1e-6)) << what << ": the joined hull leaves the virtual one";
+      for (const ConvexPolytope* part : known_s) {
+        ConvexPolytope q = *part;
+        if (!clipper.clip(q, cell.clip_box)) continue;
+        for (const Vec3& p : q.vertices())
+          EXPECT_TRUE(known_j[0]->contains(p, 1e-6)) << what << ": a piece's hull is not in the joined one";
+      }
+    }
+  }
+  EXPECT_GE(split_cases, 6) << "the band split the body in too few variants";
 }
 
 TEST(SensorStageSpecks, AnIsolatedOutlierInFreeSpaceIsStillRemoved) {

@@ -25,6 +25,7 @@ std::vector<std::int32_t> flood_fill(const LabelInputs& in, const Labeller::Conf
   const auto joined = [&](int a, int b) {
     if (in.mask[a] == 0 || in.mask[b] == 0) return false;
     if (!in.key.empty() && in.key[a] != in.key[b]) return false;
+    if (!in.key.empty() && in.join_keys && in.key[a] >= 0) return true;
     if (!in.cls.empty() && (in.cls[a] == kHidden || in.cls[b] == kHidden)) return true;
     if (in.t.empty()) return true;
     const auto passes = [&](std::span<const float> t) {
@@ -141,6 +142,7 @@ TEST(Labeller, MatchesFloodFillOnRandomImages) {
     if (!in.t.empty() && u(rng) < 0.5) in.t_also = t_also;
     if (u(rng) < 0.5) in.cls = cls;
     if (u(rng) < 0.5) in.key = key;
+    in.join_keys = u(rng) < 0.3;
     ASSERT_TRUE(labeller.label(in, labels));
     const auto expected = flood_fill(in, config);
     ASSERT_EQ(labels, expected) << shape.width << "x" << shape.height;
