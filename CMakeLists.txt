@@ -9,6 +9,11 @@ endif()
 option(CELLWATCH_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(CELLWATCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CELLWATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
+# The test binaries' files compiled in batches (CMake's unity builds; README "Test"): CI's two
+# builds spend most of their time compiling tests. OFF compiles file by file (quicker rebuilds
+# of one edited test file).
+option(CELLWATCH_UNITY_TESTS "Compile each test binary's files in batches (unity build)" ON)
+set(CELLWATCH_UNITY_BATCH 8 CACHE STRING "Test files per unity batch (CELLWATCH_UNITY_TESTS)")
 option(CELLWATCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CELLWATCH_BUILD_PYTHON "Build the Python bindings (python/, pybind11)" ON)
 set(CELLWATCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
@@ -49,7 +54,7 @@ endif()
 foreach(dir kernels sensors robot engine tools bench tests python examples)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     if((dir STREQUAL "tests" AND NOT CELLWATCH_BUILD_TESTS) OR
-       (dir STREQUAL "bench" AND NOT CELLWATCH_BUILD_BENCH) OR
+       (dir STREQUAL "bench" AND NOT CELLWATCH_BUILD_BENCH AND NOT CELLWATCH_BUILD_TESTS) OR
        (dir STREQUAL "python" AND NOT CELLWATCH_BUILD_PYTHON))
       continue()
     endif()

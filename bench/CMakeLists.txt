@@ -1,3 +1,11 @@
+# The MoveIt-style peer (OctoMap + FCL; bench/peer_pipeline.h) beside cellwatch on identical frames,
+# for its bench and its tests (tests/bench/): built whenever either is, compiled once.
+add_library(cellwatch_peer STATIC peer_pipeline.cpp)
+cellwatch_defaults(cellwatch_peer)
+target_link_libraries(cellwatch_peer PUBLIC cellwatch_engine PRIVATE fcl octomap octomath)
+if(NOT CELLWATCH_BUILD_BENCH)
+  return()
+endif()
 cellwatch_bench(cellwatch_image_kernels_bench SOURCES image_kernels_bench.cpp LIBS cellwatch_kernels)
 cellwatch_bench(cellwatch_sensors_bench SOURCES sensors_bench.cpp LIBS cellwatch_sensors)
 cellwatch_bench(cellwatch_robot_bench SOURCES robot_bench.cpp LIBS cellwatch_robot)
@@ -9,10 +17,6 @@ cellwatch_bench(cellwatch_kernels_bench
 cellwatch_bench(cellwatch_cycle_bench
   SOURCES cycle_bench.cpp ${PROJECT_SOURCE_DIR}/tests/kernels/allocation_counter.cpp
   LIBS cellwatch_engine)
-# The MoveIt-style peer (OctoMap + FCL; bench/peer_pipeline.h) beside cellwatch on identical frames.
-add_library(cellwatch_peer STATIC peer_pipeline.cpp)
-cellwatch_defaults(cellwatch_peer)
-target_link_libraries(cellwatch_peer PUBLIC cellwatch_engine PRIVATE fcl octomap octomath)
 cellwatch_bench(cellwatch_peer_bench SOURCES peer_bench.cpp LIBS cellwatch_peer)
 target_compile_definitions(cellwatch_peer_bench PRIVATE CELLWATCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The soak: a million cycles with recurring faults, memory and latency per window (README "Soak").

@@ -34,6 +34,11 @@ function(cellwatch_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   cellwatch_defaults(${name})
+  if(CELLWATCH_UNITY_TESTS)
+    # Compiled a few files at a time: GoogleTest's (and Eigen's) headers and inline code are
+    # parsed and generated once per batch instead of once per file; most of a test file's compile.
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CELLWATCH_UNITY_BATCH})
+  endif()
   target_link_libraries(${name} PRIVATE ${T_LIBS} cellwatch_test_support GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "CELLWATCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${T_PROPERTIES})

@@ -1,5 +1,4 @@
-# The peer pipeline (bench/peer_pipeline.h) is compiled in here too: builds without the benches
-# (the sanitizer build) still test it.
+# The peer pipeline (bench/peer_pipeline.h; the library is bench/'s, also built without the benches).
 cellwatch_test(cellwatch_peer_tests
-  SOURCES peer_pipeline_test.cpp ${PROJECT_SOURCE_DIR}/bench/peer_pipeline.cpp
-  LIBS cellwatch_engine fcl octomap octomath)
+  SOURCES peer_pipeline_test.cpp
+  LIBS cellwatch_peer fcl octomap octomath)

@@ -23,7 +23,6 @@
 namespace cellwatch {
 namespace {
 
-constexpr double kDetectionCapability = 3.0;  // as in conservativeness_test.cpp
 
 // A row of thin poles across the cell (each below the detection capability: it shatters the
 // images behind it but is not itself guaranteed to be seen).
@@ -101,7 +100,7 @@ TEST(AdversarialFusion, ShatteredImagesKeepTheClipBudgetAndStayConservative) {
     // Ground truth: every sampled point of every true object (not the poles) inside S is covered.
     std::vector<Vec3> samples;
     for (size_t k = 0; k < true_objects; ++k) {
-      if (testing::width_in_footprints(cell, cell.objects[k]) < kDetectionCapability) continue;
+      if (testing::width_in_footprints(cell, cell.objects[k]) < testing::kDetectionCapability) continue;
       samples.clear();
       cell.objects[k].shape.sample_interior(rng, 100, samples);
       for (const Vec3& p_O : samples) {
@@ -156,7 +155,7 @@ long check_against_truth(const ShatteredCycle& c, std::mt19937_64& rng, int iter
   long checked = 0;
   std::vector<Vec3> samples;
   for (const testing::TrueObject& o : c.cell.objects) {
-    if (testing::width_in_footprints(engine.sensors(), o) < kDetectionCapability) continue;
+    if (testing::width_in_footprints(engine.sensors(), o) < testing::kDetectionCapability) continue;
     samples.clear();
     o.shape.sample_interior(rng, 100, samples);
     bool whole = true;  // wholly in S and nowhere explained: its true distance counts

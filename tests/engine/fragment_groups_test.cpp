@@ -8,7 +8,7 @@
 namespace cellwatch {
 namespace {
 
-const ConvexPolytope kSpace = ConvexPolytope::box(Aabb::from_min_max({-10, -10, -10}, {10, 10, 10}));
+const ConvexPolytope kGroupSpace = ConvexPolytope::box(Aabb::from_min_max({-10, -10, -10}, {10, 10, 10}));
 
 ShadowHull hull(int sensor, int segment, const Aabb& box, int link) {
   ShadowHull h;
@@ -30,15 +30,15 @@ TEST(FragmentGroups, PiecesDifferingOnlyInKnownFragmentsBecomeOne) {
   const std::span<const ShadowHull> hulls[] = {s0, s1};
   Fusion fusion({});
   ReusableList<FusedObject> out;
-  fusion.fuse(hulls, kSpace, out);
+  fusion.fuse(hulls, kGroupSpace, out);
   ASSERT_EQ(out.size(), 3u);
   std::vector<ConvexPolytope> pieces;
   for (const FusedObject& o : out) pieces.push_back(o.polytope);
   FragmentGroups two({});  // by default a group needs two unknown members: these have one
-  EXPECT_EQ(two.merge(hulls, kSpace, out, nullptr), 0);
+  EXPECT_EQ(two.merge(hulls, kGroupSpace, out, nullptr), 0);
   ASSERT_EQ(out.size(), 3u);
   FragmentGroups groups({.min_unknown = 1});
-  EXPECT_EQ(groups.merge(hulls, kSpace, out, nullptr), 2);
+  EXPECT_EQ(groups.merge(hulls, kGroupSpace, out, nullptr), 2);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_TRUE(out[0].group);
   EXPECT_EQ(out[0].tuple, (std::vector<int>{0, -1}));
@@ -47,20 +47,20 @@ TEST(FragmentGroups, PiecesDifferingOnlyInKnownFragmentsBecomeOne) {
   EXPECT_NEAR(out[0].polytope.volume(), 3.0, 1e-9);  // the box around the pieces, within the unknown hull
   // With the cycle's budget: the group costs a clip per bound (the box, one unknown member); a
   // budget that cannot pay for it leaves the pieces as they are and counts the fallback.
-  fusion.fuse(hulls, kSpace, out);
+  fusion.fuse(hulls, kGroupSpace, out);
   WorkBudget one(1);
-  EXPECT_EQ(groups.merge(hulls, kSpace, out, nullptr, &one), 0);
+  EXPECT_EQ(groups.merge(hulls, kGroupSpace, out, nullptr, &one), 0);
   EXPECT_EQ(out.size(), 3u);
   EXPECT_EQ(one.spent(), 0);
   EXPECT_EQ(one.fallbacks().groups, 1);
   WorkBudget two_clips(2);
-  EXPECT_EQ(groups.merge(hulls, kSpace, out, nullptr, &two_clips), 2);
+  EXPECT_EQ(groups.merge(hulls, kGroupSpace, out, nullptr, &two_clips), 2);
   EXPECT_EQ(out.size(), 1u);
   EXPECT_EQ(two_clips.spent(), 2);
   EXPECT_EQ(two_clips.fallbacks().total(), 0);
   FragmentGroups off({.merge = false});
-  fusion.fuse(hulls, kSpace, out);
-  EXPECT_EQ(off.merge(hulls, kSpace, out, nullptr), 0);
+  fusion.fuse(hulls, kGroupSpace, out);
+  EXPECT_EQ(off.merge(hulls, kGroupSpace, out, nullptr), 0);
   EXPECT_EQ(out.size(), 3u);
 }
 
@@ -86,10 +86,10 @@ TEST(FragmentGroups, EveryPieceStaysCoveredAndExplainedPiecesStayApart) {
     known.set(virtual_hulls, bodies);
     Fusion fusion({});
     ReusableList<FusedObject> out;
-    fusion.fuse(hulls, kSpace, out);
+    fusion.fuse(hulls, kGroupSpace, out);
     std::vector<FusedObject> before(out.begin(), out.end());
     FragmentGroups groups({});
-    merged += groups.merge(hulls, kSpace, out, &known);
+    merged += groups.merge(hulls, kGroupSpace, out, &known);
     ASSERT_LE(out.size(), before.size());
     for (const FusedObject& o : out) {
       if (!o.group) continue;

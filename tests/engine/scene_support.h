@@ -17,6 +17,10 @@
 
 namespace cellwatch::testing {
 
+// The width (in sensor footprints) below which an object may go undetected: the conservativeness
+// suites skip smaller ones (conservativeness_test.cpp's kDetectionCapability).
+inline constexpr double kDetectionCapability = 3.0;
+
 struct TrueObject {
   Shape shape;
   Pose X_WO;

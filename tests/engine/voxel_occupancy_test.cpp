@@ -11,7 +11,6 @@
 namespace cellwatch {
 namespace {
 
-constexpr double kDetectionCapability = 3.0;  // as in conservativeness_test.cpp
 
 ShadowHull rotated_box(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, 1);
@@ -184,7 +183,7 @@ TEST(VoxelOccupancy, NoTruePointAndNoFusedVertexInAnUnmarkedVoxel) {
       for (const Vec3& p : o.polytope.vertices()) ASSERT_TRUE(grid.marked(p)) << "scene " << iter << ": a fused vertex";
     std::vector<Vec3> samples;
     for (const auto& object : cell.objects) {
-      if (testing::width_in_footprints(cell, object) < kDetectionCapability) continue;
+      if (testing::width_in_footprints(cell, object) < testing::kDetectionCapability) continue;
       samples.clear();
       object.shape.sample_interior(rng, 200, samples);
       for (const Vec3& p_O : samples) {

@@ -15,8 +15,8 @@ namespace {
 using testing::random_depth;
 using testing::same_bits;
 
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-constexpr float kInf = std::numeric_limits<float>::infinity();
+using testing::kNaN;
+using testing::kInf;
 
 class DepthFilters : public testing::SimdTargetTest {};
 CELLWATCH_INSTANTIATE_FOR_SIMD_TARGETS(DepthFilters);

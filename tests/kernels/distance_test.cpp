@@ -18,7 +18,7 @@ namespace {
 using testing::Rng;
 using testing::uniform;
 
-constexpr double kTol = kDistanceTolerance;
+constexpr double kDistTol = kDistanceTolerance;
 // distance() may call polytopes this close "touching" (its contact band is 1e-7 m; libccd's GJK,
 // which decided this until December 2026, about 1.5e-8 m / size, sizes here at least 0.1 m): such
 // pairs may be reported as overlapping.
@@ -71,7 +71,7 @@ TEST(Distance, OverlapAndTouchingWithinTolerance) {
   const ConvexPolytope partners[] = {
       aabb({0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}),                  // overlapping
       aabb({1, 0, 0}, {2, 1, 1}),                              // sharing a face
-      aabb({1 + 0.5 * kTol, 0, 0}, {2, 1, 1}),                 // within the tolerance
+      aabb({1 + 0.5 * kDistTol, 0, 0}, {2, 1, 1}),                 // within the tolerance
       aabb({1, 1, 1}, {2, 2, 2}),                              // sharing a corner
       aabb({-2, -2, -2}, {3, 3, 3}),                           // holding a
   };
@@ -136,12 +136,12 @@ ConvexPolytope place_at_gap(const ConvexPolytope& a, const ConvexPolytope& b, co
   return testing::translated(b, (gap - (bmin - amax)) * u);
 }
 
-struct Tally {
+struct DistanceTally {
   int separated = 0, overlapping = 0, lower_bound_used = 0;
 };
 
 // All distance properties against the exact feature-pair oracle and dense surface samples.
-void check_distance(const ConvexPolytope& a, const ConvexPolytope& b, Rng& rng, Tally& tally) {
+void check_distance(const ConvexPolytope& a, const ConvexPolytope& b, Rng& rng, DistanceTally& tally) {
   const DistanceResult ab = distance(a, b), ba = distance(b, a);
   const OverlapStatus o = overlap(a, b);
   const double exact = testing::exact_distance(a, b);
@@ -165,13 +165,13 @@ void check_distance(const ConvexPolytope& a, const ConvexPolytope& b, Rng& rng, 
   }
   ++tally.separated;
   // Conservative: never more than the true distance plus the tolerance; certified above it.
-  EXPECT_GT(ab.distance, kTol);
-  EXPECT_LE(ab.distance, exact + kTol);
-  EXPECT_LE(ba.distance, exact + kTol);
-  EXPECT_NEAR(ab.distance, ba.distance, 2 * kTol);
+  EXPECT_GT(ab.distance, kDistTol);
+  EXPECT_LE(ab.distance, exact + kDistTol);
+  EXPECT_LE(ba.distance, exact + kDistTol);
+  EXPECT_NEAR(ab.distance, ba.distance, 2 * kDistTol);
   // ... and tight: GJK's closest points, certified (the lower bound only where GJK stalled).
   if (norm(ab.point_b - ab.point_a) > ab.distance + 1e-15) ++tally.lower_bound_used;
-  EXPECT_NEAR(ab.distance, exact, kTol + 1e-12 * (1 + exact));
+  EXPECT_NEAR(ab.distance, exact, kDistTol + 1e-12 * (1 + exact));
   EXPECT_TRUE(a.contains(ab.point_a, 1e-9));
   EXPECT_TRUE(b.contains(ab.point_b, 1e-9));
   EXPECT_GE(norm(ab.point_b - ab.point_a), ab.distance - 1e-12);
@@ -181,13 +181,13 @@ void check_distance(const ConvexPolytope& a, const ConvexPolytope& b, Rng& rng, 
   for (const Vec3& p : sa) {
     for (const Vec3& q : sb) brute = std::min(brute, squared_norm(p - q));
   }
-  EXPECT_LE(ab.distance, std::sqrt(brute) + kTol);
+  EXPECT_LE(ab.distance, std::sqrt(brute) + kDistTol);
   EXPECT_GE(std::sqrt(brute), exact - 1e-12);  // the oracle is a lower bound of any sample pair
 }
 
 TEST(Distance, RandomPairsAgainstExactOracle) {
   auto rng = testing::test_rng();
-  Tally tally;
+  DistanceTally tally;
   const int cases = testing::property_cases(1000);
   for (int i = 0; i < cases; ++i) {
     const auto a = testing::random_polytope(rng, {}, uniform(rng, 0.2, 2));
@@ -203,7 +203,7 @@ TEST(Distance, RandomPairsAgainstExactOracle) {
 
 TEST(Distance, NearTouchingAndParallelFacesAgainstExactOracle) {
   auto rng = testing::test_rng();
-  Tally tally;
+  DistanceTally tally;
   const double gaps[] = {1e-2, 1e-4, 1e-6, 1e-7, 2e-8, 1e-8, 3e-9, 1e-9, 5e-10, 1e-12, 0, -1e-9, -1e-6};
   for (int i = 0; i < testing::property_cases(1300); ++i) {
     const double gap = gaps[i % 13];
@@ -235,7 +235,7 @@ TEST(Distance, NearTouchingAndParallelFacesAgainstExactOracle) {
 // Aligned grid boxes: FCL's GJK stops early on some of them.
 TEST(Distance, AlignedGridBoxesAgainstExactOracle) {
   auto rng = testing::test_rng();
-  Tally tally;
+  DistanceTally tally;
   const int cases = testing::property_cases(1000);
   for (int i = 0; i < cases; ++i) {
     ConvexPolytope a = testing::grid_box(rng), b = testing::grid_box(rng);
@@ -273,14 +273,14 @@ TEST(Distance, OwnGjkAgreesWithFclAndTheExactDistance) {
     ASSERT_EQ(own.status, DistanceStatus::separated);
     ASSERT_TRUE(fcl.separated);
     ++compared;
-    EXPECT_NEAR(own.distance, exact, kTol + 1e-12 * exact);
+    EXPECT_NEAR(own.distance, exact, kDistTol + 1e-12 * exact);
     EXPECT_NEAR(norm(own.point_b - own.point_a), own.distance, 1e-15);
     EXPECT_TRUE(a.contains(own.point_a, 1e-9) && b.contains(own.point_b, 1e-9));
     EXPECT_GE(fcl.distance, exact - 1e-12);
-    if (fcl.distance > exact + kTol) {
+    if (fcl.distance > exact + kDistTol) {
       ++fcl_early;
     } else {
-      EXPECT_NEAR(own.distance, fcl.distance, 2 * kTol);
+      EXPECT_NEAR(own.distance, fcl.distance, 2 * kDistTol);
     }
     if (::testing::Test::HasFailure()) break;
   }

@@ -15,7 +15,7 @@
 namespace cellwatch {
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
+using testing::kInf;
 
 std::vector<float> filtered(const std::vector<float>& depth, ImageShape shape, FlyingPixelConfig config = {}) {
   std::vector<float> out, bound;

@@ -13,7 +13,7 @@ namespace cellwatch {
 namespace {
 
 using testing::same_values;
-constexpr float kInf = std::numeric_limits<float>::infinity();
+using testing::kInf;
 
 class FootprintDilation : public testing::SimdTargetTest {};
 CELLWATCH_INSTANTIATE_FOR_SIMD_TARGETS(FootprintDilation);

@@ -74,7 +74,6 @@ std::vector<float> random_depth(std::mt19937_64& rng, const ImageShape& shape, d
       }
     }
   }
-  constexpr float kInf = std::numeric_limits<float>::infinity();
   const float specials[] = {std::numeric_limits<float>::quiet_NaN(),
                             -std::numeric_limits<float>::quiet_NaN(),
                             0.0f,

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <span>
 #include <string>
@@ -14,6 +15,10 @@
 #include "kernels/image_shape.h"
 
 namespace cellwatch::testing {
+
+// The float specials the image-kernel suites write into their images.
+inline constexpr float kInf = std::numeric_limits<float>::infinity();
+inline constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 // Parameterised by a Highway target: SetUp forces the kernels onto it (and checks that dispatch
 // really goes there), TearDown restores the automatic choice.

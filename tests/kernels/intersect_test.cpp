@@ -17,7 +17,6 @@ using testing::Rng;
 using testing::uniform;
 
 constexpr double kTol = kClipTolerance;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double scale_of(const ConvexPolytope& a, const ConvexPolytope& b) {
   Aabb box = a.bounds();
@@ -244,7 +243,7 @@ TEST(Clip, CornerThroughAVertexAndNonFinitePlanes) {
   EXPECT_EQ(p.validate(1e-12), "");
   EXPECT_NEAR(p.volume(), 1 - 1.0 / 6, 1e-15);
   EXPECT_EQ(p.vertices().size(), 7u);
-  for (const Plane& bad : {Plane{{kNaN, 0, 0}, 0}, Plane{{0, 0, 0}, 0}, Plane{{0, 0, 1}, kNaN}}) {
+  for (const Plane& bad : {Plane{{std::numeric_limits<double>::quiet_NaN(), 0, 0}, 0}, Plane{{0, 0, 0}, 0}, Plane{{0, 0, 1}, std::numeric_limits<double>::quiet_NaN()}}) {
     ConvexPolytope q = box;
     EXPECT_TRUE(clipper.clip(q, bad));
     EXPECT_NEAR(q.volume(), 1, 1e-15);

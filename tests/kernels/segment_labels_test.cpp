@@ -15,7 +15,7 @@
 namespace cellwatch {
 namespace {
 
-constexpr auto kHidden = static_cast<std::uint8_t>(PixelClass::kHidden);
+constexpr auto kHiddenClass = static_cast<std::uint8_t>(PixelClass::kHidden);
 
 // Breadth-first flood fill from each unlabelled mask pixel in raster order, with the adjacency rule
 // of segment_labels.h spelled out on its own.
@@ -25,7 +25,7 @@ std::vector<std::int32_t> flood_fill(const LabelInputs& in, const Labeller::Conf
   const auto joined = [&](int a, int b) {
     if (in.mask[a] == 0 || in.mask[b] == 0) return false;
     if (!in.key.empty() && in.key[a] != in.key[b]) return false;
-    if (!in.cls.empty() && (in.cls[a] == kHidden || in.cls[b] == kHidden)) return true;
+    if (!in.cls.empty() && (in.cls[a] == kHiddenClass || in.cls[b] == kHiddenClass)) return true;
     if (in.t.empty()) return true;
     const auto passes = [&](std::span<const float> t) {
       const float nearer = t[a] < t[b] ? t[a] : t[b];
@@ -80,7 +80,7 @@ TEST(Labeller, SplitsOnDepthJumpsJoinsThroughHiddenAndSplitsByKey) {
   EXPECT_EQ(first.y_max, 1);
   EXPECT_EQ(first.key, -1);
 
-  cls[3] = kHidden;  // the hidden pixel joins the 2 m segment next to it
+  cls[3] = kHiddenClass;  // the hidden pixel joins the 2 m segment next to it
   ASSERT_TRUE(labeller.label({shape, mask, t, cls, {}}, labels));
   EXPECT_EQ(labels, (std::vector<std::int32_t>{1, 1, 2, 2, 0, 1, 1, 2, 0, 3}));
 
@@ -124,7 +124,7 @@ TEST(Labeller, MatchesFloodFillOnRandomImages) {
       if (!std::isfinite(v)) v = std::numeric_limits<float>::infinity();
     }
     std::vector<std::uint8_t> cls(n);
-    for (auto& c : cls) c = static_cast<std::uint8_t>(u(rng) < 0.05 ? kHidden : 1);
+    for (auto& c : cls) c = static_cast<std::uint8_t>(u(rng) < 0.05 ? kHiddenClass : 1);
     std::vector<std::int32_t> key(n);
     const int keys = 1 + static_cast<int>(u(rng) * 3);
     for (int y = 0; y < shape.height; ++y)

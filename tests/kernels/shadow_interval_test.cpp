@@ -16,8 +16,8 @@ namespace {
 using testing::same_bits;
 using testing::same_values;
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+using testing::kInf;
+using testing::kNaN;
 constexpr auto kEmpty = static_cast<std::uint8_t>(PixelClass::kEmpty);
 constexpr auto kSurface = static_cast<std::uint8_t>(PixelClass::kSurface);
 constexpr auto kHidden = static_cast<std::uint8_t>(PixelClass::kHidden);

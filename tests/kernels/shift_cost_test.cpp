@@ -12,7 +12,7 @@
 namespace cellwatch {
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
+using testing::kInf;
 
 class ShiftCost : public testing::SimdTargetTest {};
 CELLWATCH_INSTANTIATE_FOR_SIMD_TARGETS(ShiftCost);

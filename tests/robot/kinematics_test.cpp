@@ -13,17 +13,14 @@
 namespace cellwatch {
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 Pose at(double x, double y, double z, Mat3 R = Mat3::identity()) { return {R, {x, y, z}}; }
 Mat3 rx(double a) { return Mat3::from_axis_angle({1, 0, 0}, a); }
 Mat3 ry(double a) { return Mat3::from_axis_angle({0, 1, 0}, a); }
 Mat3 rz(double a) { return Mat3::from_axis_angle({0, 0, 1}, a); }
 
-const RobotModel& rx160() {
-  static const RobotModel m = load_builtin_robot("rx160");
-  return m;
-}
+using testing::rx160;
 const RobotModel& ur5e() {
   static const RobotModel m = load_builtin_robot("ur5e");
   return m;

@@ -13,7 +13,7 @@
 namespace cellwatch {
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 ConvexPolytope hull_of(const Shape& shape) {
   std::vector<Vec3> points;

@@ -13,11 +13,18 @@
 #include "kernels/convex_polytope.h"
 #include "kernels/pose.h"
 #include "robot/link_geometry.h"
+#include "robot/model_library.h"
 #include "robot/robot_model.h"
 #include "sensors/config_error.h"
 #include "tests/support/errors.h"
 
 namespace cellwatch::testing {
+
+// The builtin Stäubli RX160, loaded once per test binary.
+inline const RobotModel& rx160() {
+  static const RobotModel m = load_builtin_robot("rx160");
+  return m;
+}
 
 inline Vec3 random_unit(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0, 1);

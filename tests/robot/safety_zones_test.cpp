@@ -13,10 +13,7 @@
 namespace cellwatch {
 namespace {
 
-const RobotModel& rx160() {
-  static const RobotModel m = load_builtin_robot("rx160");
-  return m;
-}
+using testing::rx160;
 
 // A point within `margin` of link l (a link-frame surface sample plus an offset), in the world.
 Vec3 near_link_point(const RobotModel& m, int l, const Pose& X_WL, double margin, std::mt19937_64& rng) {

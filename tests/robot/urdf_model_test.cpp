@@ -17,7 +17,7 @@ namespace cellwatch {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("cellwatch_robot_test_" + name);
