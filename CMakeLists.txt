@@ -9,11 +9,11 @@ endif()
 option(CELLWATCH_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(CELLWATCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CELLWATCH_BUILD_TESTS "Build the GoogleTest suites" ON)
-# The test binaries' files compiled in batches (CMake's unity builds; README "Test"): CI's two
-# builds spend most of their time compiling tests. OFF compiles file by file (quicker rebuilds
-# of one edited test file).
-option(CELLWATCH_UNITY_TESTS "Compile each test binary's files in batches (unity build)" ON)
-set(CELLWATCH_UNITY_BATCH 8 CACHE STRING "Test files per unity batch (CELLWATCH_UNITY_TESTS)")
+# The test binaries' and the `cellwatch` tool's files compiled in batches (CMake's unity builds;
+# README "Test"): CI's two builds spend most of their time compiling those. OFF compiles file by
+# file (quicker rebuilds after editing one file).
+option(CELLWATCH_UNITY "Compile the test binaries and the cellwatch tool in batches (unity builds)" ON)
+set(CELLWATCH_UNITY_BATCH 8 CACHE STRING "Files per unity batch (CELLWATCH_UNITY)")
 option(CELLWATCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CELLWATCH_BUILD_PYTHON "Build the Python bindings (python/, pybind11)" ON)
 set(CELLWATCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING

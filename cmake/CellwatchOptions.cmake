@@ -28,17 +28,23 @@ function(cellwatch_defaults target)
   endif()
 endfunction()
 
+# cellwatch_unity(<target>): the target's files compiled CELLWATCH_UNITY_BATCH at a time when
+# CELLWATCH_UNITY is on. The headers they share (GoogleTest, nlohmann::json, Eigen) and their inline
+# code are then parsed and generated once per batch instead of once per file: most of a test
+# file's compile. Files of one batch share a translation unit, so their file-local names differ.
+function(cellwatch_unity target)
+  if(CELLWATCH_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CELLWATCH_UNITY_BATCH})
+  endif()
+endfunction()
+
 # cellwatch_test(<name> SOURCES ... LIBS ... [PROPERTIES key value ...]): one GoogleTest executable,
 # registered with ctest (PROPERTIES: more ctest properties of its tests).
 function(cellwatch_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   cellwatch_defaults(${name})
-  if(CELLWATCH_UNITY_TESTS)
-    # Compiled a few files at a time: GoogleTest's (and Eigen's) headers and inline code are
-    # parsed and generated once per batch instead of once per file; most of a test file's compile.
-    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CELLWATCH_UNITY_BATCH})
-  endif()
+  cellwatch_unity(${name})
   target_link_libraries(${name} PRIVATE ${T_LIBS} cellwatch_test_support GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "CELLWATCH_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${T_PROPERTIES})

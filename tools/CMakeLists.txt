@@ -62,6 +62,7 @@ add_executable(cellwatch
   ${CMAKE_CURRENT_BINARY_DIR}/viewer_assets.cpp
 )
 cellwatch_defaults(cellwatch COMPILE_QUICKLY)
+cellwatch_unity(cellwatch)
 # CLI11 is included by tools/command_line.cpp only: each file including it costs ~8 s of compile.
 target_include_directories(cellwatch SYSTEM PRIVATE ${CLI11_INCLUDE_DIR})
 # `cellwatch analyze` finds the Python package beside the executable, in the build tree or the install.
