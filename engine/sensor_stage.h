@@ -138,7 +138,8 @@ class SensorStage {
   // The real pass's second continuity image: the dilated near depths, with the fringe of kept
   // flying pixels at the depth of the surface beside them (empty when there is none).
   std::span<const float> fringe_joined();
-  // Segments the occupied pixels of `near` by continuity of `near` or of `t_also` (when given), split by `key`, and
+  // Segments the occupied pixels of `near` by continuity of `near` or of `t_also` (when given),
+  // split by `key` (with key_hulls, the real pass, adjacent pixels of one known key joined), and
   // builds one hull per segment. A hull's link is its key (>= 0), or with key_hulls the link of
   // key_hulls[key - 1].
   Status segment_and_hull(std::span<const float> near, std::span<const float> t_also, std::span<const std::int32_t> key,

@@ -33,6 +33,7 @@ struct LabelInputs {
   // A second continuity image (with t only): two pixels are also connected when this one's values
   // pass the depth rule. Connections only add, so segments only merge. Empty: none.
   std::span<const float> t_also = {};
+  // Adjacent pixels of one key >= 0 are connected whatever their t (see above).
   bool join_keys = false;
 };
 
