@@ -1,17 +1,75 @@
 #include "engine/fusion.h"
 
 #include <algorithm>
+#include <atomic>
 #include <numeric>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "sensors/config_error.h"
 #include "sensors/number_text.h"
 
 namespace cellwatch {
 
-Fusion::Fusion(const Config& config) : config_(config) {
+struct Fusion::Search {
+  PolytopeClipper clipper;
+  std::vector<int> chosen;            // chosen[sensor] = hull index on the current path, or -1
+  // inside[sensor]: that hull is a known body's, so the path's intersection lies in one of the
+  // sensor's virtual hulls (KnownSpace then skips that sensor's containment test).
+  std::vector<unsigned char> inside;
+  std::vector<ConvexPolytope> level;  // level[k] = intersection of the first k+1 chosen hulls
+  const ConvexPolytope* head = nullptr;  // a part's first level, instead of level[0]
+  std::vector<std::vector<int>> candidates;  // per level: hulls whose boxes meet the partial tuple
+  ConvexPolytope cover;
+  KnownSpace own_known;  // a part search's copy of the known space's sets
+  KnownSpace* known = nullptr;
+  ReusableList<FusedObject> out;  // a part search's objects (the parts' ranges)
+  int slot_vertices = 0, slot_faces = 0;
+  std::atomic<int>* total = nullptr;  // the parallel round's clips so far, over every part
+  int cap = 0;                         // and what it may spend
+  bool overrun = false;                // the round spent more: this search stopped
+  Stats stats;                         // its counters (clips are counted by fuse)
+
+  void start(int sensors, KnownSpace* k) {
+    chosen.assign(sensors, -1);
+    inside.assign(sensors, 0);
+    if (static_cast<int>(level.size()) < sensors + 1) level.resize(sensors + 1);
+    if (static_cast<int>(candidates.size()) < sensors) candidates.resize(sensors);
+    known = k;
+    head = nullptr;
+    total = nullptr;
+    overrun = false;
+    out.clear();
+    stats.covers = stats.known_covers = stats.pruned = stats.explained = stats.voxel_pruned = 0;
+    stats.tried.assign(sensors, 0);
+    stats.survived.assign(sensors, 0);
+  }
+};
+
+namespace {
+
+constexpr int kChunksPerThread = 4;
+
+// Copies p into an output slot, first reserved to the largest polytope any slot of the list has
+// received (with headroom): slots trade places when fragment groups compact the list, so a slot
+// sized only for its own past would grow again whenever a larger one lands in it.
+void fill_slot(FusedObject& o, const ConvexPolytope& p, int& slot_vertices, int& slot_faces) {
+  slot_vertices = std::max(slot_vertices, static_cast<int>(p.vertices().size()));
+  slot_faces = std::max(slot_faces, p.face_count());
+  // A closed polytope's faces list each edge twice: 2E = 2(V + F - 2) vertex indices (Euler).
+  o.polytope.reserve(slot_vertices, slot_faces, 2 * (slot_vertices + slot_faces));
+  o.polytope = p;  // copy-assign reuses o's buffers
+}
+
+}  // namespace
+
+Fusion::Fusion(const Config& config) : config_(config), main_(std::make_unique<Search>()) {
   if (config_.max_clips < 1)
     throw ConfigError("fusion: max_clips must be >= 1, got " + number_text(config_.max_clips));
 }
+
+Fusion::~Fusion() = default;
 
 Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
                             ReusableList<FusedObject>& out, KnownSpace* known, int link_filter,
@@ -22,6 +80,8 @@ Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, 
   link_filter_ = link_filter;
   const int n = static_cast<int>(hulls.size());
   stats_.clips = stats_.covers = stats_.known_covers = stats_.pruned = stats_.explained = stats_.voxel_pruned = 0;
+  stats_.parts = 0;
+  stats_.overrun = false;
   stats_.tried.assign(n, 0);
   stats_.survived.assign(n, 0);
   if (n == 0) {
@@ -37,13 +97,21 @@ Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, 
     return hulls[a].size() < hulls[b].size() || (hulls[a].size() == hulls[b].size() && a < b);
   });
   stats_.order.assign(order_.begin(), order_.end());
-  chosen_.assign(n, -1);
-  inside_.assign(n, 0);
-  if (static_cast<int>(level_.size()) < n + 1) level_.resize(n + 1);
-  if (static_cast<int>(candidates_.size()) < n) candidates_.resize(n);
+  main_->start(n, known_);
+  for (auto& s : searches_) s->start(n, nullptr);
   int budget = config_.max_clips;
   if (work) budget = std::min(budget, work->allowance(static_cast<int>(config_.later_share * work->limit())));
-  stats_.clips = descend(0, budget, true, false, out);
+  stats_.clips = n >= 2 ? fuse_in_parts(budget, out) : descend(*main_, 0, budget, true, false, out);
+  auto add = [&](const Stats& s) {
+    stats_.covers += s.covers;
+    stats_.known_covers += s.known_covers;
+    stats_.pruned += s.pruned;
+    stats_.explained += s.explained;
+    stats_.voxel_pruned += s.voxel_pruned;
+    for (int l = 0; l < n; ++l) stats_.tried[l] += s.tried[l], stats_.survived[l] += s.survived[l];
+  };
+  add(main_->stats);
+  for (const auto& s : searches_) add(s->stats);
   if (work) {
     work->charge(stats_.clips);
     work->fallbacks().covers += stats_.covers;
@@ -51,23 +119,134 @@ Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, 
   return Status::ok;
 }
 
-int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableList<FusedObject>& out) {
+int Fusion::fuse_in_parts(int budget, ReusableList<FusedObject>& out) {
   const int n = static_cast<int>(order_.size());
-  const int sensor = order_[level];
-  const ConvexPolytope& so_far = level == 0 ? *space_ : level_[level - 1];
-  const auto hulls = hulls_[sensor];
-  std::vector<int>& candidates = candidates_[level];
-  candidates.clear();
-  for (int i = 0; i < static_cast<int>(hulls.size()); ++i) {
-    if (!takes_part(hulls[i])) continue;
-    if (known_ && all_known && near && hulls[i].link >= 0) {  // an explained all-known continuation
-      ++stats_.pruned;
+  Search& m = *main_;
+  std::vector<int>& first = m.candidates[0];
+  find_candidates(m, 0, *space_, true, false, first);
+  if (static_cast<int>(first.size()) > budget) return descend(m, 0, budget, true, false, out);  // a cover of S
+  // The first level on this thread; its intersections are the parts' heads.
+  heads_.clear();
+  head_hull_.clear();
+  parts_.clear();
+  int spent = 0;
+  const auto first_hulls = hulls_[order_[0]];
+  for (const int i : first) {
+    ++spent;
+    ++m.stats.tried[0];
+    ConvexPolytope& head = heads_.push();
+    if (!m.clipper.intersect(*space_, first_hulls[i].polytope, head)) {
+      heads_.pop();
       continue;
     }
-    if (hulls[i].polytope.bounds().intersects(so_far.bounds())) candidates.push_back(i);
+    ++m.stats.survived[0];
+    const int h = static_cast<int>(head_hull_.size());
+    head_hull_.push_back(i);
+    find_candidates(m, 1, head, first_hulls[i].link >= 0, false, m.candidates[1]);
+    for (const int j : m.candidates[1]) parts_.push_back({h, j});
   }
+  const int count = static_cast<int>(parts_.size()), left = budget - spent;
+  stats_.parts = count;
+  if (count == 0) return spent;
+  if (count > left) {  // not a clip for each part: the serial search, with covers
+    stats_.parts = 0;
+    m.start(n, known_);
+    m.stats.tried[0] = spent, m.stats.survived[0] = static_cast<int>(heads_.size());  // the first level's work
+    return spent + descend(m, 0, left, true, false, out);
+  }
+  // Parts in interleaved chunks, a few per thread (balance), each chunk with its own search: what a
+  // search does depends on the input only, so its buffers settle like the serial search's.
+  const int chunks = std::min(count, kChunksPerThread * std::max(1, tbb::this_task_arena::max_concurrency()));
+  while (static_cast<int>(searches_.size()) < chunks) {
+    searches_.push_back(std::make_unique<Search>());
+    searches_.back()->start(n, nullptr);
+  }
+  std::atomic<int> total{0};  // every part's clips and differences so far
+  for (auto& s : searches_) {
+    if (known_) s->own_known.share(*known_);
+    s->known = known_ ? &s->own_known : nullptr;
+    s->total = &total;
+    s->cap = left;
+  }
+  // Each part may spend all that is left (one that needs more makes the whole exceed it anyway).
+  tbb::parallel_for(0, chunks, [&](int c) {
+    for (int p = c; p < count && total.load(std::memory_order_relaxed) <= left; p += chunks) run_part(parts_[p], c, left);
+  });
+  if (total.load() > left) {
+    // An overrun: where the parts stopped depends on the threads, so none of it is kept. Each
+    // first-level intersection holds all its completions: a cover (no clip left to refine it).
+    for (auto& s : searches_) s->start(n, nullptr);
+    stats_.overrun = true;
+    for (int h = 0; h < static_cast<int>(heads_.size()); ++h) {
+      FusedObject& o = out.push();
+      fill_slot(o, heads_[h], slot_vertices_, slot_faces_);
+      o.tuple.assign(n, -1);
+      o.tuple[order_[0]] = head_hull_[h];
+      o.cover = true;
+      o.group = o.unexplained = o.all_known = false;
+      ++m.stats.covers;
+      m.stats.known_covers += first_hulls[head_hull_[h]].link >= 0;
+    }
+    return budget;
+  }
+  for (const Part& p : parts_) {
+    spent += p.spent;
+    const Search& s = *searches_[p.search];
+    for (int k = p.begin; k < p.end; ++k) {  // in part order: the serial search's order
+      const FusedObject& from = s.out[k];
+      FusedObject& o = out.push();
+      fill_slot(o, from.polytope, slot_vertices_, slot_faces_);
+      o.tuple.assign(from.tuple.begin(), from.tuple.end());
+      o.all_known = from.all_known;
+      o.cover = from.cover;
+      o.group = from.group;
+      o.unexplained = from.unexplained;
+    }
+  }
+  return spent;
+}
+
+void Fusion::run_part(Part& p, int search, int allowance) {
+  Search& s = *searches_[static_cast<size_t>(search)];
+  std::fill(s.chosen.begin(), s.chosen.end(), -1);
+  std::fill(s.inside.begin(), s.inside.end(), 0);
+  const int first = head_hull_[p.head];
+  const bool known_head = hulls_[order_[0]][first].link >= 0;
+  s.chosen[order_[0]] = first;
+  s.inside[order_[0]] = known_head;
+  s.head = &heads_[p.head];
+  p.search = search;
+  p.begin = static_cast<int>(s.out.size());
+  p.spent = step(s, 1, p.hull, allowance, known_head, s.out);
+  if (s.overrun) p.spent = 0;  // discarded
+  p.end = static_cast<int>(s.out.size());
+}
+
+void Fusion::find_candidates(Search& s, int level, const ConvexPolytope& so_far, bool all_known, bool near,
+                             std::vector<int>& out) {
+  const auto hulls = hulls_[order_[level]];
+  out.clear();
+  for (int i = 0; i < static_cast<int>(hulls.size()); ++i) {
+    if (!takes_part(hulls[i])) continue;
+    if (s.known && all_known && near && hulls[i].link >= 0) {  // an explained all-known continuation
+      ++s.stats.pruned;
+      continue;
+    }
+    if (hulls[i].polytope.bounds().intersects(so_far.bounds())) out.push_back(i);
+  }
+}
+
+int Fusion::descend(Search& s, int level, int budget, bool all_known, bool near, ReusableList<FusedObject>& out) {
+  const int sensor = order_[level];
+  const ConvexPolytope& so_far = level == 0 ? *space_ : level == 1 && s.head ? *s.head : s.level[level - 1];
+  std::vector<int>& candidates = s.candidates[level];
+  find_candidates(s, level, so_far, all_known, near, candidates);
   const int count = static_cast<int>(candidates.size());
-  if (count > budget) return cover(level, budget, all_known, out);
+  if (count > budget) {
+    const int spent = cover(s, level, budget, all_known, out);
+    if (s.total) s.total->fetch_add(spent, std::memory_order_relaxed);
+    return spent;
+  }
 
   int spent = 0;
   for (int k = 0; k < count; ++k) {
@@ -75,115 +254,119 @@ int Fusion::descend(int level, int budget, bool all_known, bool near, ReusableLi
     const int left = budget - spent, after = count - k - 1;
     const int reserve = after > 0 ? std::max(1, left / (2 * (after + 1))) : 0;
     const int allowance = left - after * reserve;  // >= 1, since left >= count - k
-    const int i = candidates[k];
-    const ShadowHull& h = hulls[i];
-    const bool known_here = all_known && h.link >= 0;
-    ConvexPolytope& here = level_[level];
-    ++spent;
-    ++stats_.tried[level];
-    if (!clipper_.intersect(so_far, h.polytope, here)) continue;
-    ++stats_.survived[level];
-    chosen_[sensor] = i;
-    inside_[sensor] = h.link >= 0;
-    int left_here = allowance - 1;
-    // From the second sensor on, an all-known intersection is usually compact enough to test
-    // (charged its differences; out of budget it is "not near", and the tuple goes on).
-    bool near_here = false;
-    if (known_ && known_here && level >= 1) {
-      near_here = known_->near_bodies_within(here, left_here);
-      spent += known_->last_differences();
-      left_here -= known_->last_differences();
-    }
-    if (near_here && level + 1 == n) {
-      ++stats_.pruned;
-      continue;
-    }
-    const bool last = level + 1 == n;
-    if (!last && voxels_ && level >= 1 && !voxels_->any_marked(here.bounds())) {
-      ++stats_.voxel_pruned;
-      continue;
-    }
-    bool unexplained = false;
-    if (last && known_ && !known_here) {
-      // A complete mixed tuple the known space explains is the robot itself: the collision check
-      // would only skip it (and fragment groups keep it apart), so it is not emitted. Charged its
-      // differences; one that ran out is emitted unasked (the collision check asks again).
-      const bool explained = known_->explains_within(here, left_here, inside_);
-      spent += known_->last_differences();
-      left_here -= known_->last_differences();
-      if (explained) {
-        ++stats_.explained;
-        continue;
-      }
-      unexplained = !known_->last_exhausted();
-    }
-    // A mixed partial tuple the known space already explains: so is every completion, so its
-    // subtree is dropped. The test costs a unit and one per convex difference it took (at most
-    // what is left here).
-    if (!last && known_ && !known_here && level >= 1 && left_here >= 2) {
-      const bool explained = known_->explains_within(here, left_here - 2, inside_);
-      const int cost = 1 + known_->last_differences();
-      spent += cost;
-      left_here -= cost;
-      if (explained) {
-        ++stats_.explained;
-        continue;
-      }
-    }
-    if (!last) {
-      spent += descend(level + 1, left_here, known_here, near_here, out);
-      continue;
-    }
-    FusedObject& o = out.push();
-    emit(o, here);
-    o.tuple.assign(chosen_.begin(), chosen_.end());
-    o.cover = o.group = false;
-    o.unexplained = unexplained;
-    o.all_known = true;
-    for (int s = 0; s < n; ++s) o.all_known = o.all_known && hulls_[s][chosen_[s]].link >= 0;
+    spent += step(s, level, candidates[k], allowance, all_known, out);
+    if (s.overrun) break;
   }
-  chosen_[sensor] = -1;
-  inside_[sensor] = 0;
+  s.chosen[sensor] = -1;
+  s.inside[sensor] = 0;
   return spent;
 }
 
-int Fusion::cover(int level, int budget, bool all_known, ReusableList<FusedObject>& out) {
+int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, ReusableList<FusedObject>& out) {
   const int n = static_cast<int>(order_.size());
-  cover_ = level == 0 ? *space_ : level_[level - 1];
+  const int sensor = order_[level];
+  const ConvexPolytope& so_far = level == 0 ? *space_ : level == 1 && s.head ? *s.head : s.level[level - 1];
+  const ShadowHull& h = hulls_[sensor][i];
+  const bool known_here = all_known && h.link >= 0;
+  ConvexPolytope& here = s.level[level];
+  int spent = 1;
+  if (s.total && s.total->fetch_add(1, std::memory_order_relaxed) >= s.cap) {
+    s.overrun = true;  // the parallel round ran over: stop (its work is discarded)
+    return spent;
+  }
+  ++s.stats.tried[level];
+  if (!s.clipper.intersect(so_far, h.polytope, here)) return spent;
+  ++s.stats.survived[level];
+  s.chosen[sensor] = i;
+  s.inside[sensor] = h.link >= 0;
+  int left_here = allowance - 1;
+  KnownSpace* known = s.known;
+  // From the second sensor on, an all-known intersection is usually compact enough to test
+  // (charged its differences; out of budget it is "not near", and the tuple goes on).
+  bool near_here = false;
+  if (known && known_here && level >= 1) {
+    near_here = known->near_bodies_within(here, left_here);
+    spent += known->last_differences();
+    left_here -= known->last_differences();
+    if (s.total) s.total->fetch_add(known->last_differences(), std::memory_order_relaxed);
+  }
+  if (near_here && level + 1 == n) {
+    ++s.stats.pruned;
+    return spent;
+  }
+  const bool last = level + 1 == n;
+  if (!last && voxels_ && level >= 1 && !voxels_->any_marked(here.bounds())) {
+    ++s.stats.voxel_pruned;
+    return spent;
+  }
+  bool unexplained = false;
+  if (last && known && !known_here) {
+    // A complete mixed tuple the known space explains is the robot itself: the collision check
+    // would only skip it (and fragment groups keep it apart), so it is not emitted. Charged its
+    // differences; one that ran out is emitted unasked (the collision check asks again).
+    const bool explained = known->explains_within(here, left_here, s.inside);
+    spent += known->last_differences();
+    left_here -= known->last_differences();
+    if (s.total) s.total->fetch_add(known->last_differences(), std::memory_order_relaxed);
+    if (explained) {
+      ++s.stats.explained;
+      return spent;
+    }
+    unexplained = !known->last_exhausted();
+  }
+  // A mixed partial tuple the known space already explains: so is every completion, so its
+  // subtree is dropped. The test costs a unit and one per convex difference it took (at most
+  // what is left here).
+  if (!last && known && !known_here && level >= 1 && left_here >= 2) {
+    const bool explained = known->explains_within(here, left_here - 2, s.inside);
+    const int cost = 1 + known->last_differences();
+    spent += cost;
+    left_here -= cost;
+    if (s.total) s.total->fetch_add(cost, std::memory_order_relaxed);
+    if (explained) {
+      ++s.stats.explained;
+      return spent;
+    }
+  }
+  if (!last) return spent + descend(s, level + 1, left_here, known_here, near_here, out);
+  FusedObject& o = out.push();
+  fill_slot(o, here, s.slot_vertices, s.slot_faces);
+  o.tuple.assign(s.chosen.begin(), s.chosen.end());
+  o.cover = o.group = false;
+  o.unexplained = unexplained;
+  o.all_known = true;
+  for (int k = 0; k < n; ++k) o.all_known = o.all_known && hulls_[k][s.chosen[k]].link >= 0;
+  return spent;
+}
+
+int Fusion::cover(Search& s, int level, int budget, bool all_known, ReusableList<FusedObject>& out) {
+  const int n = static_cast<int>(order_.size());
+  s.cover = level == 0 ? *space_ : level == 1 && s.head ? *s.head : s.level[level - 1];
   int spent = 0;
   if (voxels_ && budget > 0) {  // every completion lies in voxels marked by every sensor
     ++spent;
-    if (!clipper_.clip(cover_, voxels_->marked_bounds(cover_.bounds()))) return spent;
+    if (!s.clipper.clip(s.cover, voxels_->marked_bounds(s.cover.bounds()))) return spent;
   }
   // Every completion lies, for each remaining sensor, in one of its hulls that meets the partial
   // tuple: clip to the box around those (while the budget lasts); none at all: no completion.
   for (int l = level; l < n; ++l) {
     Aabb box;
     for (const ShadowHull& h : hulls_[order_[l]])
-      if (takes_part(h) && h.polytope.bounds().intersects(cover_.bounds())) box.extend(h.polytope.bounds());
+      if (takes_part(h) && h.polytope.bounds().intersects(s.cover.bounds())) box.extend(h.polytope.bounds());
     if (box.empty()) return spent;
     if (spent == budget) continue;
     ++spent;
-    if (!clipper_.clip(cover_, box)) return spent;
+    if (!s.clipper.clip(s.cover, box)) return spent;
   }
   FusedObject& o = out.push();
-  emit(o, cover_);
-  o.tuple.assign(chosen_.begin(), chosen_.end());  // -1 for the sensors not intersected
+  fill_slot(o, s.cover, s.slot_vertices, s.slot_faces);
+  o.tuple.assign(s.chosen.begin(), s.chosen.end());  // -1 for the sensors not intersected
   o.cover = true;
   o.group = o.unexplained = false;
   o.all_known = false;  // not every sensor's hull is in it: nothing is explained by construction
-  ++stats_.covers;
-  stats_.known_covers += all_known && level > 0;
+  ++s.stats.covers;
+  s.stats.known_covers += all_known && level > 0;
   return spent;
-}
-
-void Fusion::emit(FusedObject& o, const ConvexPolytope& p) {
-  const int vertices = static_cast<int>(p.vertices().size()), faces = p.face_count();
-  slot_vertices_ = std::max(slot_vertices_, vertices);
-  slot_faces_ = std::max(slot_faces_, faces);
-  // A closed polytope's faces list each edge twice: 2E = 2(V + F - 2) vertex indices (Euler).
-  o.polytope.reserve(slot_vertices_, slot_faces_, 2 * (slot_vertices_ + slot_faces_));
-  o.polytope = p;  // copy-assign reuses o's buffers
 }
 
 }  // namespace cellwatch

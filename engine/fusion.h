@@ -23,8 +23,20 @@
 // the budget has left less Config::later_share of its limit, and pays what it spent.
 // Budget split: a subtree may spend everything except a reserve of half a fair share for each
 // sibling still to come (so one heavy region cannot starve the rest, but usually ends exact).
+//
+// Parts, on every thread of the arena. With two sensors or more the search is cut into parts, one
+// per pair (a first-sensor hull's intersection with S, a second-sensor hull whose box meets it),
+// run in parallel, each allowed what the first level left; their objects are concatenated in part
+// order, the serial search's order. When together they need no more than that, the result is the
+// whole search's: exact, the serial search's (which is exact whenever the budget suffices), and
+// independent of the number of threads. When they need more (an overrun: where the parts stopped
+// depends on the threads), none of their work is kept, it is charged as the whole rest of the
+// budget, and each first-level intersection is emitted as a cover of its completions: bounded,
+// conservative, coarse, and again independent of the threads. More parts than clips left: the
+// serial search (with its finer covers).
 #pragma once
 
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -49,7 +61,7 @@ class Fusion {
     double later_share = 0.1;
   };
   // What the last fuse() did. Per level l of the search (the l-th sensor in the search order):
-  // partial tuples tried (exact intersections) and non-empty.
+  // partial tuples tried (exact intersections) and non-empty; after an overrun only the first level's.
   struct Stats {
     int clips = 0;             // clip operations spent (<= max_clips)
     int covers = 0;            // partial tuples emitted unrefined (the fallback)
@@ -57,6 +69,8 @@ class Fusion {
     int pruned = 0;            // partial tuples dropped as explained (all-known and near the bodies)
     int explained = 0;         // mixed tuples (partial or complete) dropped as wholly explained by the known space
     int voxel_pruned = 0;      // partial tuples dropped: no voxel marked by every sensor in their box
+    int parts = 0;             // independent parts the search ran in (0: the serial search)
+    bool overrun = false;      // the parts needed more than the budget: the first level's covers
     std::vector<int> tried, survived;
     std::vector<int> order;    // the search order: sensors by ascending hull count
   };
@@ -65,6 +79,7 @@ class Fusion {
   enum class Status { ok };
 
   explicit Fusion(const Config& config);
+  ~Fusion();
 
   // hulls[i] lists sensor i's hulls; `space` is the surveilled space S (every result is clipped
   // to it). With `known`, explained known-body tuples are dropped (counted in stats().pruned);
@@ -74,6 +89,8 @@ class Fusion {
   // stats().voxel_pruned, a test of at most the box's voxel rows, not charged) and covers are
   // clipped to the box around the marked voxels they meet. With `work`, the spending is bounded
   // by it too and paid to it (covers counted as its fallbacks).
+  // Runs on the threads of the calling task arena (parts: see fuse_in_parts); the result does not
+  // depend on how many there are.
   Status fuse(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
               ReusableList<FusedObject>& out, KnownSpace* known = nullptr, int link_filter = kAllLinks,
               const VoxelOccupancy* voxels = nullptr, WorkBudget* work = nullptr);
@@ -83,30 +100,43 @@ class Fusion {
   int pruned() const { return stats_.pruned; }
 
  private:
-  // Refines the partial tuple of `level` (level_[level - 1], or S) with the hulls of sensor
+  // One depth-first search's state: the calling thread's, and one per chunk of parts.
+  struct Search;
+  // One part: the subtree under the pair (first-sensor hull, second-sensor candidate).
+  struct Part {
+    int head = 0, hull = 0;  // the first level's surviving intersection (heads_) and the second sensor's hull
+    int search = 0;          // the search that ran it, and its objects there: [begin, end)
+    int begin = 0, end = 0;
+    int spent = 0;
+  };
+
+  // The whole search as parts in parallel, or the serial search after the first level (see above);
+  // returns the clips spent.
+  int fuse_in_parts(int budget, ReusableList<FusedObject>& out);
+  void run_part(Part& p, int search, int allowance);
+  // Refines the partial tuple of `level` (level[level - 1], or S) with the hulls of sensor
   // order_[level], spending at most `budget` clips; returns the clips spent.
   // all_known: every hull so far is a known body's; near: and their intersection is near the bodies.
-  int descend(int level, int budget, bool all_known, bool near, ReusableList<FusedObject>& out);
+  int descend(Search& s, int level, int budget, bool all_known, bool near, ReusableList<FusedObject>& out);
+  // The candidate hull i of sensor order_[level] joins the partial tuple: its intersection, the
+  // known space's and the voxels' tests, then the next level or the emitted object; returns the clips spent.
+  int step(Search& s, int level, int i, int allowance, bool all_known, ReusableList<FusedObject>& out);
   // Emits the partial tuple of `level` as a cover of all its completions; returns the clips spent.
-  int cover(int level, int budget, bool all_known, ReusableList<FusedObject>& out);
+  int cover(Search& s, int level, int budget, bool all_known, ReusableList<FusedObject>& out);
   bool takes_part(const ShadowHull& h) const { return link_filter_ == kAllLinks || h.link == link_filter_; }
-  // Fills an output slot with p. Every slot is first reserved to the largest polytope any slot
-  // has received (with headroom): slots trade places when fragment groups compact the list, so a
-  // slot sized only for its own past would grow again whenever a larger one lands in it.
-  void emit(FusedObject& o, const ConvexPolytope& p);
+  // The hulls of sensor order_[level] that may continue the partial tuple `so_far` (boxes meet).
+  void find_candidates(Search& s, int level, const ConvexPolytope& so_far, bool all_known, bool near,
+                       std::vector<int>& out);
 
   Config config_;
-  PolytopeClipper clipper_;
   std::span<const std::span<const ShadowHull>> hulls_;
   std::vector<int> order_;             // sensors by ascending hull count
-  std::vector<int> chosen_;            // chosen_[sensor] = hull index on the current path
-  // inside_[sensor]: that hull is a known body's, so the path's intersection lies in one of the
-  // sensor's virtual hulls (KnownSpace then skips that sensor's containment test).
-  std::vector<unsigned char> inside_;
-  std::vector<ConvexPolytope> level_;  // level_[k] = intersection of the first k+1 chosen hulls
-  std::vector<std::vector<int>> candidates_;  // per level: hulls whose boxes meet the partial tuple
-  ConvexPolytope cover_;
-  int slot_vertices_ = 0, slot_faces_ = 0;  // the largest polytope emitted so far
+  std::unique_ptr<Search> main_;       // the calling thread's (the first level, the serial search)
+  std::vector<std::unique_ptr<Search>> searches_;  // per chunk of parts
+  ReusableList<ConvexPolytope> heads_;  // the first level's non-empty intersections
+  std::vector<int> head_hull_;          // their first-sensor hull indices
+  std::vector<Part> parts_;
+  int slot_vertices_ = 0, slot_faces_ = 0;  // the largest polytope given to `out` so far
   const ConvexPolytope* space_ = nullptr;
   KnownSpace* known_ = nullptr;
   const VoxelOccupancy* voxels_ = nullptr;

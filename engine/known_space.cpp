@@ -36,12 +36,10 @@ bool within_hinted(const ConvexPolytope& c, const Vec3& v, double tolerance, siz
 void KnownSpace::set(std::span<const std::span<const ShadowHull>> virtual_hulls, std::span<const ConvexPolytope> bodies) {
   sensors_.resize(virtual_hulls.size());
   empty_ = virtual_hulls.empty();
-  size_t largest = bodies.size();
   for (size_t i = 0; i < virtual_hulls.size(); ++i) {
     sensors_[i].clear();
     for (const ShadowHull& h : virtual_hulls[i]) sensors_[i].push_back(&h.polytope);
     empty_ = empty_ || sensors_[i].empty();
-    largest = std::max(largest, sensors_[i].size());
   }
   bodies_.clear();
   bodies_bounds_ = Aabb{};
@@ -49,6 +47,21 @@ void KnownSpace::set(std::span<const std::span<const ShadowHull>> virtual_hulls,
     bodies_.push_back(&b);
     bodies_bounds_.extend(b.bounds());
   }
+  reserve_scratch();
+}
+
+void KnownSpace::share(const KnownSpace& from) {
+  config_ = from.config_;
+  sensors_ = from.sensors_;  // copy-assignment reuses the capacity
+  bodies_ = from.bodies_;
+  bodies_bounds_ = from.bodies_bounds_;
+  empty_ = from.empty_;
+  reserve_scratch();
+}
+
+void KnownSpace::reserve_scratch() {
+  size_t largest = bodies_.size();
+  for (const Members& m : sensors_) largest = std::max(largest, m.size());
   if (pieces_.size() < largest + 1) pieces_.resize(largest + 1);
   used_.reserve(largest);
   near_.reserve(largest);

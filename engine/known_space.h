@@ -34,6 +34,9 @@ class KnownSpace {
 
   // This cycle's virtual hulls per sensor and grown body boxes (both must outlive the calls).
   void set(std::span<const std::span<const ShadowHull>> virtual_hulls, std::span<const ConvexPolytope> bodies);
+  // The sets of `from` (which must stay set while this is used), with this object's own query
+  // scratch: the same answers, for a thread that asks beside `from`'s.
+  void share(const KnownSpace& from);
   // No known body is seen at all (nothing is explained).
   bool empty() const { return empty_; }
 
@@ -79,6 +82,8 @@ class KnownSpace {
 
  private:
   using Members = std::vector<const ConvexPolytope*>;
+  // Sizes the query scratch for the sets (no allocation in the queries after).
+  void reserve_scratch();
   bool inside(const ConvexPolytope& p, const ConvexPolytope& c) const;
   int best_member(const ConvexPolytope& p, const Members& members, bool& inside_one, bool& every_vertex);
   bool covered(const ConvexPolytope& p, const Members& members, int depth);

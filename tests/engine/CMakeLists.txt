@@ -4,4 +4,4 @@ cellwatch_test(cellwatch_engine_tests
     fragment_groups_test.cpp known_space_test.cpp known_space_oracle_test.cpp scene_support.cpp engine_test.cpp fault_test.cpp sensor_stage_test.cpp
     object_attribution_test.cpp
     ${PROJECT_SOURCE_DIR}/tests/kernels/allocation_counter.cpp
-  LIBS cellwatch_engine)
+  LIBS cellwatch_engine TBB::tbb)

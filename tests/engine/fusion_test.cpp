@@ -6,6 +6,8 @@
 
 #include <map>
 
+#include <tbb/task_arena.h>
+
 #include "kernels/intersect.h"
 #include "tests/engine/scene_support.h"
 #include "tests/support/property.h"
@@ -251,6 +253,75 @@ TEST(Fusion, ManyFragmentsStayWithinTheBudget) {
       ASSERT_TRUE(inside) << a << ", " << b;
     }
   for (const FusedObject& o : out) EXPECT_LE(o.polytope.bounds().max.z, 0.5 + 1e-6);
+}
+
+TEST(Fusion, TheResultDoesNotDependOnTheThreads) {
+  // The search runs in parallel parts. On one thread and on two, with the known space and
+  // without, with an ample budget and with ones that make the parts overrun or leave the serial
+  // search to cover: the same objects (tuples, flags, vertices bit for bit) in the same order and
+  // the same statistics.
+  auto rng = testing::test_rng();
+  std::uniform_int_distribution<int> sensors(2, 5);
+  std::uniform_real_distribution<double> c(-2, 2), big(1.5, 4);
+  tbb::task_arena one(1), two(2);
+  int overruns = 0, parted = 0, serial = 0;
+  const int cases = testing::property_cases(200);
+  for (int iter = 0; iter < cases; ++iter) {
+    const int n = sensors(rng);
+    const auto per = random_hulls(rng, n, 8);
+    std::vector<std::span<const ShadowHull>> hulls(per.begin(), per.end());
+    std::vector<std::vector<ShadowHull>> virt(n);
+    for (int i = 0; i < n; ++i)
+      for (const ShadowHull& h : per[i])
+        if (h.link >= 0) virt[i].push_back(h);
+    const std::vector<ConvexPolytope> bodies{ConvexPolytope::box(Aabb::from_min_max({c(rng), c(rng), c(rng)}, {3, 3, 3}))};
+    std::vector<std::span<const ShadowHull>> virtual_hulls(virt.begin(), virt.end());
+    KnownSpace known;
+    known.set(virtual_hulls, bodies);
+    KnownSpace* with = iter % 2 ? &known : nullptr;
+    Fusion exact({.max_clips = 1 << 30});
+    ReusableList<FusedObject> all;
+    exact.fuse(hulls, kSpace, all, with);
+    const int need = exact.stats().clips;
+    for (const int budget : {1 << 30, std::max(1, need - 1), std::max(1, need / 2), std::max(1, need / 8)}) {
+      Fusion a({.max_clips = budget}), b({.max_clips = budget});
+      ReusableList<FusedObject> oa, ob;
+      one.execute([&] { a.fuse(hulls, kSpace, oa, with); });
+      two.execute([&] { b.fuse(hulls, kSpace, ob, with); });
+      const Fusion::Stats &sa = a.stats(), &sb = b.stats();
+      ASSERT_EQ(sa.clips, sb.clips) << "iteration " << iter << ", budget " << budget;
+      EXPECT_LE(sa.clips, budget);
+      EXPECT_EQ(sa.covers, sb.covers);
+      EXPECT_EQ(sa.explained, sb.explained);
+      EXPECT_EQ(sa.pruned, sb.pruned);
+      EXPECT_EQ(sa.parts, sb.parts);
+      EXPECT_EQ(sa.overrun, sb.overrun);
+      EXPECT_EQ(sa.tried, sb.tried);
+      EXPECT_EQ(sa.survived, sb.survived);
+      ASSERT_EQ(oa.size(), ob.size()) << "iteration " << iter << ", budget " << budget;
+      for (size_t k = 0; k < oa.size(); ++k) {
+        EXPECT_EQ(oa[k].tuple, ob[k].tuple);
+        EXPECT_EQ(oa[k].cover, ob[k].cover);
+        EXPECT_EQ(oa[k].unexplained, ob[k].unexplained);
+        ASSERT_EQ(oa[k].polytope.vertices().size(), ob[k].polytope.vertices().size());
+        for (size_t v = 0; v < oa[k].polytope.vertices().size(); ++v) {
+          EXPECT_EQ(oa[k].polytope.vertices()[v].x, ob[k].polytope.vertices()[v].x);
+          EXPECT_EQ(oa[k].polytope.vertices()[v].y, ob[k].polytope.vertices()[v].y);
+          EXPECT_EQ(oa[k].polytope.vertices()[v].z, ob[k].polytope.vertices()[v].z);
+        }
+      }
+      if (budget == 1 << 30) {  // ample: the whole search, the unbounded one's objects
+        ASSERT_EQ(oa.size(), all.size());
+        for (size_t k = 0; k < all.size(); ++k) EXPECT_EQ(oa[k].tuple, all[k].tuple);
+      }
+      overruns += sa.overrun;
+      parted += sa.parts > 0 && !sa.overrun;
+      serial += sa.parts == 0;
+    }
+  }
+  EXPECT_GT(overruns, 0);  // every path was taken
+  EXPECT_GT(parted, cases / 4);
+  EXPECT_GT(serial, 0);
 }
 
 }  // namespace
