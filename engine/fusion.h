@@ -28,8 +28,8 @@
 // per pair (a first-sensor hull's intersection with S, a second-sensor hull whose box meets it),
 // run in parallel, each allowed what the first level left; their objects are concatenated in part
 // order, the serial search's order. When together they need no more than that, the result is the
-// whole search's: exact, the serial search's (which is exact whenever the budget suffices), and
-// independent of the number of threads. When they need more (an overrun: where the parts stopped
+// whole search's, independent of the number of threads, and exact unless a subtree inside a part
+// ran out of its allowance (rarer than in the serial search: each part is allowed the whole rest). When they need more (an overrun: where the parts stopped
 // depends on the threads), none of their work is kept, it is charged as the whole rest of the
 // budget, and each first-level intersection is emitted as a cover of its completions: bounded,
 // conservative, coarse, and again independent of the threads. More parts than clips left: the
