@@ -27,6 +27,10 @@ bool ray_box(const Vec3& o, const Vec3& d, const Aabb& box, double& t_in, double
   return t_in <= t_out;
 }
 
+// keep_ bits per corner of the segment box: a near point, and one the reduction may drop (its ray
+// meets the box and the point lies at or before the exit).
+constexpr unsigned char kKept = 1, kRemovable = 2;
+
 // Cone side planes are pushed out by this much (metres): far points err outwards.
 constexpr double kConeSlack = 1e-9;
 
@@ -51,8 +55,6 @@ void clip_polygon(const std::vector<Vec3>& in, const Plane& pl, int axis, double
   }
 }
 
-double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
-
 int block_side(const ShadowHullBuilder::Config& c, int width) {
   if (c.block > 0) return c.block;
   if (c.auto_block_columns <= 0) return 1;
@@ -70,6 +72,9 @@ ShadowHullBuilder::ShadowHullBuilder(const Sensor& sensor, const Aabb& clip_box,
   corner_dir_S_.resize(corners);
   corner_factor_.resize(corners);
   corner_exit_depth_.resize(corners);
+  corner_t_.resize(corners);
+  corner_s_.resize(corners);
+  corner_z_factor_.resize(corners);
   const Vec3 o = sensor.origin_W();
   for (int j = 0; j <= rows; ++j) {
     for (int i = 0; i <= columns; ++i) {
@@ -80,8 +85,20 @@ ShadowHullBuilder::ShadowHullBuilder(const Sensor& sensor, const Aabb& clip_box,
       double t_in, t_out;
       const bool hit = ray_box(o, sensor.X_WS().rotate(corner_dir_S_[c]), clip_box, t_in, t_out);
       corner_exit_depth_[c] = hit ? t_out / corner_factor_[c] : std::numeric_limits<double>::quiet_NaN();
+      // Pinhole rays have z > 0 (Sensor::ray_S).
+      corner_t_[c] = corner_dir_S_[c].x / corner_dir_S_[c].z;
+      corner_s_[c] = corner_dir_S_[c].y / corner_dir_S_[c].z;
+      corner_z_factor_[c] = corner_factor_[c] * corner_dir_S_[c].z;
     }
   }
+  // The reduction's chord test needs the abscissae increasing along rows and columns (positive
+  // focal lengths); otherwise every near point is kept.
+  for (int j = 0; j <= rows; ++j)
+    for (int i = 0; i <= columns; ++i) {
+      const size_t c = static_cast<size_t>(j) * corner_columns_ + i;
+      if (i > 0 && !(corner_t_[c] > corner_t_[c - 1])) monotone_abscissae_ = false;
+      if (j > 0 && !(corner_s_[c] > corner_s_[c - corner_columns_])) monotone_abscissae_ = false;
+    }
   box_polytope_ = ConvexPolytope::box(clip_box);
   back_facing_.resize(box_polytope_.face_count());
   // Rays leave the box through the faces whose inner side holds the optical centre (all of them
@@ -157,27 +174,36 @@ HullStatus ShadowHullBuilder::build(std::span<const PixelRun> runs, const float*
     }
 
   keep_.assign(corner_depth_.size(), 0);
-  near_S_.resize(corner_depth_.size());
+  inv_z_.resize(corner_depth_.size());
   near_before_reduction_ = 0;
   for (int j = 0; j <= bh; ++j) {
+    const size_t row = static_cast<size_t>(box_.v0 + j) * corner_columns_ + box_.u0;
     for (int i = 0; i <= bw; ++i) {
       const size_t local = static_cast<size_t>(j) * cw + i;
+      const double d = corner_depth_[local];
       // Depth 0 puts the corner at the optical centre: one point stands for all of them.
-      if (!(corner_depth_[local] > 0 && corner_depth_[local] < kInf)) continue;
-      const size_t c = static_cast<size_t>(box_.v0 + j) * corner_columns_ + (box_.u0 + i);
-      near_S_[local] = corner_dir_S_[c] * (corner_depth_[local] * corner_factor_[c]);
-      keep_[local] = 1;
+      if (!(d > 0 && d < kInf)) continue;
+      const size_t c = row + i;
+      inv_z_[local] = 1 / (d * corner_z_factor_[c]);
+      keep_[local] = d <= corner_exit_depth_[c] ? kKept | kRemovable : kKept;  // false for NaN: misses
       ++near_before_reduction_;
     }
   }
-  if (config_.reduce_points) {
+  if (config_.reduce_points && monotone_abscissae_) {
     for (int j = 0; j <= bh; ++j) reduce_line(true, j, bw);
     for (int i = 0; i <= bw; ++i) reduce_line(false, i, bh);
   }
 
   const Pose& X_WS = sensor_.X_WS();
-  for (size_t local = 0; local < keep_.size(); ++local)
-    if (keep_[local]) points_.push_back(X_WS * near_S_[local]);
+  for (int j = 0; j <= bh; ++j) {
+    const size_t row = static_cast<size_t>(box_.v0 + j) * corner_columns_ + box_.u0;
+    for (int i = 0; i <= bw; ++i) {
+      const size_t local = static_cast<size_t>(j) * cw + i;
+      if (!keep_[local]) continue;
+      const size_t c = row + i;
+      points_.push_back(X_WS * (corner_dir_S_[c] * (corner_depth_[local] * corner_factor_[c])));
+    }
+  }
   if (origin_point) points_.push_back(sensor_.origin_W());
   add_far_points(box);
   return hull_of_points(out);
@@ -192,44 +218,35 @@ HullStatus ShadowHullBuilder::hull_of_points(ConvexPolytope& out) {
   return convex_hull(points_, out);
 }
 
-bool ShadowHullBuilder::removable(size_t local) const {
-  const int i = static_cast<int>(local % box_corner_columns_), j = static_cast<int>(local / box_corner_columns_);
-  const double exit = corner_exit_depth_[static_cast<size_t>(box_.v0 + j) * corner_columns_ + (box_.u0 + i)];
-  return corner_depth_[local] <= exit;  // false for NaN: the ray misses the box
-}
-
 void ShadowHullBuilder::reduce_line(bool along_rows, int fixed, int count) {
-  // 2D coordinates in the line's plane through the optical centre: (x_S, z_S) for a row of corners,
-  // (y_S, z_S) for a column; that plane projects one-to-one onto those axes.
-  auto coords = [&](size_t local, double& a, double& z) {
-    const Vec3& p = near_S_[local];
-    a = along_rows ? p.x : p.y;
-    z = p.z;
-  };
-  chain_.clear();
-  for (int s = 0; s <= count; ++s) {
-    const size_t c = along_rows ? static_cast<size_t>(fixed) * box_corner_columns_ + s
-                                : static_cast<size_t>(s) * box_corner_columns_ + fixed;
+  // The abscissa t of the projective test: the rays' x/z along a row, y/z along a column (both
+  // increasing, checked in the constructor).
+  const std::vector<double>& abscissa = along_rows ? corner_t_ : corner_s_;
+  const size_t step = along_rows ? 1 : static_cast<size_t>(box_corner_columns_);
+  const size_t global_step = along_rows ? 1 : static_cast<size_t>(corner_columns_);
+  const size_t first = along_rows ? static_cast<size_t>(fixed) * box_corner_columns_ : static_cast<size_t>(fixed);
+  const size_t global_first = along_rows ? static_cast<size_t>(box_.v0 + fixed) * corner_columns_ + box_.u0
+                                         : static_cast<size_t>(box_.v0) * corner_columns_ + box_.u0 + fixed;
+  const double eps = config_.reduction_epsilon;
+  chain_.clear();  // positions s along the line
+  for (size_t s = 0; s <= static_cast<size_t>(count); ++s) {
+    const size_t c = first + s * step;
     if (!keep_[c]) continue;
+    const double tc = abscissa[global_first + s * global_step], wc = inv_z_[c];
     while (chain_.size() >= 2) {
-      const size_t b = chain_.back(), a = chain_[chain_.size() - 2];
-      if (!removable(b)) break;
-      double ax, az, bx, bz, cx, cz;
-      coords(a, ax, az);
-      coords(b, bx, bz);
-      coords(c, cx, cz);
-      const double s_b = cross2(cx - ax, cz - az, bx - ax, bz - az);
-      const double s_o = cross2(cx - ax, cz - az, -ax, -az);
-      if (s_o == 0) break;
-      // b lies behind the chord a-c (away from the centre), or within epsilon in front of it
-      // (compared squared: no square root per test).
-      const double ahead = s_o > 0 ? s_b : -s_b;
-      const double eps = config_.reduction_epsilon;
-      if (ahead > 0 && ahead * ahead > eps * eps * ((cx - ax) * (cx - ax) + (cz - az) * (cz - az))) break;
+      const size_t sb = chain_.back(), sa = chain_[chain_.size() - 2];
+      const size_t b = first + sb * step, a = first + sa * step;
+      if (!(keep_[b] & kRemovable)) break;
+      const double ta = abscissa[global_first + sa * global_step], tb = abscissa[global_first + sb * global_step];
+      const double wa = inv_z_[a], wb = inv_z_[b];
+      // The chord's w at b is W = A / D (linear in t); b is behind it, or at most eps nearer in
+      // z, when 1 / W - 1 / wb <= eps, that is wb D - A <= eps A wb (D > 0, A > 0).
+      const double D = tc - ta, A = wa * (tc - tb) + wc * (tb - ta);
+      if (wb * D - A > eps * A * wb) break;
       keep_[b] = 0;
       chain_.pop_back();
     }
-    chain_.push_back(c);
+    chain_.push_back(s);
   }
 }
 

@@ -18,7 +18,12 @@
 // and of its own box exit, so it can be dropped. A monotone-chain pass per row and then per column
 // keeps only the near-side convex chains: flat and concave surfaces shrink to their outline.
 // Points are dropped only when their ray meets the box and they lie before its exit (the premise of
-// the argument). Slack: a point within `reduction_epsilon` in front of a chord counts as on it.
+// the argument). Slack: a point within `reduction_epsilon` in front of a chord (in depth along the
+// optical axis) counts as on it. The test runs in the plane's projective coordinates (t, w): t the
+// ray's x/z (y/z for a column), w = 1/z of the point; the map (x, z) -> (x/z, 1/z) takes lines to
+// lines and "farther from the centre" to "smaller w", so "behind the chord" is a 1-D test on w
+// against the linear interpolation in t: three products per step, and the 3-D near points are formed
+// only for the corners that survive both passes.
 //
 // Min-pooled blocks (high-resolution sensors): the image is tiled into k x k pixel blocks, aligned
 // to the image; a block stands for its segment pixels as one large pixel whose near depth is the
@@ -91,7 +96,6 @@ class ShadowHullBuilder {
   // One monotone-chain pass over the kept near points of one corner row (or column) of the
   // current segment box.
   void reduce_line(bool along_rows, int fixed, int count);
-  bool removable(size_t local) const;
   void add_far_points(const PixelBox& box);
   HullStatus hull_of_points(ConvexPolytope& out);
 
@@ -104,6 +108,9 @@ class ShadowHullBuilder {
   std::vector<Vec3> corner_dir_S_;         // unit corner rays, sensor frame (double precision)
   std::vector<double> corner_factor_;      // range per metre of depth, per corner
   std::vector<double> corner_exit_depth_;  // depth value where the corner ray leaves the box; NaN: misses
+  std::vector<double> corner_t_, corner_s_;  // the ray's x/z and y/z: abscissae along rows and columns
+  std::vector<double> corner_z_factor_;      // z_S of the near point per unit of depth value
+  bool monotone_abscissae_ = true;
   ConvexPolytope box_polytope_;
   std::vector<bool> back_facing_;          // per box face (ConvexPolytope::box order): rays exit here
 
@@ -112,8 +119,8 @@ class ShadowHullBuilder {
   std::vector<int> row_lo_, row_hi_;       // per pixel row of the segment box; -1: none
   std::vector<PixelRun> runs_;             // build() from labels: the segment's runs
   std::vector<double> corner_depth_;       // over the segment box's block corners; +inf unused
-  std::vector<unsigned char> keep_;        // per corner of the segment box
-  std::vector<Vec3> near_S_;               // near point per corner of the segment box, sensor frame
+  std::vector<unsigned char> keep_;        // per corner of the segment box: kKept, kRemovable bits
+  std::vector<double> inv_z_;              // 1 / z_S of the near point per kept corner of the segment box
   PixelBox box_;                           // the segment box of the current build, in blocks
   int box_corner_columns_ = 0;
   std::vector<size_t> chain_;
