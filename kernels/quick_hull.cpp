@@ -11,6 +11,11 @@ namespace cellwatch {
 namespace {
 
 constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2;
+// Bounds on a face's unit normal error, in units of kUnitRoundoff: accurate_cross's (about one
+// unit in the last place per component, plus the normalisation), and the most a rounded cross
+// product may err to be used (its faces get a wider margin in emit(); distances stay within tau_).
+constexpr double kAccurateNormalError = 4;
+constexpr double kNormalBudget = 96;
 
 }  // namespace
 
@@ -36,10 +41,28 @@ int QuickHull::add_face(int a, int b, int c) {
   Face& face = faces_[f];
   face = Face{};
   face.v[0] = a, face.v[1] = b, face.v[2] = c;
-  const Vec3 n = accurate_cross(p_[a], p_[b], p_[c]);
-  face.area2 = norm(n);
-  face.normal = face.area2 > 0 ? n / face.area2 : Vec3{};
-  face.offset = dot(face.normal, p_[a]);
+  // The rounded cross product of the rounded edge vectors first: each component errs by at most
+  // 5 eps/2 times the sum of its two products' magnitudes (two rounded differences, two products,
+  // one subtraction), so the normal errs by at most 5 eps/2 |P| with P those sums, and the unit
+  // normal by twice that over |n| plus the normalisation's round-off. Where that stays below
+  // kNormalBudget (all but slivers), it is used; else the accurate cross product.
+  const Vec3 &pa = p_[a], &pb = p_[b], &pc = p_[c];
+  const double ux = pb.x - pa.x, uy = pb.y - pa.y, uz = pb.z - pa.z;
+  const double vx = pc.x - pa.x, vy = pc.y - pa.y, vz = pc.z - pa.z;
+  Vec3 n{uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx};
+  const Vec3 p{std::fabs(uy * vz) + std::fabs(uz * vy), std::fabs(uz * vx) + std::fabs(ux * vz),
+               std::fabs(ux * vy) + std::fabs(uy * vx)};
+  double area2 = norm(n);
+  double error = 10 * norm(p) / area2 + 4;  // in units of eps / 2; NaN or inf for area2 = 0
+  if (!(error <= kNormalBudget)) {
+    n = accurate_cross(pa, pb, pc);
+    area2 = norm(n);
+    error = kAccurateNormalError;
+  }
+  face.area2 = area2;
+  face.normal = area2 > 0 ? n / area2 : Vec3{};
+  face.normal_error = error;
+  face.offset = dot(face.normal, pa);
   face.alive = true;
   return f;
 }
@@ -77,7 +100,8 @@ bool QuickHull::run() {
   const int n = static_cast<int>(p_.size());
   scale_ = 0;
   for (const Vec3& q : p_) scale_ = std::max(scale_, std::fabs(q.x) + std::fabs(q.y) + std::fabs(q.z));
-  // A rounded distance with an accurate unit normal errs by about 13 eps * scale; keep a wide margin.
+  // A rounded distance errs by at most (3 + kNormalBudget) eps * scale (198 eps / 2 * scale);
+  // keep a margin above that.
   tau_ = 256 * kUnitRoundoff * scale_;
   faces_.clear();
   free_faces_.clear();
@@ -354,8 +378,10 @@ bool QuickHull::emit(ConvexPolytope& out) {
   // largest). Every hull vertex lies below that triangle's exact plane (the mesh is exactly
   // convex) and its unit normal is accurate to a few eps, so for every input point p (inside the
   // exact hull) the rounded dot(n, p) stays below the largest over the face's own vertices plus
-  // `margin`: no pass over all points is needed.
-  const double margin = 32 * kUnitRoundoff * scale_;
+  // `margin`: no pass over all points is needed. The margin: the normal's error e (in units of
+  // eps / 2) moves dot(n, p - v) by at most e eps / 2 |p - v| <= e eps S, the two rounded dot
+  // products add at most 3 eps / 2 S each; 16 covers those and the offset's own rounding. At least
+  // 32 eps / 2 S, the margin of accurate normals.
   const double face_tolerance = 8 * tau_;
   out.clear();
   out.reserve(static_cast<int>(hull_points_.size()), polys, static_cast<int>(poly_index_.size()));
@@ -364,7 +390,9 @@ bool QuickHull::emit(ConvexPolytope& out) {
     new_faces_.clear();  // reused: the polygon's kept point indices
     for (int i = poly_begin_[f]; i < poly_begin_[f + 1]; ++i)
       if (!removed_[poly_index_[i]]) new_faces_.push_back(poly_index_[i]);
-    const Vec3 normal = faces_[poly_face_[f]].normal;
+    const Face& seed = faces_[poly_face_[f]];
+    const Vec3 normal = seed.normal;
+    const double margin = std::max(32.0, 16 + 2 * seed.normal_error) * kUnitRoundoff * scale_;
     double offset = -std::numeric_limits<double>::infinity();
     for (const int v : new_faces_) offset = std::max(offset, dot(normal, p_[v]));
     offset += margin;

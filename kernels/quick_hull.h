@@ -6,9 +6,9 @@
 //
 // Same contract as convex_hull() (convex_hull.h), which uses qhull and stays the reference:
 // merged counter-clockwise faces; every input point satisfies every output plane in floating
-// point (a face's offset is the largest over its vertices plus 32 eps * S, S the largest
-// |x| + |y| + |z| of the input: a bound on the round-off of the accurate normal and of a dot
-// product, valid because every input point is inside the exact hull); every output vertex is an
+// point (a face's offset is the largest over its vertices plus a margin of at least 32 eps * S,
+// S the largest |x| + |y| + |z| of the input: a bound on the round-off of the face's normal and of
+// a dot product, valid because every input point is inside the exact hull); every output vertex is an
 // input point; degenerate inputs are thickened the same way (shared code,
 // kernels/degenerate_hull.h). Faces' vertices lie within 2^11 eps * S of their plane. A build
 // whose result would not meet that returns `failed` (never seen in the property suites; callers
@@ -36,7 +36,8 @@ class QuickHull {
   struct Face {
     int v[3];                  // point indices, counter-clockwise seen from outside
     int adj[3];                // face across edge v[k] -> v[(k + 1) % 3]
-    Vec3 normal;               // unit (from an accurate cross product)
+    Vec3 normal;               // unit
+    double normal_error = 0;   // bound on |normal - exact unit normal|, in units of eps / 2
     double offset = 0;         // dot(normal, v[0])
     double area2 = 0;          // twice the area
     int outside = -1;          // first point of the list of points above this face (next_)
