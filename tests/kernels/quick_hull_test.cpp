@@ -195,6 +195,28 @@ TEST(QuickHull, RowsOnPlanesMatchQhull) {
   }
 }
 
+// Long thin needles far from the origin: most of their triangles are slivers, whose rounded cross
+// product QuickHull must not trust (it falls back to accurate_cross), beside well-shaped ones (the
+// rounded normal with its wider margin). Every point must satisfy every plane in floating point.
+TEST(QuickHull, NeedleCloudsOfSliversMatchQhull) {
+  auto rng = testing::test_rng();
+  QuickHull quick;
+  Excess excess;
+  for (int i = 0; i < testing::property_cases(500); ++i) {
+    const Mat3 R = testing::random_rotation(rng);
+    const Vec3 c = testing::uniform_in_box(rng, Aabb::from_center_size({}, {20, 20, 20}));
+    const double length = uniform(rng, 0.5, 5), radius = std::pow(10.0, uniform(rng, -5, -2));
+    const int n = static_cast<int>(uniform(rng, 8, 300));
+    std::vector<Vec3> pts;
+    for (int k = 0; k < n; ++k) {
+      const double a = uniform(rng, 0, 6.283185307179586), x = i % 2 ? uniform(rng, 0, length) : length * (k % 7) / 6;
+      pts.push_back(c + R * Vec3{x, radius * std::cos(a), radius * std::sin(a)});
+    }
+    compare_with_qhull(quick, pts, excess, false);
+    if (::testing::Test::HasFailure()) break;
+  }
+}
+
 TEST(QuickHull, DegenerateAndInvalidInputAsConvexHull) {
   auto rng = testing::test_rng();
   QuickHull quick;
