@@ -19,16 +19,23 @@ option(CELLWATCH_BUILD_PYTHON "Build the Python bindings (python/, pybind11)" ON
 set(CELLWATCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
     "Where the cellwatch Python package goes, relative to the prefix (`cellwatch analyze` looks there too)")
 # libFuzzer (clang only): the harnesses of tests/fuzz/ become libFuzzer programs and the libraries
-# they fuzz get libFuzzer's coverage instrumentation; implies CELLWATCH_SANITIZE. Everything else
+# they fuzz get libFuzzer's coverage instrumentation; implies CELLWATCH_SANITIZE (unless
+# CELLWATCH_FUZZ_SANITIZE is OFF). Everything else
 # builds as usual, so one build runs the tests under ASan+UBSan and fuzzes (scripts/fuzz; README
 # "Test" says why CI's sanitizer stage stays GCC).
 option(CELLWATCH_FUZZ "Build the libFuzzer harnesses as fuzzers, with ASan and UBSan (clang)" OFF)
+# OFF: the fuzzers without ASan and UBSan, for long runs (scripts/fuzz's FUZZ_SANITIZE=0, several
+# times the executions per second; crashes, traps, escaped exceptions and the memory limit still
+# stop it, memory errors only when they crash).
+option(CELLWATCH_FUZZ_SANITIZE "CELLWATCH_FUZZ builds everything with ASan and UBSan" ON)
 if(CELLWATCH_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "CELLWATCH_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
                         "-DCMAKE_CXX_COMPILER=clang++-14")
   endif()
-  set(CELLWATCH_SANITIZE ON)
+  if(CELLWATCH_FUZZ_SANITIZE)
+    set(CELLWATCH_SANITIZE ON)
+  endif()
 endif()
 # Shared libraries, so that installed code finds its data relative to itself (data_directory())
 # and the Python extension and C++ programs share one copy of the engine.
