@@ -21,11 +21,11 @@ set(CELLWATCH_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
 # libFuzzer (clang only): the harnesses of tests/fuzz/ become libFuzzer programs and the libraries
 # they fuzz get libFuzzer's coverage instrumentation; implies CELLWATCH_SANITIZE (unless
 # CELLWATCH_FUZZ_SANITIZE is OFF). Everything else
-# builds as usual, so one build runs the tests under ASan+UBSan and fuzzes (scripts/fuzz; README
-# "Test" says why CI's sanitizer stage stays GCC).
+# builds as usual, so one build runs the tests under ASan+UBSan and fuzzes (scripts/fuzz; CI's
+# sanitizer pass, README "Test").
 option(CELLWATCH_FUZZ "Build the libFuzzer harnesses as fuzzers, with ASan and UBSan (clang)" OFF)
-# OFF: the fuzzers without ASan and UBSan, for long runs (scripts/fuzz's FUZZ_SANITIZE=0, several
-# times the executions per second; crashes, traps, escaped exceptions and the memory limit still
+# OFF: the fuzzers without ASan and UBSan, for long runs (scripts/fuzz's FUZZ_SANITIZE=0: 2-3 times
+# the executions per CPU second; crashes, traps, escaped exceptions and the memory limit still
 # stop it, memory errors only when they crash).
 option(CELLWATCH_FUZZ_SANITIZE "CELLWATCH_FUZZ builds everything with ASan and UBSan" ON)
 if(CELLWATCH_FUZZ)
