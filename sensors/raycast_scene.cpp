@@ -444,6 +444,19 @@ bool RaycastScene::render(const Sensor& sensor, DepthImage& depth, IdImage& ids,
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) RTCRayHit16 packet;
+  // Every lane holds a well-formed ray, the inactive ones too: with 8-wide vectors Embree runs a
+  // 16-ray packet as two halves and its checks read lanes the mask leaves out (garbage there aborts
+  // Embree's assertions on such CPUs).
+  for (int l = 0; l < 16; ++l) {
+    packet.ray.org_x[l] = packet.ray.org_y[l] = packet.ray.org_z[l] = 0;
+    packet.ray.dir_x[l] = packet.ray.dir_y[l] = 0;
+    packet.ray.dir_z[l] = 1;
+    packet.ray.tnear[l] = packet.ray.tfar[l] = packet.ray.time[l] = 0;
+    packet.ray.mask[l] = 0xFFFFFFFFu;
+    packet.ray.id[l] = static_cast<unsigned>(l);
+    packet.ray.flags[l] = 0;
+    packet.hit.geomID[l] = packet.hit.instID[0][l] = RTC_INVALID_GEOMETRY_ID;
+  }
   alignas(64) int valid[16], tile_valid[16];
   float best[16];
   int best_part[16];
