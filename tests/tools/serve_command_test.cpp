@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -228,7 +229,11 @@ TEST(ServeCommand, ASilentSensorMakesCyclesStaleAndItsReturnSafe) {
   testing::only_sensor_in_frames(rec, "cam0", 1, 3);
   testing::write_4x4_npy(rec + "/cam0/000005.npy");  // a wrongly sized frame of cam0
   int status = 0;
-  const std::string out = serve_while_publishing(dir, rec, 6, status);
+  // While cam1 is silent, serve waits max_frame_age (0.1 s wall) after cam0's frame before it
+  // cycles; a publisher delayed by load catches up on its schedule, and a next frame inside that
+  // wait supersedes the one waited for (5 of 6 cycles, once under ctest -j2). At speed 0.1 the
+  // frames come 0.67 s apart in Release, not 0.27 s (Debug's are 1.7 s apart already).
+  const std::string out = serve_while_publishing(dir, rec, 6, status, "", "", std::to_string(std::min(kNodeSpeed, 0.1)));
   ASSERT_EQ(status, 0) << out;
   const auto r = read_report(dir + "/serve.jsonl");
   ASSERT_EQ(r.size(), 6u) << out;
