@@ -162,11 +162,12 @@ int Fusion::fuse_in_parts(int budget, ReusableList<FusedObject>& out) {
     searches_.back()->start(n, nullptr);
   }
   std::atomic<int> total{0};  // every part's clips and differences so far
-  for (auto& s : searches_) {
-    if (known_) s->own_known.share(*known_);
-    s->known = known_ ? &s->own_known : nullptr;
-    s->total = &total;
-    s->cap = left;
+  for (int c = 0; c < chunks; ++c) {  // the searches this round uses
+    Search& s = *searches_[static_cast<size_t>(c)];
+    if (known_) s.own_known.share(*known_);
+    s.known = known_ ? &s.own_known : nullptr;
+    s.total = &total;
+    s.cap = left;
   }
   // Each part may spend all that is left (one that needs more makes the whole exceed it anyway).
   tbb::parallel_for(0, chunks, [&](int c) {
