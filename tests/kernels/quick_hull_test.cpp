@@ -107,19 +107,30 @@ TEST(QuickHull, PointsOnFacesEdgesAndInsideOfABoxAreNotVertices) {
   }
 }
 
+// The oracle comparison over `cases` (scaled by testing::property_cases) point sets
+// `make(rng, i)`; an empty set skips the case. Stops at the first failing case.
+template <typename Make>
+void compare_cases(int cases, bool same_vertex_count, Make&& make) {
+  auto rng = testing::test_rng();
+  QuickHull quick;
+  Excess excess;
+  for (int i = 0; i < testing::property_cases(cases); ++i) {
+    const std::vector<Vec3> pts = make(rng, i);
+    if (pts.empty()) continue;
+    compare_with_qhull(quick, pts, excess, same_vertex_count);
+    if (::testing::Test::HasFailure()) break;
+  }
+}
+
 // The oracle comparison over random clouds `cloud(rng, n, centre)` of min_points..400 points
 // centred in a 10 m cube.
 template <typename Cloud>
 void compare_random_clouds(int min_points, Cloud&& cloud, bool same_vertex_count) {
-  auto rng = testing::test_rng();
-  QuickHull quick;
-  Excess excess;
-  for (int i = 0; i < testing::property_cases(1000); ++i) {
+  compare_cases(1000, same_vertex_count, [&](Rng& rng, int) {
     const int n = static_cast<int>(uniform(rng, min_points, 400));
     const Vec3 c = testing::uniform_in_box(rng, Aabb::from_center_size({}, {10, 10, 10}));
-    compare_with_qhull(quick, cloud(rng, n, c), excess, same_vertex_count);
-    if (::testing::Test::HasFailure()) break;
-  }
+    return cloud(rng, n, c);
+  });
 }
 
 TEST(QuickHull, RandomSphereLikeCloudsMatchQhull) {
@@ -146,10 +157,8 @@ TEST(QuickHull, RandomFlatishCloudsMatchQhull) {
 // Lattice points: exact coplanarity and collinearity everywhere, the hardest case for a hull
 // that decides by rounded distances.
 TEST(QuickHull, RandomLatticeCloudsMatchQhull) {
-  auto rng = testing::test_rng();
-  QuickHull quick;
-  Excess excess;
-  for (int i = 0; i < testing::property_cases(1000); ++i) {
+  QuickHull probe_hull;
+  compare_cases(1000, false, [&](Rng& rng, int i) {
     const int n = static_cast<int>(uniform(rng, 8, 300));
     const int side = static_cast<int>(uniform(rng, 2, 9));
     const double step = i % 2 ? 0.25 : 0.1;  // binary-exact steps and inexact ones
@@ -161,21 +170,17 @@ TEST(QuickHull, RandomLatticeCloudsMatchQhull) {
     }
     Aabb b;
     for (const Vec3& p : pts) b.extend(p);
-    if (b.size().x < 1e-9 || b.size().y < 1e-9 || b.size().z < 1e-9) continue;
+    if (b.size().x < 1e-9 || b.size().y < 1e-9 || b.size().z < 1e-9) return std::vector<Vec3>{};
     ConvexPolytope probe;
-    if (quick.build(pts, probe) == HullStatus::thickened) continue;  // all in one lattice plane
-    compare_with_qhull(quick, pts, excess, false);
-    if (::testing::Test::HasFailure()) break;
-  }
+    if (probe_hull.build(pts, probe) == HullStatus::thickened) return std::vector<Vec3>{};  // all in one lattice plane
+    return pts;
+  });
 }
 
 // Shadow-hull-like input: rows of points on a tilted wall (collinear per row, coplanar overall),
 // their projections onto a far plane, and some points on the far plane's outline edges.
 TEST(QuickHull, RowsOnPlanesMatchQhull) {
-  auto rng = testing::test_rng();
-  QuickHull quick;
-  Excess excess;
-  for (int i = 0; i < testing::property_cases(500); ++i) {
+  compare_cases(500, false, [](Rng& rng, int i) {
     const Mat3 R = testing::random_rotation(rng);
     const Vec3 c = testing::uniform_in_box(rng, Aabb::from_center_size({}, {6, 6, 6}));
     const int rows = static_cast<int>(uniform(rng, 1, 12)), cols = static_cast<int>(uniform(rng, 2, 12));
@@ -190,19 +195,15 @@ TEST(QuickHull, RowsOnPlanesMatchQhull) {
         if (r == 0 || k == 0 || r == rows || k == cols) pts.push_back(c + R * Vec3{x * far, y * far, far});
       }
     if (rows == 1 && cols <= 2) pts.push_back(c + R * Vec3{0, 0, far + 0.1});
-    compare_with_qhull(quick, pts, excess, false);
-    if (::testing::Test::HasFailure()) break;
-  }
+    return pts;
+  });
 }
 
 // Long thin needles far from the origin: most of their triangles are slivers, whose rounded cross
 // product QuickHull must not trust (it falls back to accurate_cross), beside well-shaped ones (the
 // rounded normal with its wider margin). Every point must satisfy every plane in floating point.
 TEST(QuickHull, NeedleCloudsOfSliversMatchQhull) {
-  auto rng = testing::test_rng();
-  QuickHull quick;
-  Excess excess;
-  for (int i = 0; i < testing::property_cases(500); ++i) {
+  compare_cases(500, false, [](Rng& rng, int i) {
     const Mat3 R = testing::random_rotation(rng);
     const Vec3 c = testing::uniform_in_box(rng, Aabb::from_center_size({}, {20, 20, 20}));
     const double length = uniform(rng, 0.5, 5), radius = std::pow(10.0, uniform(rng, -5, -2));
@@ -212,9 +213,8 @@ TEST(QuickHull, NeedleCloudsOfSliversMatchQhull) {
       const double a = uniform(rng, 0, 6.283185307179586), x = i % 2 ? uniform(rng, 0, length) : length * (k % 7) / 6;
       pts.push_back(c + R * Vec3{x, radius * std::cos(a), radius * std::sin(a)});
     }
-    compare_with_qhull(quick, pts, excess, false);
-    if (::testing::Test::HasFailure()) break;
-  }
+    return pts;
+  });
 }
 
 TEST(QuickHull, DegenerateAndInvalidInputAsConvexHull) {
