@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 
+#include "kernels/row_interval.h"
 #include "sensors/config_error.h"
 #include "sensors/number_text.h"
 
@@ -121,22 +122,11 @@ void VoxelOccupancy::mark(int sensor, std::span<const ShadowHull> hulls) {
       const int k0 = std::max(lo[2], static_cast<int>(std::max(-1.0, std::floor((z_lo - kSlack - origin_.z) / v))));
       const int k1 = std::min(hi[2], static_cast<int>(std::min<double>(nz_, std::floor((z_hi + kSlack - origin_.z) / v))));
       for (int q = 0; q < count; ++q) pr.t[q] = pr.c[q] - pr.ny[q] * yc;
+      const RowPlanes rows{pr.t.data(), pr.nz.data(), pr.inv_nx.data(), upper, lower, count};
       for (int k = k0; k <= k1; ++k) {
-        const double zc = origin_.z + (k + 0.5) * v;
-        bool empty = false;
-        for (int q = lower; q < count; ++q) empty |= pr.t[q] - pr.nz[q] * zc < 0;
-        if (empty) continue;
-        double x_hi = INFINITY, x_lo = -INFINITY;
-        for (int q = 0; q < upper; ++q) {
-          const double b = (pr.t[q] - pr.nz[q] * zc) * pr.inv_nx[q];
-          x_hi = b < x_hi ? b : x_hi;
-        }
-        for (int q = upper; q < lower; ++q) {
-          const double b = (pr.t[q] - pr.nz[q] * zc) * pr.inv_nx[q];
-          x_lo = b > x_lo ? b : x_lo;
-        }
-        if (!(x_lo <= x_hi)) continue;
-        const double i0 = std::ceil((x_lo - origin_.x) / v - 0.5), i1 = std::floor((x_hi - origin_.x) / v - 0.5);
+        const RowInterval x = row_interval(rows, origin_.z + (k + 0.5) * v);
+        if (!(x.lo <= x.hi)) continue;
+        const double i0 = std::ceil((x.lo - origin_.x) / v - 0.5), i1 = std::floor((x.hi - origin_.x) / v - 0.5);
         const int a = static_cast<int>(std::max<double>(lo[0], i0)), b = static_cast<int>(std::min<double>(hi[0], i1));
         if (a <= b) set_run(bits + row(j, k), a, b);
       }

@@ -13,7 +13,7 @@
 // The planes are laid out once per hull, split by the sign of their x component (upper bounds,
 // lower bounds, planes parallel to x), with the part that depends only on the plane precomputed
 // and the y term once per voxel column: a row then costs one multiply-add and a min or max per
-// plane, without branches or divisions. Per voxel column only the rows are visited that the hull's
+// plane, without branches or divisions (kernels/row_interval.h, in SIMD). Per voxel column only the rows are visited that the hull's
 // part in the column's y-slab reaches in z (from the hull's edges clipped to the slab).
 #pragma once
 
