@@ -1,6 +1,6 @@
 #include "kernels/hull_template.h"
 
-#include "kernels/largest_dot.h"
+#include "kernels/column_passes.h"
 
 #include <algorithm>
 #include <cmath>

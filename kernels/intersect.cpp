@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kernels/column_passes.h"
+
 namespace cellwatch {
 
 namespace {
@@ -203,13 +205,9 @@ PolytopeClipper::Result PolytopeClipper::cut(const Plane& plane, double toleranc
   // Distances of all vertices in one vectorisable pass (dead ones repeat a live vertex); most
   // planes that reach the box still leave every vertex inside.
   const int n = static_cast<int>(x_.size());
-  const double nx = normal.x, ny = normal.y, nz = normal.z;
   double* d = distance_.data();
-  const double *x = x_.data(), *y = y_.data(), *z = z_.data();
-  for (int i = 0; i < n; ++i) d[i] = nx * x[i] + ny * y[i] + nz * z[i] - level;
-  int any_outside = 0;
-  for (int i = 0; i < n; ++i) any_outside |= d[i] > band;
-  if (!any_outside) return Result::unchanged;
+  if (!(plane_distances(normal, level, x_.data(), y_.data(), z_.data(), static_cast<size_t>(n), d) > band))
+    return Result::unchanged;
 
   // A vertex's class follows from its distance (consistently for every face it is in):
   // outside s > band, inside s < -band (s <= 0 without the on class), on in between.
@@ -374,14 +372,9 @@ PolytopeClipper::Result PolytopeClipper::cut(const Plane& plane, double toleranc
 void PolytopeClipper::refit_bounds() {
   // Dead vertices repeat a live vertex's coordinates, so the arrays' extremes are the live
   // vertices' (one vectorisable pass, like the distance pass).
-  const int n = static_cast<int>(x_.size());
-  const double *x = x_.data(), *y = y_.data(), *z = z_.data();
-  double lx = x[0], ly = y[0], lz = z[0], hx = x[0], hy = y[0], hz = z[0];
-  for (int i = 1; i < n; ++i) {
-    lx = std::min(lx, x[i]), ly = std::min(ly, y[i]), lz = std::min(lz, z[i]);
-    hx = std::max(hx, x[i]), hy = std::max(hy, y[i]), hz = std::max(hz, z[i]);
-  }
-  bounds_ = Aabb::from_min_max({lx, ly, lz}, {hx, hy, hz});
+  Vec3 lo, hi;
+  column_bounds(x_.data(), y_.data(), z_.data(), x_.size(), lo, hi);
+  bounds_ = Aabb::from_min_max(lo, hi);
 }
 
 PolytopeClipper::Result PolytopeClipper::cut_or_keep(const Plane& plane, double tolerance) {

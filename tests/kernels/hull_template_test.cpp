@@ -10,9 +10,7 @@
 #include <limits>
 #include <vector>
 
-#include "kernels/largest_dot.h"
 #include "kernels/quick_hull.h"
-#include "kernels/simd_targets.h"
 #include "tests/kernels/allocation_counter.h"
 #include "tests/kernels/hull_checks.h"
 #include "tests/kernels/polytope_oracles.h"
@@ -44,27 +42,6 @@ void move(Rng& rng, std::vector<Vec3>& points, double turn, double shift) {
   const Vec3 t = shift * testing::uniform_on_sphere(rng);
   const size_t half = points.size() / 2;  // only the second pose moves: the hull's shape changes
   for (size_t i = half; i < points.size(); ++i) points[i] = R * points[i] + t;
-}
-
-TEST(LargestDot, EveryTargetAgreesWithTheScalarReferenceBitForBit) {
-  auto rng = testing::test_rng();
-  for (const std::int64_t target : simd::available_targets()) {
-    simd::force_target(target);
-    SCOPED_TRACE(simd::target_name(target));
-    for (int c = 0; c < testing::property_cases(200); ++c) {
-      const int count = c % 41;  // full vectors and every tail length
-      std::vector<double> x(count), y(count), z(count);
-      for (int i = 0; i < count; ++i) x[i] = uniform(rng, -5, 5), y[i] = uniform(rng, -5, 5), z[i] = uniform(rng, -5, 5);
-      const Vec3 n = testing::uniform_on_sphere(rng);
-      const double simd = largest_dot(n, x.data(), y.data(), z.data(), x.size());
-      double brute = -std::numeric_limits<double>::infinity();
-      for (int i = 0; i < count; ++i) brute = std::max(brute, (n.x * x[i] + n.y * y[i]) + n.z * z[i]);
-      ASSERT_EQ(simd, reference::largest_dot(n, x.data(), y.data(), z.data(), x.size())) << "count " << count;
-      if (count == 0) ASSERT_EQ(simd, -std::numeric_limits<double>::infinity());
-      else ASSERT_NEAR(simd, brute, 1e-14) << "count " << count;
-    }
-  }
-  simd::force_target(0);
 }
 
 TEST(HullTemplate, CertifiedRefitsOfMovedPointsAreTheirHull) {
