@@ -1,5 +1,5 @@
 # The soak bench's cell (bench/soak_bench.cpp, README "Soak"): the paper cell made small so that a
-# million cycles fit in a quarter of an hour on one core — two 80 x 60 cameras in the paper's
+# million cycles fit in an afternoon on one core (about 8.7 ms per cycle, 2.4 hours) — two 80 x 60 cameras in the paper's
 # corners, the RX130 on a 10 s loop, a parcel and a worker passing, and a 10 s schedule of faults
 # that repeats for the whole soak (the bench replays these 150 frames, faults included, over and over).
 cell:
