@@ -3,16 +3,15 @@
 #include <algorithm>
 #include <limits>
 
+#include "kernels/plane_tests.h"
+
 namespace cellwatch {
 namespace {
 
 // c.contains(v, tolerance), stopping at the first plane that excludes v (the hot test of every
 // query: most vertices lie outside most members).
 bool within(const ConvexPolytope& c, const Vec3& v, double tolerance) {
-  if (c.empty()) return false;
-  for (const Plane& pl : c.planes())
-    if (pl.signed_distance(v) > tolerance) return false;
-  return true;
+  return !c.empty() && within_planes(c.planes(), v, tolerance);
 }
 
 // within(c, v, tolerance), asking first the plane that excluded the previous vertex (`hint`,
@@ -22,13 +21,10 @@ bool within_hinted(const ConvexPolytope& c, const Vec3& v, double tolerance, siz
   if (c.empty()) return false;
   const auto planes = c.planes();
   if (hint < planes.size() && planes[hint].signed_distance(v) > tolerance) return false;
-  for (size_t k = 0; k < planes.size(); ++k) {
-    if (k != hint && planes[k].signed_distance(v) > tolerance) {
-      hint = k;
-      return false;
-    }
-  }
-  return true;
+  const size_t k = first_plane_beyond(planes, v, tolerance);  // not the hint's plane: it holds v
+  if (k == planes.size()) return true;
+  hint = k;
+  return false;
 }
 
 }  // namespace

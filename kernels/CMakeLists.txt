@@ -7,6 +7,7 @@ add_library(cellwatch_kernels
   quick_hull.cpp
   hull_template.cpp
   column_passes.cpp
+  plane_tests.cpp
   row_interval.cpp
   exact_predicates.cpp
   intersect.cpp
@@ -35,5 +36,5 @@ target_link_libraries(cellwatch_kernels PUBLIC $<BUILD_INTERFACE:cellwatch_flags
 set_source_files_properties(
   exact_predicates.cpp depth_filters.cpp depth_filters_reference.cpp shadow_interval.cpp shadow_interval_reference.cpp
   shift_cost.cpp shift_cost_reference.cpp
-  column_passes.cpp row_interval.cpp
+  column_passes.cpp plane_tests.cpp row_interval.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

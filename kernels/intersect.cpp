@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "kernels/column_passes.h"
+#include "kernels/plane_tests.h"
 
 namespace cellwatch {
 
@@ -22,11 +23,8 @@ double sanitized(double tolerance) { return std::isfinite(tolerance) ? std::max(
 bool inside_all(const ConvexPolytope& p, const ConvexPolytope& q, double tolerance) {
   const Aabb box = q.bounds().inflated(tolerance);
   if (!box.contains(p.bounds().min) || !box.contains(p.bounds().max)) return false;
-  for (const Vec3& v : p.vertices()) {
-    for (const Plane& pl : q.planes()) {
-      if (pl.signed_distance(v) > tolerance) return false;
-    }
-  }
+  for (const Vec3& v : p.vertices())
+    if (!within_planes(q.planes(), v, tolerance)) return false;
   return true;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "kernels/simd_targets.h"
+#include "tests/kernels/random_polytopes.h"
 #include "tests/support/property.h"
 
 namespace cellwatch {
