@@ -14,11 +14,13 @@ namespace cellwatch {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// The largest ((nx x + ny y) + nz z) - level, each value also written to out when it is given.
+// The largest ((nx x + ny y) + nz z) [- level], each value also written to out (kPlane: the
+// clipper's distances; without it the support value of a refit, no subtraction and no store).
 // Only a vector that held values is reduced: Highway 1.0's EMU128 MaxOfLanes starts from the
 // lowest finite double, so an all -inf vector (no full vector, e.g. count 0) would give that.
-double Distances(double nx, double ny, double nz, double level, const double* x, const double* y, const double* z,
-                 std::size_t count, double* out) {
+template <bool kPlane>
+double Dots(double nx, double ny, double nz, double level, const double* x, const double* y, const double* z,
+            std::size_t count, double* out) {
   const hn::ScalableTag<double> d;
   const std::size_t lanes = hn::Lanes(d);
   constexpr double kLow = -std::numeric_limits<double>::infinity();
@@ -28,17 +30,31 @@ double Distances(double nx, double ny, double nz, double level, const double* x,
   for (; i + lanes <= count; i += lanes) {
     auto v = hn::Add(hn::Add(hn::Mul(vx, hn::LoadU(d, x + i)), hn::Mul(vy, hn::LoadU(d, y + i))),
                      hn::Mul(vz, hn::LoadU(d, z + i)));
-    v = hn::Sub(v, vl);  // exact for level 0: x - 0 is x
-    if (out) hn::StoreU(v, d, out + i);
+    if constexpr (kPlane) {
+      v = hn::Sub(v, vl);
+      hn::StoreU(v, d, out + i);
+    }
     best = hn::Max(best, v);
   }
   double result = i > 0 ? hn::GetLane(hn::MaxOfLanes(d, best)) : kLow;
   for (; i < count; ++i) {
-    const double v = ((nx * x[i] + ny * y[i]) + nz * z[i]) - level;
-    if (out) out[i] = v;
+    double v = (nx * x[i] + ny * y[i]) + nz * z[i];
+    if constexpr (kPlane) {
+      v -= level;
+      out[i] = v;
+    }
     result = std::max(result, v);
   }
   return result;
+}
+
+double LargestDot(double nx, double ny, double nz, const double* x, const double* y, const double* z, std::size_t count) {
+  return Dots<false>(nx, ny, nz, 0.0, x, y, z, count, nullptr);
+}
+
+double PlaneDistances(double nx, double ny, double nz, double level, const double* x, const double* y, const double* z,
+                      std::size_t count, double* out) {
+  return Dots<true>(nx, ny, nz, level, x, y, z, count, out);
 }
 
 void Bounds(const double* x, const double* y, const double* z, std::size_t count, double* lo, double* hi) {
@@ -71,16 +87,17 @@ HWY_AFTER_NAMESPACE();
 
 namespace cellwatch {
 
-HWY_EXPORT(Distances);
+HWY_EXPORT(LargestDot);
+HWY_EXPORT(PlaneDistances);
 HWY_EXPORT(Bounds);
 
 double largest_dot(const Vec3& n, const double* x, const double* y, const double* z, std::size_t count) {
-  return HWY_DYNAMIC_DISPATCH(Distances)(n.x, n.y, n.z, 0.0, x, y, z, count, nullptr);
+  return HWY_DYNAMIC_DISPATCH(LargestDot)(n.x, n.y, n.z, x, y, z, count);
 }
 
 double plane_distances(const Vec3& n, double level, const double* x, const double* y, const double* z,
                        std::size_t count, double* out) {
-  return HWY_DYNAMIC_DISPATCH(Distances)(n.x, n.y, n.z, level, x, y, z, count, out);
+  return HWY_DYNAMIC_DISPATCH(PlaneDistances)(n.x, n.y, n.z, level, x, y, z, count, out);
 }
 
 void column_bounds(const double* x, const double* y, const double* z, std::size_t count, Vec3& lo, Vec3& hi) {
