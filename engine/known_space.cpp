@@ -8,13 +8,7 @@
 namespace cellwatch {
 namespace {
 
-// c.contains(v, tolerance), stopping at the first plane that excludes v (the hot test of every
-// query: most vertices lie outside most members).
-bool within(const ConvexPolytope& c, const Vec3& v, double tolerance) {
-  return !c.empty() && within_planes(c.planes(), v, tolerance);
-}
-
-// within(c, v, tolerance), asking first the plane that excluded the previous vertex (`hint`,
+// c.contains(v, tolerance), asking first the plane that excluded the previous vertex (`hint`,
 // updated): neighbouring vertices are usually excluded by the same face. The same answer, since
 // v is inside only if no plane excludes it, whatever the order.
 bool within_hinted(const ConvexPolytope& c, const Vec3& v, double tolerance, size_t& hint) {
@@ -66,11 +60,11 @@ void KnownSpace::reserve_scratch() {
 bool KnownSpace::explains(const Vec3& p_W) const {
   if (empty_) return false;
   bool near = bodies_.empty();
-  for (const ConvexPolytope* b : bodies_) near = near || within(*b, p_W, config_.tolerance);
+  for (const ConvexPolytope* b : bodies_) near = near || b->contains(p_W, config_.tolerance);
   if (!near) return false;
   for (const Members& sensor : sensors_) {
     bool in = false;
-    for (const ConvexPolytope* c : sensor) in = in || within(*c, p_W, config_.tolerance);
+    for (const ConvexPolytope* c : sensor) in = in || c->contains(p_W, config_.tolerance);
     if (!in) return false;
   }
   return true;
@@ -89,7 +83,7 @@ bool KnownSpace::inside(const ConvexPolytope& p, const ConvexPolytope& c) const 
   const Aabb box = c.bounds().inflated(config_.tolerance);
   if (!box.contains(p.bounds().min) || !box.contains(p.bounds().max)) return false;
   for (const Vec3& v : p.vertices())
-    if (!within(c, v, config_.tolerance)) return false;
+    if (!c.contains(v, config_.tolerance)) return false;
   return true;
 }
 
@@ -161,7 +155,7 @@ bool KnownSpace::vertices_covered(const ConvexPolytope& p, const Members& member
     if (within_hinted(*near_[last], v, config_.tolerance, hint)) continue;
     bool in = false;
     for (size_t k = 0; k < near_.size() && !in; ++k) {
-      in = k != last && within(*near_[k], v, config_.tolerance);
+      in = k != last && near_[k]->contains(v, config_.tolerance);
       if (in) last = k, hint = 0;
     }
     if (!in) return false;

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <utility>
 
+#include "kernels/plane_tests.h"
+
 namespace cellwatch {
 
 ConvexPolytope ConvexPolytope::box(const Aabb& b) {
@@ -94,6 +96,10 @@ Vec3 ConvexPolytope::centroid() const {
     return mean / static_cast<double>(vertices_.size());
   }
   return apex + moment / vol;
+}
+
+bool ConvexPolytope::contains(const Vec3& p, double tolerance) const {
+  return !empty() && within_planes(planes_, p, tolerance);
 }
 
 double ConvexPolytope::max_plane_distance(const Vec3& p) const {

@@ -63,7 +63,9 @@ class ConvexPolytope {
   // the Euclidean distance to the polytope). +inf for an empty polytope.
   double max_plane_distance(const Vec3& p) const;
   // True when p lies within `tolerance` of the inside of every face plane.
-  bool contains(const Vec3& p, double tolerance = 0) const { return max_plane_distance(p) <= tolerance; }
+  // Stops at the first plane that excludes p (SIMD, kernels/plane_tests.h); the same answer as
+  // max_plane_distance(p) <= tolerance.
+  bool contains(const Vec3& p, double tolerance = 0) const;
 
   void transform(const Pose& X);
   ConvexPolytope transformed(const Pose& X) const;

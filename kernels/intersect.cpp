@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "kernels/column_passes.h"
-#include "kernels/plane_tests.h"
 
 namespace cellwatch {
 
@@ -24,7 +23,7 @@ bool inside_all(const ConvexPolytope& p, const ConvexPolytope& q, double toleran
   const Aabb box = q.bounds().inflated(tolerance);
   if (!box.contains(p.bounds().min) || !box.contains(p.bounds().max)) return false;
   for (const Vec3& v : p.vertices())
-    if (!within_planes(q.planes(), v, tolerance)) return false;
+    if (!q.contains(v, tolerance)) return false;
   return true;
 }
 
