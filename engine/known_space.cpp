@@ -78,15 +78,6 @@ bool KnownSpace::may_explain(const ConvexPolytope& p) const {
   return false;
 }
 
-bool KnownSpace::inside(const ConvexPolytope& p, const ConvexPolytope& c) const {
-  if (p.empty()) return true;
-  const Aabb box = c.bounds().inflated(config_.tolerance);
-  if (!box.contains(p.bounds().min) || !box.contains(p.bounds().max)) return false;
-  for (const Vec3& v : p.vertices())
-    if (!c.contains(v, config_.tolerance)) return false;
-  return true;
-}
-
 void KnownSpace::difference(const ConvexPolytope& p, const ConvexPolytope& c, ReusableList<ConvexPolytope>& out) {
   out.clear();
   // rest_ = p inside the faces before i, kept from face to face (one clip per face instead of i):

@@ -84,7 +84,6 @@ class KnownSpace {
   using Members = std::vector<const ConvexPolytope*>;
   // Sizes the query scratch for the sets (no allocation in the queries after).
   void reserve_scratch();
-  bool inside(const ConvexPolytope& p, const ConvexPolytope& c) const;
   int best_member(const ConvexPolytope& p, const Members& members, bool& inside_one, bool& every_vertex);
   bool covered(const ConvexPolytope& p, const Members& members, int depth);
   // Every vertex of p lies in some member (a necessary condition of covered()).

@@ -102,6 +102,16 @@ bool ConvexPolytope::contains(const Vec3& p, double tolerance) const {
   return !empty() && within_planes(planes_, p, tolerance);
 }
 
+bool ConvexPolytope::contains(const ConvexPolytope& p, double tolerance) const {
+  if (p.empty()) return true;
+  if (empty()) return false;
+  const Aabb box = bounds().inflated(tolerance);
+  if (!box.contains(p.bounds().min) || !box.contains(p.bounds().max)) return false;
+  for (const Vec3& v : p.vertices())
+    if (!contains(v, tolerance)) return false;
+  return true;
+}
+
 double ConvexPolytope::max_plane_distance(const Vec3& p) const {
   if (empty()) return Aabb::kInf;
   double worst = -Aabb::kInf;

@@ -66,6 +66,9 @@ class ConvexPolytope {
   // Stops at the first plane that excludes p (SIMD, kernels/plane_tests.h); the same answer as
   // max_plane_distance(p) <= tolerance.
   bool contains(const Vec3& p, double tolerance = 0) const;
+  // True when every vertex of p is contained (above), so p itself is: the bounding boxes rule
+  // most pairs out first. An empty p is contained in anything, nothing in an empty polytope.
+  bool contains(const ConvexPolytope& p, double tolerance = 0) const;
 
   void transform(const Pose& X);
   ConvexPolytope transformed(const Pose& X) const;

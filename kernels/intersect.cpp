@@ -17,16 +17,6 @@ bool finite_plane(const Plane& pl) {
 
 double sanitized(double tolerance) { return std::isfinite(tolerance) ? std::max(tolerance, 0.0) : 0.0; }
 
-// True when every vertex of p lies within `tolerance` inside every plane of q. The bounding boxes
-// rule most pairs out at once.
-bool inside_all(const ConvexPolytope& p, const ConvexPolytope& q, double tolerance) {
-  const Aabb box = q.bounds().inflated(tolerance);
-  if (!box.contains(p.bounds().min) || !box.contains(p.bounds().max)) return false;
-  for (const Vec3& v : p.vertices())
-    if (!q.contains(v, tolerance)) return false;
-  return true;
-}
-
 // True when some plane of q has every vertex of p more than `margin` beyond it. Clipping p by
 // q's planes in order then ends empty at that plane at the latest: whatever the cuts before it
 // keep, every vertex is a vertex of p or a point on one of its edges, so still beyond it (the
@@ -427,11 +417,11 @@ bool PolytopeClipper::intersect(const ConvexPolytope& a, const ConvexPolytope& b
   const bool clip_a = a.vertices().size() * b.planes().size() <= b.vertices().size() * a.planes().size();
   const ConvexPolytope& subject = clip_a ? a : b;
   const ConvexPolytope& other = clip_a ? b : a;
-  if (inside_all(subject, other, tolerance)) {
+  if (other.contains(subject, tolerance)) {
     out = subject;
     return true;
   }
-  if (inside_all(other, subject, tolerance)) {
+  if (subject.contains(other, tolerance)) {
     out = other;
     return true;
   }
