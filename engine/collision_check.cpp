@@ -21,51 +21,30 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
       ++r.skipped_known;
     }
   }
-  const auto fail = [&](int n, int j) -> const Result& {
-    r.ok = false;
-    r.failed_zone = n;
-    r.failed_object = j;
-    r.min_distance = 0;
-    return r;
-  };
 
-  // Pass 1, in lookahead order: collisions, and every distance that needs no rest.
+  // Pass 1a, in lookahead order: the pairs whose boxes are within kContactReach, the only ones that
+  // can overlap, so the first collision is at the earliest configuration (the search stops there).
+  // Pass 1b: the others, nearest box first, until a box lies beyond the best distance. Either way
+  // every distance that needs no rest is taken; the best is the same (the smallest, ties to the
+  // first pair in lookahead order), only fewer pairs are computed than in lookahead order.
+  far_.clear();
   for (int n = 0; n < static_cast<int>(zones.size()); ++n) {
-    const ConvexPolytope& zone = zones[n];
     for (int j = 0; j < static_cast<int>(objects.size()); ++j) {
       if (known_object_[j]) continue;
-      const ConvexPolytope& object = objects[j].polytope;
-      if (zone.bounds().distance(object.bounds()) > r.min_distance) continue;
-      const DistanceResult d = distance(zone, object);
-      if (d.status == DistanceStatus::failed) return fail(n, j);
-      if (d.status == DistanceStatus::overlapping) {
-        // The paper's test: the overlap is no collision when the known space explains it (an
-        // overlap that cannot be paid for is a collision).
-        const bool paid = !work_ || work_->pay(1);
-        if (!paid) ++work_->fallbacks().pairs;
-        const bool overlaps = paid && clipper_.intersect(zone, object, overlap_);
-        if (!paid || !overlaps || !explains(known, overlap_, &WorkBudget::Fallbacks::pairs)) {
-          r.collision = true;
-          r.collision_config = sources[n].config;
-          r.collision_zone = n;
-          r.collision_object = j;
-          r.min_distance = 0;
-          r.closest_zone = n;
-          r.closest_object = j;
-          r.closest_point_zone = r.closest_point_object = overlaps ? overlap_.centroid() : zone.centroid();
-          return r;
-        }
-        ++r.explained_overlaps;
-        const Vec3 c = overlap_.centroid();  // what counts is the distance to the rest
-        deferred_.push_back({DistanceResult{DistanceStatus::separated, 0.0, c, c}, n, j});
-      } else if (d.distance < r.min_distance && known.may_explain(object)) {
-        // The nearest part may be explained (a tuple of the robot's shadows reaching beyond
-        // known_extent elsewhere): what counts is the distance to the unexplained rest.
-        deferred_.push_back({d, n, j});
-      } else {
-        offer(d, n, j);
+      const double gap = zones[n].bounds().distance(objects[j].polytope.bounds());
+      if (gap > kContactReach) {
+        far_.push_back({gap, n, j});
+        continue;
       }
+      if (const Step s = visit(zones, sources, objects, known, n, j); s != Step::go_on) return r;
     }
+  }
+  std::sort(far_.begin(), far_.end(), [](const Pair& a, const Pair& b) {
+    return a.gap < b.gap || (a.gap == b.gap && (a.zone < b.zone || (a.zone == b.zone && a.object < b.object)));
+  });
+  for (const Pair& p : far_) {
+    if (p.gap > r.min_distance) break;
+    if (const Step s = visit(zones, sources, objects, known, p.zone, p.object); s != Step::go_on) return r;
   }
 
   // Pass 2, nearest lower bound first: the rests.
@@ -78,16 +57,68 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
     short_ = false;
     const DistanceResult d = distance_to_rest(zones[p.zone], objects[p.object].polytope, p,
                                               std::min(r.min_distance, config_.horizon), known);
-    if (d.status == DistanceStatus::failed) return fail(p.zone, p.object);
+    if (d.status == DistanceStatus::failed) {
+      fail(p.zone, p.object);
+      return r;
+    }
     if (short_) ++work_->fallbacks().pairs;
     offer(d, p.zone, p.object);
   }
   return r;
 }
 
-void CollisionCheck::offer(const DistanceResult& d, int n, int j) {
+CollisionCheck::Step CollisionCheck::visit(std::span<const ConvexPolytope> zones, std::span<const ZoneSource> sources,
+                                           std::span<const FusedObject> objects, KnownSpace& known, int n, int j) {
   Result& r = result_;
-  if (!(d.distance < r.min_distance)) return;
+  const ConvexPolytope& zone = zones[n];
+  const ConvexPolytope& object = objects[j].polytope;
+  const DistanceResult d = distance(zone, object);
+  if (d.status == DistanceStatus::failed) {
+    fail(n, j);
+    return Step::stop;
+  }
+  if (d.status == DistanceStatus::overlapping) {
+    // The paper's test: the overlap is no collision when the known space explains it (an
+    // overlap that cannot be paid for is a collision).
+    const bool paid = !work_ || work_->pay(1);
+    if (!paid) ++work_->fallbacks().pairs;
+    const bool overlaps = paid && clipper_.intersect(zone, object, overlap_);
+    if (!paid || !overlaps || !explains(known, overlap_, &WorkBudget::Fallbacks::pairs)) {
+      r.collision = true;
+      r.collision_config = sources[n].config;
+      r.collision_zone = n;
+      r.collision_object = j;
+      r.min_distance = 0;
+      r.closest_zone = n;
+      r.closest_object = j;
+      r.closest_point_zone = r.closest_point_object = overlaps ? overlap_.centroid() : zone.centroid();
+      return Step::stop;
+    }
+    ++r.explained_overlaps;
+    const Vec3 c = overlap_.centroid();  // what counts is the distance to the rest
+    deferred_.push_back({DistanceResult{DistanceStatus::separated, 0.0, c, c}, n, j});
+  } else if (known.may_explain(object)) {
+    // The nearest part may be explained (a tuple of the robot's shadows reaching beyond
+    // known_extent elsewhere): what counts is the distance to the unexplained rest, at least d.
+    if (d.distance < r.min_distance) deferred_.push_back({d, n, j});
+  } else {
+    offer(d, n, j, true);
+  }
+  return Step::go_on;
+}
+
+void CollisionCheck::fail(int n, int j) {
+  Result& r = result_;
+  r.ok = false;
+  r.failed_zone = n;
+  r.failed_object = j;
+  r.min_distance = 0;
+}
+
+void CollisionCheck::offer(const DistanceResult& d, int n, int j, bool tie_to_first) {
+  Result& r = result_;
+  const bool first = n < r.closest_zone || (n == r.closest_zone && j < r.closest_object);
+  if (!(d.distance < r.min_distance || (tie_to_first && d.distance == r.min_distance && first))) return;
   r.min_distance = d.distance;
   r.closest_zone = n;
   r.closest_object = j;

@@ -84,8 +84,24 @@ class CollisionCheck {
                    DistanceResult& d);
   // known.explains(p), charged to work_; ran out: counted as a fallback of `kind`.
   bool explains(KnownSpace& known, const ConvexPolytope& p, int WorkBudget::Fallbacks::*kind);
-  // Records d for zone n and object j when it is the best so far.
-  void offer(const DistanceResult& d, int n, int j);
+  // Pairs whose boxes are this close may overlap: an overlap is at most kContactBand (1e-7 m,
+  // kernels/distance.cpp) apart, and so are their boxes.
+  static constexpr double kContactReach = 1e-6;
+  // A pair of pass 1b, with the distance between its boxes (a lower bound of its distance).
+  struct Pair {
+    double gap;
+    int zone, object;
+  };
+  enum class Step { go_on, stop };
+  // Pass 1 for zone n and object j: a collision or a failure stops the check (result_ says which),
+  // an exact distance is offered, a distance that needs the rest is deferred.
+  Step visit(std::span<const ConvexPolytope> zones, std::span<const ZoneSource> sources,
+             std::span<const FusedObject> objects, KnownSpace& known, int n, int j);
+  void fail(int n, int j);
+  // Records d for zone n and object j when it is the best so far; with tie_to_first also when it
+  // ties with the best and (n, j) comes first in lookahead order (pass 1 in any order gives the
+  // result of pass 1 in lookahead order).
+  void offer(const DistanceResult& d, int n, int j, bool tie_to_first = false);
 
   Config config_;
   Result result_;
@@ -95,6 +111,7 @@ class CollisionCheck {
   ConvexPolytope overlap_, near_part_;
   ReusableList<ConvexPolytope> rest_;  // pieces covering the near part's unexplained rest
   std::vector<Deferred> deferred_;
+  std::vector<Pair> far_;
   std::vector<unsigned char> known_object_;
 };
 

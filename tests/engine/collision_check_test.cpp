@@ -138,32 +138,44 @@ std::vector<FusedObject> overlapping_boxes(std::mt19937_64& rng, const std::vect
 TEST(CollisionCheck, MatchesBruteForceWithoutKnownVolumes) {
   auto rng = testing::test_rng();
   std::uniform_int_distribution<int> nz(1, 6), no(0, 6);
+  std::bernoulli_distribution still(0.3);
+  int ties = 0;
   for (int iter = 0; iter < testing::property_cases(500); ++iter) {
     const int z = nz(rng);
-    const RandomScene scene(rng, 3, z, no(rng));
+    RandomScene scene(rng, 3, z, no(rng));
+    // A robot standing still repeats its zones: equal distances, which go to the first pair.
+    if (still(rng))
+      for (int n = 2; n < z; ++n) scene.zones[n] = scene.zones[n - 2];
     const auto& [zones, refs, objects] = scene;
     CollisionCheck check;
     Known none({});
     const auto& r = check.check(zones, refs, objects, none.space);
     ASSERT_TRUE(r.ok);
     double best = INFINITY;
-    int first_collision_config = -1;
+    int first_collision_config = -1, best_zone = -1, best_object = -1, at_best = 0;
+    DistanceResult closest;
     for (int n = 0; n < z; ++n)
-      for (const auto& o : objects) {
-        const DistanceResult d = distance(zones[n], o.polytope);
+      for (int j = 0; j < static_cast<int>(objects.size()); ++j) {
+        const DistanceResult d = distance(zones[n], objects[j].polytope);
         if (d.status == DistanceStatus::overlapping && first_collision_config < 0) first_collision_config = refs[n].config;
-        best = std::min(best, d.distance);
+        if (d.status != DistanceStatus::separated) continue;
+        at_best = d.distance == best ? at_best + 1 : (d.distance < best ? 1 : at_best);
+        if (d.distance < best) best = d.distance, best_zone = n, best_object = j, closest = d;
       }
     EXPECT_EQ(r.collision, first_collision_config >= 0);
     EXPECT_EQ(r.collision_config, first_collision_config);
-    if (!r.collision) {
-      if (std::isinf(best)) {
-        EXPECT_TRUE(std::isinf(r.min_distance));
-      } else {
-        EXPECT_NEAR(r.min_distance, best, 1e-9);
-      }
+    if (r.collision) continue;
+    ties += at_best > 1;
+    // Exactly the first pair in lookahead order at the smallest distance, with its witnesses.
+    EXPECT_EQ(r.min_distance, best) << "case " << iter;
+    EXPECT_EQ(r.closest_zone, best_zone) << "case " << iter;
+    EXPECT_EQ(r.closest_object, best_object) << "case " << iter;
+    if (best_zone >= 0) {
+      EXPECT_EQ(r.closest_point_zone, closest.point_a) << "case " << iter;
+      EXPECT_EQ(r.closest_point_object, closest.point_b) << "case " << iter;
     }
   }
+  EXPECT_GT(ties, testing::property_cases(500) / 50);  // the ties were exercised
 }
 
 
