@@ -8,6 +8,7 @@ add_library(cellwatch_kernels
   hull_template.cpp
   column_passes.cpp
   plane_tests.cpp
+  support_point.cpp
   row_interval.cpp
   exact_predicates.cpp
   intersect.cpp
@@ -36,5 +37,5 @@ target_link_libraries(cellwatch_kernels PUBLIC $<BUILD_INTERFACE:cellwatch_flags
 set_source_files_properties(
   exact_predicates.cpp depth_filters.cpp depth_filters_reference.cpp shadow_interval.cpp shadow_interval_reference.cpp
   shift_cost.cpp shift_cost_reference.cpp
-  column_passes.cpp plane_tests.cpp row_interval.cpp
+  column_passes.cpp plane_tests.cpp row_interval.cpp support_point.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
+
+#include "kernels/support_point.h"
 
 namespace cellwatch {
 
@@ -48,15 +51,11 @@ struct Shape {
 Vec3 to_vec(const ccd_vec3_t* c) { return {c->v[0], c->v[1], c->v[2]}; }
 void to_ccd(const Vec3& p, ccd_vec3_t* c) { ccdVec3Set(c, p.x, p.y, p.z); }
 
-int support_index(const Shape& s, const Vec3& d) {
-  int best = 0;
-  double best_dot = dot(s.v[0], d);
-  for (int i = 1; i < s.n; ++i) {
-    const double h = dot(s.v[i], d);
-    if (h > best_dot) best_dot = h, best = i;
-  }
-  return best;
+// The first vertex farthest along d, and how far (kernels/support_point.h, SIMD).
+SupportPoint support(const Shape& s, const Vec3& d) {
+  return support_point(std::span<const Vec3>(s.v, static_cast<size_t>(s.n)), d);
 }
+int support_index(const Shape& s, const Vec3& d) { return static_cast<int>(support(s, d).index); }
 
 void support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
   const Shape& s = *static_cast<const Shape*>(obj);
@@ -80,12 +79,12 @@ ccd_t make_ccd() {
 
 // Exact lower bound on the distance from a separating axis u (unit, pointing from a to b): the gap
 // between a's support plane and b's. Negative when u does not separate them.
-double gap_along(const Shape& a, const Shape& b, const Vec3& u) {
-  double a_max = -Aabb::kInf, b_min = Aabb::kInf;
-  for (int i = 0; i < a.n; ++i) a_max = std::max(a_max, dot(a.v[i], u));
-  for (int i = 0; i < b.n; ++i) b_min = std::min(b_min, dot(b.v[i], u));
-  return b_min - a_max;
+// From the two support points along u (min over b of v.u is exactly -(max of v.(-u)): negation
+// and round-to-nearest commute), so GJK's step gets the bound with its support points.
+double gap(const SupportPoint& a_along_u, const SupportPoint& b_against_u) {
+  return -b_against_u.extent - a_along_u.extent;
 }
+double gap_along(const Shape& a, const Shape& b, const Vec3& u) { return gap(support(a, u), support(b, -u)); }
 
 // A sharper lower bound from a nearly optimal axis u. Where the closest features are parallel
 // (face-face, parallel edges) the witness points are not unique and u may be tilted by their
@@ -256,9 +255,10 @@ GjkDistance own_gjk(const Shape& a, const Shape& b, Vec3 v, bool decide_only = f
     const double len = norm(v);
     if (!(len > 0)) return r;  // the origin is in the simplex: in contact
     const Vec3 u = -v / len;   // from a towards b
-    const SimplexVertex w{Vec3{}, a.v[support_index(a, u)], b.v[support_index(b, -u)]};
-    // Gilbert's bound: the support planes along u, certified exactly by gap_along.
-    lower = std::max(lower, gap_along(a, b, u));
+    const SupportPoint sa = support(a, u), sb = support(b, -u);
+    const SimplexVertex w{Vec3{}, a.v[sa.index], b.v[sb.index]};
+    // Gilbert's bound: the gap between the support planes along u (gap_along).
+    lower = std::max(lower, gap(sa, sb));
     if (decide_only && lower > kContactBand) {
       r.converged = r.decided = true;
       r.lower = lower;
