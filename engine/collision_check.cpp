@@ -4,6 +4,14 @@
 #include <limits>
 
 namespace cellwatch {
+namespace {
+
+// (zone a, object a) comes before (zone b, object b) in lookahead order.
+bool before(int zone_a, int object_a, int zone_b, int object_b) {
+  return zone_a < zone_b || (zone_a == zone_b && object_a < object_b);
+}
+
+}  // namespace
 
 const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolytope> zones,
                                                     std::span<const ZoneSource> sources,
@@ -40,7 +48,7 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
     }
   }
   std::sort(far_.begin(), far_.end(), [](const Pair& a, const Pair& b) {
-    return a.gap < b.gap || (a.gap == b.gap && (a.zone < b.zone || (a.zone == b.zone && a.object < b.object)));
+    return a.gap < b.gap || (a.gap == b.gap && before(a.zone, a.object, b.zone, b.object));
   });
   for (const Pair& p : far_) {
     if (p.gap > r.min_distance) break;
@@ -50,7 +58,7 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
   // Pass 2, nearest lower bound first: the rests.
   std::sort(deferred_.begin(), deferred_.end(), [](const Deferred& a, const Deferred& b) {
     const double la = a.whole.distance, lb = b.whole.distance;
-    return la < lb || (la == lb && (a.zone < b.zone || (a.zone == b.zone && a.object < b.object)));
+    return la < lb || (la == lb && before(a.zone, a.object, b.zone, b.object));
   });
   for (const Deferred& p : deferred_) {
     if (p.whole.distance >= r.min_distance) break;
@@ -117,7 +125,7 @@ void CollisionCheck::fail(int n, int j) {
 
 void CollisionCheck::offer(const DistanceResult& d, int n, int j, bool tie_to_first) {
   Result& r = result_;
-  const bool first = n < r.closest_zone || (n == r.closest_zone && j < r.closest_object);
+  const bool first = before(n, j, r.closest_zone, r.closest_object);
   if (!(d.distance < r.min_distance || (tie_to_first && d.distance == r.min_distance && first))) return;
   r.min_distance = d.distance;
   r.closest_zone = n;

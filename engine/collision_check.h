@@ -8,8 +8,9 @@
 //  - likewise an object that is partly explained (it meets a known body's grown box) counts by
 //    its unexplained rest: the robot's own shadows, intersected over sensors, may reach beyond
 //    known_extent somewhere and lie right beside a zone elsewhere.
-// Two passes. The first checks zones in lookahead order, so the first collision found is at the
-// earliest configuration (the search stops there), and takes every exact distance. Pairs whose
+// Two passes. The first checks the pairs that can overlap in lookahead order, so the first
+// collision found is at the earliest configuration (the search stops there), then the others
+// nearest box first, and takes every exact distance (the result of lookahead order throughout). Pairs whose
 // distance is that of an unexplained rest are deferred with the object's own distance, a lower
 // bound of the rest's; the second pass resolves them nearest first and stops at the first bound
 // beyond the best distance. Decomposing a rest is the expensive step (convex differences against

@@ -92,9 +92,7 @@ double gap_along(const Shape& a, const Shape& b, const Vec3& u) { return gap(sup
 // closest features; these are the vertices within `slack` of a's maximum and b's minimum along u.
 // So u is projected onto the complement of their span, as is the line between the features.
 double polished_gap(const Shape& a, const Shape& b, const Vec3& u, double slack) {
-  double a_max = -Aabb::kInf, b_min = Aabb::kInf;
-  for (int i = 0; i < a.n; ++i) a_max = std::max(a_max, dot(a.v[i], u));
-  for (int i = 0; i < b.n; ++i) b_min = std::min(b_min, dot(b.v[i], u));
+  const double a_max = support(a, u).extent, b_min = -support(b, -u).extent;
   Vec3 basis[2];
   int dim = 0;
   bool spans_all = false;
