@@ -127,8 +127,10 @@ FrameSet FrameSet::open(const std::string& dir) {
   if (format.as_string() != kFormat) format.fail(std::string("expected ") + kFormat + ", got " + format.text());
   const ConfigNode names = root["sensors"];
   if (!names.is_sequence() || names.size() == 0) names.fail("expected a list of sensor names, got " + names.text());
+  std::set<std::string> seen;
   for (size_t i = 0; i < names.size(); ++i) {
     const std::string name = names[i].as_string();
+    if (!seen.insert(name).second) names[i].fail("duplicate sensor name '" + name + "'");
     fset.sensors_.push_back(load_calibration(join(dir, name + ".yaml")));
     if (fset.sensors_.back().name() != name)
       names[i].fail("calibration file " + name + ".yaml names camera '" + fset.sensors_.back().name() + "'");

@@ -110,6 +110,9 @@ TEST(FrameSet, IndexErrorsNameFileAndKey) {
   EXPECT_EQ(with_index("format: other\nsensors: [cam]\n"),
             dir + "/frames.yaml: format: expected cellwatch-frames-1, got other");
   EXPECT_EQ(with_index("format: cellwatch-frames-1\nsensors: [nope]\n"), dir + "/nope.yaml: cannot open file");
+  // Checked before the second calibration is read: a long list of one name costs one read.
+  EXPECT_EQ(with_index("format: cellwatch-frames-1\nsensors: [cam, cam]\n"),
+            dir + "/frames.yaml: sensors[1]: duplicate sensor name 'cam'");
   EXPECT_EQ(
       with_index(
           "format: cellwatch-frames-1\nsensors: [cam]\nframes:\n  - {frame: 3, time: 0}\n  - {frame: 2, time: 1}\n"),
