@@ -50,6 +50,9 @@ class ConvexPolytope {
   std::span<const int> face(int f) const {
     return std::span<const int>(face_indices_).subspan(face_begin_[f], face_begin_[f + 1] - face_begin_[f]);
   }
+  // Every face's indices in one array, face f from face_begin(f) to face_begin(f + 1).
+  std::span<const int> face_indices() const { return face_indices_; }
+  int face_begin(int f) const { return face_begin_[f]; }
   const Plane& plane(int f) const { return planes_[f]; }
   std::span<const Plane> planes() const { return planes_; }
   // Fan triangulation of every face, outward winding (for export and rendering).

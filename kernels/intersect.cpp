@@ -56,12 +56,13 @@ void PolytopeClipper::load(const ConvexPolytope& p) {
   distance_.resize(n);
   first_cut_.assign(n, -1);
   cap_next_.assign(n, -1);
-  face_.clear();
-  pool_.clear();
+  // The faces' indices are one array in p: copied at once, each face keeps its offset.
+  const auto indices = p.face_indices();
+  pool_.assign(indices.begin(), indices.end());
+  face_.resize(static_cast<size_t>(p.face_count()));
   for (int f = 0; f < p.face_count(); ++f) {
-    const auto idx = p.face(f);
-    face_.push_back({static_cast<int>(pool_.size()), static_cast<int>(idx.size()), p.plane(f), true});
-    pool_.insert(pool_.end(), idx.begin(), idx.end());
+    const int begin = p.face_begin(f);
+    face_[f] = {begin, p.face_begin(f + 1) - begin, p.plane(f), true};
   }
   face_mark_.assign(face_.size(), -1);
   rebuild_incidence();
@@ -73,21 +74,24 @@ void PolytopeClipper::load(const ConvexPolytope& p) {
 
 void PolytopeClipper::rebuild_incidence() {
   incident_.assign(x_.size(), -1);
-  incidence_.clear();
+  size_t total = 0;
+  for (const Face& f : face_) total += f.alive ? static_cast<size_t>(f.size) : 0;
+  incidence_.resize(total);
+  int e = 0;
   for (size_t f = 0; f < face_.size(); ++f) {
     if (!face_[f].alive) continue;
-    for (int k = 0; k < face_[f].size; ++k) {
-      const int v = pool_[face_[f].begin + k];
-      incidence_.push_back({static_cast<int>(f), incident_[v]});
-      incident_[v] = static_cast<int>(incidence_.size()) - 1;
+    const int* idx = pool_.data() + face_[f].begin;
+    for (int k = 0; k < face_[f].size; ++k, ++e) {
+      incidence_[e] = {static_cast<int>(f), incident_[idx[k]]};
+      incident_[idx[k]] = e;
     }
   }
 }
 
 int PolytopeClipper::add_vertex(const Vec3& p) {
+  // Its distance is not needed before the next cut's pass (which sizes distance_).
   x_.push_back(p.x), y_.push_back(p.y), z_.push_back(p.z);
-  side_.push_back(kInside);
-  distance_.push_back(0);
+  side_.push_back(new_class_);
   first_cut_.push_back(-1);
   cap_next_.push_back(-1);
   incident_.push_back(-1);
@@ -192,38 +196,42 @@ PolytopeClipper::Result PolytopeClipper::cut(const Plane& plane, double toleranc
   // Distances of all vertices in one vectorisable pass (dead ones repeat a live vertex); most
   // planes that reach the box still leave every vertex inside.
   const int n = static_cast<int>(x_.size());
+  distance_.resize(x_.size());
   double* d = distance_.data();
   if (!(plane_distances(normal, level, x_.data(), y_.data(), z_.data(), static_cast<size_t>(n), d) > band))
     return Result::unchanged;
 
-  // A vertex's class follows from its distance (consistently for every face it is in):
-  // outside s > band, inside s < -band (s <= 0 without the on class), on in between.
-  auto side = [&](int v) -> signed char {
-    const double sv = distance_[v];  // not d: cut vertices grow distance_
-    return on_class ? (sv < -band ? kInside : (sv > band ? kOutside : kOn)) : (sv > 0 ? kOutside : kInside);
-  };
-  bool any_inside = false;
-  int anchor = -1;
+  // A vertex's class follows from its distance, once per cut into side_ (so consistently for
+  // every face it is in): outside s > band, inside s < -band (s <= 0 without the on class), on in
+  // between (a NaN too). Cut vertices are on the plane: on, or inside without the on class.
+  int anchor = -1;      // the first inside vertex
   double kept_max = 0;  // how far kept vertices reach beyond the pushed plane (on vertices)
   outside_.clear();
+  signed char* side = side_.data();
   for (int i = 0; i < n; ++i) {
-    if (d[i] < -band) {
-      if (!any_inside && side_[i] != kDead) any_inside = true, anchor = i;
-      continue;
+    if (side[i] == kDead) continue;
+    const double s = d[i];
+    signed char c;
+    if (s < -band) {
+      c = kInside;
+    } else if (!on_class) {
+      c = s > 0 ? kOutside : kInside;
+    } else {
+      c = s > band ? kOutside : kOn;
     }
-    if (side_[i] == kDead) continue;
-    if (side(i) == kOutside) {
+    side[i] = c;
+    if (c == kOutside) {
       outside_.push_back(i);
     } else {
-      any_inside |= side(i) == kInside;  // without the on class, s = 0 is inside
-      if (anchor < 0 && side(i) == kInside) anchor = i;
-      kept_max = std::max(kept_max, d[i]);
+      if (anchor < 0 && c == kInside) anchor = i;
+      if (c == kOn) kept_max = std::max(kept_max, s);
     }
   }
+  new_class_ = on_class ? kOn : kInside;
   if (outside_.empty()) return Result::unchanged;
   // No inside vertex: every vertex is beyond plane.offset + tolerance / 2, so the exact
   // intersection is empty.
-  if (!any_inside) return Result::empty;
+  if (anchor < 0) return Result::empty;
 
   ++cut_count_;
   const size_t pool_mark = pool_.size(), face_mark = face_.size();
@@ -260,12 +268,12 @@ PolytopeClipper::Result PolytopeClipper::cut(const Plane& plane, double toleranc
       undo_.push_back({f, face});
       const int m = face.size, begin = face.begin;
       bool has_in = false;
-      for (int k = 0; k < m; ++k) has_in |= side(pool_[begin + k]) == kInside;
+      for (int k = 0; k < m; ++k) has_in |= side_[pool_[begin + k]] == kInside;
       if (!has_in) {
         // Removed face: where it ran along the plane (on-on edges), the cap takes its place.
         for (int k = 0; k < m; ++k) {
           const int a = pool_[begin + k], b = pool_[begin + (k + 1 == m ? 0 : k + 1)];
-          if (side(a) == kOn && side(b) == kOn && !add_cap_edge(a, b)) return fail();
+          if (side_[a] == kOn && side_[b] == kOn && !add_cap_edge(a, b)) return fail();
         }
         face_[f].alive = false;
         --live_faces_;
@@ -275,14 +283,14 @@ PolytopeClipper::Result PolytopeClipper::cut(const Plane& plane, double toleranc
       // Clipped face, walked from an inside vertex so that every run of outside vertices lies
       // between an exit and an entry; the cap gets the reverse of each exit -> entry edge.
       int k0 = 0;
-      while (side(pool_[begin + k0]) != kInside) ++k0;
+      while (side_[pool_[begin + k0]] != kInside) ++k0;
       polygon_.clear();
       int exit = -1;
       for (int j = 0, k = k0; j < m; ++j) {
         const int a = pool_[begin + k];
         k = k + 1 == m ? 0 : k + 1;
         const int b = pool_[begin + k];
-        const signed char sa = side(a), sb = side(b);
+        const signed char sa = side_[a], sb = side_[b];
         if (sa != kOutside) polygon_.push_back(a);
         if (sa != kOutside && sb == kOutside) {
           exit = sa == kInside ? cut_vertex(a, b) : a;

@@ -77,6 +77,7 @@ class PolytopeClipper {
 
   std::vector<double> x_, y_, z_;  // vertex coordinates; a dead vertex repeats a live one's
   std::vector<signed char> side_;  // per vertex: dead, or its class for the current cut
+  signed char new_class_ = 0;      // the class of the current cut's new vertices
   std::vector<double> distance_;   // per vertex: signed distance to the pushed clip plane
   std::vector<int> incident_;      // per vertex: first entry in incidence_, -1 if none
   std::vector<Incidence> incidence_;
