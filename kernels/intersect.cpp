@@ -72,11 +72,15 @@ void PolytopeClipper::load(const ConvexPolytope& p) {
   live_indices_ = static_cast<long>(pool_.size());
 }
 
-void PolytopeClipper::rebuild_incidence() {
-  incident_.assign(x_.size(), -1);
+size_t PolytopeClipper::alive_indices() const {
   size_t total = 0;
   for (const Face& f : face_) total += f.alive ? static_cast<size_t>(f.size) : 0;
-  incidence_.resize(total);
+  return total;
+}
+
+void PolytopeClipper::rebuild_incidence() {
+  incident_.assign(x_.size(), -1);
+  incidence_.resize(alive_indices());
   int e = 0;
   for (size_t f = 0; f < face_.size(); ++f) {
     if (!face_[f].alive) continue;
@@ -134,13 +138,14 @@ void PolytopeClipper::compact() {
   first_cut_.resize(n);
   cap_next_.resize(n);
   // Rewritten faces sit at the pool's end in any order: copy into the spare pool, then swap.
-  spare_pool_.clear();
-  int faces = 0;
+  spare_pool_.resize(alive_indices());
+  int faces = 0, at = 0;
   for (const Face& f : face_) {
     if (!f.alive) continue;
     Face g = f;
-    g.begin = static_cast<int>(spare_pool_.size());
-    for (int k = 0; k < f.size; ++k) spare_pool_.push_back(remap_[pool_[f.begin + k]]);
+    g.begin = at;
+    const int* idx = pool_.data() + f.begin;
+    for (int k = 0; k < f.size; ++k) spare_pool_[at++] = remap_[idx[k]];
     face_[faces++] = g;
   }
   face_.resize(faces);

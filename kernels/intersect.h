@@ -67,6 +67,7 @@ class PolytopeClipper {
   // planes, with the same results as the full pass.
   void refit_bounds();
   void rebuild_incidence();
+  size_t alive_indices() const;  // the live faces' index count (sizes lists written at once)
   int add_vertex(const Vec3& p);
   Vec3 vertex(int i) const { return {x_[i], y_[i], z_[i]}; }
   Result cut(const Plane& plane, double tolerance, bool on_class);
