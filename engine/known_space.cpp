@@ -111,6 +111,10 @@ int KnownSpace::best_member(const ConvexPolytope& p, const Members& members, boo
     if (used_[m]) continue;
     const ConvexPolytope& c = *members[m];
     if (!c.bounds().inflated(config_.tolerance).intersects(p.bounds())) continue;
+    if (!c.empty() && box_within_planes(c.planes(), p.bounds(), config_.tolerance)) {
+      inside_one = true;  // every vertex would count (one pass instead of one per vertex)
+      return m;
+    }
     int count = 0;
     size_t hint = 0;
     for (size_t v = 0; v < vertices.size(); ++v) {
@@ -141,6 +145,9 @@ bool KnownSpace::vertices_covered(const ConvexPolytope& p, const Members& member
     if (c->bounds().inflated(config_.tolerance).intersects(box)) near_.push_back(c);
   const auto vertices = p.vertices();
   if (near_.empty()) return vertices.empty();
+  // A member that holds p's box holds every vertex: one pass each for the first member and for
+  // each member a vertex moves to, instead of one per vertex.
+  if (box_within_planes(near_[0]->planes(), box, config_.tolerance)) return true;
   size_t last = 0, hint = 0;
   for (const Vec3& v : vertices) {
     if (within_hinted(*near_[last], v, config_.tolerance, hint)) continue;
@@ -150,6 +157,7 @@ bool KnownSpace::vertices_covered(const ConvexPolytope& p, const Members& member
       if (in) last = k, hint = 0;
     }
     if (!in) return false;
+    if (box_within_planes(near_[last]->planes(), box, config_.tolerance)) return true;
   }
   return true;
 }

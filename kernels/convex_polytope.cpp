@@ -107,6 +107,7 @@ bool ConvexPolytope::contains(const ConvexPolytope& p, double tolerance) const {
   if (empty()) return false;
   const Aabb box = bounds().inflated(tolerance);
   if (!box.contains(p.bounds().min) || !box.contains(p.bounds().max)) return false;
+  if (box_within_planes(planes_, p.bounds(), tolerance)) return true;  // one pass, not one per vertex
   for (const Vec3& v : p.vertices())
     if (!contains(v, tolerance)) return false;
   return true;
