@@ -111,8 +111,9 @@ int KnownSpace::best_member(const ConvexPolytope& p, const Members& members, boo
     if (used_[m]) continue;
     const ConvexPolytope& c = *members[m];
     if (!c.bounds().inflated(config_.tolerance).intersects(p.bounds())) continue;
-    if (!c.empty() && box_within_planes(c.planes(), p.bounds(), config_.tolerance)) {
-      inside_one = true;  // every vertex would count (one pass instead of one per vertex)
+    // (c is not empty: its box meets p's.) Holding p's box, it holds every vertex: one pass.
+    if (box_within_planes(c.planes(), p.bounds(), config_.tolerance)) {
+      inside_one = true;
       return m;
     }
     int count = 0;

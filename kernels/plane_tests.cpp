@@ -105,8 +105,7 @@ bool finite_box(const Aabb& box, double c[3], double h[3]) {
 
 std::size_t first_plane_beyond_box(std::span<const Plane> planes, const Aabb& box, double tolerance) {
   double c[3], h[3];
-  if (!finite_box(box, c, h)) return 0;
-  if (planes.empty()) return 0;
+  if (!finite_box(box, c, h) || planes.empty()) return 0;
   return HWY_DYNAMIC_DISPATCH(FirstPlaneBeyondBox)(&planes[0].normal.x, planes.size(), c, h, tolerance);
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "kernels/simd_targets.h"
@@ -16,6 +17,16 @@ namespace {
 
 using testing::uniform;
 
+// `count` planes with random normals, each `near` to 1 m beyond `centre` (a polytope around it).
+std::vector<Plane> planes_around(std::mt19937_64& rng, int count, const Vec3& centre, double near) {
+  std::vector<Plane> planes(count);
+  for (Plane& pl : planes) {
+    pl.normal = testing::uniform_on_sphere(rng);
+    pl.offset = dot(pl.normal, centre) + uniform(rng, near, 1.0);
+  }
+  return planes;
+}
+
 TEST(PlaneTests, EveryTargetFindsTheReferencesFirstPlaneBeyond) {
   auto rng = testing::test_rng();
   int inside = 0, outside = 0, late = 0;
@@ -25,12 +36,8 @@ TEST(PlaneTests, EveryTargetFindsTheReferencesFirstPlaneBeyond) {
     for (int c = 0; c < testing::property_cases(2000); ++c) {
       // Planes tangent to a ball (a polytope around it); points inside, near and beyond it.
       const int count = c % 50;
-      std::vector<Plane> planes(count);
       const Vec3 centre = testing::uniform_in_box(rng, Aabb::from_center_size({}, {8, 8, 8}));
-      for (Plane& pl : planes) {
-        pl.normal = testing::uniform_on_sphere(rng);
-        pl.offset = dot(pl.normal, centre) + uniform(rng, 0.5, 1.0);
-      }
+      std::vector<Plane> planes = planes_around(rng, count, centre, 0.5);
       const double tolerance = c % 3 == 0 ? 0.0 : 1e-6;
       const Vec3 p = centre + uniform(rng, 0, 1.3) * testing::uniform_on_sphere(rng);
       // Half the cases put the point exactly on a plane pushed by the tolerance (on the boundary).
@@ -67,12 +74,8 @@ TEST(PlaneTests, ABoxWithinThePlanesHasEveryPointWithinThem) {
     SCOPED_TRACE(simd::target_name(target));
     for (int c = 0; c < testing::property_cases(2000); ++c) {
       const int count = c % 40;
-      std::vector<Plane> planes(count);
       const Vec3 centre = testing::uniform_in_box(rng, Aabb::from_center_size({}, {8, 8, 8}));
-      for (Plane& pl : planes) {
-        pl.normal = testing::uniform_on_sphere(rng);
-        pl.offset = dot(pl.normal, centre) + uniform(rng, 0.3, 1.0);
-      }
+      std::vector<Plane> planes = planes_around(rng, count, centre, 0.3);
       const double tolerance = c % 3 == 0 ? 0.0 : 1e-6;
       const Vec3 lo = centre + Vec3{uniform(rng, -0.6, 0), uniform(rng, -0.6, 0), uniform(rng, -0.6, 0)};
       const Aabb box = Aabb::from_min_max(lo, lo + Vec3{uniform(rng, 0, 0.6), uniform(rng, 0, 0.6), uniform(rng, 0, 0.6)});
