@@ -19,6 +19,7 @@ add_library(cellwatch_kernels
   simd_targets.cpp
   depth_filters.cpp
   depth_filters_reference.cpp
+  depth_pool.cpp
   flying_pixel_resolution.cpp
   mask_morphology.cpp
   mask_morphology_reference.cpp

@@ -11,7 +11,7 @@ cellwatch_test(cellwatch_kernels_tests
   SOURCES pose_test.cpp convex_polytope_test.cpp convex_hull_test.cpp convex_hull_2d_test.cpp quick_hull_test.cpp hull_template_test.cpp column_passes_test.cpp plane_tests_test.cpp row_interval_test.cpp support_point_test.cpp intersect_test.cpp distance_test.cpp allocation_counter.cpp
   LIBS cellwatch_kernels cellwatch_kernels_test_support)
 cellwatch_test(cellwatch_image_kernels_tests
-  SOURCES image_kernels_support.cpp allocation_counter.cpp depth_filters_test.cpp
+  SOURCES image_kernels_support.cpp allocation_counter.cpp depth_filters_test.cpp depth_pool_test.cpp
     mask_morphology_test.cpp shadow_interval_test.cpp segment_labels_test.cpp footprint_dilation_test.cpp
     enclosed_components_test.cpp shift_cost_test.cpp flying_pixel_resolution_test.cpp
   LIBS cellwatch_kernels)

@@ -1,0 +1,108 @@
+// Min-pooling: every SIMD target against the scalar reference (the same floats), the reference
+// against the definition (a block reads its nearest reading, or 0 when any reading is invalid),
+// shapes that are not multiples of k refused, and no allocation once warmed up.
+#include "kernels/depth_pool.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "tests/kernels/allocation_counter.h"
+#include "tests/kernels/image_kernels_support.h"
+#include "tests/support/property.h"
+
+namespace cellwatch {
+namespace {
+
+using testing::kInf;
+using testing::kNaN;
+
+class DepthPool : public testing::SimdTargetTest {};
+CELLWATCH_INSTANTIATE_FOR_SIMD_TARGETS(DepthPool);
+
+TEST_P(DepthPool, ABlockReadsItsNearestReadingOrInvalid) {
+  // 4 x 2 image, k = 2: blocks {1, 2, 5, 6} -> 1; {3, NaN, 7, 8} -> invalid; k = 1 is the
+  // image with invalid readings as 0.
+  const std::vector<float> in = {1.5f, 2, 3, kNaN,  //
+                                 5, 0.9f, 7, 8};
+  DepthPooler pooler({.block = 2, .min_range = 0.5f, .max_range = 7.5f});
+  std::vector<float> out, ref;
+  ASSERT_TRUE(pooler.pool(in, {4, 2}, out));
+  ASSERT_TRUE(reference::pool_depth(in, {4, 2}, pooler.config(), ref));
+  EXPECT_EQ(out, (std::vector<float>{0.9f, 0.0f}));
+  EXPECT_EQ(ref, out);
+  // A reading beyond max_range, or below min_range, is invalid as in shadow_intervals.
+  DepthPooler narrow({.block = 2, .min_range = 1.0f, .max_range = 6.0f});
+  ASSERT_TRUE(narrow.pool(in, {4, 2}, out));
+  EXPECT_EQ(out, (std::vector<float>{0.0f, 0.0f}));
+  DepthPooler one({.block = 1, .min_range = 0.5f, .max_range = 7.5f});
+  ASSERT_TRUE(one.pool(in, {4, 2}, out));
+  EXPECT_EQ(out, (std::vector<float>{1.5f, 2, 3, 0, 5, 0.9f, 7, 0}));
+}
+
+TEST_P(DepthPool, RefusesShapesThatAreNotMultiplesOfTheBlock) {
+  const std::vector<float> in(12, 1.0f);
+  std::vector<float> out{7.0f};
+  DepthPooler pooler({.block = 3, .min_range = 0.5f, .max_range = 7.5f});
+  EXPECT_FALSE(pooler.pool(in, {4, 3}, out));   // width 4
+  EXPECT_FALSE(pooler.pool(in, {6, 3}, out));   // 18 pixels expected, 12 given
+  EXPECT_EQ(out, std::vector<float>{7.0f});     // untouched
+  EXPECT_FALSE(DepthPooler({.block = 0, .min_range = 0.5f, .max_range = 7.5f}).pool(in, {4, 3}, out));
+  EXPECT_FALSE(reference::pool_depth(in, {4, 3}, pooler.config(), out));
+  EXPECT_TRUE(pooler.pool(in, {3, 4}, out) == false);  // height 4
+  EXPECT_TRUE(DepthPooler({.block = 3, .min_range = 0.5f, .max_range = 7.5f}).pool(std::vector<float>(18, 1.0f), {6, 3}, out));
+  EXPECT_EQ(out, (std::vector<float>{1.0f, 1.0f}));
+}
+
+TEST_P(DepthPool, EveryTargetGivesTheReferencesBlocksAndTheReferenceTheDefinition) {
+  std::mt19937_64 rng(11);
+  int invalid_blocks = 0, valid_blocks = 0;
+  for (int c = 0; c < testing::property_cases(400); ++c) {
+    const int k = 1 + c % 5;
+    std::uniform_int_distribution<int> side(1, 48);
+    const ImageShape shape{k * side(rng), k * (1 + side(rng) / 2)};
+    const auto depth = testing::random_depth(rng, shape, c % 4 == 0 ? 0.0 : 0.01 * (c % 7));
+    const DepthPoolConfig config{.block = k, .min_range = 0.3f + 0.1f * (c % 3), .max_range = 5.5f + (c % 2)};
+    DepthPooler pooler(config);
+    std::vector<float> out, ref;
+    ASSERT_TRUE(pooler.pool(depth, shape, out));
+    ASSERT_TRUE(reference::pool_depth(depth, shape, config, ref));
+    ASSERT_TRUE(testing::same_bits(ref, out, shape.width / k)) << "case " << c << " k " << k;
+    const ImageShape ps = pooled_shape(shape, k);
+    for (int v = 0; v < ps.height; ++v)
+      for (int u = 0; u < ps.width; ++u) {
+        bool invalid = false;
+        float nearest = kInf;
+        for (int y = v * k; y < (v + 1) * k; ++y)
+          for (int x = u * k; x < (u + 1) * k; ++x) {
+            const float d = depth[static_cast<size_t>(y * shape.width + x)];
+            if (!(d > 0 && d < kInf && d >= config.min_range && d <= config.max_range)) invalid = true;
+            if (d < nearest) nearest = d;
+          }
+        const float got = ref[static_cast<size_t>(v * ps.width + u)];
+        ASSERT_EQ(got, invalid ? 0.0f : nearest) << "case " << c << " block (" << u << ", " << v << ")";
+        (invalid ? invalid_blocks : valid_blocks) += 1;
+      }
+  }
+  EXPECT_GT(invalid_blocks, 100);
+  EXPECT_GT(valid_blocks, 1000);
+}
+
+TEST_P(DepthPool, NoAllocationOnceWarmedUp) {
+  std::mt19937_64 rng(5);
+  const ImageShape shape{640, 480};
+  const auto depth = testing::random_depth(rng, shape, 0.01);
+  DepthPooler pooler({.block = 4, .min_range = 0.2f, .max_range = 7.5f});
+  std::vector<float> out;
+  const auto first_call = testing::allocation_count();  // the counter sees the first call's
+  ASSERT_TRUE(pooler.pool(depth, shape, out));           // allocations
+  EXPECT_GT(testing::allocation_count(), first_call);
+  const auto allocations = testing::allocation_count();
+  ASSERT_TRUE(pooler.pool(depth, shape, out));
+  EXPECT_EQ(testing::allocation_count(), allocations);
+  EXPECT_EQ(out.size(), 160u * 120u);
+}
+
+}  // namespace
+}  // namespace cellwatch
