@@ -74,10 +74,23 @@ std::vector<Sensor> make_sensors(const std::vector<Sensor::Config>& configs) {
   return sensors;
 }
 
+// Each camera as its stage watches it (SensorStage::Config::pool: in k x k blocks).
+std::vector<Sensor> watched_sensors(const std::vector<Sensor>& cameras, const std::vector<SensorStage::Config>& stages) {
+  std::vector<Sensor> watched;
+  watched.reserve(cameras.size());
+  for (size_t i = 0; i < cameras.size(); ++i)  // a bad count of settings is reported by the engine
+    watched.push_back(cameras[i].pooled(stages.empty() ? 1 : stages[std::min(i, stages.size() - 1)].pool));
+  return watched;
+}
+
 }  // namespace
 
 struct Engine::Impl {
   EngineConfig config;
+  // As configured (the frames' resolution), and as watched: a camera its stage pools
+  // (SensorStage::Config::pool) in blocks. Frames, virtual images and camera integrity are at the
+  // cameras' resolution; the stages' results, the surveilled space and the hulls at the watched one.
+  std::vector<Sensor> cameras;
   std::vector<Sensor> sensors;
   SurveilledSpace space;
   std::vector<std::unique_ptr<SensorStage>> stages;
@@ -124,7 +137,8 @@ struct Engine::Impl {
 
   explicit Impl(EngineConfig c)
       : config(std::move(c)),
-        sensors(make_sensors(config.sensors)),
+        cameras(make_sensors(config.sensors)),
+        sensors(watched_sensors(cameras, config.sensor_stages)),
         space(sensors, config.clip_box),
         fusion(config.fusion),
         known_fusion(config.fusion),
@@ -165,7 +179,7 @@ struct Engine::Impl {
       const EngineConfig::ReferenceTolerance tol =
           tolerances == 0 ? EngineConfig::ReferenceTolerance{sc.noise_margin, sc.noise_margin_per_m}
                           : config.integrity_tolerance[tolerances == 1 ? 0 : i];
-      integrity.push_back(std::make_unique<CameraIntegrity>(sensors[i], config.integrity, tol.margin, tol.margin_per_m,
+      integrity.push_back(std::make_unique<CameraIntegrity>(cameras[i], config.integrity, tol.margin, tol.margin_per_m,
                                                             sc.known_margin, sc.known_margin_per_m));
     }
     outputs.resize(n);
@@ -199,7 +213,7 @@ struct Engine::Impl {
       scene.commit();
       static_depth.resize(n);
       static_ids.resize(n);
-      for (int i = 0; i < n; ++i) scene.render(sensors[i], static_depth[i], static_ids[i]);
+      for (int i = 0; i < n; ++i) scene.render(cameras[i], static_depth[i], static_ids[i]);
     }
     if (!(config.known_extent > 0))
       throw ConfigError("engine: known_extent must be > 0, got " + number_text(config.known_extent));
@@ -298,7 +312,8 @@ struct Engine::Impl {
     for (size_t i = 0; i < sensors.size(); ++i) {
       const SensorStage::Config& sc = config.sensor_stages.size() == 1 ? config.sensor_stages[0] : config.sensor_stages[i];
       const ShadowIntervals& iv = stages[i]->intervals();
-      attribution_views[i] = {&sensors[i], in.frames[i].depth, stages[i]->labels(), outputs[i].hulls.items(), iv.cls,
+      attribution_views[i] = {&sensors[i], stages[i]->pool() > 1 ? stages[i]->pooled_depth() : in.frames[i].depth,
+                              stages[i]->labels(), outputs[i].hulls.items(), iv.cls,
                               iv.t_near, iv.t_far, stages[i]->near_depth(), sc.noise_margin, sc.noise_margin_per_m};
     }
     const auto objects = fused.items();
@@ -322,14 +337,14 @@ struct Engine::Impl {
   }
 
   // Sensor i's virtual image of everything known: the robot now, and the static known objects
-  // (the nearer surface wins per pixel).
+  // (the nearer surface wins per pixel), at the camera's resolution.
   void render_known(int i) {
     if (!robot_scene) {
       virtual_depth[i] = static_depth[i];  // copy-assignment reuses the capacity
       virtual_links[i] = static_ids[i];
       return;
     }
-    robot_scene->render(sensors[i], virtual_depth[i], virtual_links[i]);
+    robot_scene->render(cameras[i], virtual_depth[i], virtual_links[i]);
     if (static_depth.empty()) return;
     auto& d = virtual_depth[i].pixels;
     auto& id = virtual_links[i].pixels;
@@ -444,9 +459,9 @@ bool Engine::Impl::check_input(const CycleInput& in) {
     const SensorFrame& f = in.frames[i];
     const std::string& name = sensors[i].name();
     if (f.depth.empty()) return fail(UnsafeReason::frame_missing, i, "sensor ", name, ": no frame");
-    if (static_cast<int>(f.depth.size()) != sensors[i].pixel_count())
+    if (static_cast<int>(f.depth.size()) != cameras[i].pixel_count())
       return fail(UnsafeReason::frame_size, i, "sensor ", name, ": frame has ", f.depth.size(), " pixels, expected ",
-                  sensors[i].pixel_count());
+                  cameras[i].pixel_count());
     if (!std::isfinite(f.timestamp) || std::fabs(f.timestamp - in.time) > config.max_frame_age)
       return fail(UnsafeReason::frame_stale, i, "sensor ", name, ": frame time ", f.timestamp, " s is more than ",
                   config.max_frame_age, " s from the cycle time ", in.time);
@@ -667,6 +682,10 @@ Engine::~Engine() = default;
 const CycleReport& Engine::process(const CycleInput& input) { return impl_->process(input); }
 const EngineConfig& Engine::config() const { return impl_->config; }
 std::span<const Sensor> Engine::sensors() const { return impl_->sensors; }
+int Engine::pool(int sensor) const { return impl_->stages[sensor]->pool(); }
+std::span<const float> Engine::pooled_depth(int sensor) const {
+  return impl_->stages[sensor]->pool() > 1 ? impl_->stages[sensor]->pooled_depth() : std::span<const float>();
+}
 const ConvexPolytope& Engine::surveilled_space() const { return impl_->space.polytope(); }
 const Aabb& Engine::surveilled_bounds() const { return impl_->space.bounds(); }
 std::span<const std::int32_t> Engine::labels(int sensor) const { return impl_->stages[sensor]->labels(); }

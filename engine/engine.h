@@ -126,7 +126,11 @@ class Engine {
   const CycleReport& process(const CycleInput& input);
 
   const EngineConfig& config() const;
+  // The sensors as the engine watches them: a pooled one (SensorStage::Config::pool) at its
+  // pooled resolution, which is the resolution of labels(), near_depth() and pooled_depth().
+  // Frames are given at the configured resolution (config().sensors).
   std::span<const Sensor> sensors() const;
+  int pool(int sensor) const;  // k of the sensor's blocks (1: watched as delivered)
   const ConvexPolytope& surveilled_space() const;
   const Aabb& surveilled_bounds() const;
   // The last cycle's per-sensor intermediate results (for pictures and analysis): the real pass's
@@ -135,6 +139,9 @@ class Engine {
   std::span<const ShadowHull> hulls(int sensor) const;
   std::span<const ShadowHull> known_hulls(int sensor) const;
   std::span<const float> near_depth(int sensor) const;
+  // A pooled sensor's last frame as watched (filtered, then pooled: SensorStage::Config::pool);
+  // empty for a sensor watched as delivered (its frame is the caller's).
+  std::span<const float> pooled_depth(int sensor) const;
   // Whether the last cycle's known bodies explain the point (it lies in K ∩ N, README "What can
   // hide behind the robot"): hidden from every sensor by known bodies, near one of them.
   bool explained(const Vec3& p_W) const;

@@ -56,7 +56,7 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   e.check_keys({"noise_sigmas", "noise_margin", "match_sigmas", "calibration_error", "known_margin", "filters",
                 "segmentation", "footprint", "reduce_points", "hull_block", "invalid_pixels", "max_frame_age", "max_clips",
                 "threads", "known_tolerance", "velocity", "known_objects", "static_link_zones", "known_extent",
-                "voxel_size", "merge_fragments", "swept_zones", "sweep_tolerance", "integrity"});
+                "voxel_size", "merge_fragments", "swept_zones", "sweep_tolerance", "integrity", "pool"});
   EngineConfig c;
   for (const Sensor& s : cell.sensors) c.sensors.push_back(s.config());
   c.clip_box = cell.clip_box;
@@ -131,6 +131,24 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   if (e.has("voxel_size")) c.voxel_size = e["voxel_size"].as_non_negative();
   c.fragment_groups.merge = e.get("merge_fragments", c.fragment_groups.merge);
   if (c.fusion.max_clips < 1) e["max_clips"].fail("expected an integer >= 1");
+  if (const ConfigNode pool = e["pool"]; pool.exists()) {
+    // One block size for every sensor, or a list with one per sensor.
+    const bool each = pool.is_sequence();
+    if (each && pool.size() != cell.sensors.size())
+      pool.fail("expected one block size per sensor (" + std::to_string(cell.sensors.size()) + "), got " +
+                std::to_string(pool.size()));
+    for (size_t i = 0; i < cell.sensors.size(); ++i) {
+      const ConfigNode k = each ? pool[i] : pool;
+      const int block = k.as_int();
+      if (block < 1) k.fail("expected an integer >= 1");
+      try {
+        (void)cell.sensors[i].pooled(block);
+      } catch (const ConfigError& err) {
+        k.fail(err.what());
+      }
+      c.sensor_stages[i].pool = block;
+    }
+  }
   c.threads = e.get("threads", 0);
   if (c.threads < 0) e["threads"].fail("expected an integer >= 0");
   c.known_tolerance = e.has("known_tolerance") ? e["known_tolerance"].as_non_negative() : 1e-6;

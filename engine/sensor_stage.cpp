@@ -23,6 +23,10 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
       index_(sensor_index),
       config_(config),
       shape_{sensor.width(), sensor.height()},
+      camera_shape_{sensor.width() * std::max(config.pool, 1), sensor.height() * std::max(config.pool, 1)},
+      pooler_({.block = std::max(config.pool, 1),
+               .min_range = static_cast<float>(sensor.min_range()),
+               .max_range = static_cast<float>(sensor.max_range())}),
       builder_(sensor, clip_box, config.hull),
       labeller_(config.segmentation),
       focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)) {
@@ -54,15 +58,16 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   out.hulls.clear();
   out.known_hulls.clear();
   out.hidden_pixels = out.robot_pixels = out.speck_pixels = 0;
-  const size_t n = shape_.pixels();
+  const size_t n = camera_shape_.pixels();
   const bool with_robot = !in.virtual_depth.empty();
   if (in.depth.size() != n || (with_robot && (in.virtual_depth.size() != n || in.virtual_links.size() != n)))
     return Status::frame_size;
   if (with_robot) {
-    const Status s = virtual_pass(in, out);
+    const Status s = virtual_pass(config_.pool > 1 ? pool_virtual(in) : in, out);
     if (s != Status::ok) return s;
   }
-  const std::span<const float> depth = filter_real(in.depth);
+  const std::span<const float> filtered = filter_real(in.depth);
+  const std::span<const float> depth = config_.pool > 1 ? pool_real(filtered) : filtered;
   shadow_intervals(clip_, sensor_.center_rays().range_factor, depth, real_shadow_, real_);
   near_.swap(real_.near_depth);  // the stage edits its copy (specks); no copy pass
   if (config_.speck_pixels > 0) {
@@ -76,6 +81,23 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
   }
   key_real_pixels(with_robot, out);
   return segment_and_hull(real_near_, fringe_joined(), key_, with_robot ? &out.known_hulls : nullptr, out.hulls);
+}
+
+std::span<const float> SensorStage::pool_real(std::span<const float> filtered) {
+  pooler_.pool(filtered, camera_shape_, pooled_);  // sizes checked in run: cannot fail
+  // A kept flying pixel's fringe joins its surface at the block it lies in (fringe_joined only
+  // adds connections, so any set of pixels it is given keeps the hulls conservative).
+  const auto w = static_cast<std::uint32_t>(camera_shape_.width), k = static_cast<std::uint32_t>(config_.pool);
+  const auto pw = static_cast<std::uint32_t>(shape_.width);
+  for (std::uint32_t& m : kept_flying_) m = (m / w / k) * pw + (m % w) / k;
+  std::sort(kept_flying_.begin(), kept_flying_.end());
+  kept_flying_.erase(std::unique(kept_flying_.begin(), kept_flying_.end()), kept_flying_.end());
+  return pooled_;
+}
+
+SensorStage::Input SensorStage::pool_virtual(const Input& in) {
+  pool_nearest_body(in.virtual_depth, in.virtual_links, camera_shape_, config_.pool, pooled_virtual_, pooled_links_);
+  return {in.depth, pooled_virtual_, pooled_links_};
 }
 
 SensorStage::Status SensorStage::virtual_pass(const Input& in, Output& out) {
@@ -98,10 +120,11 @@ ImageWindow SensorStage::known_near_depths(const Input& in) {
   const ImageShape ws = win.shape();
   const int w = shape_.width;
   // The same depth filter as the real image gets, so that the two stay comparable pixel by pixel
-  // (a mean blends neighbouring links alike in both).
+  // (a mean blends neighbouring links alike in both). Pooled, the real mean ran on the camera's
+  // pixels, and a block reads the nearest (see Config::pool).
   copy_from_window<float>(in.virtual_depth, w, win, win_depth_);
   std::span<const float> vdepth = win_depth_;
-  if (config_.mean_filter) {
+  if (config_.mean_filter && config_.pool == 1) {
     depth_mean_3x3(vdepth, ws, config_.mean, filtered_b_);
     vdepth = filtered_b_;
   }
@@ -149,13 +172,14 @@ void SensorStage::place_known_window(const ImageWindow& win) {
 }
 
 std::span<const float> SensorStage::filter_real(std::span<const float> depth) {
+  // At the camera's resolution (pooling comes after).
   if (config_.reject_flying_pixels) {
-    reject_flying_pixels(depth, shape_, config_.flying_pixels, filtered_a_);
-    resolve_flying_pixels(depth, shape_, filtered_a_, flying_bound_, kept_flying_);
+    reject_flying_pixels(depth, camera_shape_, config_.flying_pixels, filtered_a_);
+    resolve_flying_pixels(depth, camera_shape_, filtered_a_, flying_bound_, kept_flying_);
     depth = filtered_a_;
   }
   if (config_.mean_filter) {
-    depth_mean_3x3(depth, shape_, config_.mean, filtered_b_);
+    depth_mean_3x3(depth, camera_shape_, config_.mean, filtered_b_);
     depth = filtered_b_;
   }
   return depth;

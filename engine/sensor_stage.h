@@ -18,6 +18,7 @@
 #include "engine/shadow_hull.h"
 #include "engine/shadow_hull_builder.h"
 #include "kernels/depth_filters.h"
+#include "kernels/depth_pool.h"
 #include "kernels/image_window.h"
 #include "kernels/reusable_list.h"
 #include "kernels/segment_labels.h"
@@ -87,12 +88,24 @@ class SensorStage {
     // lies in the virtual segment's, so the hull of the joined fragments still does, and it holds
     // theirs. Fewer known-body hulls, fewer tuples in fusion.
     bool join_known_segments = true;
+    // Watch the camera in pool x pool pixel blocks (high-resolution sensors): the real image is
+    // filtered at the camera's resolution (flying pixels, mean), then each block reads the nearest
+    // filtered reading of its pixels, or is invalid when any is (kernels/depth_pool.h); the
+    // virtual image's blocks read their nearest body pixel. Every later step runs on the blocks,
+    // as for a camera of the pooled resolution (Sensor::pooled): a 640x480 camera at 4 costs about
+    // what a 160x120 one does. Conservative (each block's shadow holds its pixels' shadows); the
+    // detection capability (3 footprints in every sensor) and the band around known bodies in
+    // which something may hide are then counted in blocks. The virtual image gets no mean (the
+    // nearest of a block's noise-free pixels is what the real block's nearest filtered pixel
+    // measures); a kept flying pixel's fringe joins its surface at its block (fringe_joined).
+    int pool = 1;
   };
 
   enum class Status { ok, frame_size, hull_failed };
 
   struct Input {
-    std::span<const float> depth;             // real image, the sensor's resolution
+    // The camera's resolution: the sensor's, or pool times it per side.
+    std::span<const float> depth;             // real image
     std::span<const float> virtual_depth;     // robot's virtual image (not pulled); empty: none
     std::span<const std::int32_t> virtual_links;  // link per virtual pixel (-1: none)
   };
@@ -108,7 +121,10 @@ class SensorStage {
 
   Status run(const Input& input, Output& out);
 
-  const Sensor& sensor() const { return sensor_; }
+  const Sensor& sensor() const { return sensor_; }  // as watched (pooled when pool > 1)
+  int pool() const { return config_.pool; }
+  // With pool > 1, the last frame as watched: filtered, then pooled (for explanations).
+  std::span<const float> pooled_depth() const { return pooled_; }
   // The last real pass's intermediate images (for pictures and tests).
   const ShadowIntervals& intervals() const { return real_; }
   std::span<const float> near_depth() const { return real_near_; }  // after dilation
@@ -130,6 +146,10 @@ class SensorStage {
   // unknown components enclosed by known pixels join them (see speck_pixels).
   void remove_specks(std::span<const float> depth, bool with_robot, Output& out);
   void join_known_holes(Output& out);
+  // With pool > 1: the frame, filtered and pooled, and the virtual image pooled (into the
+  // stage's buffers); returns the pooled real depth.
+  std::span<const float> pool_real(std::span<const float> filtered);
+  Input pool_virtual(const Input& in);
   // Segment keys of the dilated real image: the virtual segment where the pixel is a known body's,
   // else unknown or hidden.
   void key_real_pixels(bool with_robot, Output& out);
@@ -148,7 +168,11 @@ class SensorStage {
   const Sensor& sensor_;
   int index_;
   Config config_;
-  ImageShape shape_;
+  ImageShape shape_;         // as watched
+  ImageShape camera_shape_;  // the frames': shape_ times pool per side
+  DepthPooler pooler_;
+  std::vector<float> pooled_, pooled_virtual_;  // pool > 1: this cycle's pooled images
+  std::vector<std::int32_t> pooled_links_;
   RayBoxClip clip_;  // the rays' [t_in, t_out] in the box: fixed for a static sensor
   ShadowConfig real_shadow_, virtual_shadow_;
   ShadowHullBuilder builder_;

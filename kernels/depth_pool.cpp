@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <limits>
 
 HWY_BEFORE_NAMESPACE();
 namespace cellwatch {
@@ -77,6 +78,34 @@ bool DepthPooler::pool(std::span<const float> depth, const ImageShape& shape, st
     // Across the block's columns: k values per output, a short scalar loop (1/k of a pass).
     const float* r = row_.data();
     for (int u = 0; u < ps.width; ++u, r += k) *o++ = *std::min_element(r, r + k);
+  }
+  return true;
+}
+
+bool pool_nearest_body(std::span<const float> depth, std::span<const std::int32_t> ids, const ImageShape& shape,
+                       int block, std::vector<float>& out_depth, std::vector<std::int32_t>& out_ids) {
+  const int k = block;
+  if (k < 1 || !fits(shape, depth) || !fits(shape, ids) || shape.width % k != 0 || shape.height % k != 0 ||
+      !apart(depth, out_depth))
+    return false;
+  const ImageShape ps = pooled_shape(shape, k);
+  const std::size_t w = static_cast<std::size_t>(shape.width);
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  out_depth.assign(ps.pixels(), kInf);
+  out_ids.assign(ps.pixels(), -1);
+  for (int v = 0; v < ps.height; ++v) {
+    float* best = out_depth.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(ps.width);
+    std::int32_t* id = out_ids.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(ps.width);
+    for (int y = v * k; y < (v + 1) * k; ++y) {
+      const float* d = depth.data() + static_cast<std::size_t>(y) * w;
+      const std::int32_t* i = ids.data() + static_cast<std::size_t>(y) * w;
+      for (std::size_t x = 0; x < w; ++x) {
+        const std::size_t u = x / static_cast<std::size_t>(k);
+        if (d[x] < best[u] && i[x] >= 0) best[u] = d[x], id[u] = i[x];  // NaN and +inf never win
+      }
+    }
+    for (int u = 0; u < ps.width; ++u)
+      if (id[u] < 0) best[u] = std::numeric_limits<float>::quiet_NaN();
   }
   return true;
 }

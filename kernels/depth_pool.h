@@ -17,6 +17,7 @@
 // (and the pooler's row) have the capacity for the image.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -48,6 +49,16 @@ class DepthPooler {
   Config config_;
   std::vector<float> row_;  // one image row: the minimum over a block row's k rows
 };
+
+// The virtual (known-body) image pooled alike: a block reads its nearest body pixel (finite depth)
+// and that pixel's id (at a tie the first in raster order), NaN and id -1 where none of its pixels
+// shows a body. Real and virtual blocks then compare as their pixels did: both read the nearest
+// point their rays meet. The cost, as for the pixels' footprint dilation: a block at a body's
+// silhouette is the body's (its known hull covers the block's footprint), so the band in which a
+// known body may hide something is counted in blocks. Scalar (ids and a compare per pixel); false,
+// with nothing done, for the same shapes DepthPooler refuses or images that do not fit.
+bool pool_nearest_body(std::span<const float> depth, std::span<const std::int32_t> ids, const ImageShape& shape,
+                       int block, std::vector<float>& out_depth, std::vector<std::int32_t>& out_ids);
 
 namespace reference {
 bool pool_depth(std::span<const float> depth, const ImageShape& shape, const DepthPoolConfig& config,

@@ -55,6 +55,19 @@ Intrinsics Intrinsics::from_fov(int width, int height, double fov_x_deg) {
   return from_fov(width, height, fov_x_deg, 2 * half_y * 180.0 / std::numbers::pi);
 }
 
+Sensor Sensor::pooled(int k) const {
+  const Config& c = config_;
+  if (k < 1 || c.width % k != 0 || c.height % k != 0)
+    fail(c.name, "pool " + std::to_string(k) + " must be >= 1 and divide the resolution " + std::to_string(c.width) +
+                     " x " + std::to_string(c.height));
+  Config p = c;
+  p.width = c.width / k;
+  p.height = c.height / k;
+  const double shift = (k - 1) / 2.0;
+  p.intrinsics = {c.intrinsics.fx / k, c.intrinsics.fy / k, (c.intrinsics.cx - shift) / k, (c.intrinsics.cy - shift) / k};
+  return Sensor(std::move(p));
+}
+
 Sensor::Sensor(Config config) : config_(std::move(config)) {
   const Config& c = config_;
   const std::string& n = c.name;

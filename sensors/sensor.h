@@ -87,6 +87,13 @@ class Sensor {
 
   static constexpr double kMaxOrthonormalityError = 1e-6;
 
+  // The same camera watched in k x k pixel blocks (kernels/depth_pool.h): resolution / k, and
+  // intrinsics such that pooled pixel (u, v)'s footprint is exactly the union of the footprints of
+  // pixels (k u .. k u + k - 1, k v .. k v + k - 1): fx / k, fy / k, cx' = (cx - (k - 1) / 2) / k.
+  // Same name, pose, depth convention and range. Throws ConfigError naming the sensor when k < 1
+  // or the resolution is not a multiple of k. pooled(1) is a copy.
+  Sensor pooled(int k) const;
+
   const Config& config() const { return config_; }
   const std::string& name() const { return config_.name; }
   int width() const { return config_.width; }

@@ -105,7 +105,15 @@ void explain(const ExplainArgs& a) {
         if (e.sensor == static_cast<int>(i) && e.segment >= 0) segments.push_back(e.segment);
       const int zoom = a.zoom > 0 ? a.zoom : std::max(1, 640 / std::max(1, s.width()));
       const std::string path = (std::filesystem::path(a.out) / (s.name() + ".png")).string();
-      sensor_picture(s, c.depth()[i], c.engine().labels(static_cast<int>(i)), segments,
+      // A pooled sensor is drawn as watched: its blocks, at their pooled readings.
+      DepthImage watched;
+      if (c.engine().pool(static_cast<int>(i)) > 1) {
+        const auto pooled = c.engine().pooled_depth(static_cast<int>(i));
+        watched.width = s.width();
+        watched.height = s.height();
+        watched.pixels.assign(pooled.begin(), pooled.end());
+      }
+      sensor_picture(s, watched.empty() ? c.depth()[i] : watched, c.engine().labels(static_cast<int>(i)), segments,
                      collision ? kCollisionSegment : kClosestSegment, zoom)
           .save(path);
       std::string which;

@@ -32,11 +32,20 @@ struct Fused {
   std::vector<SensorStage::Output> outputs;
 };
 
-void fuse_cell(const testing::RandomCell& cell, const SensorStage::Config& config, Fused& out) {
+// Random cells for sensors watched in k x k blocks: k times the usual resolution, so that the
+// pooled images have the usual one.
+testing::RandomCellOptions cell_options(int k) {
+  if (k == 1) return {};
+  return {.min_width = 96 * k, .max_width = 160 * k, .pixel_multiple = k};
+}
+
+// `watched`: the sensors as the stages watch them (cell.sensors pooled by config.pool).
+void fuse_cell(const testing::RandomCell& cell, std::span<const Sensor> watched, const SensorStage::Config& config,
+               Fused& out) {
   std::vector<std::span<const ShadowHull>> views;
   out.outputs.resize(cell.sensors.size());
   for (size_t i = 0; i < cell.sensors.size(); ++i) {
-    out.stages.push_back(std::make_unique<SensorStage>(cell.sensors[i], static_cast<int>(i), out.space.bounds(), config));
+    out.stages.push_back(std::make_unique<SensorStage>(watched[i], static_cast<int>(i), out.space.bounds(), config));
     ASSERT_EQ(out.stages[i]->run({cell.depth[i].pixels, {}, {}}, out.outputs[i]), SensorStage::Status::ok);
     views.push_back(out.outputs[i].hulls.items());
   }
@@ -55,7 +64,10 @@ std::string explain_miss(const testing::RandomCell& cell, const Fused& f, const 
     cell.sensors[i].project(p, u, v, depth);
     const int pu = static_cast<int>(std::lround(u)), pv = static_cast<int>(std::lround(v));
     char line[400];
-    if (!cell.depth[i].contains(pu, pv)) {
+    if (f.stages[i]->pool() > 1) {
+      std::snprintf(line, sizeof line, "\n  sensor %zu: %g m outside its %zu hulls (pooled %d); pixel (%g, %g) point depth %g",
+                    i, best, f.outputs[i].hulls.size(), f.stages[i]->pool(), u, v, depth);
+    } else if (!cell.depth[i].contains(pu, pv)) {
       std::snprintf(line, sizeof line, "\n  sensor %zu: outside its image (%g, %g)", i, u, v);
     } else {
       const size_t k = cell.depth[i].index(pu, pv);
@@ -101,16 +113,18 @@ void expect_every_true_point_covered(const SensorStage::Config& config, double c
     if (!testing::property_case_selected(iter)) continue;
     ++selected;
     auto rng = testing::case_rng(iter);
-    testing::RandomCell cell = testing::random_cell(rng);
-    Fused fused{SurveilledSpace(cell.sensors, cell.clip_box), {}, {}, {}};
+    testing::RandomCell cell = testing::random_cell(rng, cell_options(config.pool));
+    std::vector<Sensor> watched;
+    for (const Sensor& sensor : cell.sensors) watched.push_back(sensor.pooled(config.pool));
+    Fused fused{SurveilledSpace(watched, cell.clip_box), {}, {}, {}};
     if (fused.space.polytope().empty()) continue;
     ++scenes;
     if (noise.on()) testing::add_noise(cell.depth, cell.sensors, noise.sigma, noise.sigma_per_m, rng());
-    fuse_cell(cell, config, fused);
+    fuse_cell(cell, watched, config, fused);
     std::vector<Vec3> samples;
     for (size_t k = 0; k < cell.objects.size(); ++k) {
       // Objects narrower than the detection capability can slip between pixel-centre rays.
-      if (testing::width_in_footprints(cell, cell.objects[k]) < capability) {
+      if (testing::width_in_footprints(watched, cell.objects[k]) < capability) {
         ++too_small;
         continue;
       }
@@ -168,6 +182,21 @@ TEST(Conservativeness, WithTheFlyingPixelFilterToo) {
   expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(1000));
 }
 
+TEST(Conservativeness, WithPooledSensorsTheCapabilityCountsBlocks) {
+  // Sensors watched in 2x2 and 4x4 blocks (SensorStage::Config::pool), the flying-pixel filter at
+  // the cameras' resolution before pooling: every true point of an object 3 blocks wide in every
+  // sensor lies in a fused object. (Not with the mean: noise-free and without a noise margin its
+  // blend of neighbours moves near edges away at full resolution too.)
+  for (const int k : {2, 4}) {
+    SCOPED_TRACE("pool " + std::to_string(k));
+    SensorStage::Config config;
+    config.noise_margin = 0;
+    config.reject_flying_pixels = true;
+    config.pool = k;
+    expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(k == 2 ? 300 : 100));
+  }
+}
+
 TEST(Conservativeness, WithNoiseTheMissRateStaysInsideTheStatisticalBound) {
   // Gaussian depth noise (a good time-of-flight camera's: 5 mm + 3 mm/m) with 3-sigma margins, no
   // mean filter: at most normal_tail(3) = 0.135 % of the true points in S may be missed.
@@ -189,10 +218,12 @@ TEST(Conservativeness, ReportedDistanceNeverExceedsTheTrueDistance) {
     if (!testing::property_case_selected(iter)) continue;
     ++selected;
     auto rng = testing::case_rng(iter);
-    testing::RandomCell cell = testing::random_cell(rng);
-    Fused fused{SurveilledSpace(cell.sensors, cell.clip_box), {}, {}, {}};
+    testing::RandomCell cell = testing::random_cell(rng, cell_options(config.pool));
+    std::vector<Sensor> watched;
+    for (const Sensor& sensor : cell.sensors) watched.push_back(sensor.pooled(config.pool));
+    Fused fused{SurveilledSpace(watched, cell.clip_box), {}, {}, {}};
     if (fused.space.polytope().empty()) continue;
-    fuse_cell(cell, config, fused);
+    fuse_cell(cell, watched, config, fused);
     // Random box zones inside S's bounds; the true distance to every object that lies in S.
     std::vector<ConvexPolytope> zones;
     std::vector<ZoneSource> sources;

@@ -24,6 +24,8 @@ RandomCell random_cell(std::mt19937_64& rng, const RandomCellOptions& o) {
     c.name = "cam" + std::to_string(i);
     c.width = std::uniform_int_distribution<int>(o.min_width, o.max_width)(rng);
     c.height = std::max(3, c.width * 3 / 4);
+    c.width -= c.width % o.pixel_multiple;
+    c.height -= c.height % o.pixel_multiple;
     // Wide enough to see most of the box from where it stands.
     c.intrinsics = Intrinsics::from_fov(c.width, c.height, 60 + 30 * u(rng), 45 + 25 * u(rng));
     c.depth_kind = u(rng) < 0.5 ? DepthKind::radial : DepthKind::planar;

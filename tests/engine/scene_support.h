@@ -37,6 +37,7 @@ struct RandomCellOptions {
   int min_sensors = 1, max_sensors = 8;
   int min_objects = 1, max_objects = 6;
   int min_width = 96, max_width = 160;  // pixels; height follows the aspect 4:3
+  int pixel_multiple = 1;                // width and height rounded down to a multiple (pooling)
 };
 
 RandomCell random_cell(std::mt19937_64& rng, const RandomCellOptions& options = {});

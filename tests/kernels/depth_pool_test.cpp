@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "tests/kernels/allocation_counter.h"
@@ -87,6 +88,57 @@ TEST_P(DepthPool, EveryTargetGivesTheReferencesBlocksAndTheReferenceTheDefinitio
   }
   EXPECT_GT(invalid_blocks, 100);
   EXPECT_GT(valid_blocks, 1000);
+}
+
+TEST(DepthPoolBodies, ABlockReadsItsNearestBodyPixelAndItsId) {
+  // Against the definition on random virtual images: bodies where the depth is finite, none
+  // (NaN, id -1) elsewhere; a block's id is its nearest body pixel's, the first at a tie.
+  std::mt19937_64 rng(3);
+  int none = 0, some = 0;
+  for (int c = 0; c < testing::property_cases(300); ++c) {
+    const int k = 1 + c % 4;
+    std::uniform_int_distribution<int> side(1, 30);
+    const ImageShape shape{k * side(rng), k * side(rng)};
+    std::vector<float> depth(shape.pixels());
+    std::vector<std::int32_t> ids(shape.pixels());
+    std::uniform_int_distribution<int> kind(0, 9), id(0, 5);
+    std::uniform_real_distribution<float> d(0.5f, 1.5f);
+    for (size_t p = 0; p < depth.size(); ++p) {
+      const bool body = kind(rng) < 4;
+      ids[p] = body ? id(rng) : -1;
+      depth[p] = body ? std::round(d(rng) * 8) / 8 : kNaN;  // rounded: ties happen
+    }
+    std::vector<float> out;
+    std::vector<std::int32_t> out_ids;
+    ASSERT_TRUE(pool_nearest_body(depth, ids, shape, k, out, out_ids));
+    const ImageShape ps = pooled_shape(shape, k);
+    ASSERT_EQ(out.size(), ps.pixels());
+    for (int v = 0; v < ps.height; ++v)
+      for (int u = 0; u < ps.width; ++u) {
+        float nearest = kInf;
+        std::int32_t first = -1;
+        for (int y = v * k; y < (v + 1) * k; ++y)
+          for (int x = u * k; x < (u + 1) * k; ++x) {
+            const size_t p = static_cast<size_t>(y * shape.width + x);
+            if (ids[p] >= 0 && depth[p] < nearest) nearest = depth[p], first = ids[p];
+          }
+        const size_t q = static_cast<size_t>(v * ps.width + u);
+        ASSERT_EQ(out_ids[q], first) << "case " << c;
+        if (first < 0) {
+          ASSERT_TRUE(std::isnan(out[q]));
+          ++none;
+        } else {
+          ASSERT_EQ(out[q], nearest);
+          ++some;
+        }
+      }
+  }
+  EXPECT_GT(none, 100);
+  EXPECT_GT(some, 1000);
+  std::vector<float> out{1.0f};
+  std::vector<std::int32_t> out_ids;
+  EXPECT_FALSE(pool_nearest_body(std::vector<float>(6, 1.0f), std::vector<std::int32_t>(6, 0), {3, 2}, 2, out, out_ids));
+  EXPECT_EQ(out, std::vector<float>{1.0f});
 }
 
 TEST_P(DepthPool, NoAllocationOnceWarmedUp) {

@@ -98,6 +98,40 @@ TEST(Sensor, PixelRayPixelRoundTrip) {
   }
 }
 
+TEST(Sensor, APooledPixelsFootprintIsItsBlocksFootprints) {
+  // A point seen in pixel (x, y) of the camera is seen in pooled pixel (x / k, y / k), at the same
+  // depth: the pooled footprints tile the aperture in blocks (what min-pooling's superset needs).
+  auto rng = testing::test_rng();
+  const int n = testing::property_cases(2000);
+  for (int i = 0; i < n; ++i) {
+    const DepthKind kind = i % 2 ? DepthKind::radial : DepthKind::planar;
+    const int k = 1 + i % 4;
+    const Sensor s = testing::random_sensor(rng, kind, 48, 24, testing::uniform_vec3(rng, -2, 2));
+    const Sensor p = s.pooled(k);
+    ASSERT_EQ(p.width() * k, s.width());
+    ASSERT_EQ(p.height() * k, s.height());
+    const double u = uniform(rng, -0.5, 47.5), v = uniform(rng, -0.5, 23.5);
+    const Vec3 x = s.point_W(u, v, uniform(rng, s.min_range(), s.max_range()));
+    double u1, v1, d1, u2, v2, d2;
+    ASSERT_TRUE(s.project(x, u1, v1, d1));
+    ASSERT_TRUE(p.project(x, u2, v2, d2));
+    EXPECT_NEAR(d2, d1, 1e-9);
+    EXPECT_NEAR(u2, (u1 + 0.5) / k - 0.5, 1e-8);  // image coordinates scale about the aperture's corner
+    EXPECT_NEAR(v2, (v1 + 0.5) / k - 0.5, 1e-8);
+    const double fu = std::floor(u1 + 0.5), fv = std::floor(v1 + 0.5);  // the pixel (x, y)
+    if (std::fabs(u1 + 0.5 - fu) > 1e-6 && std::fabs(v1 + 0.5 - fv) > 1e-6) {
+      EXPECT_EQ(std::floor(u2 + 0.5), std::floor(fu / k));
+      EXPECT_EQ(std::floor(v2 + 0.5), std::floor(fv / k));
+    }
+    EXPECT_EQ(p.sees(x), s.sees(x));
+  }
+  EXPECT_EQ(Sensor(basic_config()).pooled(1).intrinsics(), Sensor(basic_config()).intrinsics());
+  EXPECT_EQ(error_of([] { (void)Sensor(basic_config()).pooled(3); }),
+            "sensor 'cam0': pool 3 must be >= 1 and divide the resolution 160 x 120");
+  EXPECT_EQ(error_of([] { (void)Sensor(basic_config()).pooled(0); }),
+            "sensor 'cam0': pool 0 must be >= 1 and divide the resolution 160 x 120");
+}
+
 TEST(Sensor, ProjectRejectsPointsBehindTheSensorPlane) {
   const Sensor s(basic_config());
   double u, v, d;
