@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -23,6 +25,7 @@
 #include "sensors/raycast_scene.h"
 #include "sensors/surveilled_space.h"
 #include "tests/engine/scenario_rig.h"
+#include "tests/support/temp_dir.h"
 #include "tests/engine/scene_support.h"
 #include "tests/kernels/allocation_counter.h"
 #include "tests/support/property.h"
@@ -136,6 +139,67 @@ TEST(Engine, NoHeapAllocationOnceWarmedUp) {
   EXPECT_EQ(testing::allocation_count() - before, 0u) << (testing::counts_every_malloc() ? "malloc" : "operator new");
   EXPECT_GT(safe, 0);
   EXPECT_GT(unsafe, 0);  // the unsafe path (collisions) is allocation-free too
+}
+
+// The four 640x480 cameras watched in 4x4 blocks (engine.pool): the stages, labels and pooled
+// frames at 160x120, frames still given at 640x480, and the cycle allocation-free once warmed up.
+// A block size that does not divide the resolution fails at load, naming the key and the sensor.
+TEST(Engine, APooledCameraIsWatchedInBlocksWithoutAllocating) {
+  std::ifstream in(testing::source_path("scenarios/four_640x480.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const size_t engine = yaml.find("\nengine:\n");
+  ASSERT_NE(engine, std::string::npos);
+  const std::string dir = testing::temp_dir();
+  const auto write = [&](int k) {
+    std::string y = yaml;
+    y.insert(engine + 9, "  pool: " + std::to_string(k) + "\n");
+    const std::string path = dir + "/pool" + std::to_string(k) + ".yaml";
+    std::ofstream(path) << y;
+    return path;
+  };
+  try {
+    (void)load_scenario(write(3));
+    ADD_FAILURE() << "pool 3 loaded";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("engine.pool: sensor 'cam0': pool 3 must be >= 1 and divide the resolution 640 x 480"),
+              std::string::npos)
+        << e.what();
+  }
+  Rig rig(write(4));
+  ASSERT_EQ(rig.engine.sensors().size(), 4u);
+  std::vector<std::vector<std::vector<float>>> frames;
+  std::vector<std::vector<double>> q;
+  for (int f = 0; f < 3; ++f) {
+    const CycleInput& c = rig.input(f * 20, true);
+    q.emplace_back(c.q_now.begin(), c.q_now.end());
+    auto& fr = frames.emplace_back();
+    for (const SensorFrame& s : c.frames) fr.emplace_back(s.depth.begin(), s.depth.end());
+  }
+  std::vector<SensorFrame> inputs(4);
+  double t = 0;
+  int cycles = 0;
+  auto pass = [&] {
+    for (size_t f = 0; f < frames.size(); ++f, ++cycles) {
+      t += 1.0 / 15;
+      for (size_t i = 0; i < inputs.size(); ++i) inputs[i] = {frames[f][i], t};
+      const CycleReport& r = rig.engine.process({t, inputs, q[f], {}});
+      ASSERT_NE(r.reason, UnsafeReason::frame_size) << r.reason_text;
+      for (int i = 0; i < 4; ++i) {
+        ASSERT_EQ(rig.engine.pool(i), 4);
+        ASSERT_EQ(rig.engine.sensors()[i].width(), 160);
+        ASSERT_EQ(rig.engine.labels(i).size(), 160u * 120u);
+        ASSERT_EQ(rig.engine.pooled_depth(i).size(), 160u * 120u);
+        EXPECT_GT(r.segments[i], 0);
+      }
+    }
+  };
+  pass();
+  pass();
+  const auto before = testing::allocation_count();
+  pass();
+  EXPECT_EQ(testing::allocation_count() - before, 0u) << (testing::counts_every_malloc() ? "malloc" : "operator new");
 }
 
 // Bad input allocates nothing either (the reason text is written into the report's reserved
