@@ -1,6 +1,6 @@
 // The surveillance cycle, timed: the paper's configuration (2 sensors 160x120) with 0 to 6 unknown
 // objects, 1 to 8 sensors (the shape of the paper's Fig. 3), and a modern one (4 sensors
-// 640x480). Frames are simulated (with noise) before timing; only Engine::process is timed, over
+// 640x480, as delivered and pooled in blocks). Frames are simulated (with noise) before timing; only Engine::process is timed, over
 // CELLWATCH_BENCH_CYCLES cycles (default 200) after warm-up. Each benchmark reports the median
 // and p99 cycle, the mean of every stage (wall-clock shares of the cycle), the heap allocations
 // per cycle (tests/kernels/allocation_counter: every malloc), and the pixel floor: the median
@@ -76,9 +76,10 @@ Scenario scenario_from_text(const std::string& text) {
   return sc;
 }
 
-std::unique_ptr<Setup> make_setup(int sensors, int objects, int width, int height, int threads) {
+std::unique_ptr<Setup> make_setup(int sensors, int objects, int width, int height, int threads, int pool) {
   auto s = std::make_unique<Setup>(Setup{scenario_from_text(cell_yaml(sensors, objects, width, height)), {}, {}});
   s->sc.engine.threads = threads;
+  for (SensorStage::Config& stage : s->sc.engine.sensor_stages) stage.pool = pool;
   // For cost comparisons in one build: zones at the samples only, or no camera integrity.
   if (std::getenv("CELLWATCH_BENCH_SAMPLED_ZONES")) s->sc.engine.swept_zones = false;
   if (std::getenv("CELLWATCH_BENCH_NO_INTEGRITY")) s->sc.engine.integrity.enabled = false;
@@ -106,8 +107,8 @@ int bench_cycles() {
   return n > 0 ? n : 200;
 }
 
-void run_cycles(benchmark::State& state, int sensors, int objects, int width, int height, int threads) {
-  auto setup = make_setup(sensors, objects, width, height, threads);
+void run_cycles(benchmark::State& state, int sensors, int objects, int width, int height, int threads, int pool = 1) {
+  auto setup = make_setup(sensors, objects, width, height, threads, pool);
   Setup& s = *setup;
   const int n = s.recorded.frames();
   std::vector<SensorFrame> inputs(sensors);
@@ -167,6 +168,11 @@ BENCHMARK(BM_PaperSensors)->DenseRange(1, 8)->Unit(benchmark::kMillisecond)->Ite
 // A modern cell: 4 sensors 640x480, 3 unknown objects, on 1 and on all (2) cores.
 void BM_Modern(benchmark::State& state) { run_cycles(state, 4, 3, 640, 480, static_cast<int>(state.range(0))); }
 BENCHMARK(BM_Modern)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(bench_cycles());
+// The same cameras watched in k x k blocks (engine.pool): /k/threads.
+void BM_ModernPooled(benchmark::State& state) {
+  run_cycles(state, 4, 3, 640, 480, static_cast<int>(state.range(1)), static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_ModernPooled)->Args({2, 0})->Args({4, 1})->Args({4, 0})->Unit(benchmark::kMillisecond)->Iterations(bench_cycles());
 
 }  // namespace
 }  // namespace cellwatch

@@ -24,9 +24,12 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
       config_(config),
       shape_{sensor.width(), sensor.height()},
       camera_shape_{sensor.width() * std::max(config.pool, 1), sensor.height() * std::max(config.pool, 1)},
+      // Speck removal would remove an isolated invalid pixel at the camera's resolution: it
+      // does not make its block invalid either.
       pooler_({.block = std::max(config.pool, 1),
                .min_range = static_cast<float>(sensor.min_range()),
-               .max_range = static_cast<float>(sensor.max_range())}),
+               .max_range = static_cast<float>(sensor.max_range()),
+               .drop_isolated_invalid = config.speck_pixels >= 2}),
       builder_(sensor, clip_box, config.hull),
       labeller_(config.segmentation),
       focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)) {

@@ -9,34 +9,59 @@
 #include <cstddef>
 #include <limits>
 
+#ifndef CELLWATCH_DEPTH_POOL_VALUE
+#define CELLWATCH_DEPTH_POOL_VALUE
+namespace cellwatch::pool_detail {
+
+// What pixel (x, y) of a w x h image contributes to its block's minimum: its reading when valid
+// (in [lo, hi], which excludes NaN, 0 and inf since 0 < lo <= hi < inf); +inf (nothing) for an
+// isolated invalid reading when `drop` is set (all four neighbours valid, not on the border);
+// else 0 (the block is invalid).
+inline bool valid(float d, float lo, float hi) { return d >= lo && d <= hi; }
+inline float value(const float* img, std::size_t w, std::size_t h, std::size_t x, std::size_t y, float lo, float hi,
+                   bool drop) {
+  const float* c = img + y * w + x;
+  if (valid(*c, lo, hi)) return *c;
+  const bool isolated = drop && x > 0 && x + 1 < w && y > 0 && y + 1 < h && valid(c[-1], lo, hi) &&
+                        valid(c[1], lo, hi) && valid(c[-static_cast<std::ptrdiff_t>(w)], lo, hi) && valid(c[w], lo, hi);
+  return isolated ? std::numeric_limits<float>::infinity() : 0.0f;
+}
+
+}  // namespace cellwatch::pool_detail
+#endif
+
 HWY_BEFORE_NAMESPACE();
 namespace cellwatch {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// row[x] = the smallest of rows[0..k-1][x], an invalid reading counting as 0 (valid: in
-// [lo, hi], which excludes NaN, 0 and inf since 0 < lo <= hi < inf).
-void MinOfRows(const float* first, std::size_t stride, int k, std::size_t width, float lo, float hi, float* row) {
+// row[x] = the smallest pool_detail::value over rows y0 .. y0 + k - 1 of column x.
+void MinOfRows(const float* img, std::size_t w, std::size_t h, std::size_t y0, int k, float lo, float hi, bool drop,
+               float* row) {
   const hn::ScalableTag<float> d;
   const std::size_t lanes = hn::Lanes(d);
   const auto vlo = hn::Set(d, lo), vhi = hn::Set(d, hi);
-  const auto valid = [&](const float* p) {
-    const auto v = hn::LoadU(d, p);
-    return hn::IfThenElseZero(hn::And(hn::Ge(v, vlo), hn::Le(v, vhi)), v);
-  };
-  std::size_t x = 0;
-  for (; x + lanes <= width; x += lanes) {
-    auto m = valid(first + x);
-    for (int r = 1; r < k; ++r) m = hn::Min(m, valid(first + static_cast<std::size_t>(r) * stride + x));
-    hn::StoreU(m, d, row + x);
-  }
-  for (; x < width; ++x) {
-    float m = first[x] >= lo && first[x] <= hi ? first[x] : 0.0f;
-    for (int r = 1; r < k; ++r) {
-      const float v = first[static_cast<std::size_t>(r) * stride + x];
-      m = std::min(m, v >= lo && v <= hi ? v : 0.0f);
+  const auto inf = hn::Set(d, std::numeric_limits<float>::infinity());
+  const auto is_valid = [&](const auto v) { return hn::And(hn::Ge(v, vlo), hn::Le(v, vhi)); };
+  for (int r = 0; r < k; ++r) {
+    const std::size_t y = y0 + static_cast<std::size_t>(r);
+    const float* c = img + y * w;
+    const bool inner = drop && y > 0 && y + 1 < h;  // rows where a reading can be isolated
+    const auto put = [&](std::size_t x, float v) { row[x] = r == 0 ? v : std::min(row[x], v); };
+    put(0, pool_detail::value(img, w, h, 0, y, lo, hi, drop));
+    std::size_t x = 1;
+    for (; x + lanes + 1 <= w; x += lanes) {
+      const auto v = hn::LoadU(d, c + x);
+      const auto ok = is_valid(v);
+      auto out = hn::IfThenElseZero(ok, v);
+      if (inner) {
+        const auto around = hn::And(hn::And(is_valid(hn::LoadU(d, c + x - 1)), is_valid(hn::LoadU(d, c + x + 1))),
+                                    hn::And(is_valid(hn::LoadU(d, c + x - w)), is_valid(hn::LoadU(d, c + x + w))));
+        out = hn::IfThenElse(hn::AndNot(ok, around), inf, out);
+      }
+      hn::StoreU(r == 0 ? out : hn::Min(hn::LoadU(d, row + x), out), d, row + x);
     }
-    row[x] = m;
+    for (; x < w; ++x) put(x, pool_detail::value(img, w, h, x, y, lo, hi, drop));
   }
 }
 
@@ -73,8 +98,9 @@ bool DepthPooler::pool(std::span<const float> depth, const ImageShape& shape, st
   row_.resize(w);
   float* o = out.data();
   for (int v = 0; v < ps.height; ++v) {
-    HWY_DYNAMIC_DISPATCH(MinOfRows)(depth.data() + static_cast<std::size_t>(v) * k * w, w, k, w, c.min_range,
-                                    c.max_range, row_.data());
+    HWY_DYNAMIC_DISPATCH(MinOfRows)(depth.data(), w, static_cast<std::size_t>(shape.height),
+                                    static_cast<std::size_t>(v) * static_cast<std::size_t>(k), k, c.min_range,
+                                    c.max_range, c.drop_isolated_invalid && k > 1, row_.data());
     // Across the block's columns: k values per output, a short scalar loop (1/k of a pass).
     const float* r = row_.data();
     for (int u = 0; u < ps.width; ++u, r += k) *o++ = *std::min_element(r, r + k);
@@ -120,17 +146,14 @@ bool pool_depth(std::span<const float> depth, const ImageShape& shape, const Dep
   out.assign(ps.pixels(), 0.0f);
   for (int v = 0; v < ps.height; ++v)
     for (int u = 0; u < ps.width; ++u) {
-      bool any_invalid = false;
-      float nearest = 0;
+      float nearest = std::numeric_limits<float>::infinity();
       for (int y = v * k; y < (v + 1) * k; ++y)
-        for (int x = u * k; x < (u + 1) * k; ++x) {
-          const float d = depth[static_cast<std::size_t>(y) * static_cast<std::size_t>(shape.width) + static_cast<std::size_t>(x)];
-          const bool valid = d >= c.min_range && d <= c.max_range;
-          any_invalid |= !valid;
-          nearest = (y == v * k && x == u * k) || d < nearest ? d : nearest;
-        }
-      out[static_cast<std::size_t>(v) * static_cast<std::size_t>(ps.width) + static_cast<std::size_t>(u)] =
-          any_invalid ? 0.0f : nearest;
+        for (int x = u * k; x < (u + 1) * k; ++x)
+          nearest = std::min(nearest, pool_detail::value(depth.data(), static_cast<std::size_t>(shape.width),
+                                                         static_cast<std::size_t>(shape.height), static_cast<std::size_t>(x),
+                                                         static_cast<std::size_t>(y), c.min_range, c.max_range,
+                                                         c.drop_isolated_invalid && k > 1));
+      out[static_cast<std::size_t>(v) * static_cast<std::size_t>(ps.width) + static_cast<std::size_t>(u)] = nearest;
     }
   return true;
 }

@@ -12,7 +12,7 @@
 // blocks, and a block's near surface is its nearest pixel's.
 //
 // SIMD (runtime dispatch, kernels/simd_targets.h) for the rows, with a scalar reference giving the
-// same floats (a min of the same values); the kernel returns false, and does nothing, when k < 1 or
+// same floats (a min of the same values, kernels/depth_pool.cpp's pool_detail::value); the kernel returns false, and does nothing, when k < 1 or
 // the shape is not a multiple of k or the buffer does not fit it. Allocation-free once `out`
 // (and the pooler's row) have the capacity for the image.
 #pragma once
@@ -28,6 +28,12 @@ namespace cellwatch {
 struct DepthPoolConfig {
   int block = 1;  // k, pixels per side of a block
   float min_range = 0, max_range = 0;  // valid readings, in the image's convention (0 < min < max)
+  // With k >= 2: an invalid reading whose four neighbours are valid (not on the image border) is
+  // left out of its block instead of making it invalid. That is what speck removal does at the
+  // camera's resolution (a one-pixel component that every neighbouring ray saw past; its
+  // footprint is covered by its neighbours' dilation, and in the block by the block's nearest
+  // reading, which includes at least two of those neighbours).
+  bool drop_isolated_invalid = false;
 };
 
 // The pooled image's shape: each side divided by k (meaningful when pooling succeeds).

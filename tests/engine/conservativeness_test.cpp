@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -105,8 +106,10 @@ struct TestNoise {
 
 // Noise-free (the default), every true point in S lies in a fused object; with noise at most
 // noise.bound() of them may not.
+// `dropouts`: the share of pixels whose reading is then lost (NaN), at random: noise-free, the
+// guarantee stays exact (a lost reading only occupies more, or is a speck below the capability).
 void expect_every_true_point_covered(const SensorStage::Config& config, double capability, int cases,
-                                     const TestNoise& noise = {}) {
+                                     const TestNoise& noise = {}, double dropouts = 0) {
   long checked = 0, missed = 0;
   int scenes = 0, too_small = 0, selected = 0;
   for (int iter = 0; iter < cases; ++iter) {
@@ -120,6 +123,12 @@ void expect_every_true_point_covered(const SensorStage::Config& config, double c
     if (fused.space.polytope().empty()) continue;
     ++scenes;
     if (noise.on()) testing::add_noise(cell.depth, cell.sensors, noise.sigma, noise.sigma_per_m, rng());
+    if (dropouts > 0) {
+      std::bernoulli_distribution lost(dropouts);
+      for (DepthImage& d : cell.depth)
+        for (float& x : d.pixels)
+          if (lost(rng)) x = std::numeric_limits<float>::quiet_NaN();
+    }
     fuse_cell(cell, watched, config, fused);
     std::vector<Vec3> samples;
     for (size_t k = 0; k < cell.objects.size(); ++k) {
@@ -184,8 +193,9 @@ TEST(Conservativeness, WithTheFlyingPixelFilterToo) {
 
 TEST(Conservativeness, WithPooledSensorsTheCapabilityCountsBlocks) {
   // Sensors watched in 2x2 and 4x4 blocks (SensorStage::Config::pool), the flying-pixel filter at
-  // the cameras' resolution before pooling: every true point of an object 3 blocks wide in every
-  // sensor lies in a fused object. (Not with the mean: noise-free and without a noise margin its
+  // the cameras' resolution before pooling, 1 % of the readings lost (isolated ones are left out
+  // of their blocks, as speck removal would remove them): every true point of an object 3 blocks
+  // wide in every sensor lies in a fused object. (Not with the mean: noise-free and without a noise margin its
   // blend of neighbours moves near edges away at full resolution too.)
   for (const int k : {2, 4}) {
     SCOPED_TRACE("pool " + std::to_string(k));
@@ -193,7 +203,7 @@ TEST(Conservativeness, WithPooledSensorsTheCapabilityCountsBlocks) {
     config.noise_margin = 0;
     config.reject_flying_pixels = true;
     config.pool = k;
-    expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(k == 2 ? 300 : 100));
+    expect_every_true_point_covered(config, kDetectionCapability, testing::property_cases(k == 2 ? 300 : 100), {}, 0.01);
   }
 }
 

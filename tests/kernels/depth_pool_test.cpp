@@ -58,13 +58,14 @@ TEST_P(DepthPool, RefusesShapesThatAreNotMultiplesOfTheBlock) {
 
 TEST_P(DepthPool, EveryTargetGivesTheReferencesBlocksAndTheReferenceTheDefinition) {
   std::mt19937_64 rng(11);
-  int invalid_blocks = 0, valid_blocks = 0;
+  int invalid_blocks = 0, valid_blocks = 0, dropped = 0;
   for (int c = 0; c < testing::property_cases(400); ++c) {
     const int k = 1 + c % 5;
     std::uniform_int_distribution<int> side(1, 48);
     const ImageShape shape{k * side(rng), k * (1 + side(rng) / 2)};
     const auto depth = testing::random_depth(rng, shape, c % 4 == 0 ? 0.0 : 0.01 * (c % 7));
-    const DepthPoolConfig config{.block = k, .min_range = 0.3f + 0.1f * (c % 3), .max_range = 5.5f + (c % 2)};
+    const DepthPoolConfig config{.block = k, .min_range = 0.3f + 0.1f * (c % 3), .max_range = 5.5f + (c % 2),
+                                 .drop_isolated_invalid = c % 2 == 1};
     DepthPooler pooler(config);
     std::vector<float> out, ref;
     ASSERT_TRUE(pooler.pool(depth, shape, out));
@@ -75,11 +76,24 @@ TEST_P(DepthPool, EveryTargetGivesTheReferencesBlocksAndTheReferenceTheDefinitio
       for (int u = 0; u < ps.width; ++u) {
         bool invalid = false;
         float nearest = kInf;
+        const auto ok = [&](int x, int y) {
+          const float d = depth[static_cast<size_t>(y * shape.width + x)];
+          return d > 0 && d < kInf && d >= config.min_range && d <= config.max_range;
+        };
         for (int y = v * k; y < (v + 1) * k; ++y)
           for (int x = u * k; x < (u + 1) * k; ++x) {
             const float d = depth[static_cast<size_t>(y * shape.width + x)];
-            if (!(d > 0 && d < kInf && d >= config.min_range && d <= config.max_range)) invalid = true;
-            if (d < nearest) nearest = d;
+            if (ok(x, y)) {
+              nearest = std::min(nearest, d);
+              continue;
+            }
+            const bool isolated = config.drop_isolated_invalid && k > 1 && x > 0 && y > 0 && x + 1 < shape.width &&
+                                  y + 1 < shape.height && ok(x - 1, y) && ok(x + 1, y) && ok(x, y - 1) && ok(x, y + 1);
+            if (isolated) {
+              ++dropped;
+            } else {
+              invalid = true;
+            }
           }
         const float got = ref[static_cast<size_t>(v * ps.width + u)];
         ASSERT_EQ(got, invalid ? 0.0f : nearest) << "case " << c << " block (" << u << ", " << v << ")";
@@ -88,6 +102,26 @@ TEST_P(DepthPool, EveryTargetGivesTheReferencesBlocksAndTheReferenceTheDefinitio
   }
   EXPECT_GT(invalid_blocks, 100);
   EXPECT_GT(valid_blocks, 1000);
+  EXPECT_GT(dropped, 100);  // isolated invalid readings left out
+}
+
+TEST_P(DepthPool, AnIsolatedInvalidReadingIsLeftOutOfItsBlock) {
+  // 6 x 4, k = 2. The NaN at (2, 1) has four valid neighbours: its block reads 1.0 with the drop,
+  // 0 without. The NaN at (0, 2) lies on the border and the 0 at (4, 2) next to another invalid
+  // reading: both keep their blocks invalid either way.
+  const std::vector<float> in = {1, 1, 1, 1, 1, 1,  //
+                                 1, 1, kNaN, 1, 1, 1,
+                                 kNaN, 2, 2, 2, 0, 0,
+                                 2, 2, 2, 2, 2, 2};
+  DepthPooler drop({.block = 2, .min_range = 0.5f, .max_range = 7.5f, .drop_isolated_invalid = true});
+  DepthPooler keep({.block = 2, .min_range = 0.5f, .max_range = 7.5f});
+  std::vector<float> out, ref;
+  ASSERT_TRUE(drop.pool(in, {6, 4}, out));
+  EXPECT_EQ(out, (std::vector<float>{1, 1, 1, 0, 2, 0}));
+  ASSERT_TRUE(reference::pool_depth(in, {6, 4}, drop.config(), ref));
+  EXPECT_EQ(ref, out);
+  ASSERT_TRUE(keep.pool(in, {6, 4}, out));
+  EXPECT_EQ(out, (std::vector<float>{1, 0, 1, 0, 2, 0}));
 }
 
 TEST(DepthPoolBodies, ABlockReadsItsNearestBodyPixelAndItsId) {
