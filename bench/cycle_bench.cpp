@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -28,7 +29,8 @@ namespace {
 
 // A 4 x 4 x 2.7 m cell with the RX130 on its trajectory, `sensors` cameras around it (upper
 // corners first, then wall middles, then lower corners) and `objects` unknown objects near it.
-std::string cell_yaml(int sensors, int objects, int width, int height) {
+// `pool`: the engine watches the cameras in pool x pool blocks (engine.pool).
+std::string cell_yaml(int sensors, int objects, int width, int height, int pool) {
   const double pos[8][3] = {{0.15, 0.15, 2.9}, {3.85, 3.85, 2.9}, {3.85, 0.15, 2.9}, {0.15, 3.85, 2.9},
                             {2.0, 0.15, 2.9},  {2.0, 3.85, 2.9},  {0.15, 2.0, 2.9},  {3.85, 2.0, 2.9}};
   const char* things[6] = {
@@ -58,7 +60,8 @@ std::string cell_yaml(int sensors, int objects, int width, int height) {
        "  - {name: fence_w, box: {center: [-0.3, 2.0, 1.5], size: [0.05, 5.0, 3.0]}}\n"
        "  - {name: fence_s, box: {center: [2.0, -0.3, 1.5], size: [5.0, 0.05, 3.0]}}\n";
   for (int k = 0; k < objects; ++k) y << "  - " << things[k] << "\n";
-  y << "engine: {filters: {mean: true, flying_pixels: true}}\nrun: {frames: 20, rate_hz: 15, seed: 1}\n";
+  y << "engine: {" << (pool > 1 ? "pool: " + std::to_string(pool) + ", " : "")
+    << "filters: {mean: true, flying_pixels: true}}\nrun: {frames: 20, rate_hz: 15, seed: 1}\n";
   return y.str();
 }
 
@@ -77,9 +80,16 @@ Scenario scenario_from_text(const std::string& text) {
 }
 
 std::unique_ptr<Setup> make_setup(int sensors, int objects, int width, int height, int threads, int pool) {
-  auto s = std::make_unique<Setup>(Setup{scenario_from_text(cell_yaml(sensors, objects, width, height)), {}, {}});
+  const std::string yaml = cell_yaml(sensors, objects, width, height, pool);
+  // The cell as a scenario file, to run it with `cellwatch run` (the same frames and engine).
+  if (const char* dir = std::getenv("CELLWATCH_BENCH_WRITE_CELLS")) {
+    const std::string path = std::string(dir) + "/cell_" + std::to_string(sensors) + "x" + std::to_string(width) + "x" +
+                             std::to_string(height) + "_objects" + std::to_string(objects) + "_pool" + std::to_string(pool) +
+                             ".yaml";
+    std::ofstream(path) << yaml;
+  }
+  auto s = std::make_unique<Setup>(Setup{scenario_from_text(yaml), {}, {}});
   s->sc.engine.threads = threads;
-  for (SensorStage::Config& stage : s->sc.engine.sensor_stages) stage.pool = pool;
   // For cost comparisons in one build: zones at the samples only, or no camera integrity.
   if (std::getenv("CELLWATCH_BENCH_SAMPLED_ZONES")) s->sc.engine.swept_zones = false;
   if (std::getenv("CELLWATCH_BENCH_NO_INTEGRITY")) s->sc.engine.integrity.enabled = false;

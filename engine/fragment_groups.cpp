@@ -79,11 +79,13 @@ int FragmentGroups::merge(std::span<const std::span<const ShadowHull>> hulls, co
     }
     g = end;
   }
-  // Compact, keeping the order (swaps keep every element's buffers).
+  // Compact, keeping the order. Copied, not swapped: a swap moves buffers between slots, so a
+  // large polytope later lands in a slot that gave its buffer away (allocations in cycles long
+  // after warm-up, seen in the bench's pooled 640x480 cell); copies only ever grow a slot.
   int out = 0;
   for (int j = 0; j < m; ++j) {
     if (drop_[j]) continue;
-    if (out != j) std::swap(objects[out], objects[j]);
+    if (out != j) objects[out] = objects[j];
     ++out;
   }
   while (static_cast<int>(objects.size()) > out) objects.pop();
