@@ -45,6 +45,7 @@ engine:
   footprint: {dilate: true, slope: 1.0}
   reduce_points: true
   hull_block: 0
+  pool: 1
   invalid_pixels: occupied
   known_objects: [table]
   known_extent: 0.3
