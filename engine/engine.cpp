@@ -74,12 +74,20 @@ std::vector<Sensor> make_sensors(const std::vector<Sensor::Config>& configs) {
   return sensors;
 }
 
+// Sensor i's stage settings: one entry for all sensors, or one per sensor (checked by watched_sensors).
+const SensorStage::Config& stage_config(const EngineConfig& config, size_t i) {
+  return config.sensor_stages.size() == 1 ? config.sensor_stages[0] : config.sensor_stages[i];
+}
+
 // Each camera as its stage watches it (SensorStage::Config::pool: in k x k blocks).
-std::vector<Sensor> watched_sensors(const std::vector<Sensor>& cameras, const std::vector<SensorStage::Config>& stages) {
+std::vector<Sensor> watched_sensors(const std::vector<Sensor>& cameras, const EngineConfig& config) {
+  const size_t n = cameras.size(), settings = config.sensor_stages.size();
+  if (settings != 1 && settings != n)
+    throw ConfigError("engine: " + number_text(settings) + " sensor stage settings for " + number_text(n) +
+                      " sensors (give one for all, or one per sensor)");
   std::vector<Sensor> watched;
-  watched.reserve(cameras.size());
-  for (size_t i = 0; i < cameras.size(); ++i)  // a bad count of settings is reported by the engine
-    watched.push_back(cameras[i].pooled(stages.empty() ? 1 : stages[std::min(i, stages.size() - 1)].pool));
+  watched.reserve(n);
+  for (size_t i = 0; i < n; ++i) watched.push_back(cameras[i].pooled(stage_config(config, i).pool));
   return watched;
 }
 
@@ -138,7 +146,7 @@ struct Engine::Impl {
   explicit Impl(EngineConfig c)
       : config(std::move(c)),
         cameras(make_sensors(config.sensors)),
-        sensors(watched_sensors(cameras, config.sensor_stages)),
+        sensors(watched_sensors(cameras, config)),
         space(sensors, config.clip_box),
         fusion(config.fusion),
         known_fusion(config.fusion),
@@ -149,15 +157,12 @@ struct Engine::Impl {
         velocity(config.velocity),
         arena(config.threads > 0 ? config.threads : tbb::task_arena::automatic) {
     const int n = static_cast<int>(sensors.size());
-    if (config.sensor_stages.size() != 1 && static_cast<int>(config.sensor_stages.size()) != n)
-      throw ConfigError("engine: " + number_text(config.sensor_stages.size()) + " sensor stage settings for " +
-                        number_text(n) + " sensors (give one for all, or one per sensor)");
     const size_t tolerances = config.integrity_tolerance.size();
     if (tolerances > 1 && static_cast<int>(tolerances) != n)
       throw ConfigError("engine: " + number_text(tolerances) + " integrity tolerances for " + number_text(n) +
                         " sensors (give none, one for all, or one per sensor)");
     for (int i = 0; i < n; ++i) {
-      const SensorStage::Config& sc = config.sensor_stages.size() == 1 ? config.sensor_stages[0] : config.sensor_stages[i];
+      const SensorStage::Config& sc = stage_config(config, static_cast<size_t>(i));
       if (!(sc.noise_margin >= 0) || !(sc.noise_margin_per_m >= 0 && sc.noise_margin_per_m < 1))
         throw ConfigError("engine: sensor " + sensors[i].name() + ": noise margin must be >= 0 (per metre in [0, 1)), got " +
                           number_text(sc.noise_margin) + " + " + number_text(sc.noise_margin_per_m) + "/m");
@@ -310,7 +315,7 @@ struct Engine::Impl {
   void explain_objects(const CycleInput& in) {
     attribution_views.resize(sensors.size());
     for (size_t i = 0; i < sensors.size(); ++i) {
-      const SensorStage::Config& sc = config.sensor_stages.size() == 1 ? config.sensor_stages[0] : config.sensor_stages[i];
+      const SensorStage::Config& sc = stage_config(config, i);
       const ShadowIntervals& iv = stages[i]->intervals();
       attribution_views[i] = {&sensors[i], stages[i]->pool() > 1 ? stages[i]->pooled_depth() : in.frames[i].depth,
                               stages[i]->labels(), outputs[i].hulls.items(), iv.cls,
@@ -683,9 +688,7 @@ const CycleReport& Engine::process(const CycleInput& input) { return impl_->proc
 const EngineConfig& Engine::config() const { return impl_->config; }
 std::span<const Sensor> Engine::sensors() const { return impl_->sensors; }
 int Engine::pool(int sensor) const { return impl_->stages[sensor]->pool(); }
-std::span<const float> Engine::pooled_depth(int sensor) const {
-  return impl_->stages[sensor]->pool() > 1 ? impl_->stages[sensor]->pooled_depth() : std::span<const float>();
-}
+std::span<const float> Engine::pooled_depth(int sensor) const { return impl_->stages[sensor]->pooled_depth(); }
 const ConvexPolytope& Engine::surveilled_space() const { return impl_->space.polytope(); }
 const Aabb& Engine::surveilled_bounds() const { return impl_->space.bounds(); }
 std::span<const std::int32_t> Engine::labels(int sensor) const { return impl_->stages[sensor]->labels(); }

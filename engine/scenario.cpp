@@ -140,12 +140,8 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
     for (size_t i = 0; i < cell.sensors.size(); ++i) {
       const ConfigNode k = each ? pool[i] : pool;
       const int block = k.as_int();
-      if (block < 1) k.fail("expected an integer >= 1");
-      try {
-        (void)cell.sensors[i].pooled(block);
-      } catch (const ConfigError& err) {
-        k.fail(err.what());
-      }
+      if (const std::string why = cell.sensors[i].pool_error(block); !why.empty())
+        k.fail("sensor '" + cell.sensors[i].name() + "': " + why);
       c.sensor_stages[i].pool = block;
     }
   }

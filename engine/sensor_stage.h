@@ -123,7 +123,8 @@ class SensorStage {
 
   const Sensor& sensor() const { return sensor_; }  // as watched (pooled when pool > 1)
   int pool() const { return config_.pool; }
-  // With pool > 1, the last frame as watched: filtered, then pooled (for explanations).
+  // With pool > 1, the last frame as watched: filtered, then pooled (for explanations); empty
+  // with pool 1 (the frame is the caller's).
   std::span<const float> pooled_depth() const { return pooled_; }
   // The last real pass's intermediate images (for pictures and tests).
   const ShadowIntervals& intervals() const { return real_; }

@@ -55,11 +55,16 @@ Intrinsics Intrinsics::from_fov(int width, int height, double fov_x_deg) {
   return from_fov(width, height, fov_x_deg, 2 * half_y * 180.0 / std::numbers::pi);
 }
 
+std::string Sensor::pool_error(int k) const {
+  const Config& c = config_;
+  if (k >= 1 && c.width % k == 0 && c.height % k == 0) return {};
+  return "pool " + std::to_string(k) + " must be >= 1 and divide the resolution " + std::to_string(c.width) + " x " +
+         std::to_string(c.height);
+}
+
 Sensor Sensor::pooled(int k) const {
   const Config& c = config_;
-  if (k < 1 || c.width % k != 0 || c.height % k != 0)
-    fail(c.name, "pool " + std::to_string(k) + " must be >= 1 and divide the resolution " + std::to_string(c.width) +
-                     " x " + std::to_string(c.height));
+  if (const std::string e = pool_error(k); !e.empty()) fail(c.name, e);
   Config p = c;
   p.width = c.width / k;
   p.height = c.height / k;

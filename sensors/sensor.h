@@ -93,6 +93,8 @@ class Sensor {
   // Same name, pose, depth convention and range. Throws ConfigError naming the sensor when k < 1
   // or the resolution is not a multiple of k. pooled(1) is a copy.
   Sensor pooled(int k) const;
+  // Why pooled(k) would throw (its message without the sensor's name), or empty.
+  std::string pool_error(int k) const;
 
   const Config& config() const { return config_; }
   const std::string& name() const { return config_.name; }

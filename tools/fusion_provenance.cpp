@@ -40,6 +40,7 @@ void FusionProvenance::add(const Engine& engine, const CycleReport& r, std::span
     const auto near = engine.near_depth(i);
     const int w = engine.sensors()[i].width();
     const size_t k = static_cast<size_t>(engine.pool(i));
+    const bool truth = ids[i].pixels.size() == labels.size() * k * k;  // a truth image of this sensor's frames
     const int count = static_cast<int>(hulls.size());
     kind_[i].assign(count, surface);
     source_[i].assign(count, nothing);
@@ -49,9 +50,9 @@ void FusionProvenance::add(const Engine& engine, const CycleReport& r, std::span
       if (h < 0 || h >= count) continue;
       if (hulls[h].link >= 0) kind_[i][h] = known;
       else if (near[p] == 0) kind_[i][h] = hidden;
+      if (!truth) continue;
       // A pooled sensor's pixel is a k x k block of the truth image: each of its pixels votes.
       const size_t bu = (p % static_cast<size_t>(w)) * k, bv = (p / static_cast<size_t>(w)) * k;
-      if (ids[i].pixels.size() != labels.size() * k * k) continue;  // no truth image of this sensor
       for (size_t y = bv; y < bv + k; ++y)
         for (size_t x = bu; x < bu + k; ++x) {
           const int id = ids[i].pixels[y * static_cast<size_t>(w) * k + x];

@@ -40,6 +40,13 @@ testing::RandomCellOptions cell_options(int k) {
   return {.min_width = 96 * k, .max_width = 160 * k, .pixel_multiple = k};
 }
 
+// The cell's sensors as stages with this pool watch them.
+std::vector<Sensor> watched_sensors(const testing::RandomCell& cell, int pool) {
+  std::vector<Sensor> watched;
+  for (const Sensor& sensor : cell.sensors) watched.push_back(sensor.pooled(pool));
+  return watched;
+}
+
 // `watched`: the sensors as the stages watch them (cell.sensors pooled by config.pool).
 void fuse_cell(const testing::RandomCell& cell, std::span<const Sensor> watched, const SensorStage::Config& config,
                Fused& out) {
@@ -117,8 +124,7 @@ void expect_every_true_point_covered(const SensorStage::Config& config, double c
     ++selected;
     auto rng = testing::case_rng(iter);
     testing::RandomCell cell = testing::random_cell(rng, cell_options(config.pool));
-    std::vector<Sensor> watched;
-    for (const Sensor& sensor : cell.sensors) watched.push_back(sensor.pooled(config.pool));
+    const std::vector<Sensor> watched = watched_sensors(cell, config.pool);
     Fused fused{SurveilledSpace(watched, cell.clip_box), {}, {}, {}};
     if (fused.space.polytope().empty()) continue;
     ++scenes;
@@ -228,12 +234,10 @@ TEST(Conservativeness, ReportedDistanceNeverExceedsTheTrueDistance) {
     if (!testing::property_case_selected(iter)) continue;
     ++selected;
     auto rng = testing::case_rng(iter);
-    testing::RandomCell cell = testing::random_cell(rng, cell_options(config.pool));
-    std::vector<Sensor> watched;
-    for (const Sensor& sensor : cell.sensors) watched.push_back(sensor.pooled(config.pool));
-    Fused fused{SurveilledSpace(watched, cell.clip_box), {}, {}, {}};
+    testing::RandomCell cell = testing::random_cell(rng);
+    Fused fused{SurveilledSpace(cell.sensors, cell.clip_box), {}, {}, {}};
     if (fused.space.polytope().empty()) continue;
-    fuse_cell(cell, watched, config, fused);
+    fuse_cell(cell, cell.sensors, config, fused);
     // Random box zones inside S's bounds; the true distance to every object that lies in S.
     std::vector<ConvexPolytope> zones;
     std::vector<ZoneSource> sources;

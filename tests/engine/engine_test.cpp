@@ -5,8 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
@@ -25,7 +23,6 @@
 #include "sensors/raycast_scene.h"
 #include "sensors/surveilled_space.h"
 #include "tests/engine/scenario_rig.h"
-#include "tests/support/temp_dir.h"
 #include "tests/engine/scene_support.h"
 #include "tests/kernels/allocation_counter.h"
 #include "tests/support/property.h"
@@ -145,18 +142,10 @@ TEST(Engine, NoHeapAllocationOnceWarmedUp) {
 // frames at 160x120, frames still given at 640x480, and the cycle allocation-free once warmed up.
 // A block size that does not divide the resolution fails at load, naming the key and the sensor.
 TEST(Engine, APooledCameraIsWatchedInBlocksWithoutAllocating) {
-  std::ifstream in(testing::source_path("scenarios/four_640x480.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  const size_t engine = yaml.find("\nengine:\n");
-  ASSERT_NE(engine, std::string::npos);
-  const std::string dir = testing::temp_dir();
-  const auto write = [&](int k) {
-    std::string y = yaml;
-    y.insert(engine + 9, "  pool: " + std::to_string(k) + "\n");
-    const std::string path = dir + "/pool" + std::to_string(k) + ".yaml";
-    std::ofstream(path) << y;
+  const auto write = [](int k) {
+    const std::string path = testing::scenario_with_engine_lines(
+        "scenarios/four_640x480.yaml", "  pool: " + std::to_string(k) + "\n", "pool" + std::to_string(k) + ".yaml");
+    EXPECT_FALSE(path.empty());
     return path;
   };
   try {

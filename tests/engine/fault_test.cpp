@@ -4,8 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,7 +15,6 @@
 #include "tests/engine/scenario_rig.h"
 #include "tests/support/errors.h"
 #include "tests/support/property.h"
-#include "tests/support/temp_dir.h"
 
 namespace cellwatch {
 namespace {
@@ -57,15 +54,10 @@ TEST(Faults, MovedCameraStaysUnsafeUntilRecommissioned) {
 // reference tolerance followed the 2-sigma noise margin (1 sigma of the raw readings), cam0 stood
 // 3.4 deviations below (4.4 over these cycles) and latched at cycle 343; at 3 sigma it stands 7.5.
 TEST(Faults, NoFalseMoveWithTwoSigmaNoiseMargins) {
-  std::ifstream file(testing::source_path("scenarios/paper_cell.yaml"));
-  std::stringstream text;
-  text << file.rdbuf();
-  std::string yaml = text.str();
-  const size_t engine = yaml.find("\nengine:\n");
-  ASSERT_NE(engine, std::string::npos);
-  yaml.insert(engine + 9, "  noise_sigmas: 2\n");  // the paper cell names no files: its copy runs anywhere
-  const std::string path = testing::temp_dir() + "/paper_cell_s2.yaml";
-  std::ofstream(path) << yaml;
+  // The paper cell names no files: its copy runs anywhere.
+  const std::string path = testing::scenario_with_engine_lines("scenarios/paper_cell.yaml", "  noise_sigmas: 2\n",
+                                                               "paper_cell_s2.yaml");
+  ASSERT_FALSE(path.empty());
   testing::ScenarioRig rig(path);
   // The tolerance is 3 sigma of the filtered noise (sigma 1 cm + 5 mm/m, halved by the mean)
   // while the noise margins are 2.

@@ -2,7 +2,9 @@
 // per frame renders every sensor (with or without noise) and runs the cycle.
 #pragma once
 
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "engine/engine.h"
@@ -11,8 +13,27 @@
 #include "robot/simulated_robot.h"
 #include "sensors/cell_simulation.h"
 #include "tests/support/property.h"
+#include "tests/support/temp_dir.h"
 
 namespace cellwatch::testing {
+
+// A copy of `file` (relative to the source tree) with `lines` added at the top of its engine
+// section, as `name` in the running test's fresh temporary directory (earlier copies of the test
+// are removed); its path, or empty when the file has no engine section. For scenarios that name
+// no files of their own.
+inline std::string scenario_with_engine_lines(const std::string& file, const std::string& lines, const std::string& name) {
+  std::ifstream in(source_path(file));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string section = "\nengine:\n";
+  const size_t at = yaml.find(section);
+  if (at == std::string::npos) return {};
+  yaml.insert(at + section.size(), lines);
+  const std::string path = temp_dir() + "/" + name;
+  std::ofstream(path) << yaml;
+  return path;
+}
 
 // A scenario in simulation with its engine: one call per frame.
 struct ScenarioRig {
