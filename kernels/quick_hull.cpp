@@ -35,12 +35,17 @@ int QuickHull::add_face(int a, int b, int c) {
     f = free_faces_.back();
     free_faces_.pop_back();
   } else {
-    f = static_cast<int>(faces_.size());
-    faces_.emplace_back();
+    // Slots past face_count_ are last build's: reused as they are (add_face sets every field).
+    f = face_count_++;
+    if (f == static_cast<int>(faces_.size())) faces_.emplace_back();
   }
+  // Field by field: assigning a value-initialised Face went through a zeroed temporary.
   Face& face = faces_[f];
-  face = Face{};
   face.v[0] = a, face.v[1] = b, face.v[2] = c;
+  face.adj[0] = face.adj[1] = face.adj[2] = -1;  // every caller sets all three
+  face.outside = face.farthest = face.group = -1;
+  face.farthest_distance = 0;
+  face.visited = face.hidden = 0;
   // The rounded cross product of the rounded edge vectors first: each component errs by at most
   // 5 eps/2 times the sum of its two products' magnitudes (two rounded differences, two products,
   // one subtraction), so the normal errs by at most 5 eps/2 |P| with P those sums, and the unit
@@ -103,7 +108,7 @@ bool QuickHull::run() {
   // A rounded distance errs by at most (3 + kNormalBudget) eps * scale (198 eps / 2 * scale);
   // keep a margin above that.
   tau_ = 256 * kUnitRoundoff * scale_;
-  faces_.clear();
+  face_count_ = 0;
   free_faces_.clear();
   work_.clear();
   next_.assign(n, -1);
@@ -250,7 +255,12 @@ bool QuickHull::find_horizon(int start, int eye) {
 // Groups the alive faces into coplanar patches: flood fill from the largest faces, taking a
 // neighbour when it faces the same way and its vertices lie within tau_ of the seed's plane.
 void QuickHull::group_coplanar_faces() {
-  std::sort(alive_.begin(), alive_.end(), [&](int a, int b) { return faces_[a].area2 > faces_[b].area2; });
+  // Sorted with their areas beside them (no lookups into faces_ per comparison); the comparisons
+  // see the same areas, so ties end in the same order as sorting the indices by area would.
+  by_area_.clear();
+  for (const int f : alive_) by_area_.push_back({faces_[f].area2, f});
+  std::sort(by_area_.begin(), by_area_.end(), [](const AreaFace& a, const AreaFace& b) { return a.area2 > b.area2; });
+  for (size_t i = 0; i < by_area_.size(); ++i) alive_[i] = by_area_[i].face;
   group_faces_.clear();
   group_begin_.clear();
   for (const int seed : alive_) {
@@ -333,7 +343,7 @@ bool QuickHull::emit(ConvexPolytope& out) {
   alive_.clear();
   hull_points_.clear();
   out_index_.assign(n, -1);  // first: marks hull vertices
-  for (int f = 0; f < static_cast<int>(faces_.size()); ++f) {
+  for (int f = 0; f < face_count_; ++f) {
     if (!faces_[f].alive) continue;
     alive_.push_back(f);
     for (const int v : faces_[f].v) {

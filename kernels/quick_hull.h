@@ -53,6 +53,10 @@ class QuickHull {
   struct Edge {
     int face, k;
   };
+  struct AreaFace {
+    double area2;
+    int face;
+  };
 
   bool run();
   bool emit(ConvexPolytope& out);
@@ -69,7 +73,8 @@ class QuickHull {
   double tau_ = 0;    // bound on the round-off of a point-plane distance (and the merge tolerance)
   int stamp_ = 0, loop_stamp_ = 0, insertions_ = 0;
 
-  std::vector<Face> faces_;
+  std::vector<Face> faces_;  // the first face_count_ are this build's
+  int face_count_ = 0;
   std::vector<int> free_faces_, work_, next_, visible_, new_faces_, alive_;
   std::vector<Step> stack_;
   std::vector<Edge> horizon_, ordered_;
@@ -77,6 +82,7 @@ class QuickHull {
   std::vector<int> hull_points_, valence_, first_poly_, second_poly_, out_index_;
   std::vector<unsigned char> removed_;
   std::vector<int> group_faces_, group_begin_;
+  std::vector<AreaFace> by_area_;
   std::vector<int> poly_index_, poly_begin_, poly_size_, poly_face_;
   DegenerateHullScratch degenerate_;
 };
