@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "kernels/depth_filters.h"
+#include "kernels/depth_pool.h"
 #include "kernels/footprint_dilation.h"
 #include "kernels/mask_morphology.h"
 #include "kernels/segment_labels.h"
@@ -136,6 +137,13 @@ std::vector<std::pair<std::string, Kernel>> kernels() {
                              : classify_near_depths(s.shadow.near_depth, out);
          benchmark::DoNotOptimize(ok);
        }},
+      {"depth_pool_4",
+       [pooler = DepthPooler({.block = 4, .min_range = 0.2f, .max_range = 7.5f, .drop_isolated_invalid = true}),
+        out = std::vector<float>()](const Scene& s, bool ref) mutable {
+         const bool ok = ref ? reference::pool_depth(s.depth, s.shape, pooler.config(), out)
+                             : pooler.pool(s.depth, s.shape, out);
+         benchmark::DoNotOptimize(ok);
+       }},
       {"clip_rays_to_box",
        [out = RayBoxClip()](const Scene& s, bool ref) mutable {
          const bool ok = ref ? reference::clip_rays_to_box(s.rays(), s.origin, s.box, out)
@@ -223,6 +231,17 @@ int main(int argc, char** argv) {
       if (!labeller.label(in, labels)) state.SkipWithError("bad input");
       for (auto _ : state) benchmark::DoNotOptimize(labeller.label(in, labels));
       state.counters["segments"] = static_cast<double>(labeller.segments().size());
+    })->Unit(benchmark::kMicrosecond)->MinTime(0.1)->Repetitions(3)->ReportAggregatesOnly(true);
+  }
+  for (const auto& [w, h] : kSizes) {  // scalar only: one column
+    const std::string name = "pool_nearest_body_4/" + std::to_string(w) + "x" + std::to_string(h) + "/reference";
+    benchmark::RegisterBenchmark(name.c_str(), [w = w, h = h](benchmark::State& state) {
+      const Scene& s = scene(w, h);
+      std::vector<float> depth;
+      std::vector<std::int32_t> ids;
+      if (!pool_nearest_body(s.depth, s.keys, s.shape, 4, depth, ids)) state.SkipWithError("bad input");
+      for (auto _ : state) benchmark::DoNotOptimize(pool_nearest_body(s.depth, s.keys, s.shape, 4, depth, ids));
+      state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.shape.pixels()));
     })->Unit(benchmark::kMicrosecond)->MinTime(0.1)->Repetitions(3)->ReportAggregatesOnly(true);
   }
   RatioReporter reporter;

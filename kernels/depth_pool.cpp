@@ -108,6 +108,28 @@ bool DepthPooler::pool(std::span<const float> depth, const ImageShape& shape, st
   return true;
 }
 
+namespace {
+
+// One image row into its blocks' nearest body pixels so far, block by block (no division per
+// pixel), within a block in raster order. K > 0: the block side at compile time.
+template <int K>
+void nearest_body_row(const float* d, const std::int32_t* i, int blocks, int k, float* best, std::int32_t* id) {
+  const int side = K > 0 ? K : k;
+  for (int u = 0; u < blocks; ++u, d += side, i += side) {
+    float b = best[u];
+    std::int32_t bi = id[u];
+    for (int j = 0; j < side; ++j) {
+      const bool nearer = d[j] < b && i[j] >= 0;  // NaN and +inf never win
+      b = nearer ? d[j] : b;
+      bi = nearer ? i[j] : bi;
+    }
+    best[u] = b;
+    id[u] = bi;
+  }
+}
+
+}  // namespace
+
 bool pool_nearest_body(std::span<const float> depth, std::span<const std::int32_t> ids, const ImageShape& shape,
                        int block, std::vector<float>& out_depth, std::vector<std::int32_t>& out_ids) {
   const int k = block;
@@ -125,9 +147,10 @@ bool pool_nearest_body(std::span<const float> depth, std::span<const std::int32_
     for (int y = v * k; y < (v + 1) * k; ++y) {
       const float* d = depth.data() + static_cast<std::size_t>(y) * w;
       const std::int32_t* i = ids.data() + static_cast<std::size_t>(y) * w;
-      for (std::size_t x = 0; x < w; ++x) {
-        const std::size_t u = x / static_cast<std::size_t>(k);
-        if (d[x] < best[u] && i[x] >= 0) best[u] = d[x], id[u] = i[x];  // NaN and +inf never win
+      switch (k) {  // the common blocks unrolled
+        case 2: nearest_body_row<2>(d, i, ps.width, 2, best, id); break;
+        case 4: nearest_body_row<4>(d, i, ps.width, 4, best, id); break;
+        default: nearest_body_row<0>(d, i, ps.width, k, best, id); break;
       }
     }
     for (int u = 0; u < ps.width; ++u)
