@@ -18,6 +18,7 @@
 
 #include "kernels/depth_filters.h"
 #include "kernels/depth_pool.h"
+#include "kernels/flying_pixel_resolution.h"
 #include "kernels/footprint_dilation.h"
 #include "kernels/mask_morphology.h"
 #include "kernels/segment_labels.h"
@@ -231,6 +232,20 @@ int main(int argc, char** argv) {
       if (!labeller.label(in, labels)) state.SkipWithError("bad input");
       for (auto _ : state) benchmark::DoNotOptimize(labeller.label(in, labels));
       state.counters["segments"] = static_cast<double>(labeller.segments().size());
+    })->Unit(benchmark::kMicrosecond)->MinTime(0.1)->Repetitions(3)->ReportAggregatesOnly(true);
+  }
+  for (const auto& [w, h] : kSizes) {  // scalar only: one column; the rejected image copied in each time
+    const std::string name = "resolve_flying_pixels/" + std::to_string(w) + "x" + std::to_string(h) + "/reference";
+    benchmark::RegisterBenchmark(name.c_str(), [w = w, h = h](benchmark::State& state) {
+      const Scene& s = scene(w, h);
+      std::vector<float> rejected0, rejected, bound;
+      std::vector<std::uint32_t> kept;
+      if (!reject_flying_pixels(s.depth, s.shape, {}, rejected0)) state.SkipWithError("bad input");
+      for (auto _ : state) {
+        rejected = rejected0;
+        benchmark::DoNotOptimize(resolve_flying_pixels(s.depth, s.shape, rejected, bound, kept));
+      }
+      state.counters["kept"] = static_cast<double>(kept.size());
     })->Unit(benchmark::kMicrosecond)->MinTime(0.1)->Repetitions(3)->ReportAggregatesOnly(true);
   }
   for (const auto& [w, h] : kSizes) {  // scalar only: one column
