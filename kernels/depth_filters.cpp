@@ -107,6 +107,21 @@ void RejectFlyingPixels(const float* in, std::size_t width, std::size_t height,
                    FlyingKernel{config});
 }
 
+void RejectedPixels(const float* depth, const float* rejected, std::size_t n, std::vector<std::uint32_t>& out) {
+  const hn::ScalableTag<float> d;
+  const std::size_t lanes = hn::Lanes(d);
+  const auto one = [&](std::size_t p) {
+    if (is_positive_finite(depth[p]) && !is_positive_finite(rejected[p])) out.push_back(static_cast<std::uint32_t>(p));
+  };
+  std::size_t p = 0;
+  for (; p + lanes <= n; p += lanes) {
+    const auto m = hn::And(ValidDepth(d, hn::LoadU(d, depth + p)), hn::Not(ValidDepth(d, hn::LoadU(d, rejected + p))));
+    if (hn::AllFalse(d, m)) continue;
+    for (std::size_t j = 0; j < lanes; ++j) one(p + j);
+  }
+  for (; p < n; ++p) one(p);
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace cellwatch
 HWY_AFTER_NAMESPACE();
@@ -116,6 +131,14 @@ namespace cellwatch {
 
 HWY_EXPORT(DepthMean3x3);
 HWY_EXPORT(RejectFlyingPixels);
+HWY_EXPORT(RejectedPixels);
+
+bool rejected_pixels(std::span<const float> depth, std::span<const float> rejected, std::vector<std::uint32_t>& out) {
+  if (depth.size() != rejected.size()) return false;
+  out.clear();
+  HWY_DYNAMIC_DISPATCH(RejectedPixels)(depth.data(), rejected.data(), depth.size(), out);
+  return true;
+}
 
 bool depth_mean_3x3(std::span<const float> depth, const ImageShape& shape,
                     const DepthMeanConfig& config, std::vector<float>& out) {

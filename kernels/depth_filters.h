@@ -9,6 +9,7 @@
 #pragma once
 
 #include <limits>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -60,7 +61,14 @@ struct FlyingPixelConfig {
 bool reject_flying_pixels(std::span<const float> depth, const ImageShape& shape,
                           const FlyingPixelConfig& config, std::vector<float>& out);
 
+// The pixels a rejection made invalid: valid in `depth` (is_positive_finite) and not in
+// `rejected`, appended to `out` (cleared first) in raster order — the flying-pixel resolution's
+// list. SIMD over the pixels (a vector of pixels without one costs one test); false, with `out`
+// untouched, when the two images differ in size. Allocation-free once `out` holds that many.
+bool rejected_pixels(std::span<const float> depth, std::span<const float> rejected, std::vector<std::uint32_t>& out);
+
 namespace reference {
+bool rejected_pixels(std::span<const float> depth, std::span<const float> rejected, std::vector<std::uint32_t>& out);
 bool depth_mean_3x3(std::span<const float> depth, const ImageShape& shape,
                     const DepthMeanConfig& config, std::vector<float>& out);
 bool reject_flying_pixels(std::span<const float> depth, const ImageShape& shape,

@@ -17,6 +17,14 @@ float depth_at(std::span<const float> depth, const ImageShape& shape, int x, int
 
 }  // namespace
 
+bool rejected_pixels(std::span<const float> depth, std::span<const float> rejected, std::vector<std::uint32_t>& out) {
+  if (depth.size() != rejected.size()) return false;
+  out.clear();
+  for (std::size_t p = 0; p < depth.size(); ++p)
+    if (is_positive_finite(depth[p]) && !is_positive_finite(rejected[p])) out.push_back(static_cast<std::uint32_t>(p));
+  return true;
+}
+
 bool depth_mean_3x3(std::span<const float> depth, const ImageShape& shape,
                     const DepthMeanConfig& config, std::vector<float>& out) {
   if (!prepare_output(depth, shape, out)) return false;

@@ -13,10 +13,8 @@ bool resolve_flying_pixels(std::span<const float> depth, const ImageShape& shape
   const auto valid = [&](size_t p) { return is_positive_finite(depth[p]); };
   // `kept` first lists every rejected pixel (NaN marks them; an invalid raw pixel takes no part),
   // then, compacted in place, those that keep their reading.
-  kept.clear();
   kept.reserve(n);  // every pixel may be one: push_back never allocates after the first image
-  for (size_t p = 0; p < n; ++p)
-    if (valid(p) && !is_positive_finite(rejected[p])) kept.push_back(static_cast<std::uint32_t>(p));
+  rejected_pixels(depth, rejected, kept);
   // bound: the most each pixel can become. A kept pixel stays what it is; a rejected one becomes at
   // most the farthest valid depth of its window (itself included) and, once decided, exactly its
   // result.

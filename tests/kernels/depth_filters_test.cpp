@@ -160,6 +160,7 @@ TEST_P(DepthFilters, MatchReferenceBitForBitOnRandomImages) {
   auto rng = testing::test_rng();
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<float> simd, ref;
+  std::vector<std::uint32_t> list, list_ref;
   long rejected = 0;
   long mean_valid = 0;
   const auto shapes = testing::stress_shapes(rng, testing::property_cases(200));
@@ -181,8 +182,21 @@ TEST_P(DepthFilters, MatchReferenceBitForBitOnRandomImages) {
     ASSERT_TRUE(same_bits(ref, simd, shape.width))
         << "flying " << shape.width << "x" << shape.height << " thr " << flying_config.jump_abs
         << "+" << flying_config.jump_rel;
-    for (std::size_t i = 0; i < depth.size(); ++i)
-      rejected += is_positive_finite(depth[i]) && !is_positive_finite(ref[i]);
+    long here = 0;
+    for (std::size_t i = 0; i < depth.size(); ++i) here += is_positive_finite(depth[i]) && !is_positive_finite(ref[i]);
+    rejected += here;
+
+    // The list of rejected pixels: every target as the reference, which lists exactly those
+    // counted above; and on an unrelated second image (every combination of valid and invalid).
+    ASSERT_TRUE(rejected_pixels(depth, ref, list));
+    ASSERT_TRUE(reference::rejected_pixels(depth, ref, list_ref));
+    ASSERT_EQ(list, list_ref) << shape.width << "x" << shape.height;
+    ASSERT_EQ(static_cast<long>(list_ref.size()), here);
+    for (std::size_t i = 1; i < list_ref.size(); ++i) ASSERT_LT(list_ref[i - 1], list_ref[i]);
+    const auto other = random_depth(rng, shape, u(rng));
+    ASSERT_TRUE(rejected_pixels(depth, other, list));
+    ASSERT_TRUE(reference::rejected_pixels(depth, other, list_ref));
+    ASSERT_EQ(list, list_ref) << shape.width << "x" << shape.height;
   }
   // The random images exercise both kernels' interesting branches.
   EXPECT_GT(rejected, 100);
@@ -205,10 +219,14 @@ TEST_P(DepthFilters, RejectBadBuffersAndDoNotAllocateAfterWarmUp) {
     ASSERT_TRUE(depth_mean_3x3(depth, shape, {}, out));   // allocation
     EXPECT_GT(testing::allocation_count(), first_call);
   }
+  std::vector<std::uint32_t> list;
+  list.reserve(shape.pixels());
+  EXPECT_FALSE(rejected_pixels(depth, std::span(depth).first(depth.size() - 1), list));
   const auto allocations = testing::allocation_count();
   for (int i = 0; i < 3; ++i) {
     ASSERT_TRUE(depth_mean_3x3(depth, shape, {}, out));
     ASSERT_TRUE(reject_flying_pixels(depth, shape, {}, out));
+    ASSERT_TRUE(rejected_pixels(depth, out, list));
   }
   EXPECT_EQ(testing::allocation_count(), allocations);
 }
