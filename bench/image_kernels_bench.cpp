@@ -238,12 +238,12 @@ int main(int argc, char** argv) {
     const std::string name = "resolve_flying_pixels/" + std::to_string(w) + "x" + std::to_string(h) + "/reference";
     benchmark::RegisterBenchmark(name.c_str(), [w = w, h = h](benchmark::State& state) {
       const Scene& s = scene(w, h);
-      std::vector<float> rejected0, rejected, bound;
+      std::vector<float> rejected0, rejected;
       std::vector<std::uint32_t> kept;
       if (!reject_flying_pixels(s.depth, s.shape, {}, rejected0)) state.SkipWithError("bad input");
       for (auto _ : state) {
         rejected = rejected0;
-        benchmark::DoNotOptimize(resolve_flying_pixels(s.depth, s.shape, rejected, bound, kept));
+        benchmark::DoNotOptimize(resolve_flying_pixels(s.depth, s.shape, rejected, kept));
       }
       state.counters["kept"] = static_cast<double>(kept.size());
     })->Unit(benchmark::kMicrosecond)->MinTime(0.1)->Repetitions(3)->ReportAggregatesOnly(true);

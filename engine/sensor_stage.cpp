@@ -178,7 +178,7 @@ std::span<const float> SensorStage::filter_real(std::span<const float> depth) {
   // At the camera's resolution (pooling comes after).
   if (config_.reject_flying_pixels) {
     reject_flying_pixels(depth, camera_shape_, config_.flying_pixels, filtered_a_);
-    resolve_flying_pixels(depth, camera_shape_, filtered_a_, flying_bound_, kept_flying_);
+    resolve_flying_pixels(depth, camera_shape_, filtered_a_, kept_flying_);
     depth = filtered_a_;
   }
   if (config_.mean_filter) {

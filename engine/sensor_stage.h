@@ -181,7 +181,7 @@ class SensorStage {
   double focal_;  // pixels per unit of depth across a footprint (the smaller focal length)
   std::vector<size_t> component_;  // a small component's pixels (speck removal, holes)
 
-  std::vector<float> filtered_a_, filtered_b_, flying_bound_, join_t_;
+  std::vector<float> filtered_a_, filtered_b_, join_t_;
   std::vector<std::uint32_t> kept_flying_;  // rejected flying pixels that kept their reading
   ShadowIntervals real_, virtual_;
   std::vector<float> near_, virtual_near0_, virtual_near_, real_near_;  // before / after dilation

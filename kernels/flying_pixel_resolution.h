@@ -31,11 +31,11 @@
 namespace cellwatch {
 
 // `depth`: the raw image; `rejected`: reject_flying_pixels' output for it (NaN where a valid raw
-// pixel was rejected), resolved in place. `bound` is scratch (one float per pixel). `kept` receives
-// the rejected pixels that kept their reading, in raster order (the stage joins their fringe to
-// the surface beside it). Returns false, and does nothing, when a buffer does not fit the shape.
+// pixel was rejected, every other pixel as in `depth`), resolved in place. `kept` receives the
+// rejected pixels that kept their reading, in raster order (the stage joins their fringe to the
+// surface beside it). Returns false, and does nothing, when a buffer does not fit the shape.
 // Allocation-free after the first call for an image of this size.
 bool resolve_flying_pixels(std::span<const float> depth, const ImageShape& shape, std::vector<float>& rejected,
-                           std::vector<float>& bound, std::vector<std::uint32_t>& kept);
+                           std::vector<std::uint32_t>& kept);
 
 }  // namespace cellwatch

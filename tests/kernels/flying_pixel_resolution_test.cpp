@@ -18,11 +18,11 @@ namespace {
 using testing::kInf;
 
 std::vector<float> filtered(const std::vector<float>& depth, ImageShape shape, FlyingPixelConfig config = {}) {
-  std::vector<float> out, bound;
+  std::vector<float> out;
   std::vector<std::uint32_t> kept;
   EXPECT_TRUE(reject_flying_pixels(depth, shape, config, out));
   const std::vector<float> marked = out;
-  EXPECT_TRUE(resolve_flying_pixels(depth, shape, out, bound, kept));
+  EXPECT_TRUE(resolve_flying_pixels(depth, shape, out, kept));
   // kept: exactly the rejected pixels that ended at their reading, in raster order.
   std::vector<std::uint32_t> expect;
   for (size_t p = 0; p < depth.size(); ++p)
@@ -160,16 +160,16 @@ TEST(FlyingPixelResolution, RejectsBuffersThatDoNotFitAndAllocatesNothingWhenWar
   const ImageShape shape{16, 12};
   auto rng = testing::case_rng(1);
   const std::vector<float> raw = scene_with_steep_surfaces(rng, shape);
-  std::vector<float> out, bound;
+  std::vector<float> out;
   std::vector<std::uint32_t> kept;
   ASSERT_TRUE(reject_flying_pixels(raw, shape, {}, out));
   std::vector<float> short_out(out.begin(), out.end() - 1);
-  EXPECT_FALSE(resolve_flying_pixels(raw, shape, short_out, bound, kept));
-  EXPECT_FALSE(resolve_flying_pixels(std::span<const float>(raw).first(raw.size() - 1), shape, out, bound, kept));
-  ASSERT_TRUE(resolve_flying_pixels(raw, shape, out, bound, kept));
+  EXPECT_FALSE(resolve_flying_pixels(raw, shape, short_out, kept));
+  EXPECT_FALSE(resolve_flying_pixels(std::span<const float>(raw).first(raw.size() - 1), shape, out, kept));
+  ASSERT_TRUE(resolve_flying_pixels(raw, shape, out, kept));
   ASSERT_TRUE(reject_flying_pixels(raw, shape, {}, out));
   const std::uint64_t before = testing::allocation_count();
-  EXPECT_TRUE(resolve_flying_pixels(raw, shape, out, bound, kept));
+  EXPECT_TRUE(resolve_flying_pixels(raw, shape, out, kept));
   EXPECT_EQ(testing::allocation_count(), before);
 }
 
