@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <random>
 
@@ -126,7 +127,9 @@ TEST_P(DepthPool, AnIsolatedInvalidReadingIsLeftOutOfItsBlock) {
 
 TEST(DepthPoolBodies, ABlockReadsItsNearestBodyPixelAndItsId) {
   // Against the definition on random virtual images: bodies where the depth is finite, none
-  // (NaN, id -1) elsewhere; a block's id is its nearest body pixel's, the first at a tie.
+  // (NaN, id -1) elsewhere, and a few body ids on odd readings (+inf, NaN: never nearest; -0
+  // beside +0: the first one's bits); a block's id is its nearest body pixel's, the first in
+  // raster order at a tie.
   std::mt19937_64 rng(3);
   int none = 0, some = 0;
   for (int c = 0; c < testing::property_cases(300); ++c) {
@@ -135,12 +138,14 @@ TEST(DepthPoolBodies, ABlockReadsItsNearestBodyPixelAndItsId) {
     const ImageShape shape{k * side(rng), k * side(rng)};
     std::vector<float> depth(shape.pixels());
     std::vector<std::int32_t> ids(shape.pixels());
-    std::uniform_int_distribution<int> kind(0, 9), id(0, 5);
+    std::uniform_int_distribution<int> kind(0, 9), id(0, 5), odd(0, 49);
     std::uniform_real_distribution<float> d(0.5f, 1.5f);
+    const float odd_values[] = {kInf, kNaN, 0.0f, -0.0f};
     for (size_t p = 0; p < depth.size(); ++p) {
       const bool body = kind(rng) < 4;
       ids[p] = body ? id(rng) : -1;
       depth[p] = body ? std::round(d(rng) * 8) / 8 : kNaN;  // rounded: ties happen
+      if (body && c % 3 == 1 && odd(rng) < 4) depth[p] = odd_values[odd(rng) % 4];
     }
     std::vector<float> out;
     std::vector<std::int32_t> out_ids;
@@ -162,7 +167,7 @@ TEST(DepthPoolBodies, ABlockReadsItsNearestBodyPixelAndItsId) {
           ASSERT_TRUE(std::isnan(out[q]));
           ++none;
         } else {
-          ASSERT_EQ(out[q], nearest);
+          ASSERT_EQ(std::bit_cast<std::uint32_t>(out[q]), std::bit_cast<std::uint32_t>(nearest)) << "case " << c;
           ++some;
         }
       }
