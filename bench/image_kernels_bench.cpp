@@ -222,43 +222,42 @@ int main(int argc, char** argv) {
       }
     }
   }
-  for (const auto& [w, h] : kSizes) {
-    const std::string name = "label_segments/" + std::to_string(w) + "x" + std::to_string(h) + "/reference";
-    benchmark::RegisterBenchmark(name.c_str(), [w = w, h = h](benchmark::State& state) {
-      const Scene& s = scene(w, h);
-      Labeller labeller(Labeller::Config{0.05f, 0.01f});
-      std::vector<std::int32_t> labels;
-      const LabelInputs in{s.shape, s.mask, s.shadow.t_near, s.shadow.cls, {}};
-      if (!labeller.label(in, labels)) state.SkipWithError("bad input");
-      for (auto _ : state) benchmark::DoNotOptimize(labeller.label(in, labels));
-      state.counters["segments"] = static_cast<double>(labeller.segments().size());
-    })->Unit(benchmark::kMicrosecond)->MinTime(0.1)->Repetitions(3)->ReportAggregatesOnly(true);
-  }
-  for (const auto& [w, h] : kSizes) {  // scalar only: one column; the rejected image copied in each time
-    const std::string name = "resolve_flying_pixels/" + std::to_string(w) + "x" + std::to_string(h) + "/reference";
-    benchmark::RegisterBenchmark(name.c_str(), [w = w, h = h](benchmark::State& state) {
-      const Scene& s = scene(w, h);
-      std::vector<float> rejected0, rejected;
-      std::vector<std::uint32_t> kept;
-      if (!reject_flying_pixels(s.depth, s.shape, {}, rejected0)) state.SkipWithError("bad input");
-      for (auto _ : state) {
-        rejected = rejected0;
-        benchmark::DoNotOptimize(resolve_flying_pixels(s.depth, s.shape, rejected, kept));
-      }
-      state.counters["kept"] = static_cast<double>(kept.size());
-    })->Unit(benchmark::kMicrosecond)->MinTime(0.1)->Repetitions(3)->ReportAggregatesOnly(true);
-  }
-  for (const auto& [w, h] : kSizes) {  // scalar only: one column
-    const std::string name = "pool_nearest_body_4/" + std::to_string(w) + "x" + std::to_string(h) + "/reference";
-    benchmark::RegisterBenchmark(name.c_str(), [w = w, h = h](benchmark::State& state) {
-      const Scene& s = scene(w, h);
-      std::vector<float> depth;
-      std::vector<std::int32_t> ids;
-      if (!pool_nearest_body(s.depth, s.keys, s.shape, 4, depth, ids)) state.SkipWithError("bad input");
-      for (auto _ : state) benchmark::DoNotOptimize(pool_nearest_body(s.depth, s.keys, s.shape, 4, depth, ids));
-      state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.shape.pixels()));
-    })->Unit(benchmark::kMicrosecond)->MinTime(0.1)->Repetitions(3)->ReportAggregatesOnly(true);
-  }
+  // Scalar-only kernels: one column ("reference"), at both sizes.
+  const auto scalar = [](const std::string& kernel, auto body) {
+    for (const auto& [w, h] : kSizes) {
+      const std::string name = kernel + "/" + std::to_string(w) + "x" + std::to_string(h) + "/reference";
+      benchmark::RegisterBenchmark(name.c_str(), [body, w = w, h = h](benchmark::State& state) { body(state, scene(w, h)); })
+          ->Unit(benchmark::kMicrosecond)
+          ->MinTime(0.1)
+          ->Repetitions(3)
+          ->ReportAggregatesOnly(true);
+    }
+  };
+  scalar("label_segments", [](benchmark::State& state, const Scene& s) {
+    Labeller labeller(Labeller::Config{0.05f, 0.01f});
+    std::vector<std::int32_t> labels;
+    const LabelInputs in{s.shape, s.mask, s.shadow.t_near, s.shadow.cls, {}};
+    if (!labeller.label(in, labels)) state.SkipWithError("bad input");
+    for (auto _ : state) benchmark::DoNotOptimize(labeller.label(in, labels));
+    state.counters["segments"] = static_cast<double>(labeller.segments().size());
+  });
+  scalar("resolve_flying_pixels", [](benchmark::State& state, const Scene& s) {  // the rejected image copied in each time
+    std::vector<float> rejected0, rejected;
+    std::vector<std::uint32_t> kept;
+    if (!reject_flying_pixels(s.depth, s.shape, {}, rejected0)) state.SkipWithError("bad input");
+    for (auto _ : state) {
+      rejected = rejected0;
+      benchmark::DoNotOptimize(resolve_flying_pixels(s.depth, s.shape, rejected, kept));
+    }
+    state.counters["kept"] = static_cast<double>(kept.size());
+  });
+  scalar("pool_nearest_body_4", [](benchmark::State& state, const Scene& s) {
+    std::vector<float> depth;
+    std::vector<std::int32_t> ids;
+    if (!pool_nearest_body(s.depth, s.keys, s.shape, 4, depth, ids)) state.SkipWithError("bad input");
+    for (auto _ : state) benchmark::DoNotOptimize(pool_nearest_body(s.depth, s.keys, s.shape, 4, depth, ids));
+    state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(s.shape.pixels()));
+  });
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   reporter.print_ratios(variants);

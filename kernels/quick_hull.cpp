@@ -257,13 +257,11 @@ bool QuickHull::find_horizon(int start, int eye) {
 void QuickHull::group_coplanar_faces() {
   // Sorted with their areas beside them (no lookups into faces_ per comparison); the comparisons
   // see the same areas, so ties end in the same order as sorting the indices by area would.
-  by_area_.clear();
-  for (const int f : alive_) by_area_.push_back({faces_[f].area2, f});
-  std::sort(by_area_.begin(), by_area_.end(), [](const AreaFace& a, const AreaFace& b) { return a.area2 > b.area2; });
-  for (size_t i = 0; i < by_area_.size(); ++i) alive_[i] = by_area_[i].face;
+  std::sort(alive_.begin(), alive_.end(), [](const AliveFace& a, const AliveFace& b) { return a.area2 > b.area2; });
   group_faces_.clear();
   group_begin_.clear();
-  for (const int seed : alive_) {
+  for (const AliveFace& alive : alive_) {
+    const int seed = alive.face;
     if (faces_[seed].group >= 0) continue;
     const int group = static_cast<int>(group_begin_.size());
     const int begin = static_cast<int>(group_faces_.size());
@@ -345,7 +343,7 @@ bool QuickHull::emit(ConvexPolytope& out) {
   out_index_.assign(n, -1);  // first: marks hull vertices
   for (int f = 0; f < face_count_; ++f) {
     if (!faces_[f].alive) continue;
-    alive_.push_back(f);
+    alive_.push_back({faces_[f].area2, f});
     for (const int v : faces_[f].v) {
       if (out_index_[v] >= 0) continue;
       out_index_[v] = 0;

@@ -53,7 +53,7 @@ class QuickHull {
   struct Edge {
     int face, k;
   };
-  struct AreaFace {
+  struct AliveFace {  // a face of the finished mesh, with its area (the grouping's order)
     double area2;
     int face;
   };
@@ -75,14 +75,14 @@ class QuickHull {
 
   std::vector<Face> faces_;  // the first face_count_ are this build's
   int face_count_ = 0;
-  std::vector<int> free_faces_, work_, next_, visible_, new_faces_, alive_;
+  std::vector<int> free_faces_, work_, next_, visible_, new_faces_;
+  std::vector<AliveFace> alive_;
   std::vector<Step> stack_;
   std::vector<Edge> horizon_, ordered_;
   std::vector<int> point_stamp_, point_slot_;      // per point, horizon and loop bookkeeping
   std::vector<int> hull_points_, valence_, first_poly_, second_poly_, out_index_;
   std::vector<unsigned char> removed_;
   std::vector<int> group_faces_, group_begin_;
-  std::vector<AreaFace> by_area_;
   std::vector<int> poly_index_, poly_begin_, poly_size_, poly_face_;
   DegenerateHullScratch degenerate_;
 };
