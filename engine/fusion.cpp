@@ -226,10 +226,11 @@ void Fusion::run_part(Part& p, int search, int allowance) {
 void Fusion::find_candidates(Search& s, int level, const ConvexPolytope& so_far, bool all_known, bool near,
                              std::vector<int>& out) {
   const auto hulls = hulls_[order_[level]];
+  const bool last = level + 1 == static_cast<int>(order_.size());
   out.clear();
   for (int i = 0; i < static_cast<int>(hulls.size()); ++i) {
     if (!takes_part(hulls[i])) continue;
-    if (s.known && all_known && near && hulls[i].link >= 0) {  // an explained all-known continuation
+    if (s.known && last && all_known && near && hulls[i].link >= 0) {  // an explained all-known completion
       ++s.stats.pruned;
       continue;
     }
@@ -315,10 +316,12 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
     }
     unexplained = !known->last_exhausted();
   }
-  // A mixed partial tuple the known space already explains: so is every completion, so its
-  // subtree is dropped. The test costs a unit and one per convex difference it took (at most
-  // what is left here).
-  if (!last && known && !known_here && level >= 1 && left_here >= 2) {
+  // A partial tuple the known space already explains: so is every completion, so its subtree is
+  // dropped. Asked of mixed partial tuples and of all-known ones near the bodies (those lie in K
+  // for their own sensors by construction, but a completion through a real hull of a later sensor
+  // is explained only if that sensor's virtual hulls hold it too: not dropped unasked). The test
+  // costs a unit and one per convex difference it took (at most what is left here).
+  if (!last && known && (!known_here || near_here) && level >= 1 && left_here >= 2) {
     const bool explained = known->explains_within(here, left_here - 2, s.inside);
     const int cost = 1 + known->last_differences();
     spent += cost;

@@ -2,8 +2,11 @@
 // a hull joins a partial tuple only when its bounding box meets the partial intersection's, and
 // the exact convex intersection is taken at every level so that empty tuples die early. A tuple
 // made only of known-body hulls lies in the known space's K by construction; once its partial
-// intersection also lies near the known bodies, every all-known continuation is explained (the
-// robot itself) and dropped: the robot's link-by-link tuples never multiply over sensors.
+// intersection also lies near the known bodies, its all-known completions are explained (the
+// robot itself) and dropped. Its completions through a real hull of a later sensor are not: that
+// sensor may see an object the first ones see only as the robot (hidden behind it), so the
+// partial tuple goes on unless the known space explains it as a whole (then every completion is
+// explained and the subtree is dropped).
 //
 // Bounded work for every input. Each clip operation (a partial tuple intersected with a hull, or
 // with a box) costs one unit of Config::max_clips. A partial tuple whose continuations cannot be
@@ -125,6 +128,8 @@ class Fusion {
   int cover(Search& s, int level, int budget, bool all_known, ReusableList<FusedObject>& out);
   bool takes_part(const ShadowHull& h) const { return link_filter_ == kAllLinks || h.link == link_filter_; }
   // The hulls of sensor order_[level] that may continue the partial tuple `so_far` (boxes meet).
+  // At the last level an all-known partial tuple near the bodies takes no known hull: that
+  // completion is explained. Before it, it does (a completion through a later real hull may not be).
   void find_candidates(Search& s, int level, const ConvexPolytope& so_far, bool all_known, bool near,
                        std::vector<int>& out);
 

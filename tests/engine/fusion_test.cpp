@@ -190,7 +190,7 @@ TEST(Fusion, DroppingExplainedSubtreesLosesNoUnexplainedPoint) {
   // The mixed-subtree rule fires in a few per cent of the cases: at least 200 in every build.
   const int cases = std::max(200, testing::property_cases(200));
   for (int iter = 0; iter < cases; ++iter) {
-    const int n = 3;
+    const int n = 4;
     std::vector<std::vector<ShadowHull>> real(n), virt(n);
     std::vector<ConvexPolytope> bodies;
     for (int b = 0; b < 2; ++b) {
@@ -224,6 +224,35 @@ TEST(Fusion, DroppingExplainedSubtreesLosesNoUnexplainedPoint) {
     }
   }
   EXPECT_GT(dropped, 0);  // the mixed-subtree rule was exercised
+}
+
+TEST(Fusion, AnObjectBehindTheBodiesForAllButOneSensorStaysAnObstacle) {
+  // Four sensors. The first three see only a known body around the region R (their known hulls
+  // and virtual hulls hold it); the fourth sees a real object there, and its virtual hulls do not
+  // hold R. The all-known partial tuples over the first sensors lie near the bodies, but their
+  // completion through the fourth sensor's real hull is not explained: it must be emitted.
+  const Vec3 lo{0, 0, 0}, hi{1, 1, 1};
+  std::vector<std::vector<ShadowHull>> real(4), virt(4);
+  for (int i = 0; i < 3; ++i) {
+    real[i].push_back(box_hull(i, 0, lo, hi, 3));
+    virt[i].push_back(box_hull(i, 0, lo - Vec3{0.1, 0.1, 0.1}, hi + Vec3{0.1, 0.1, 0.1}, 3));
+  }
+  real[3].push_back(box_hull(3, 0, {0.2, 0.2, 0.2}, {0.8, 0.8, 0.8}));
+  real[3].push_back(box_hull(3, 1, {0.5, -2, -2}, {3, 3, 3}, 3));  // a known hull of its own beside R
+  virt[3].push_back(box_hull(3, 1, {0.5, -2, -2}, {3, 3, 3}, 3));
+  const std::vector<ConvexPolytope> bodies = {ConvexPolytope::box(Aabb::from_min_max({-1, -1, -1}, {2, 2, 2}))};
+  std::vector<std::span<const ShadowHull>> hulls(real.begin(), real.end()), virtual_hulls(virt.begin(), virt.end());
+  KnownSpace known;
+  known.set(virtual_hulls, bodies);
+  Fusion fusion({});
+  ReusableList<FusedObject> out;
+  fusion.fuse(hulls, kSpace, out, &known);
+  // The real hull's part outside the fourth sensor's known hull, x in [0.2, 0.5], is unexplained.
+  const Vec3 probe{0.3, 0.5, 0.5};
+  ASSERT_FALSE(known.explains(probe));
+  bool covered = false;
+  for (const FusedObject& o : out) covered = covered || o.polytope.contains(probe, 1e-9);
+  EXPECT_TRUE(covered) << "the object the fourth sensor sees was dropped as the robot";
 }
 
 TEST(Fusion, ManyFragmentsStayWithinTheBudget) {
