@@ -18,6 +18,8 @@ struct Fusion::Search {
   // inside[sensor]: that hull is a known body's, so the path's intersection lies in one of the
   // sensor's virtual hulls (KnownSpace then skips that sensor's containment test).
   std::vector<unsigned char> inside;
+  std::vector<int> sensor_at;         // sensor_at[k]: the sensor of level k on the current path
+  std::vector<unsigned char> used;    // used[sensor]: it has a level on the current path
   std::vector<ConvexPolytope> level;  // level[k] = intersection of the first k+1 chosen hulls
   const ConvexPolytope* head = nullptr;  // a part's first level, instead of level[0]
   std::vector<std::vector<int>> candidates;  // per level: hulls whose boxes meet the partial tuple
@@ -34,6 +36,8 @@ struct Fusion::Search {
   void start(int sensors, KnownSpace* k) {
     chosen.assign(sensors, -1);
     inside.assign(sensors, 0);
+    sensor_at.assign(sensors, -1);
+    used.assign(sensors, 0);
     if (static_cast<int>(level.size()) < sensors + 1) level.resize(sensors + 1);
     if (static_cast<int>(candidates.size()) < sensors) candidates.resize(sensors);
     known = k;
@@ -123,7 +127,7 @@ int Fusion::fuse_in_parts(int budget, ReusableList<FusedObject>& out) {
   const int n = static_cast<int>(order_.size());
   Search& m = *main_;
   std::vector<int>& first = m.candidates[0];
-  find_candidates(m, 0, *space_, true, false, first);
+  find_candidates(m, order_[0], n == 1, *space_, true, false, first);
   if (static_cast<int>(first.size()) > budget) return descend(m, 0, budget, true, false, out);  // a cover of S
   // The first level on this thread; its intersections are the parts' heads.
   heads_.clear();
@@ -142,7 +146,7 @@ int Fusion::fuse_in_parts(int budget, ReusableList<FusedObject>& out) {
     ++m.stats.survived[0];
     const int h = static_cast<int>(head_hull_.size());
     head_hull_.push_back(i);
-    find_candidates(m, 1, head, first_hulls[i].link >= 0, false, m.candidates[1]);
+    find_candidates(m, order_[1], n == 2, head, first_hulls[i].link >= 0, false, m.candidates[1]);
     for (const int j : m.candidates[1]) parts_.push_back({h, j});
   }
   const int count = static_cast<int>(parts_.size()), left = budget - spent;
@@ -211,10 +215,13 @@ void Fusion::run_part(Part& p, int search, int allowance) {
   Search& s = *searches_[static_cast<size_t>(search)];
   std::fill(s.chosen.begin(), s.chosen.end(), -1);
   std::fill(s.inside.begin(), s.inside.end(), 0);
+  std::fill(s.used.begin(), s.used.end(), 0);
   const int first = head_hull_[p.head];
   const bool known_head = hulls_[order_[0]][first].link >= 0;
   s.chosen[order_[0]] = first;
   s.inside[order_[0]] = known_head;
+  s.sensor_at[0] = order_[0], s.sensor_at[1] = order_[1];
+  s.used[order_[0]] = s.used[order_[1]] = 1;
   s.head = &heads_[p.head];
   p.search = search;
   p.begin = static_cast<int>(s.out.size());
@@ -223,10 +230,9 @@ void Fusion::run_part(Part& p, int search, int allowance) {
   p.end = static_cast<int>(s.out.size());
 }
 
-void Fusion::find_candidates(Search& s, int level, const ConvexPolytope& so_far, bool all_known, bool near,
-                             std::vector<int>& out) {
-  const auto hulls = hulls_[order_[level]];
-  const bool last = level + 1 == static_cast<int>(order_.size());
+void Fusion::find_candidates(Search& s, int sensor, bool last, const ConvexPolytope& so_far, bool all_known,
+                             bool near, std::vector<int>& out) {
+  const auto hulls = hulls_[sensor];
   out.clear();
   for (int i = 0; i < static_cast<int>(hulls.size()); ++i) {
     if (!takes_part(hulls[i])) continue;
@@ -238,11 +244,44 @@ void Fusion::find_candidates(Search& s, int level, const ConvexPolytope& so_far,
   }
 }
 
+int Fusion::next_sensor(const Search& s, const ConvexPolytope& so_far, bool real_first) const {
+  const Aabb& box = so_far.bounds();
+  int best = -1, best_rank = 0;
+  for (const int sensor : order_) {
+    if (s.used[sensor]) continue;
+    int count = 0;
+    bool real = false;
+    for (const ShadowHull& h : hulls_[sensor]) {
+      if (!takes_part(h) || !h.polytope.bounds().intersects(box)) continue;
+      ++count;
+      real = real || h.link < 0;
+    }
+    if (count == 0) return sensor;  // no completion: the partial tuple ends here
+    const int rank = real_first && !real ? count + (1 << 20) : count;
+    if (best < 0 || rank < best_rank) best = sensor, best_rank = rank;
+  }
+  return best;
+}
+
+bool Fusion::real_hull_ahead(const Search& s, const ConvexPolytope& so_far) const {
+  for (int sensor = 0; sensor < static_cast<int>(hulls_.size()); ++sensor) {
+    if (s.used[sensor]) continue;
+    for (const ShadowHull& h : hulls_[sensor])
+      if (takes_part(h) && h.link < 0 && h.polytope.bounds().intersects(so_far.bounds())) return true;
+  }
+  return false;
+}
+
 int Fusion::descend(Search& s, int level, int budget, bool all_known, bool near, ReusableList<FusedObject>& out) {
-  const int sensor = order_[level];
   const ConvexPolytope& so_far = level == 0 ? *space_ : level == 1 && s.head ? *s.head : s.level[level - 1];
+  // The first two levels in the fixed order (the parts are pairs of them); after that the sensor
+  // with the fewest candidates first: a sensor that sees the partial tuple's box as free ends it
+  // before the others multiply it.
+  // An all-known partial tuple near the bodies goes on only through a real hull still to come:
+  // the sensors that have one first, so that its all-known branches run out of them soon.
+  const int sensor = level < 2 ? order_[level] : next_sensor(s, so_far, s.known && all_known && near);
   std::vector<int>& candidates = s.candidates[level];
-  find_candidates(s, level, so_far, all_known, near, candidates);
+  find_candidates(s, sensor, level + 1 == static_cast<int>(order_.size()), so_far, all_known, near, candidates);
   const int count = static_cast<int>(candidates.size());
   if (count > budget) {
     const int spent = cover(s, level, budget, all_known, out);
@@ -250,6 +289,8 @@ int Fusion::descend(Search& s, int level, int budget, bool all_known, bool near,
     return spent;
   }
 
+  s.sensor_at[level] = sensor;
+  s.used[sensor] = 1;
   int spent = 0;
   for (int k = 0; k < count; ++k) {
     // This candidate may spend all that is left except a reserve for each sibling after it.
@@ -261,12 +302,13 @@ int Fusion::descend(Search& s, int level, int budget, bool all_known, bool near,
   }
   s.chosen[sensor] = -1;
   s.inside[sensor] = 0;
+  s.used[sensor] = 0;
   return spent;
 }
 
 int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, ReusableList<FusedObject>& out) {
   const int n = static_cast<int>(order_.size());
-  const int sensor = order_[level];
+  const int sensor = s.sensor_at[level];
   const ConvexPolytope& so_far = level == 0 ? *space_ : level == 1 && s.head ? *s.head : s.level[level - 1];
   const ShadowHull& h = hulls_[sensor][i];
   const bool known_here = all_known && h.link >= 0;
@@ -292,7 +334,10 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
     left_here -= known->last_differences();
     if (s.total) s.total->fetch_add(known->last_differences(), std::memory_order_relaxed);
   }
-  if (near_here && level + 1 == n) {
+  // Near the bodies, an all-known partial tuple's all-known completions are explained: what may
+  // stay goes through a real hull of a sensor still to come. None of those meets it (always so
+  // at the last level): nothing in its subtree stays.
+  if (near_here && !real_hull_ahead(s, here)) {
     ++s.stats.pruned;
     return spent;
   }
@@ -344,7 +389,6 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
 }
 
 int Fusion::cover(Search& s, int level, int budget, bool all_known, ReusableList<FusedObject>& out) {
-  const int n = static_cast<int>(order_.size());
   s.cover = level == 0 ? *space_ : level == 1 && s.head ? *s.head : s.level[level - 1];
   int spent = 0;
   if (voxels_ && budget > 0) {  // every completion lies in voxels marked by every sensor
@@ -353,9 +397,10 @@ int Fusion::cover(Search& s, int level, int budget, bool all_known, ReusableList
   }
   // Every completion lies, for each remaining sensor, in one of its hulls that meets the partial
   // tuple: clip to the box around those (while the budget lasts); none at all: no completion.
-  for (int l = level; l < n; ++l) {
+  for (const int sensor : order_) {
+    if (s.used[sensor]) continue;
     Aabb box;
-    for (const ShadowHull& h : hulls_[order_[l]])
+    for (const ShadowHull& h : hulls_[sensor])
       if (takes_part(h) && h.polytope.bounds().intersects(s.cover.bounds())) box.extend(h.polytope.bounds());
     if (box.empty()) return spent;
     if (spent == budget) continue;

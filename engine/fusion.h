@@ -1,12 +1,17 @@
-// Step A4: intersect shadow hulls over sensors. Depth-first over sensors (fewest hulls first):
+// Step A4: intersect shadow hulls over sensors. Depth-first over sensors (order: below):
 // a hull joins a partial tuple only when its bounding box meets the partial intersection's, and
 // the exact convex intersection is taken at every level so that empty tuples die early. A tuple
 // made only of known-body hulls lies in the known space's K by construction; once its partial
 // intersection also lies near the known bodies, its all-known completions are explained (the
 // robot itself) and dropped. Its completions through a real hull of a later sensor are not: that
 // sensor may see an object the first ones see only as the robot (hidden behind it), so the
-// partial tuple goes on unless the known space explains it as a whole (then every completion is
-// explained and the subtree is dropped).
+// partial tuple goes on while such a hull meets its box, unless the known space explains it as a
+// whole (then every completion is explained and the subtree is dropped).
+// The sensor order: the first two by ascending hull count (the parts below are pairs of them);
+// after that, per partial tuple, the sensor with the fewest hulls whose boxes meet it (fail
+// first: a sensor that sees its box as free ends it at once) — for an all-known partial tuple
+// near the bodies, among the sensors with a real hull there (its all-known branches then run out
+// of real hulls ahead, and end, soon).
 //
 // Bounded work for every input. Each clip operation (a partial tuple intersected with a hull, or
 // with a box) costs one unit of Config::max_clips. A partial tuple whose continuations cannot be
@@ -69,13 +74,14 @@ class Fusion {
     int clips = 0;             // clip operations spent (<= max_clips)
     int covers = 0;            // partial tuples emitted unrefined (the fallback)
     int known_covers = 0;      // of which all-known partial tuples (the robot may show as an obstacle)
-    int pruned = 0;            // partial tuples dropped as explained (all-known and near the bodies)
-    int explained = 0;         // mixed tuples (partial or complete) dropped as wholly explained by the known space
+    int pruned = 0;            // all-known completions dropped as explained (near the bodies)
+    int explained = 0;         // tuples dropped as wholly explained by the known space: mixed ones (partial or
+                               // complete), all-known partial ones near the bodies
     int voxel_pruned = 0;      // partial tuples dropped: no voxel marked by every sensor in their box
     int parts = 0;             // independent parts the search ran in (0: the serial search)
     bool overrun = false;      // the parts needed more than the budget: the first level's covers
     std::vector<int> tried, survived;
-    std::vector<int> order;    // the search order: sensors by ascending hull count
+    std::vector<int> order;    // sensors by ascending hull count (the first two levels; then per partial tuple)
   };
 
   // fuse() cannot fail (bounded work, covers instead of overflow); the status stays for callers.
@@ -127,11 +133,16 @@ class Fusion {
   // Emits the partial tuple of `level` as a cover of all its completions; returns the clips spent.
   int cover(Search& s, int level, int budget, bool all_known, ReusableList<FusedObject>& out);
   bool takes_part(const ShadowHull& h) const { return link_filter_ == kAllLinks || h.link == link_filter_; }
-  // The hulls of sensor order_[level] that may continue the partial tuple `so_far` (boxes meet).
-  // At the last level an all-known partial tuple near the bodies takes no known hull: that
-  // completion is explained. Before it, it does (a completion through a later real hull may not be).
-  void find_candidates(Search& s, int level, const ConvexPolytope& so_far, bool all_known, bool near,
+  // The hulls of `sensor` that may continue the partial tuple `so_far` (boxes meet). `last`: the
+  // sensor completes the tuple; only then an all-known partial tuple near the bodies takes no known
+  // hull (that completion is explained; before it, a completion through a later real hull may not be).
+  void find_candidates(Search& s, int sensor, bool last, const ConvexPolytope& so_far, bool all_known, bool near,
                        std::vector<int>& out);
+  // The unused sensor with the fewest candidates for `so_far` (ties: the fixed order); with
+  // real_first, among those with a real candidate if any has one.
+  int next_sensor(const Search& s, const ConvexPolytope& so_far, bool real_first) const;
+  // Some unused sensor has a real (not known) hull whose box meets `so_far`.
+  bool real_hull_ahead(const Search& s, const ConvexPolytope& so_far) const;
 
   Config config_;
   std::span<const std::span<const ShadowHull>> hulls_;
