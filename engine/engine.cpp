@@ -114,6 +114,8 @@ struct Engine::Impl {
   std::unique_ptr<SafetyZoneGenerator> zone_generator;
   std::vector<DepthImage> virtual_depth;
   std::vector<IdImage> virtual_links;
+  // Per sensor: whichever thread renders its virtual image, the render's lists are the sensor's.
+  std::vector<RenderScratch> render_scratch;
   JointConfigurations configurations;
   SafetyZones zones;
   int zone_failed = -1;  // the swept zone that failed in this cycle's zone task (-1: none)
@@ -244,6 +246,7 @@ struct Engine::Impl {
     }
     virtual_depth.resize(n);
     virtual_links.resize(n);
+    render_scratch.resize(n);
     report.camera_shift.reserve(n);
     for (auto* v : {&report.segments, &report.hidden_pixels, &report.robot_pixels, &report.speck_pixels,
                     &report.fusion_tried, &report.fusion_survived})
@@ -349,7 +352,7 @@ struct Engine::Impl {
       virtual_links[i] = static_ids[i];
       return;
     }
-    robot_scene->render(cameras[i], virtual_depth[i], virtual_links[i]);
+    robot_scene->render(cameras[i], virtual_depth[i], virtual_links[i], 0, &render_scratch[i]);
     if (static_depth.empty()) return;
     auto& d = virtual_depth[i].pixels;
     auto& id = virtual_links[i].pixels;

@@ -37,7 +37,8 @@ bool RobotScene::set_configuration(std::span<const double> q) {
   return true;
 }
 
-bool RobotScene::render(const Sensor& sensor, DepthImage& depth, IdImage& link_ids, double pull_margin) const {
+bool RobotScene::render(const Sensor& sensor, DepthImage& depth, IdImage& link_ids, double pull_margin,
+                        RenderScratch* scratch) const {
   if (!posed_) {
     depth.resize(sensor.width(), sensor.height(), kInvalidDepth);
     link_ids.resize(sensor.width(), sensor.height(), kNoId);
@@ -45,7 +46,7 @@ bool RobotScene::render(const Sensor& sensor, DepthImage& depth, IdImage& link_i
   }
   RenderOptions options;
   options.pull_towards_sensor = pull_margin;
-  return scene_.render(sensor, depth, link_ids, options);
+  return scene_.render(sensor, depth, link_ids, options, scratch);
 }
 
 }  // namespace cellwatch

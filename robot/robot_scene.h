@@ -65,8 +65,10 @@ class RobotScene {
   // within the sensor's range, link_ids = link index where seen (kNoId elsewhere). Every valid range
   // is pulled towards the sensor by pull_margin metres (clamped at 0) so that measurements of the
   // real robot fall behind it. Allocation-free after warm-up; safe to call from several threads
-  // for different images. Returns false (all pixels invalid) before the first set_configuration.
-  bool render(const Sensor& sensor, DepthImage& depth, IdImage& link_ids, double pull_margin = 0) const;
+  // for different images (and scratch: RaycastScene::render). Returns false (all pixels invalid)
+  // before the first set_configuration.
+  bool render(const Sensor& sensor, DepthImage& depth, IdImage& link_ids, double pull_margin = 0,
+              RenderScratch* scratch = nullptr) const;
 
   const RobotModel& model() const { return parts_.model(); }
   // For adding further known objects (ids must not collide with link indices: use >= link_count()).

@@ -363,7 +363,16 @@ Aabb RaycastScene::part_bounds_W(int part) const {
   return transformed_bounds(p.bounds_P, p.X_WP);
 }
 
-bool RaycastScene::render(const Sensor& sensor, DepthImage& depth, IdImage& ids, const RenderOptions& options) const {
+namespace {
+// Only touched without a caller's scratch: a thread_local's first use on a thread allocates.
+RenderScratch& thread_scratch() {
+  thread_local RenderScratch s;
+  return s;
+}
+}  // namespace
+
+bool RaycastScene::render(const Sensor& sensor, DepthImage& depth, IdImage& ids, const RenderOptions& options,
+                          RenderScratch* scratch) const {
   const int w = sensor.width(), h = sensor.height();
   depth.resize(w, h, kInvalidDepth);
   ids.resize(w, h, kNoId);
@@ -373,12 +382,10 @@ bool RaycastScene::render(const Sensor& sensor, DepthImage& depth, IdImage& ids,
   // tile t's parts are tile_parts[tile_begin[t] .. tile_begin[t + 1])).
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   const size_t tiles = static_cast<size_t>(tiles_x) * static_cast<size_t>(tiles_y);
-  struct Rect {
-    int part, tx0, ty0, tx1, ty1;
-    float near;  // the part's nearest possible hit: the distance from the sensor to its box
-  };
-  thread_local std::vector<Rect> rects;
-  thread_local std::vector<int> tile_begin, tile_parts;
+  RenderScratch& s = scratch ? *scratch : thread_scratch();
+  using Rect = RenderScratch::Rect;
+  std::vector<Rect>& rects = s.rects;
+  std::vector<int>&tile_begin = s.tile_begin, &tile_parts = s.tile_parts;
   rects.clear();
   for (int i = 0; i < part_count(); ++i) {
     if (!impl_->parts[static_cast<size_t>(i)]->enabled) continue;
@@ -418,7 +425,7 @@ bool RaycastScene::render(const Sensor& sensor, DepthImage& depth, IdImage& ids,
   // Nearest first (the tiles' lists keep this order): a lane stops at the first part that starts
   // beyond its hit so far.
   std::sort(rects.begin(), rects.end(), [](const Rect& a, const Rect& b) { return a.near < b.near || (a.near == b.near && a.part < b.part); });
-  thread_local std::vector<float> part_near;
+  std::vector<float>& part_near = s.part_near;
   part_near.resize(impl_->parts.size());
   for (const Rect& r : rects) part_near[static_cast<size_t>(r.part)] = r.near;
   tile_begin.assign(tiles + 1, 0);

@@ -20,12 +20,16 @@
 //
 // Threading: add_*, set_pose, set_enabled and commit must not run concurrently with anything else;
 // after commit(), render() may be called concurrently from several threads (for different output
-// images). Allocation: render(), set_pose() and commit() allocate nothing once warmed up.
+// images and scratch). Allocation: set_pose() and commit() allocate nothing once warmed up, nor
+// does render() with a caller's RenderScratch once that has served a render; without one it uses
+// its thread's own, so a thread's first renders allocate (a per-cycle caller on a thread pool,
+// whose tasks may land on a thread that has not rendered yet, passes its own).
 #pragma once
 
 #include <array>
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "kernels/aabb.h"
 #include "kernels/pose.h"
@@ -42,6 +46,19 @@ struct RenderOptions {
   // Trace only pixels onto which some enabled part's world bounding box can project (a
   // conservative region: the result is identical to tracing every pixel). false traces every pixel.
   bool restrict_to_parts = true;
+};
+
+// The lists one render() builds (parts per image tile), kept between calls.
+class RenderScratch {
+ private:
+  friend class RaycastScene;
+  struct Rect {
+    int part, tx0, ty0, tx1, ty1;
+    float near;  // the part's nearest possible hit: the distance from the sensor to its box
+  };
+  std::vector<Rect> rects;
+  std::vector<int> tile_begin, tile_parts;
+  std::vector<float> part_near;
 };
 
 class RaycastScene {
@@ -82,7 +99,9 @@ class RaycastScene {
   // real sensor); ids = the hit part's id, kNoId exactly where depth is NaN. Resizes the images
   // (reusing their capacity: no allocation after warm-up). Returns false, with all pixels
   // invalid, when changes are pending (set_pose/set_enabled/add without commit).
-  bool render(const Sensor& sensor, DepthImage& depth, IdImage& ids, const RenderOptions& options = {}) const;
+  // With `scratch` null, the calling thread's own.
+  bool render(const Sensor& sensor, DepthImage& depth, IdImage& ids, const RenderOptions& options = {},
+              RenderScratch* scratch = nullptr) const;
 
  private:
   struct Impl;

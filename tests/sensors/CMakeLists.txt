@@ -15,4 +15,5 @@ cellwatch_test(cellwatch_sensors_tests
     sensor_test.cpp
     shape_test.cpp
     surveilled_space_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/kernels/allocation_counter.cpp
   LIBS cellwatch_sensors)

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "sensors/shape.h"
+#include "tests/kernels/allocation_counter.h"
 #include "tests/sensors/sensors_test_support.h"
 #include "tests/support/property.h"
 
@@ -325,6 +326,33 @@ TEST(RaycastScene, ConcurrentRendersEqualSerialOnes) {
     }
     EXPECT_EQ(ids[k].pixels, ids_parallel[k].pixels);
   }
+}
+
+TEST(RaycastScene, RenderWithItsOwnScratchAllocatesNothingOnAThreadThatNeverRendered) {
+  // A per-cycle caller on a thread pool: the task that renders a sensor may land on a thread that
+  // has not rendered before. With the caller's scratch warmed up, that thread allocates nothing.
+  auto rng = testing::test_rng();
+  RaycastScene scene;
+  for (int k = 0; k < 6; ++k) scene.set_pose(random_shape(rng, k).add_to(scene, k), testing::random_pose(rng, 1));
+  scene.commit();
+  const Sensor sensor = testing::random_sensor(rng, DepthKind::radial, 64, 48);
+  DepthImage depth, expected;
+  IdImage ids, expected_ids;
+  RenderScratch scratch;
+  ASSERT_TRUE(scene.render(sensor, expected, expected_ids, {}, &scratch));
+  std::uint64_t allocations = 1;
+  bool rendered = false;
+  depth = expected;
+  ids = expected_ids;
+  std::thread fresh([&] {
+    const auto before = testing::allocation_count();
+    rendered = scene.render(sensor, depth, ids, {}, &scratch);
+    allocations = testing::allocation_count() - before;
+  });
+  fresh.join();
+  ASSERT_TRUE(rendered);
+  EXPECT_EQ(allocations, 0u) << (testing::counts_every_malloc() ? "malloc" : "operator new");
+  EXPECT_EQ(ids.pixels, expected_ids.pixels);
 }
 
 }  // namespace
