@@ -252,7 +252,7 @@ int Fusion::next_sensor(const Search& s, const ConvexPolytope& so_far, bool real
     int count = 0;
     bool real = false;
     for (const ShadowHull& h : hulls_[sensor]) {
-      if (!takes_part(h) || !h.polytope.bounds().intersects(box)) continue;
+      if (!meets(h, box)) continue;
       ++count;
       real = real || h.link < 0;
     }
@@ -267,7 +267,7 @@ bool Fusion::real_hull_ahead(const Search& s, const ConvexPolytope& so_far) cons
   for (int sensor = 0; sensor < static_cast<int>(hulls_.size()); ++sensor) {
     if (s.used[sensor]) continue;
     for (const ShadowHull& h : hulls_[sensor])
-      if (takes_part(h) && h.link < 0 && h.polytope.bounds().intersects(so_far.bounds())) return true;
+      if (h.link < 0 && meets(h, so_far.bounds())) return true;
   }
   return false;
 }
@@ -401,7 +401,7 @@ int Fusion::cover(Search& s, int level, int budget, bool all_known, ReusableList
     if (s.used[sensor]) continue;
     Aabb box;
     for (const ShadowHull& h : hulls_[sensor])
-      if (takes_part(h) && h.polytope.bounds().intersects(s.cover.bounds())) box.extend(h.polytope.bounds());
+      if (meets(h, s.cover.bounds())) box.extend(h.polytope.bounds());
     if (box.empty()) return spent;
     if (spent == budget) continue;
     ++spent;

@@ -74,7 +74,8 @@ class Fusion {
     int clips = 0;             // clip operations spent (<= max_clips)
     int covers = 0;            // partial tuples emitted unrefined (the fallback)
     int known_covers = 0;      // of which all-known partial tuples (the robot may show as an obstacle)
-    int pruned = 0;            // all-known completions dropped as explained (near the bodies)
+    int pruned = 0;            // all-known tuples near the bodies dropped as explained: the last sensor's known
+                               // hulls, and partial tuples with no real hull ahead
     int explained = 0;         // tuples dropped as wholly explained by the known space: mixed ones (partial or
                                // complete), all-known partial ones near the bodies
     int voxel_pruned = 0;      // partial tuples dropped: no voxel marked by every sensor in their box
@@ -133,6 +134,8 @@ class Fusion {
   // Emits the partial tuple of `level` as a cover of all its completions; returns the clips spent.
   int cover(Search& s, int level, int budget, bool all_known, ReusableList<FusedObject>& out);
   bool takes_part(const ShadowHull& h) const { return link_filter_ == kAllLinks || h.link == link_filter_; }
+  // h may continue a partial tuple with this box: it takes part and the boxes meet.
+  bool meets(const ShadowHull& h, const Aabb& box) const { return takes_part(h) && h.polytope.bounds().intersects(box); }
   // The hulls of `sensor` that may continue the partial tuple `so_far` (boxes meet). `last`: the
   // sensor completes the tuple; only then an all-known partial tuple near the bodies takes no known
   // hull (that completion is explained; before it, a completion through a later real hull may not be).

@@ -8,8 +8,8 @@
 // input. They never allocate once `out` has the capacity for the image.
 #pragma once
 
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 

@@ -385,7 +385,8 @@ bool RaycastScene::render(const Sensor& sensor, DepthImage& depth, IdImage& ids,
   RenderScratch& s = scratch ? *scratch : thread_scratch();
   using Rect = RenderScratch::Rect;
   std::vector<Rect>& rects = s.rects;
-  std::vector<int>&tile_begin = s.tile_begin, &tile_parts = s.tile_parts;
+  std::vector<int>& tile_begin = s.tile_begin;
+  std::vector<int>& tile_parts = s.tile_parts;
   rects.clear();
   for (int i = 0; i < part_count(); ++i) {
     if (!impl_->parts[static_cast<size_t>(i)]->enabled) continue;
