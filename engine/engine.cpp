@@ -322,7 +322,8 @@ struct Engine::Impl {
       const ShadowIntervals& iv = stages[i]->intervals();
       attribution_views[i] = {&sensors[i], stages[i]->pool() > 1 ? stages[i]->pooled_depth() : in.frames[i].depth,
                               stages[i]->labels(), outputs[i].hulls.items(), iv.cls,
-                              iv.t_near, iv.t_far, stages[i]->near_depth(), sc.noise_margin, sc.noise_margin_per_m};
+                              iv.t_near, iv.t_far, stages[i]->near_depth(), sc.noise_margin, sc.noise_margin_per_m,
+                              stages[i]->virtual_near_depth()};
     }
     const auto objects = fused.items();
     if (report.collision_object >= 0 && report.collision_object < static_cast<int>(objects.size()))

@@ -12,6 +12,7 @@ const char* to_string(SegmentKind k) {
     case SegmentKind::surface: return "surface";
     case SegmentKind::boundary_band: return "boundary_band";
     case SegmentKind::near_known: return "near_known";
+    case SegmentKind::object_at_known: return "object_at_known";
     case SegmentKind::known: return "known";
     case SegmentKind::no_reading: return "no_reading";
     case SegmentKind::beyond_range: return "beyond_range";
@@ -58,7 +59,8 @@ void ObjectAttribution::explain(const FusedObject& object, std::span<const Senso
         v.classes.size() != v.labels.size() || v.t_near.size() != v.labels.size() || v.t_far.size() != v.labels.size() ||
         v.near.size() != v.labels.size())
       continue;
-    bool touches_known = false, hidden = false;
+    bool hidden = false;
+    const bool with_known = v.virtual_near.size() == v.labels.size();
     e.u_min = w;
     e.v_min = rows;
     for (int y = 0; y < rows; ++y)
@@ -81,9 +83,15 @@ void ObjectAttribution::explain(const FusedObject& object, std::span<const Senso
           ++e.boundary;
         else if (v.classes[p] == kSurface) ++e.surface;
         else ++e.beyond_box;
-        if (!touches_known && hull.link < 0)
-          touches_known = (x > 0 && known_label(p - 1)) || (x + 1 < w && known_label(p + 1)) ||
-                          (y > 0 && known_label(p - w)) || (y + 1 < rows && known_label(p + w));
+        if (hull.link < 0) {
+          e.known_contacts += (x > 0 && known_label(p - 1)) + (x + 1 < w && known_label(p + 1)) +
+                              (y > 0 && known_label(p - w)) + (y + 1 < rows && known_label(p + w));
+          if (with_known && v.virtual_near[p] < INFINITY) {
+            ++e.on_known;
+            // A hidden ray (near 0) is no measurement of the body.
+            e.unmatched += v.near[p] > 0 && v.virtual_near[p] - v.near[p] <= config_.unmatched_jump;
+          }
+        }
       }
     if (e.pixels == 0) {
       e.u_min = e.v_min = 0;
@@ -97,7 +105,9 @@ void ObjectAttribution::explain(const FusedObject& object, std::span<const Senso
     } else if (e.boundary > 0 && 2 * e.boundary >= e.surface + e.boundary) {
       e.kind = SegmentKind::boundary_band;  // also beside a known body: the layer is what matters
     } else {
-      e.kind = touches_known ? SegmentKind::near_known : SegmentKind::surface;
+      e.kind = e.known_contacts == 0          ? SegmentKind::surface
+               : 2 * e.unmatched > e.pixels ? SegmentKind::near_known
+                                            : SegmentKind::object_at_known;
     }
   }
 }

@@ -21,7 +21,12 @@ namespace cellwatch {
 enum class SegmentKind : std::uint8_t {
   surface,          // measured surface inside the box
   boundary_band,    // measured surface, most of it within the noise band of the clip box's far side
-  near_known,       // measured surface touching a known body's pixels (robot-adjacent leftover)
+  near_known,       // measured surface touching a known body's pixels, most of it on the body's
+                    // virtual image and nearer than it by less than a depth jump: the body's own
+                    // pixels measured too near to be recognised (a robot-adjacent leftover)
+  object_at_known,  // measured surface touching a known body's pixels, most of it off the body's
+                    // image or well in front of it: an object in front of or beside the body
+                    // (what it and the body hide from the sensors, none may see)
   known,            // a known body's pixels (robot link or known object)
   no_reading,       // hidden: invalid pixels (NaN, 0, inf: dropout, no return)
   beyond_range,     // hidden: readings beyond the sensor's max range
@@ -42,6 +47,9 @@ struct SegmentExplanation {
   int surface = 0, boundary = 0, beyond_box = 0, no_reading = 0, beyond_range = 0, nearer_than_min = 0, in_front = 0;
   int u_min = 0, v_min = 0, u_max = -1, v_max = -1;  // pixel box (inclusive); empty when u_max < u_min
   bool at_border = false;  // the segment touches the image border
+  // A measured segment: its 4-adjacent pairs with known pixels; its pixels on a known body's virtual
+  // image; and how many of those are nearer than the body's image by at most a depth jump.
+  int known_contacts = 0, on_known = 0, unmatched = 0;
 };
 
 // The kind of a hidden segment: the most frequent cause among its pixels (the others are measured
@@ -54,6 +62,10 @@ class ObjectAttribution {
     // A surface pixel counts as in the boundary band when its occupied interval along the ray is
     // shorter than this many noise margins: its reading lies within the noise of the box's far side.
     double band_margins = 2.0;
+    // A measured pixel on a known body's virtual image and nearer than it by at most this (metres:
+    // the segmentation's default depth jump) may be the body's own, measured too near (noise,
+    // calibration); one farther in front of it is something else.
+    double unmatched_jump = 0.1;
   };
   // One sensor's last real pass.
   struct SensorView {
@@ -65,6 +77,9 @@ class ObjectAttribution {
     std::span<const float> t_near, t_far;     // occupied interval per pixel, before dilation
     std::span<const float> near;              // near depth after dilation (0: hidden ray)
     float noise_margin = 0, noise_margin_per_m = 0;
+    // The known bodies' virtual near depths the pixels were matched against (inf: no body there;
+    // empty: no known bodies).
+    std::span<const float> virtual_near;
   };
 
   ObjectAttribution() = default;

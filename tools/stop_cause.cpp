@@ -26,7 +26,12 @@ std::string segment_words(const SegmentExplanation& e, const Sensor& s) {
     case SegmentKind::boundary_band:
       return px + " of surface within the noise band of the clip box's boundary (" + count_text(e.boundary) +
              " of them)";
-    case SegmentKind::near_known: return "a surface of " + px + " next to a known body's pixels";
+    case SegmentKind::near_known:
+      return "a surface of " + px + " next to a known body's pixels, " + count_text(e.unmatched) +
+             " of them on its image and within a depth jump of it (the body's own, measured too near)";
+    case SegmentKind::object_at_known:
+      return "a surface of " + px + " of an object at a known body (" + count_text(e.on_known) +
+             " on the body's image, " + count_text(e.unmatched) + " of them within a depth jump of it)";
     case SegmentKind::known: return px + " of a known body";
     case SegmentKind::surface: return "a surface of " + px;
     case SegmentKind::not_intersected: return "not intersected (a cover)";
@@ -55,6 +60,7 @@ const char* to_string(StopCause c) {
     case StopCause::in_front_of_box: return "occluder in front of the clip box";
     case StopCause::boundary_specks: return "specks at the clip box boundary";
     case StopCause::robot_adjacent: return "robot-adjacent leftover";
+    case StopCause::robot_blind_spot: return "blind spot at the robot (behind it and an object beside it)";
     case StopCause::pseudo_object: return "pseudo-object (space no sensor sees)";
     case StopCause::unknown_object: return "unknown object (real or pseudo-object)";
     case StopCause::frame: return "frame missing, stale or mis-sized";
@@ -75,6 +81,7 @@ const char* to_key(StopCause c) {
     case StopCause::in_front_of_box: return "in_front_of_box";
     case StopCause::boundary_specks: return "boundary_specks";
     case StopCause::robot_adjacent: return "robot_adjacent";
+    case StopCause::robot_blind_spot: return "robot_blind_spot";
     case StopCause::pseudo_object: return "pseudo_object";
     case StopCause::unknown_object: return "unknown_object";
     case StopCause::frame: return "frame";
@@ -105,6 +112,10 @@ const char* advice(StopCause c) {
     case StopCause::robot_adjacent:
       return "pixels next to the robot were not recognised as it: check the calibration (engine.calibration_error, "
              "engine.match_sigmas) and the robot model";
+    case StopCause::robot_blind_spot:
+      return "an object in front of or beside the robot (or a known object) hides space next to it, which the body "
+             "itself hides from the other sensors: add a sensor that sees past the object to that side of the body, or "
+             "move the object (a fixed one can be made known: engine.known_objects)";
     case StopCause::pseudo_object:
       return "space every sensor's view is blocked from: add a sensor that sees behind the objects, or move them";
     case StopCause::unknown_object:
@@ -191,7 +202,7 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
                           : "link " + std::to_string(r.collision_link)) +
                      ", configuration " + std::to_string(r.collision_config) + ")";
   text += members_text(ex, sensors);
-  int hidden = -1, band = -1, near_known = -1;
+  int hidden = -1, band = -1, near_known = -1, at_known = -1;
   for (size_t k = 0; k < ex.size(); ++k) {
     const SegmentExplanation& e = ex[k];
     if (e.sensor < 0 || e.sensor >= static_cast<int>(sensors.size())) continue;
@@ -201,6 +212,7 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
       hidden = static_cast<int>(k);
     if (e.kind == SegmentKind::boundary_band && band < 0) band = static_cast<int>(k);
     if (e.kind == SegmentKind::near_known && near_known < 0) near_known = static_cast<int>(k);
+    if (e.kind == SegmentKind::object_at_known && at_known < 0) at_known = static_cast<int>(k);
   }
   text += truth_text(truth);
   out.text = text;
@@ -223,6 +235,9 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
   } else if (near_known >= 0) {  // (not a true object: that came first)
     out.cause = StopCause::robot_adjacent;
     out.sensor = ex[static_cast<size_t>(near_known)].sensor;
+  } else if (at_known >= 0) {  // the other members are known bodies' (or more such objects)
+    out.cause = StopCause::robot_blind_spot;
+    out.sensor = ex[static_cast<size_t>(at_known)].sensor;
   } else if (truth == ObjectClass::robot_adjacent || truth == ObjectClass::robot_piece) {
     out.cause = StopCause::robot_adjacent;
   } else if (truth == ObjectClass::pseudo) {
@@ -263,6 +278,10 @@ StopExplanation explain_stop(const CycleReport& r, std::span<const Sensor> senso
       case StopCause::boundary_specks:
         out.fix = s.name() + " measures a floor or wall within its noise band of the clip box's boundary: " +
                   advice(out.cause) + " (`cellwatch check` gives the numbers)";
+        break;
+      case StopCause::robot_blind_spot:
+        out.fix = s.name() + " (its segment " + std::to_string(ex[static_cast<size_t>(at_known)].segment) +
+                  "): " + advice(out.cause);
         break;
       default:
         out.fix = s.name() + ": " + advice(out.cause);

@@ -22,6 +22,8 @@ enum class StopCause {
   in_front_of_box,   // an occluder in front of the clip box
   boundary_specks,   // measured surfaces within the noise band of the clip box's boundary
   robot_adjacent,    // measured pixels next to a known body's that were not recognised as it
+  robot_blind_spot,  // space next to the robot (or a known object) hidden by the body from some
+                     // sensors and by an object in front of or beside it from the others
   pseudo_object,     // ground truth: nothing there; space no sensor sees (paper Fig. 2)
   unknown_object,    // no ground truth: a measured object (real or a pseudo-object)
   frame,             // a frame missing, stale or of the wrong size

@@ -46,6 +46,7 @@ CAUSE_GROUPS = {
     "in_front_of_box": "occluder in front of the box",
     "boundary_specks": "noise specks",
     "robot_adjacent": "robot-adjacent leftover",
+    "robot_blind_spot": "blind spot at the robot",
     "unknown_object": "unknown object (no ground truth)",
 }
 STAGES = ["zones", "virtual", "sensors", "known", "fusion", "distance", "explain", "velocity"]

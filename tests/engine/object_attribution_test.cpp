@@ -1,6 +1,7 @@
 // ObjectAttribution: the report's explanation of an object agrees with a brute-force recount of
 // the engine's own labels and the frame, on random synthetic images and on a real stop (the
-// paper's person crossing, whose colliding object is the person).
+// paper's person crossing, whose colliding object is the person); a segment at a known body is
+// told apart: the body's own pixels measured too near, or an object in front of or beside it.
 #include "engine/object_attribution.h"
 
 #include <gtest/gtest.h>
@@ -45,7 +46,8 @@ void expect_matches_recount(const SegmentExplanation& e, const ObjectAttribution
   EXPECT_EQ(e.surface + e.boundary + e.beyond_box + e.no_reading + e.beyond_range + e.nearer_than_min + e.in_front, pixels);
 }
 
-TEST(ObjectAttribution, CountsBoxesAndKindsMatchABruteForceRecount) {
+// The synthetic images' camera: 24x18 pixels, 0.5-5 m.
+Sensor small_sensor() {
   Sensor::Config c;
   c.name = "cam";
   c.width = 24;
@@ -55,7 +57,11 @@ TEST(ObjectAttribution, CountsBoxesAndKindsMatchABruteForceRecount) {
   c.min_range = 0.5;
   c.max_range = 5;
   c.X_WS = look_at({0, 0, 3}, {1, 1, 0});
-  const Sensor sensor(c);
+  return Sensor(c);
+}
+
+TEST(ObjectAttribution, CountsBoxesAndKindsMatchABruteForceRecount) {
+  const Sensor sensor = small_sensor();
   const size_t n = static_cast<size_t>(sensor.pixel_count());
   const int cases = testing::property_cases(300);
   for (int k = 0; k < cases; ++k) {
@@ -65,7 +71,7 @@ TEST(ObjectAttribution, CountsBoxesAndKindsMatchABruteForceRecount) {
     std::vector<ShadowHull> hulls(static_cast<size_t>(hull_count));
     for (int h = 0; h < hull_count; ++h) hulls[static_cast<size_t>(h)].link = pick(rng) < 3 ? 0 : -1;
     std::vector<std::int32_t> labels(n);
-    std::vector<float> depth(n), near(n), t_near(n), t_far(n);
+    std::vector<float> depth(n), near(n), t_near(n), t_far(n), virtual_near(n);
     std::vector<std::uint8_t> cls(n);
     for (size_t p = 0; p < n; ++p) {
       labels[p] = std::uniform_int_distribution<int>(0, hull_count)(rng);
@@ -74,9 +80,14 @@ TEST(ObjectAttribution, CountsBoxesAndKindsMatchABruteForceRecount) {
       cls[p] = static_cast<std::uint8_t>(v <= 3 || v == 4 ? PixelClass::kHidden : PixelClass::kSurface);
       t_near[p] = 1.0f;
       t_far[p] = v == 5 ? 1.01f : 3.0f;  // one value in the boundary band of a 3 cm margin
-      near[p] = cls[p] == static_cast<std::uint8_t>(PixelClass::kHidden) ? 0.0f : t_near[p];
+      near[p] = cls[p] == static_cast<std::uint8_t>(PixelClass::kHidden)
+                    ? 0.0f
+                    : std::uniform_real_distribution<float>(1.0f, 3.0f)(rng);
+      // A known body's image over some pixels, up to 0.3 m nearer or farther than the measurement.
+      virtual_near[p] = pick(rng) < 4 ? INFINITY : std::max(near[p], 1.0f) + std::uniform_real_distribution<float>(-0.3f, 0.3f)(rng);
     }
-    const ObjectAttribution::SensorView view{&sensor, depth, labels, hulls, cls, t_near, t_far, near, 0.03f, 0.0f};
+    const ObjectAttribution::SensorView view{&sensor, depth, labels, hulls, cls, t_near, t_far, near, 0.03f, 0.0f,
+                                             virtual_near};
     const int h = std::uniform_int_distribution<int>(0, hull_count - 1)(rng);
     FusedObject o;
     o.tuple = {h};
@@ -92,6 +103,25 @@ TEST(ObjectAttribution, CountsBoxesAndKindsMatchABruteForceRecount) {
         f += labels[p] == h + 1 && depth[p] > 0.5f && depth[p] < 5.0f && cls[p] == static_cast<std::uint8_t>(PixelClass::kHidden);
       return f;
     }()) << testing::case_label(k);
+    // Contacts with known pixels, recounted pair by pair; pixels on the bodies' image.
+    int contacts = 0, on_known = 0, unmatched = 0;
+    if (hulls[static_cast<size_t>(h)].link < 0)
+      for (size_t p = 0; p < n; ++p) {
+        if (labels[p] != h + 1) continue;
+        const int x = static_cast<int>(p % 24), y = static_cast<int>(p / 24);
+        for (const auto& [dx, dy] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+          if (x + dx < 0 || x + dx >= 24 || y + dy < 0 || y + dy >= 18) continue;
+          const size_t q = static_cast<size_t>((y + dy) * 24 + x + dx);
+          contacts += labels[q] != 0 && hulls[static_cast<size_t>(labels[q] - 1)].link >= 0;
+        }
+        if (virtual_near[p] < INFINITY) {
+          ++on_known;
+          unmatched += near[p] > 0 && virtual_near[p] - near[p] <= 0.1f;
+        }
+      }
+    EXPECT_EQ(e.known_contacts, contacts) << testing::case_label(k);
+    EXPECT_EQ(e.on_known, on_known) << testing::case_label(k);
+    EXPECT_EQ(e.unmatched, unmatched) << testing::case_label(k);
     if (hulls[static_cast<size_t>(h)].link >= 0) EXPECT_EQ(e.kind, SegmentKind::known);
     else EXPECT_TRUE(is_hidden(e.kind)) << to_string(e.kind);  // every random segment holds a hidden ray
     if (is_hidden(e.kind)) {
@@ -106,10 +136,84 @@ TEST(ObjectAttribution, CountsBoxesAndKindsMatchABruteForceRecount) {
   FusedObject cover;
   cover.tuple = {-1};
   std::vector<SegmentExplanation> out;
-  const ObjectAttribution::SensorView empty{&sensor, {}, {}, {}, {}, {}, {}, {}, 0, 0};
+  const ObjectAttribution::SensorView empty{&sensor, {}, {}, {}, {}, {}, {}, {}, 0, 0, {}};
   ObjectAttribution().explain(cover, std::span<const ObjectAttribution::SensorView>(&empty, 1), out);
   ASSERT_EQ(out.size(), 1u);
   EXPECT_EQ(out[0].kind, SegmentKind::not_intersected);
+}
+
+TEST(ObjectAttribution, TellsAnObjectAtAKnownBodyFromTheBodysOwnUnrecognisedPixels) {
+  const Sensor sensor = small_sensor();
+  const size_t n = static_cast<size_t>(sensor.pixel_count());
+  // The body's virtual image: columns 4-14 of rows 6-11 at 2.9 m. Measured there: columns 8-11 the
+  // body (3 m), 12-14 an object 0.9 m in front of its image, 4-7 a surface 5 cm in front of it (the
+  // body's pixels measured too near). Rows 12-13 below the body's columns: an object beside it, off
+  // its image. Columns 18-20 of rows 0-2: a surface away from it.
+  std::vector<ShadowHull> hulls(6);
+  hulls[0].link = 0;
+  std::vector<std::int32_t> labels(n, 0);
+  std::vector<float> depth(n, INFINITY), near(n, INFINITY), t_near(n, INFINITY), t_far(n, INFINITY);
+  std::vector<float> virtual_near(n, INFINITY);
+  std::vector<std::uint8_t> cls(n, static_cast<std::uint8_t>(PixelClass::kEmpty));
+  const auto paint = [&](int x0, int x1, int y0, int y1, int label, float d) {
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        const size_t p = static_cast<size_t>(y) * 24 + x;
+        labels[p] = label;
+        depth[p] = near[p] = t_near[p] = d;
+        t_far[p] = d + 1;
+        cls[p] = static_cast<std::uint8_t>(PixelClass::kSurface);
+      }
+  };
+  for (int y = 6; y <= 11; ++y)
+    for (int x = 4; x <= 14; ++x) virtual_near[static_cast<size_t>(y) * 24 + x] = 2.9f;
+  paint(8, 11, 6, 11, 1, 3.0f);
+  paint(12, 14, 6, 11, 2, 2.0f);
+  paint(4, 7, 6, 11, 3, 2.85f);
+  paint(8, 11, 12, 13, 4, 3.0f);
+  paint(18, 20, 0, 2, 5, 2.0f);
+  // A hidden ray above the body (segment 6): a contact, off the body's image.
+  labels[5 * 24 + 9] = 6;
+  near[5 * 24 + 9] = 0;
+  depth[5 * 24 + 9] = NAN;
+  cls[5 * 24 + 9] = static_cast<std::uint8_t>(PixelClass::kHidden);
+  const ObjectAttribution::SensorView view{&sensor, depth, labels, hulls, cls, t_near, t_far, near, 0.03f, 0.0f,
+                                           virtual_near};
+  const auto explain = [&](int h) {
+    FusedObject o;
+    o.tuple = {h};
+    std::vector<SegmentExplanation> out;
+    ObjectAttribution().explain(o, std::span<const ObjectAttribution::SensorView>(&view, 1), out);
+    return out.at(0);
+  };
+  const SegmentExplanation front = explain(1), own = explain(2), beside = explain(3), away = explain(4),
+                           hidden = explain(5);
+  EXPECT_EQ(front.kind, SegmentKind::object_at_known);
+  EXPECT_EQ(front.known_contacts, 6);  // one per row along the shared edge
+  EXPECT_EQ(front.on_known, 18);
+  EXPECT_EQ(front.unmatched, 0);
+  EXPECT_EQ(own.kind, SegmentKind::near_known);
+  EXPECT_EQ(own.known_contacts, 6);
+  EXPECT_EQ(own.on_known, 24);
+  EXPECT_EQ(own.unmatched, 24);
+  EXPECT_EQ(beside.kind, SegmentKind::object_at_known);
+  EXPECT_EQ(beside.known_contacts, 4);
+  EXPECT_EQ(beside.on_known, 0);
+  EXPECT_EQ(away.kind, SegmentKind::surface);
+  EXPECT_EQ(away.known_contacts, 0);
+  EXPECT_EQ(hidden.kind, SegmentKind::no_reading);
+  EXPECT_EQ(hidden.known_contacts, 1);
+  EXPECT_EQ(hidden.on_known, 0);
+  EXPECT_EQ(explain(0).known_contacts, 0);  // a known segment's own contacts are not counted
+  // Without known bodies' images, a segment touching known pixels is an object at them.
+  ObjectAttribution::SensorView without = view;
+  without.virtual_near = {};
+  std::vector<SegmentExplanation> out;
+  FusedObject o;
+  o.tuple = {2};
+  ObjectAttribution().explain(o, std::span<const ObjectAttribution::SensorView>(&without, 1), out);
+  EXPECT_EQ(out.at(0).kind, SegmentKind::object_at_known);
+  EXPECT_EQ(out.at(0).on_known, 0);
 }
 
 TEST(ObjectAttribution, APersonsCollisionIsExplainedByMeasuredSegments) {
@@ -132,9 +236,10 @@ TEST(ObjectAttribution, APersonsCollisionIsExplainedByMeasuredSegments) {
       ASSERT_EQ(e.segment, o.tuple[i]);
       EXPECT_EQ(e.pixels, rig.engine.hulls(static_cast<int>(i))[static_cast<size_t>(e.segment)].pixels);
       const ObjectAttribution::SensorView v{&rig.engine.sensors()[i], rig.depth()[i].pixels, rig.engine.labels(static_cast<int>(i)),
-                                            rig.engine.hulls(static_cast<int>(i)), {}, {}, {}, {}, 0, 0};
+                                            rig.engine.hulls(static_cast<int>(i)), {}, {}, {}, {}, 0, 0, {}};
       expect_matches_recount(e, v, e.segment);
-      measured += e.kind == SegmentKind::surface || e.kind == SegmentKind::near_known || e.kind == SegmentKind::boundary_band;
+      measured += e.kind == SegmentKind::surface || e.kind == SegmentKind::near_known ||
+                  e.kind == SegmentKind::object_at_known || e.kind == SegmentKind::boundary_band;
       EXPECT_FALSE(is_hidden(e.kind)) << to_string(e.kind);
     }
     // Noise-free, the person is seen: a measured surface in some sensor (the other may see that

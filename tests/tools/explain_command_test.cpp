@@ -1,8 +1,9 @@
 // `cellwatch explain`: the cause of a stop in words for the three kinds the issue names — pixels
 // without a reading (beyond the range), a pseudo-object (Fig. 2's crossing shadows) and a true
-// object — on small scenes built for each (tests/tools/data/explain_*.yaml), and its pictures: a
-// sensor's image of the right size whose highlighted pixels are exactly the segment's (count and
-// pixel box as the explanation states them), and the cell's views with the object marked.
+// object — and for a blind spot at the robot (a pole in front of its base), on small scenes
+// built for each (tests/tools/data/explain_*.yaml), and its pictures: a sensor's image of the
+// right size whose highlighted pixels are exactly the segment's (count and pixel box as the
+// explanation states them), and the cell's views with the object marked.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,7 +16,9 @@
 
 #include "sensors/image_io.h"
 #include "tests/support/property.h"
+#include "tests/support/temp_dir.h"
 #include "tests/tools/cellwatch_cli.h"
+#include "tests/tools/recording_support.h"
 
 namespace cellwatch {
 namespace {
@@ -47,6 +50,37 @@ TEST(ExplainCommand, NamesAStopByATrueObject) {
   EXPECT_TRUE(has(out, "ground truth: a real object")) << out;
   EXPECT_TRUE(has(out, "cause: true object\n")) << out;
   EXPECT_TRUE(has(out, "fix: an object is in the robot's path")) << out;
+}
+
+TEST(ExplainCommand, NamesABlindSpotAtTheRobotAndTheOccluderThatMakesIt) {
+  int status = 0;
+  const std::string out = explain("explain_blind_spot.yaml", "", status);
+  ASSERT_EQ(status, 0) << out;
+  // The robot's segments in cam0-2 with the pole's in cam3, which stands in front of the robot's
+  // base there (about 1.7 m nearer to cam3).
+  EXPECT_TRUE(has(out, "of a known body, in the centre")) << out;
+  EXPECT_TRUE(has(out, "intersected with cam3's segment ")) << out;
+  EXPECT_TRUE(has(out, " of an object at a known body (")) << out;
+  EXPECT_TRUE(has(out, "cause: blind spot at the robot (behind it and an object beside it)\n")) << out;
+  EXPECT_TRUE(has(out, "fix: cam3 (its segment ")) << out;
+  EXPECT_TRUE(has(out, "an object in front of or beside the robot")) << out;
+  EXPECT_TRUE(has(out, "add a sensor that sees past the object to that side of the body")) << out;
+  EXPECT_FALSE(has(out, "check the calibration")) << out;  // not the robot's own pixels unrecognised
+  // The pole is the cause: without it the same cycle is safe.
+  const std::string dir = testing::temp_dir();
+  const std::string cell = testing::read_text(testing::source_path("tests/tools/data/explain_blind_spot.yaml"));
+  std::string without;
+  for (size_t at = 0, end; at < cell.size(); at = end + 1) {
+    end = std::min(cell.find('\n', at), cell.size());
+    const std::string line = cell.substr(at, end - at);
+    if (line.find("name: pole") == std::string::npos) without += line + "\n";
+  }
+  ASSERT_NE(without.size(), cell.size());
+  testing::write_text(dir + "/no_pole.yaml", without);
+  const std::string clear = testing::cellwatch_cli("explain " + dir + "/no_pole.yaml --frame 0", status);
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(status, 0) << clear;
+  EXPECT_TRUE(has(clear, "safe: ")) << clear;
 }
 
 TEST(ExplainCommand, SaysWhyASafeCycleIsSafe) {
