@@ -54,7 +54,7 @@ VelocityLimit::Config read_velocity(const ConfigNode& v) {
 EngineConfig make_engine_config(const CellScenario& cell, const std::optional<RobotConfig>& robot) {
   const ConfigNode e = cell.engine;
   e.check_keys({"noise_sigmas", "noise_margin", "match_sigmas", "calibration_error", "known_margin", "filters",
-                "segmentation", "footprint", "reduce_points", "hull_block", "invalid_pixels", "max_frame_age", "max_clips",
+                "segmentation", "footprint", "reduce_points", "known_hull_slack", "hull_block", "invalid_pixels", "max_frame_age", "max_clips",
                 "threads", "known_tolerance", "velocity", "known_objects", "static_link_zones", "known_extent",
                 "voxel_size", "merge_fragments", "swept_zones", "sweep_tolerance", "integrity", "pool"});
   EngineConfig c;
@@ -83,6 +83,7 @@ EngineConfig make_engine_config(const CellScenario& cell, const std::optional<Ro
   base.dilate_footprints = fp.get("dilate", true);
   base.footprint_slope = fp.has("slope") ? fp["slope"].as_non_negative() : 1.0;
   base.hull.reduce_points = e.get("reduce_points", true);
+  if (e.has("known_hull_slack")) base.known_hull_slack = e["known_hull_slack"].as_non_negative();
   base.hull.block = e.get("hull_block", 0);
   if (base.hull.block < 0) e["hull_block"].fail("expected an integer >= 0 (0: automatic)");
   const std::string invalid = e.get("invalid_pixels", "occupied");

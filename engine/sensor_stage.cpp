@@ -32,7 +32,9 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
                .drop_isolated_invalid = config.speck_pixels >= 2}),
       builder_(sensor, clip_box, config.hull),
       labeller_(config.segmentation),
-      focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)) {
+      focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)),
+      known_slack_(std::clamp(config.known_hull_slack, 0.0,
+                              0.125 * std::max(0.0, static_cast<double>(config.known_margin) - config.noise_margin))) {
   const RayGrid& rays = sensor.center_rays();
   const PixelRays pixel_rays{rays.x_W, rays.y_W, rays.z_W, rays.range_factor};
   clip_rays_to_box(pixel_rays, sensor.origin_W(), clip_box, clip_);
@@ -44,12 +46,19 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
                               .near_keep = near_keep()};
   // Virtual images: pulled by the known margin, nothing hidden where the robot is absent, and any
   // depth is valid (a robot nearer than min_range still blocks the view).
-  virtual_shadow_ = ShadowConfig{.noise_margin = config.known_margin,
+  virtual_shadow_ = ShadowConfig{.noise_margin = static_cast<float>(config.known_margin - 2 * known_slack_),
                                  .noise_margin_per_m = config.known_margin_per_m,
                                  .min_range = 0,
                                  .max_range = std::numeric_limits<float>::infinity(),
                                  .invalid_is_empty = true,
                                  .near_keep = near_keep()};
+  // The virtual pass's margin is 2 x slack less, so each virtual near depth lies at least
+  // near_keep * 2 slack / range_factor farther (a depth value): pulling the hulls' near points by
+  // the least such shift (less 0.1 % for the float rounding of the depths) keeps them within the
+  // exact hulls.
+  const std::span<const float> factors = sensor.center_rays().range_factor;
+  const float widest = factors.empty() ? 1.0f : *std::max_element(factors.begin(), factors.end());
+  known_pull_ = 0.999 * near_keep() * 2 * known_slack_ / widest;
 }
 
 float SensorStage::near_keep() const {
@@ -83,7 +92,7 @@ SensorStage::Status SensorStage::run(const Input& in, Output& out) {
     real_near_ = near_;
   }
   key_real_pixels(with_robot, out);
-  return segment_and_hull(real_near_, fringe_joined(), key_, with_robot ? &out.known_hulls : nullptr, out.hulls);
+  return segment_and_hull(real_near_, fringe_joined(), key_, with_robot ? &out.known_hulls : nullptr, out.hulls, 0);
 }
 
 std::span<const float> SensorStage::pool_real(std::span<const float> filtered) {
@@ -106,7 +115,7 @@ SensorStage::Input SensorStage::pool_virtual(const Input& in) {
 SensorStage::Status SensorStage::virtual_pass(const Input& in, Output& out) {
   // Known objects: the virtual image, one segment (or more) per link.
   place_known_window(known_near_depths(in));
-  const Status s = segment_and_hull(virtual_near_, {}, virtual_links_, nullptr, out.known_hulls);
+  const Status s = segment_and_hull(virtual_near_, {}, virtual_links_, nullptr, out.known_hulls, known_pull_);
   virtual_labels_.assign(labels_.begin(), labels_.end());
   return s;
 }
@@ -324,7 +333,7 @@ void SensorStage::join_known_holes(Output& out) {
 SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, std::span<const float> t_also,
                                                   std::span<const std::int32_t> key,
                                                   const ReusableList<ShadowHull>* key_hulls,
-                                                  ReusableList<ShadowHull>& hulls) {
+                                                  ReusableList<ShadowHull>& hulls, double pull) {
   classify_near_depths(near, classes_);
   // A class is nonzero in a segment. The real pass (key_hulls given) joins each known key's pixels.
   const LabelInputs inputs{shape_, classes_, near, classes_, key, t_also, key_hulls && config_.join_known_segments};
@@ -338,7 +347,7 @@ SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, s
     h.link = seg.key < 0 ? -1 : (key_hulls ? (*key_hulls)[static_cast<size_t>(seg.key) - 1].link : seg.key);
     h.pixels = seg.pixels;
     const HullStatus hs = builder_.build(labeller_.runs(static_cast<std::int32_t>(s + 1)), near.data(),
-                                         PixelBox{seg.x_min, seg.y_min, seg.x_max, seg.y_max}, h.polytope);
+                                         PixelBox{seg.x_min, seg.y_min, seg.x_max, seg.y_max}, h.polytope, pull);
     if (hs != HullStatus::ok && hs != HullStatus::thickened) return Status::hull_failed;
   }
   return Status::ok;

@@ -83,6 +83,13 @@ class SensorStage {
     Labeller::Config segmentation{.jump_abs = 0.1f, .jump_rel = 0.02f};
     bool invalid_is_empty = false;  // UNSAFE: see ShadowConfig
     ShadowHullBuilder::Config hull;
+    // Virtual (known) hulls from fewer near points (ShadowHullBuilder's slack, metres in the depth
+    // convention): the virtual image is pulled by the known margin less 2 x this, and its hulls'
+    // kept near points by 2 x this more. Each virtual hull then holds its pixels' shadows and lies
+    // within the exact hull at the known margin: the known space does not grow. The price is the
+    // match tolerance: a real robot pixel is recognised up to 2 x this less measurement error. At
+    // most a quarter of known_margin - noise_margin is used.
+    double known_hull_slack = 0.002;
     // Adjacent real pixels keyed to one virtual segment are one real segment whatever their depths
     // (noise and depth steps along a body would split it into fragments): each such pixel's shadow
     // lies in the virtual segment's, so the hull of the joined fragments still does, and it holds
@@ -163,8 +170,9 @@ class SensorStage {
   // split by `key` (with key_hulls, the real pass, adjacent pixels of one known key joined), and
   // builds one hull per segment. A hull's link is its key (>= 0), or with key_hulls the link of
   // key_hulls[key - 1].
+  // pull: the builder's (the virtual pass's, from known_hull_slack).
   Status segment_and_hull(std::span<const float> near, std::span<const float> t_also, std::span<const std::int32_t> key,
-                          const ReusableList<ShadowHull>* key_hulls, ReusableList<ShadowHull>& hulls);
+                          const ReusableList<ShadowHull>* key_hulls, ReusableList<ShadowHull>& hulls, double pull);
 
   const Sensor& sensor_;
   int index_;
@@ -179,6 +187,8 @@ class SensorStage {
   ShadowHullBuilder builder_;
   Labeller labeller_;
   double focal_;  // pixels per unit of depth across a footprint (the smaller focal length)
+  double known_slack_;  // known_hull_slack as used (see Config)
+  double known_pull_;   // the virtual hulls' pull: the least shift of a virtual near depth by it
   std::vector<size_t> component_;  // a small component's pixels (speck removal, holes)
 
   std::vector<float> filtered_a_, filtered_b_, join_t_;

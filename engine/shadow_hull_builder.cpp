@@ -91,6 +91,7 @@ ShadowHullBuilder::ShadowHullBuilder(const Sensor& sensor, const Aabb& clip_box,
       corner_z_factor_[c] = corner_factor_[c] * corner_dir_S_[c].z;
     }
   }
+  min_z_factor_ = *std::min_element(corner_z_factor_.begin(), corner_z_factor_.end());
   // The reduction's chord test needs the abscissae increasing along rows and columns (positive
   // focal lengths); otherwise every near point is kept.
   for (int j = 0; j <= rows; ++j)
@@ -135,7 +136,7 @@ bool ShadowHullBuilder::pool(std::span<const PixelRun> runs, const float* near_d
 }
 
 HullStatus ShadowHullBuilder::build(const std::int32_t* labels, const float* near_depth, std::int32_t label,
-                                    const PixelBox& box, ConvexPolytope& out) {
+                                    const PixelBox& box, ConvexPolytope& out, double pull) {
   const int w = sensor_.width();
   runs_.clear();
   for (int v = box.v0; v <= box.v1; ++v) {
@@ -149,11 +150,11 @@ HullStatus ShadowHullBuilder::build(const std::int32_t* labels, const float* nea
       }
     }
   }
-  return build(runs_, near_depth, box, out);
+  return build(runs_, near_depth, box, out, pull);
 }
 
 HullStatus ShadowHullBuilder::build(std::span<const PixelRun> runs, const float* near_depth, const PixelBox& box,
-                                    ConvexPolytope& out) {
+                                    ConvexPolytope& out, double pull) {
   const int k = block_;
   points_.clear();
   if (box.u1 < box.u0 || box.v1 < box.v0) return hull_of_points(out);
@@ -189,9 +190,19 @@ HullStatus ShadowHullBuilder::build(std::span<const PixelRun> runs, const float*
       ++near_before_reduction_;
     }
   }
-  if (config_.reduce_points && monotone_abscissae_) {
-    for (int j = 0; j <= bh; ++j) reduce_line(true, j, bw);
-    for (int i = 0; i <= bw; ++i) reduce_line(false, i, bh);
+  const bool reduce = config_.reduce_points && monotone_abscissae_;
+  // Slack needs every near point farther than the pull from the optical centre.
+  if (!reduce || !(pull > 0)) pull = 0;
+  if (pull > 0) {
+    double nearest = kInf;
+    for (size_t local = 0; local < corner_depth_.size(); ++local)
+      if (keep_[local]) nearest = std::min(nearest, corner_depth_[local]);
+    if (!(nearest > pull)) pull = 0;
+  }
+  if (reduce) {
+    const double slack_z = 0.5 * pull * min_z_factor_;
+    for (int j = 0; j <= bh; ++j) reduce_line(true, j, bw, slack_z);
+    for (int i = 0; i <= bw; ++i) reduce_line(false, i, bh, slack_z);
   }
 
   const Pose& X_WS = sensor_.X_WS();
@@ -201,7 +212,7 @@ HullStatus ShadowHullBuilder::build(std::span<const PixelRun> runs, const float*
       const size_t local = static_cast<size_t>(j) * cw + i;
       if (!keep_[local]) continue;
       const size_t c = row + i;
-      points_.push_back(X_WS * (corner_dir_S_[c] * (corner_depth_[local] * corner_factor_[c])));
+      points_.push_back(X_WS * (corner_dir_S_[c] * ((corner_depth_[local] - pull) * corner_factor_[c])));
     }
   }
   if (origin_point) points_.push_back(sensor_.origin_W());
@@ -218,7 +229,7 @@ HullStatus ShadowHullBuilder::hull_of_points(ConvexPolytope& out) {
   return convex_hull(points_, out);
 }
 
-void ShadowHullBuilder::reduce_line(bool along_rows, int fixed, int count) {
+void ShadowHullBuilder::reduce_line(bool along_rows, int fixed, int count, double slack_z) {
   // The abscissa t of the projective test: the rays' x/z along a row, y/z along a column (both
   // increasing, checked in the constructor).
   const std::vector<double>& abscissa = along_rows ? corner_t_ : corner_s_;
@@ -247,6 +258,28 @@ void ShadowHullBuilder::reduce_line(bool along_rows, int fixed, int count) {
       chain_.pop_back();
     }
     chain_.push_back(s);
+  }
+  if (slack_z <= 0) return;
+  // The chain's points within slack_z in front of a chord between points kept here: from each
+  // kept point, the farthest chain point whose chord passes every point between within the slack
+  // (each tested against the chord it ends up under, so the slack does not add up).
+  const auto t_at = [&](size_t k) { return abscissa[global_first + chain_[k] * global_step]; };
+  const auto w_at = [&](size_t k) { return inv_z_[first + chain_[k] * step]; };
+  const auto within = [&](size_t i, size_t j) {
+    const double ta = t_at(i), tc = t_at(j), wa = w_at(i), wc = w_at(j);
+    for (size_t k = i + 1; k < j; ++k) {
+      if (!(keep_[first + chain_[k] * step] & kRemovable)) return false;
+      const double tb = t_at(k), wb = w_at(k);
+      const double D = tc - ta, A = wa * (tc - tb) + wc * (tb - ta);
+      if (wb * D - A > slack_z * A * wb) return false;
+    }
+    return true;
+  };
+  for (size_t i = 0; i + 1 < chain_.size();) {
+    size_t j = i + 1;
+    while (j + 1 < chain_.size() && within(i, j + 1)) ++j;
+    for (size_t k = i + 1; k < j; ++k) keep_[first + chain_[k] * step] = 0;
+    i = j;
   }
 }
 

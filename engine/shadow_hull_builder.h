@@ -25,6 +25,17 @@
 // against the linear interpolation in t: three products per step, and the 3-D near points are formed
 // only for the corners that survive both passes.
 //
+// Slack (optional, per build): every kept near point is pulled `pull` nearer along its ray (a
+// depth value), and a near point within half that (in z: at least pull / 2 times the smallest z
+// per unit of depth value) in front of the chord between two near points its row's (or column's)
+// reduction keeps is dropped too. Each pass tests the dropped points against the chord of the
+// points it keeps, so the drift does not add up along a line: a point dropped by the row pass lies
+// at most the slack in front of a chord of points the column pass drops at most the slack in front
+// of chords of kept points, and the pull puts all of them behind (the chord of two pulled points
+// lies at least the pull nearer than theirs in z: 1 / z is convex in the pull). So the hull holds
+// every pixel's shadow still, with fewer points, and lies within the exact hull of the near
+// depths less `pull`. A segment with a near depth of `pull` or less is built without it.
+//
 // Min-pooled blocks (high-resolution sensors): the image is tiled into k x k pixel blocks, aligned
 // to the image; a block stands for its segment pixels as one large pixel whose near depth is the
 // smallest of theirs and whose footprint is the block's (the union of its pixels' footprints). Each
@@ -76,10 +87,11 @@ class ShadowHullBuilder {
   // sensor's convention (already pulled towards the sensor by the noise margin; 0 puts the start
   // at the optical centre). Reuses `out`.
   HullStatus build(const std::int32_t* labels, const float* near_depth, std::int32_t label, const PixelBox& box,
-                   ConvexPolytope& out);
+                   ConvexPolytope& out, double pull = 0);
   // The same from the segment's pixel runs (Labeller::runs: by row, left to right), which spares
   // the scan of its bounding box.
-  HullStatus build(std::span<const PixelRun> runs, const float* near_depth, const PixelBox& box, ConvexPolytope& out);
+  HullStatus build(std::span<const PixelRun> runs, const float* near_depth, const PixelBox& box, ConvexPolytope& out,
+                   double slack = 0);
 
   // Points given to the hull by the last build() (after reduction), for tests and statistics.
   int last_point_count() const { return static_cast<int>(points_.size()); }
@@ -95,7 +107,9 @@ class ShadowHullBuilder {
   bool pool(std::span<const PixelRun> runs, const float* near_depth, const PixelBox& box);
   // One monotone-chain pass over the kept near points of one corner row (or column) of the
   // current segment box.
-  void reduce_line(bool along_rows, int fixed, int count);
+  // With slack_z > 0, then drops the chain's points within slack_z (in z) in front of the chord
+  // between the points it keeps.
+  void reduce_line(bool along_rows, int fixed, int count, double slack_z);
   void add_far_points(const PixelBox& box);
   HullStatus hull_of_points(ConvexPolytope& out);
 
@@ -111,6 +125,7 @@ class ShadowHullBuilder {
   std::vector<double> corner_t_, corner_s_;  // the ray's x/z and y/z: abscissae along rows and columns
   std::vector<double> corner_z_factor_;      // z_S of the near point per unit of depth value
   bool monotone_abscissae_ = true;
+  double min_z_factor_ = 0;  // the smallest corner_z_factor_: z per unit of depth value
   ConvexPolytope box_polytope_;
   std::vector<bool> back_facing_;          // per box face (ConvexPolytope::box order): rays exit here
 

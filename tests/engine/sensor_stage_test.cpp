@@ -157,6 +157,9 @@ std::vector<Variant> variants() {
   all.mean_filter = true;
   all.speck_pixels = 12;
   v.push_back({"every filter", all});
+  SensorStage::Config exact = base;
+  exact.known_hull_slack = 0;  // the known hulls from every near point the exact reduction keeps
+  v.push_back({"exact known hulls", exact});
   return v;
 }
 
@@ -325,6 +328,56 @@ TEST(SensorStageKnown, ARealKnownBodySplitByDepthStepsIsOneHullInsideItsVirtualH
   EXPECT_GE(split_cases, 6) << "the band split the body in too few variants";
 }
 
+TEST(SensorStageKnown, KnownHullSlackKeepsEachVirtualHullInsideTheExactOne) {
+  // With known_hull_slack the virtual hulls have fewer points but lie inside the exact virtual
+  // hulls (the known space does not grow), and the real known hulls inside them.
+  int compared = 0;
+  long points_exact = 0, points_slack = 0;
+  for (const DepthKind kind : {DepthKind::radial, DepthKind::planar})
+    for (const Shape& shape : kShapes) {
+      Cell cell(kind, shape, true);
+      const double cx = cell.sensor.intrinsics().cx, cy = cell.sensor.intrinsics().cy;
+      cell.scene.set_pose(cell.known, Pose{cell.sensor.X_WS().R, cell.at_image(cx, cy, 2.4)});
+      cell.scene.set_enabled(cell.object, false);
+      cell.scene.commit();
+      DepthImage vdepth;
+      IdImage vids;
+      cell.scene.render(cell.sensor, vdepth, vids);
+      std::vector<std::int32_t> links(vids.pixels.size());
+      for (size_t p = 0; p < links.size(); ++p) links[p] = vids.pixels[p] == kKnown ? 0 : -1;
+      SensorStage::Config exact_config;
+      exact_config.noise_margin = 0;
+      exact_config.known_margin = 0.02f;
+      exact_config.known_hull_slack = 0;
+      SensorStage::Config slack_config = exact_config;
+      slack_config.known_hull_slack = 0.002;  // the default, and the most a 2 cm tolerance allows
+      SensorStage exact(cell.sensor, 0, cell.clip_box, exact_config), loose(cell.sensor, 0, cell.clip_box, slack_config);
+      SensorStage::Output e, l;
+      ASSERT_EQ(exact.run({vdepth.pixels, vdepth.pixels, links}, e), SensorStage::Status::ok);
+      ASSERT_EQ(loose.run({vdepth.pixels, vdepth.pixels, links}, l), SensorStage::Status::ok);
+      ASSERT_EQ(e.known_hulls.size(), l.known_hulls.size());
+      PolytopeClipper clipper;
+      for (size_t h = 0; h < l.known_hulls.size(); ++h) {
+        ConvexPolytope in_box = l.known_hulls[h].polytope;
+        if (!clipper.clip(in_box, cell.clip_box)) continue;
+        ++compared;
+        points_exact += static_cast<long>(e.known_hulls[h].polytope.vertices().size());
+        points_slack += static_cast<long>(l.known_hulls[h].polytope.vertices().size());
+        for (const Vec3& p : in_box.vertices())
+          EXPECT_TRUE(e.known_hulls[h].polytope.contains(p, 1e-6)) << to_string(kind) << ": the slack hull leaves the exact one";
+      }
+      for (const ShadowHull& r : l.hulls) {
+        if (r.link < 0) continue;
+        ConvexPolytope in_box = r.polytope;
+        if (!clipper.clip(in_box, cell.clip_box)) continue;
+        for (const Vec3& p : in_box.vertices())
+          EXPECT_TRUE(l.known_hulls[0].polytope.contains(p, 1e-6)) << to_string(kind) << ": a real known hull leaves its virtual one";
+      }
+    }
+  EXPECT_GE(compared, 6);
+  EXPECT_LT(points_slack, points_exact);  // curved bodies: fewer vertices
+}
+
 TEST(SensorStageSpecks, AnIsolatedOutlierInFreeSpaceIsStillRemoved) {
   // The rule keeps what it must remove: a 2-pixel outlier well inside the image, in front of the
   // floor, leaves no hull; the same outlier at the border is kept.
@@ -403,6 +456,9 @@ TEST(SensorStageKnown, WindowedVirtualPassEqualsTheFullImageOne) {
   configs[3].dilate_footprints = false;
   configs[3].extra_known_dilations = 2;
   configs[3].mean_filter = true;
+  // The reference pulls by the known margin itself (the slack's smaller pull is not the window's
+  // question).
+  for (SensorStage::Config& c : configs) c.known_hull_slack = 0;
   std::vector<float> vdepth(static_cast<size_t>(w) * h), real(vdepth.size(), 3.0f), near;
   std::vector<std::int32_t> links(vdepth.size()), ids;
   for (const SensorStage::Config& c : configs) {

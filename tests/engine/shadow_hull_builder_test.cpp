@@ -394,6 +394,63 @@ TEST(ShadowHullBuilder, ReductionKeepsQhullsHullOfAllPointsOnPaperCellSegments) 
               static_cast<double>(reduced_points) / std::max(hulls, 1L), static_cast<double>(all_points) / std::max(hulls, 1L));
 }
 
+// Slack (the known hulls' fewer near points): the hull holds the exact hull, so every pixel's
+// shadow, and lies in the exact hull of the near depths less the pull (up to the float rounding
+// of those depths), with no more points than the exact reduction keeps.
+void expect_slack_hull_between(const Sensor& sensor, const Aabb& box, const std::int32_t* labels, const float* near,
+                               std::int32_t label, const PixelBox& bbox, double pull, long& points, long& exact_points) {
+  ShadowHullBuilder builder(sensor, box, {});
+  ConvexPolytope exact, loose, pulled;
+  const HullStatus se = builder.build(labels, near, label, bbox, exact);
+  exact_points += builder.last_point_count();
+  const HullStatus sl = builder.build(labels, near, label, bbox, loose, pull);
+  points += builder.last_point_count();
+  ASSERT_TRUE(se == HullStatus::ok || se == HullStatus::thickened) << to_string(se);
+  ASSERT_TRUE(sl == HullStatus::ok || sl == HullStatus::thickened) << to_string(sl);
+  std::vector<float> nearer(near, near + static_cast<size_t>(sensor.width()) * sensor.height());
+  for (float& d : nearer) d = d > 0 ? std::max(0.0f, static_cast<float>(d - pull)) : d;
+  ASSERT_TRUE(builder.build(labels, nearer.data(), label, bbox, pulled) != HullStatus::failed);
+  expect_contains(loose, exact, box, "the slack hull misses a vertex of the exact one");
+  ConvexPolytope in_box;
+  if (!intersect(loose, ConvexPolytope::box(box), in_box)) return;
+  double outside = -1;
+  for (const Vec3& p : in_box.vertices()) outside = std::max(outside, pulled.max_plane_distance(p));
+  EXPECT_LE(outside, 1e-6) << "the slack hull reaches beyond the exact hull of the pulled depths";
+}
+
+TEST(ShadowHullBuilder, SlackHullHoldsTheExactHullAndLiesInTheOneOfPulledDepths) {
+  auto rng = testing::test_rng();
+  long points = 0, exact_points = 0;
+  for (int iter = 0; iter < testing::property_cases(300); ++iter) {
+    const Scene s = random_scene(rng);
+    if (s.bbox.u1 < 0) continue;
+    for (const double pull : {0.002, 0.01, 0.06})
+      expect_slack_hull_between(s.sensor, s.box, s.labels.data(), s.near.data(), 1, s.bbox, pull, points, exact_points);
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_LT(points, exact_points);  // it drops points
+}
+
+// The same on the paper cell's real segments (the robot's curved links among them), at the
+// engine's hull configuration.
+TEST(ShadowHullBuilder, SlackHullHoldsTheExactHullOnPaperCellSegments) {
+  PaperCellSegment seg;
+  long points = 0, exact_points = 0, hulls = 0;
+  const int frame_count = testing::property_cases(15);
+  for_each_paper_cell_segment(
+      frame_count, 0,
+      [&](const ShadowHullBuilder&, const ConvexPolytope&, const ConvexPolytope&, HullStatus, int, const Aabb& bounds) {
+        expect_slack_hull_between(*seg.sensor, bounds, seg.labels, seg.near_depth, seg.label, seg.box, 0.004, points,
+                                  exact_points);
+        ++hulls;
+      },
+      &seg);
+  EXPECT_GT(hulls, frame_count);
+  EXPECT_LT(points, exact_points);
+  std::printf("[ pull 4 mm ] paper cell segments: %ld hulls, %.1f instead of %.1f points on average\n", hulls,
+              static_cast<double>(points) / std::max(hulls, 1L), static_cast<double>(exact_points) / std::max(hulls, 1L));
+}
+
 TEST(ShadowHullBuilderPooled, ContainsTheUnpooledHullOnPaperCellSegments) {
   OracleStats stats{"pooled paper cell segments"};
   const int frame_count = testing::property_cases(30);
