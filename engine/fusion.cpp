@@ -24,6 +24,8 @@ struct Fusion::Search {
   const ConvexPolytope* head = nullptr;  // a part's first level, instead of level[0]
   std::vector<std::vector<int>> candidates;  // per level: hulls whose boxes meet the partial tuple
   ConvexPolytope cover;
+  ConvexPolytope probe;                  // a partial tuple met by one real hull ahead
+  std::vector<unsigned char> only;       // "inside" for every sensor but one: test that one alone
   KnownSpace own_known;  // a part search's copy of the known space's sets
   KnownSpace* known = nullptr;
   ReusableList<FusedObject> out;  // a part search's objects (the parts' ranges)
@@ -36,6 +38,7 @@ struct Fusion::Search {
   void start(int sensors, KnownSpace* k) {
     chosen.assign(sensors, -1);
     inside.assign(sensors, 0);
+    only.assign(sensors, 1);
     sensor_at.assign(sensors, -1);
     used.assign(sensors, 0);
     if (static_cast<int>(level.size()) < sensors + 1) level.resize(sensors + 1);
@@ -272,6 +275,33 @@ bool Fusion::real_hull_ahead(const Search& s, const ConvexPolytope& so_far) cons
   return false;
 }
 
+int Fusion::real_completions_explained(Search& s, const ConvexPolytope& so_far, int budget, bool& explained) const {
+  explained = false;
+  int cost = 0;
+  for (int sensor = 0; sensor < static_cast<int>(hulls_.size()); ++sensor) {
+    if (s.used[sensor]) continue;
+    s.only[sensor] = 0;
+    for (const ShadowHull& h : hulls_[sensor]) {
+      if (h.link >= 0 || !meets(h, so_far.bounds())) continue;
+      if (cost >= budget) {
+        s.only[sensor] = 1;
+        return cost;  // out of budget: not explained
+      }
+      ++cost;
+      if (!s.clipper.intersect(so_far, h.polytope, s.probe)) continue;
+      const bool in = s.known->explains_within(s.probe, budget - cost, s.only);
+      cost += s.known->last_differences();
+      if (!in) {
+        s.only[sensor] = 1;
+        return cost;
+      }
+    }
+    s.only[sensor] = 1;
+  }
+  explained = true;
+  return cost;
+}
+
 int Fusion::descend(Search& s, int level, int budget, bool all_known, bool near, ReusableList<FusedObject>& out) {
   const ConvexPolytope& so_far = level == 0 ? *space_ : level == 1 && s.head ? *s.head : s.level[level - 1];
   // The first two levels in the fixed order (the parts are pairs of them); after that the sensor
@@ -324,15 +354,19 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
   s.chosen[sensor] = i;
   s.inside[sensor] = h.link >= 0;
   int left_here = allowance - 1;
+  // Work beyond the intersection: spent here, out of what is left, and counted for the round.
+  const auto charge = [&](int cost) {
+    spent += cost;
+    left_here -= cost;
+    if (s.total) s.total->fetch_add(cost, std::memory_order_relaxed);
+  };
   KnownSpace* known = s.known;
   // From the second sensor on, an all-known intersection is usually compact enough to test
   // (charged its differences; out of budget it is "not near", and the tuple goes on).
   bool near_here = false;
   if (known && known_here && level >= 1) {
     near_here = known->near_bodies_within(here, left_here);
-    spent += known->last_differences();
-    left_here -= known->last_differences();
-    if (s.total) s.total->fetch_add(known->last_differences(), std::memory_order_relaxed);
+    charge(known->last_differences());
   }
   // Near the bodies, an all-known partial tuple's all-known completions are explained: what may
   // stay goes through a real hull of a sensor still to come. None of those meets it (always so
@@ -352,9 +386,7 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
     // would only skip it (and fragment groups keep it apart), so it is not emitted. Charged its
     // differences; one that ran out is emitted unasked (the collision check asks again).
     const bool explained = known->explains_within(here, left_here, s.inside);
-    spent += known->last_differences();
-    left_here -= known->last_differences();
-    if (s.total) s.total->fetch_add(known->last_differences(), std::memory_order_relaxed);
+    charge(known->last_differences());
     if (explained) {
       ++s.stats.explained;
       return spent;
@@ -368,10 +400,28 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
   // costs a unit and one per convex difference it took (at most what is left here).
   if (!last && known && (!known_here || near_here) && level >= 1 && left_here >= 2) {
     const bool explained = known->explains_within(here, left_here - 2, s.inside);
-    const int cost = 1 + known->last_differences();
-    spent += cost;
-    left_here -= cost;
-    if (s.total) s.total->fetch_add(cost, std::memory_order_relaxed);
+    charge(1 + known->last_differences());
+    if (explained) {
+      ++s.stats.explained;
+      return spent;
+    }
+  }
+  // A partial tuple near the bodies whose real members lie in their sensors' virtual hulls, and
+  // which every real hull still to come meets only inside that hull's own sensor's virtual hulls:
+  // every completion is explained (each member's sensor holds it: the known members by
+  // construction, the real ones by these tests), so its subtree is dropped. For an all-known one
+  // near the bodies the first half holds by construction. Each intersection costs a unit, each
+  // test a unit and its differences; the second half stops at the first real hull that leaves.
+  bool members_inside = near_here;
+  if (!members_inside && !last && known && !known_here && level >= 1 && left_here >= 3) {
+    for (int k = 0; k <= level; ++k) s.only[s.sensor_at[k]] = s.inside[s.sensor_at[k]];  // the real members' sensors
+    members_inside = known->explains_within(here, left_here - 2, s.only);
+    for (int k = 0; k <= level; ++k) s.only[s.sensor_at[k]] = 1;
+    charge(1 + known->last_differences());
+  }
+  if (!last && members_inside && left_here >= 2) {
+    bool explained = false;
+    charge(real_completions_explained(s, here, left_here - 1, explained));
     if (explained) {
       ++s.stats.explained;
       return spent;

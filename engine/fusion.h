@@ -77,7 +77,8 @@ class Fusion {
     int pruned = 0;            // all-known tuples near the bodies dropped as explained: the last sensor's known
                                // hulls, and partial tuples with no real hull ahead
     int explained = 0;         // tuples dropped as wholly explained by the known space: mixed ones (partial or
-                               // complete), all-known partial ones near the bodies
+                               // complete), all-known partial ones near the bodies; as a whole, or because
+                               // every real hull ahead meets them inside its sensor's virtual hulls
     int voxel_pruned = 0;      // partial tuples dropped: no voxel marked by every sensor in their box
     int parts = 0;             // independent parts the search ran in (0: the serial search)
     bool overrun = false;      // the parts needed more than the budget: the first level's covers
@@ -146,6 +147,11 @@ class Fusion {
   int next_sensor(const Search& s, const ConvexPolytope& so_far, bool real_first) const;
   // Some unused sensor has a real (not known) hull whose box meets `so_far`.
   bool real_hull_ahead(const Search& s, const ConvexPolytope& so_far) const;
+  // Every unused sensor's real hull meets `so_far` only inside that sensor's virtual hulls (for a
+  // partial tuple near the bodies whose members lie in theirs: then every completion is
+  // explained). Spends at most `budget` units (an intersection each, and the containment tests'
+  // differences; out of budget: not explained); returns what it spent.
+  int real_completions_explained(Search& s, const ConvexPolytope& so_far, int budget, bool& explained) const;
 
   Config config_;
   std::span<const std::span<const ShadowHull>> hulls_;
