@@ -32,9 +32,7 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
                .drop_isolated_invalid = config.speck_pixels >= 2}),
       builder_(sensor, clip_box, config.hull),
       labeller_(config.segmentation),
-      focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)),
-      known_slack_(std::clamp(config.known_hull_slack, 0.0,
-                              0.125 * std::max(0.0, static_cast<double>(config.known_margin) - config.noise_margin))) {
+      focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)) {
   const RayGrid& rays = sensor.center_rays();
   const PixelRays pixel_rays{rays.x_W, rays.y_W, rays.z_W, rays.range_factor};
   clip_rays_to_box(pixel_rays, sensor.origin_W(), clip_box, clip_);
@@ -44,9 +42,12 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
                               .max_range = static_cast<float>(sensor.max_range()),
                               .invalid_is_empty = config.invalid_is_empty,
                               .near_keep = near_keep()};
-  // Virtual images: pulled by the known margin, nothing hidden where the robot is absent, and any
-  // depth is valid (a robot nearer than min_range still blocks the view).
-  virtual_shadow_ = ShadowConfig{.noise_margin = static_cast<float>(config.known_margin - 2 * known_slack_),
+  // Virtual images: pulled by the known margin (less 2 x the known hull slack, see Config),
+  // nothing hidden where the robot is absent, and any depth is valid (a robot nearer than
+  // min_range still blocks the view).
+  const double slack = std::clamp(config.known_hull_slack, 0.0,
+                                  0.125 * std::max(0.0, static_cast<double>(config.known_margin) - config.noise_margin));
+  virtual_shadow_ = ShadowConfig{.noise_margin = static_cast<float>(config.known_margin - 2 * slack),
                                  .noise_margin_per_m = config.known_margin_per_m,
                                  .min_range = 0,
                                  .max_range = std::numeric_limits<float>::infinity(),
@@ -56,9 +57,9 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
   // near_keep * 2 slack / range_factor farther (a depth value): pulling the hulls' near points by
   // the least such shift (less 0.1 % for the float rounding of the depths) keeps them within the
   // exact hulls.
-  const std::span<const float> factors = sensor.center_rays().range_factor;
+  const std::vector<float>& factors = rays.range_factor;
   const float widest = factors.empty() ? 1.0f : *std::max_element(factors.begin(), factors.end());
-  known_pull_ = 0.999 * near_keep() * 2 * known_slack_ / widest;
+  known_pull_ = 0.999 * near_keep() * 2 * slack / widest;
 }
 
 float SensorStage::near_keep() const {

@@ -187,8 +187,7 @@ class SensorStage {
   ShadowHullBuilder builder_;
   Labeller labeller_;
   double focal_;  // pixels per unit of depth across a footprint (the smaller focal length)
-  double known_slack_;  // known_hull_slack as used (see Config)
-  double known_pull_;   // the virtual hulls' pull: the least shift of a virtual near depth by it
+  double known_pull_;  // the virtual hulls' pull: the least shift of a virtual near depth by known_hull_slack
   std::vector<size_t> component_;  // a small component's pixels (speck removal, holes)
 
   std::vector<float> filtered_a_, filtered_b_, join_t_;

@@ -177,6 +177,7 @@ HullStatus ShadowHullBuilder::build(std::span<const PixelRun> runs, const float*
   keep_.assign(corner_depth_.size(), 0);
   inv_z_.resize(corner_depth_.size());
   near_before_reduction_ = 0;
+  double nearest = kInf;  // the nearest near point's depth value
   for (int j = 0; j <= bh; ++j) {
     const size_t row = static_cast<size_t>(box_.v0 + j) * corner_columns_ + box_.u0;
     for (int i = 0; i <= bw; ++i) {
@@ -187,18 +188,13 @@ HullStatus ShadowHullBuilder::build(std::span<const PixelRun> runs, const float*
       const size_t c = row + i;
       inv_z_[local] = 1 / (d * corner_z_factor_[c]);
       keep_[local] = d <= corner_exit_depth_[c] ? kKept | kRemovable : kKept;  // false for NaN: misses
+      nearest = std::min(nearest, d);
       ++near_before_reduction_;
     }
   }
   const bool reduce = config_.reduce_points && monotone_abscissae_;
   // Slack needs every near point farther than the pull from the optical centre.
-  if (!reduce || !(pull > 0)) pull = 0;
-  if (pull > 0) {
-    double nearest = kInf;
-    for (size_t local = 0; local < corner_depth_.size(); ++local)
-      if (keep_[local]) nearest = std::min(nearest, corner_depth_[local]);
-    if (!(nearest > pull)) pull = 0;
-  }
+  if (!reduce || !(pull > 0) || !(nearest > pull)) pull = 0;
   if (reduce) {
     const double slack_z = 0.5 * pull * min_z_factor_;
     for (int j = 0; j <= bh; ++j) reduce_line(true, j, bw, slack_z);
