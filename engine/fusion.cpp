@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "kernels/distance.h"
 #include "sensors/config_error.h"
 #include "sensors/number_text.h"
 
@@ -57,6 +58,18 @@ struct Fusion::Search {
 namespace {
 
 constexpr int kChunksPerThread = 4;
+
+// A partial tuple of two members or more and the next candidate hull: their GJK separating axis
+// (a certificate: a gap over every vertex of both) says "empty" for about 2.5k cycles, where the
+// clipper finds out after loading the subject and some cuts (about 10-14k cycles in
+// eight_sensors' deep levels: most of the empty ones there are separated edge to edge, which the
+// clipper's box and face-plane tests do not see). At the first two levels (a hull with S, two
+// hulls with each other) the clipper's face-plane test already catches the empty ones cheaply.
+// Exact: with a certified gap the intersection is empty (a polytope's planes lie within round-off
+// of its vertices); an undecided or failed GJK leaves it to the clipper.
+bool certainly_disjoint(const ConvexPolytope& a, const ConvexPolytope& b) {
+  return a.bounds().intersects(b.bounds()) && overlap(a, b) == OverlapStatus::disjoint;
+}
 
 // Copies p into an output slot, first reserved to the largest polytope any slot of the list has
 // received (with headroom): slots trade places when fragment groups compact the list, so a slot
@@ -288,7 +301,7 @@ int Fusion::real_completions_explained(Search& s, const ConvexPolytope& so_far, 
         return cost;  // out of budget: not explained
       }
       ++cost;
-      if (!s.clipper.intersect(so_far, h.polytope, s.probe)) continue;
+      if (certainly_disjoint(so_far, h.polytope) || !s.clipper.intersect(so_far, h.polytope, s.probe)) continue;
       const bool in = s.known->explains_within(s.probe, budget - cost, s.only);
       cost += s.known->last_differences();
       if (!in) {
@@ -349,7 +362,8 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
     return spent;
   }
   ++s.stats.tried[level];
-  if (!s.clipper.intersect(so_far, h.polytope, here)) return spent;
+  if ((level >= 2 && certainly_disjoint(so_far, h.polytope)) || !s.clipper.intersect(so_far, h.polytope, here))
+    return spent;
   ++s.stats.survived[level];
   s.chosen[sensor] = i;
   s.inside[sensor] = h.link >= 0;
