@@ -38,7 +38,7 @@ class PolytopeClipper {
   // Clips `p` to the box (its six halfspaces, each pushed out by tolerance). An empty box empties p.
   bool clip(ConvexPolytope& p, const Aabb& box, double tolerance = kClipTolerance);
   // out = a ∩ b (out may not alias a or b). Returns false when the intersection is empty.
-  // a ∩ b ⊆ out, every vertex of out lies in the one of a and b that was clipped (up to round-off)
+  // a ∩ b ⊆ out, every vertex of out lies in the one of a and b that was clipped (clips_first, up to round-off)
   // and within 1.5 tolerance of the other one's planes; out.validate(4 * tolerance) passes for
   // inputs that pass validate(tolerance / 4).
   bool intersect(const ConvexPolytope& a, const ConvexPolytope& b, ConvexPolytope& out,
@@ -106,6 +106,10 @@ class PolytopeClipper {
   std::vector<int> polygon_;
   std::vector<int> remap_;
 };
+
+// Which of a and b PolytopeClipper::intersect clips by the other's planes (true: a): the one with
+// the smaller bounding box (equal boxes: the fewer vertices times the other's planes).
+bool clips_first(const ConvexPolytope& a, const ConvexPolytope& b);
 
 // Convenience wrapper with its own clipper (allocates; not for the per-cycle path).
 bool intersect(const ConvexPolytope& a, const ConvexPolytope& b, ConvexPolytope& out,

@@ -122,13 +122,18 @@ TEST(Intersect, OverlappingBoxesAreExact) {
   EXPECT_EQ(out.validate(4 * kTol), "");
   EXPECT_EQ(out.vertices().size(), 8u);
   EXPECT_EQ(out.face_count(), 6);
-  // [1,2] x [0,2] x [1,2] with b's four cutting planes pushed out by the tolerance.
-  EXPECT_NEAR(out.volume(), (1 + kTol) * (2 + kTol) * (1 + 2 * kTol), 1e-15);
+  // [1,2] x [0,2] x [1,2]: b (the smaller box, so the one clipped) cut by a's two planes that
+  // pass through it (x <= 2, y >= 0), each pushed out by the tolerance; b's own faces stay exact.
+  ASSERT_TRUE(clips_first(b, a));
+  EXPECT_NEAR(out.volume(), (1 + kTol) * (2 + kTol) * 1, 1e-15);
   EXPECT_GE(out.volume(), 2.0);
   const Aabb box = out.bounds();
-  EXPECT_NEAR(box.min.x, 1 - kTol, 1e-15);
-  EXPECT_NEAR(box.max.y, 2 + kTol, 1e-15);
-  EXPECT_NEAR(box.max.x, 2, 1e-15);
+  EXPECT_NEAR(box.min.x, 1, 1e-15);
+  EXPECT_NEAR(box.max.x, 2 + kTol, 1e-15);
+  EXPECT_NEAR(box.min.y, -kTol, 1e-15);
+  EXPECT_NEAR(box.max.y, 2, 1e-15);
+  EXPECT_NEAR(box.min.z, 1, 1e-15);
+  EXPECT_NEAR(box.max.z, 2, 1e-15);
 }
 
 TEST(Intersect, DisjointBoxesAreEmpty) {
@@ -507,14 +512,14 @@ TEST(Intersect, FaceSeparatedPairsAnswerAsThePlaneByPlaneClip) {
       if (pl.signed_distance(v) < pl.signed_distance(nearest)) nearest = v;
     const double gap = gaps[i % std::size(gaps)];
     const ConvexPolytope moved = testing::translated(loose, centre + gap * pl.normal - nearest);
-    // Both argument orders (intersect() clips the cheaper one, so either may be the clipped).
+    // Both argument orders (intersect() clips the one with the smaller box, so either may be the clipped).
     const ConvexPolytope& p = i % 4 < 2 ? moved : fixed;
     const ConvexPolytope& q = i % 4 < 2 ? fixed : moved;
 
     ConvexPolytope out;
     const bool nonempty = clipper.intersect(p, q, out);
-    // The same choice of the clipped polytope as intersect(): the cheaper one.
-    const bool clip_p = p.vertices().size() * q.planes().size() <= q.vertices().size() * p.planes().size();
+    // The same choice of the clipped polytope as intersect().
+    const bool clip_p = clips_first(p, q);
     ConvexPolytope expected = clip_p ? p : q;
     const ConvexPolytope& by = clip_p ? q : p;
     bool expected_nonempty = true;
