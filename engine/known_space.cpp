@@ -1,7 +1,6 @@
 #include "engine/known_space.h"
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
 
 #include "kernels/plane_tests.h"
@@ -88,10 +87,7 @@ void KnownSpace::difference(const ConvexPolytope& p, const ConvexPolytope& c, Re
     // rest_'s box bounds normal . v from above: a box wholly inside the face leaves rest_ as it is
     // and gives no piece (both tests below fail), without the pass over the vertices.
     const Aabb& box = rest_.bounds();
-    const Vec3& n = plane.normal;
-    const Vec3 centre = box.center(), half = 0.5 * box.size();
-    if (dot(n, centre) + std::fabs(n.x) * half.x + std::fabs(n.y) * half.y + std::fabs(n.z) * half.z < plane.offset)
-      continue;
+    if (dot(plane.normal, box.center()) + box.reach(plane.normal) < plane.offset) continue;
     double reach = -std::numeric_limits<double>::infinity();  // max of normal . v over rest_
     for (const Vec3& v : rest_.vertices()) reach = std::max(reach, dot(plane.normal, v));
     // Beyond the face by more than the tolerance that counts as inside (clipped with tolerance 0,

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "kernels/vec3.h"
@@ -40,6 +41,13 @@ struct Aabb {
   Aabb inflated(double margin) const {
     if (empty()) return *this;
     return {min - Vec3{margin, margin, margin}, max + Vec3{margin, margin, margin}};
+  }
+
+  // Half the box's width along the unit vector n: over the box, n . x lies within this of
+  // n . center() (the clipper's and the known space's test whether a plane can cut what the box holds).
+  double reach(const Vec3& n) const {
+    const Vec3 half = 0.5 * size();
+    return std::fabs(n.x) * half.x + std::fabs(n.y) * half.y + std::fabs(n.z) * half.z;
   }
 
   bool contains(const Vec3& p, double tolerance = 0) const {

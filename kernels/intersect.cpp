@@ -24,11 +24,11 @@ double sanitized(double tolerance) { return std::isfinite(tolerance) ? std::max(
 // first skips those cuts and gives the same answer.
 bool separated(const ConvexPolytope& p, const ConvexPolytope& q, double margin) {
   const Aabb& box = p.bounds();
-  const Vec3 centre = box.center(), half = 0.5 * box.size();
+  const Vec3 centre = box.center();
   for (const Plane& pl : q.planes()) {
     if (!finite_plane(pl)) continue;  // the clipping skips it too
     const Vec3& n = pl.normal;
-    const double reach = std::fabs(n.x) * half.x + std::fabs(n.y) * half.y + std::fabs(n.z) * half.z;
+    const double reach = box.reach(n);
     const double mid = dot(n, centre) - pl.offset;
     // Written so that a NaN counts as not beyond (the clipping keeps such a vertex).
     if (!(mid + reach > margin)) continue;  // the whole box is not beyond
@@ -192,8 +192,7 @@ PolytopeClipper::Result PolytopeClipper::cut(const Plane& plane, double toleranc
   const double band = on_class ? 0.5 * tolerance : 0.0;
 
   // Bounding box first: most planes of a fusion partner miss the polytope entirely.
-  const Vec3 half = 0.5 * bounds_.size();
-  const double reach = std::fabs(normal.x) * half.x + std::fabs(normal.y) * half.y + std::fabs(normal.z) * half.z;
+  const double reach = bounds_.reach(normal);
   const double centre = dot(normal, bounds_.center()) - level;
   if (centre + reach < -band) return Result::unchanged;
   if (centre - reach > band) return Result::empty;

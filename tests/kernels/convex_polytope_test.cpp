@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "tests/kernels/allocation_counter.h"
@@ -27,6 +29,25 @@ TEST(ConvexPolytope, AxisAlignedBoxIsExact) {
   EXPECT_TRUE(box.contains({3 + 1e-9, 0.5, 5}, 2e-9));
   EXPECT_NEAR(box.max_plane_distance({0, 0.25, 3.5}), -0.25, 1e-15);
   EXPECT_EQ(box.triangles().size(), 12u);
+}
+
+TEST(Aabb, ReachIsTheLargestDistanceOfACornerFromTheCentreAlongTheNormal) {
+  // Oracle: the eight corners. The clipper and the known space skip a plane when the box's centre
+  // plus this reach stays inside it, so a reach too small would skip planes that cut.
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> u(-3, 3);
+  for (int i = 0; i < testing::property_cases(2000); ++i) {
+    const Vec3 a{u(rng), u(rng), u(rng)}, b{u(rng), u(rng), u(rng)};
+    const Aabb box = Aabb::from_min_max(cwise_min(a, b), cwise_max(a, b));
+    Vec3 n{u(rng), u(rng), u(rng)};
+    n = (1.0 / norm(n)) * n;
+    double largest = -1;
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 corner{c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z};
+      largest = std::max(largest, dot(n, corner - box.center()));
+    }
+    EXPECT_NEAR(box.reach(n), largest, 1e-12);
+  }
 }
 
 TEST(ConvexPolytope, EmptyBoxGivesEmptyPolytope) {
