@@ -323,9 +323,18 @@ TEST(ShadowHullBuilder, OwnHullMatchesQhullOnPaperCellSegments) {
 
 // Min-pooled blocks: the pooled hull holds every pixel's shadow and, inside the clip box (what
 // fusion keeps of a hull), the unpooled hull; its own hull agrees with qhull on its points.
+// The part of p inside the box: p clipped by the box's planes, so its vertices are p's own or
+// points on p's edges (intersect() would clip the smaller of the two, and the box's vertices cut
+// by p's planes may lie up to 1.5 clip tolerances outside p).
+bool part_in_box(const ConvexPolytope& p, const Aabb& box, ConvexPolytope& out) {
+  out = p;
+  PolytopeClipper clipper;
+  return clipper.clip(out, box);
+}
+
 void expect_contains(const ConvexPolytope& outer, const ConvexPolytope& inner, const Aabb& box, const char* what) {
   ConvexPolytope in_box;
-  if (!intersect(inner, ConvexPolytope::box(box), in_box)) return;
+  if (!part_in_box(inner, box, in_box)) return;
   const double scale = std::max(1.0, std::max(norm(box.size()), norm(box.center())));
   double outside = -1;
   for (const Vec3& p : in_box.vertices()) outside = std::max(outside, outer.max_plane_distance(p));
@@ -412,7 +421,7 @@ void expect_slack_hull_between(const Sensor& sensor, const Aabb& box, const std:
   ASSERT_TRUE(builder.build(labels, nearer.data(), label, bbox, pulled) != HullStatus::failed);
   expect_contains(loose, exact, box, "the slack hull misses a vertex of the exact one");
   ConvexPolytope in_box;
-  if (!intersect(loose, ConvexPolytope::box(box), in_box)) return;
+  if (!part_in_box(loose, box, in_box)) return;
   double outside = -1;
   for (const Vec3& p : in_box.vertices()) outside = std::max(outside, pulled.max_plane_distance(p));
   EXPECT_LE(outside, 1e-6) << "the slack hull reaches beyond the exact hull of the pulled depths";
