@@ -66,9 +66,10 @@ constexpr int kChunksPerThread = 4;
 // clipper's box and face-plane tests do not see). At the first two levels (a hull with S, two
 // hulls with each other) the clipper's face-plane test already catches the empty ones cheaply.
 // Exact: with a certified gap the intersection is empty (a polytope's planes lie within round-off
-// of its vertices); an undecided or failed GJK leaves it to the clipper.
+// of its vertices); an undecided or failed GJK leaves it to the clipper. Both callers ask it only
+// of hulls whose boxes meet the partial tuple's (candidates, real hulls ahead).
 bool certainly_disjoint(const ConvexPolytope& a, const ConvexPolytope& b) {
-  return a.bounds().intersects(b.bounds()) && overlap(a, b) == OverlapStatus::disjoint;
+  return overlap(a, b) == OverlapStatus::disjoint;
 }
 
 // Copies p into an output slot, first reserved to the largest polytope any slot of the list has

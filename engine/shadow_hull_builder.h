@@ -91,7 +91,7 @@ class ShadowHullBuilder {
   // The same from the segment's pixel runs (Labeller::runs: by row, left to right), which spares
   // the scan of its bounding box.
   HullStatus build(std::span<const PixelRun> runs, const float* near_depth, const PixelBox& box, ConvexPolytope& out,
-                   double slack = 0);
+                   double pull = 0);
 
   // Points given to the hull by the last build() (after reduction), for tests and statistics.
   int last_point_count() const { return static_cast<int>(points_.size()); }
