@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include "tests/support/property.h"
@@ -58,8 +60,24 @@ void use_loopback(const std::string& dir) {
   ::setenv("CYCLONEDDS_URI", ("file://" + path).c_str(), 1);
 }
 
-// A domain of this test run's own (0..232 are valid ids).
-std::string domain() { return std::to_string(1 + ::getpid() % 200); }
+// A domain of this test process's own. ctest runs the tests as parallel processes, and two on one
+// domain hear each other's frames: `pid % 200` once gave two the same domain in CI, and one served
+// the other's recording. The first id (of 1..232) whose lock file this process can lock is its
+// own; the descriptor stays open, so the lock lasts as long as the process and no longer.
+std::string domain() {
+  static const std::string own = [] {
+    for (int id = 1; id <= 232; ++id) {
+      const fs::path lock = fs::temp_directory_path() / ("cellwatch_test_dds_domain_" + std::to_string(id) + ".lock");
+      const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+      if (fd < 0) continue;
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return std::to_string(id);
+      ::close(fd);
+    }
+    ADD_FAILURE() << "no DDS domain of 1..232 is free: every lock file in " << fs::temp_directory_path() << " is held";
+    return std::string("0");
+  }();
+  return own;
+}
 
 // serve in the background (at most `cycles` cycles, leaving when idle for 30 s) while publish
 // streams the recording slower than real time, so that the serving cycle keeps up with every frame
