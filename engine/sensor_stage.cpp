@@ -1,7 +1,11 @@
 #include "engine/sensor_stage.h"
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "kernels/enclosed_components.h"
 #include "kernels/flying_pixel_resolution.h"
@@ -16,6 +20,8 @@ constexpr std::int32_t kHiddenKey = -2;
 constexpr auto kEmpty = static_cast<std::uint8_t>(PixelClass::kEmpty);
 constexpr auto kHidden = static_cast<std::uint8_t>(PixelClass::kHidden);
 constexpr float kInf = std::numeric_limits<float>::infinity();
+// A hull costs about its segment's pixels plus this many (the far points, the hull of a few points).
+constexpr long kHullPixelsPerSegment = 32;
 }  // namespace
 
 SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& clip_box, const Config& config)
@@ -30,7 +36,7 @@ SensorStage::SensorStage(const Sensor& sensor, int sensor_index, const Aabb& cli
                .min_range = static_cast<float>(sensor.min_range()),
                .max_range = static_cast<float>(sensor.max_range()),
                .drop_isolated_invalid = config.speck_pixels >= 2}),
-      builder_(sensor, clip_box, config.hull),
+      builders_{ShadowHullBuilder(sensor, clip_box, config.hull)},
       labeller_(config.segmentation),
       focal_(std::min(sensor.intrinsics().fx, sensor.intrinsics().fy)) {
   const RayGrid& rays = sensor.center_rays();
@@ -340,18 +346,47 @@ SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, s
   const LabelInputs inputs{shape_, classes_, near, classes_, key, t_also, key_hulls && config_.join_known_segments};
   labeller_.label(inputs, labels_);
   const auto segments = labeller_.segments();
-  for (size_t s = 0; s < segments.size(); ++s) {
-    const Segment& seg = segments[s];
+  const size_t first = hulls.size();
+  for (const Segment& seg : segments) {
     ShadowHull& h = hulls.push();
     h.sensor = index_;
     h.segment = static_cast<int>(hulls.size()) - 1;
     h.link = seg.key < 0 ? -1 : (key_hulls ? (*key_hulls)[static_cast<size_t>(seg.key) - 1].link : seg.key);
     h.pixels = seg.pixels;
-    const HullStatus hs = builder_.build(labeller_.runs(static_cast<std::int32_t>(s + 1)), near.data(),
-                                         PixelBox{seg.x_min, seg.y_min, seg.x_max, seg.y_max}, h.polytope, pull);
-    if (hs != HullStatus::ok && hs != HullStatus::thickened) return Status::hull_failed;
   }
-  return Status::ok;
+  // The hulls are independent and built in parallel: a thread done with its own sensor builds
+  // hulls of a busier one (otherwise the per-sensor section lasts as long as its slowest sensor,
+  // which in the paper cell has twice the other's work). The segments go in runs of about equal
+  // pixels to builders of their own, two runs per thread: which builder builds a segment does not
+  // depend on the threads' timing, so neither do the builders' scratch sizes (no allocation once
+  // warmed up) nor, like every hull, their results.
+  if (builders_.size() == 1) {
+    const int threads = tbb::this_task_arena::max_concurrency();
+    while (threads > 1 && static_cast<int>(builders_.size()) < 2 * threads) builders_.push_back(builders_.front());
+  }
+  const size_t runs = std::min(builders_.size(), segments.size());
+  long total = 0;
+  for (const Segment& seg : segments) total += seg.pixels + kHullPixelsPerSegment;
+  run_end_.assign(runs, segments.size());
+  long sum = 0;
+  for (size_t s = 0, r = 0; s < segments.size() && r + 1 < runs; ++s) {
+    sum += segments[s].pixels + kHullPixelsPerSegment;
+    while (r + 1 < runs && sum * static_cast<long>(runs) >= total * static_cast<long>(r + 1)) run_end_[r++] = s + 1;
+  }
+  std::atomic<bool> failed{false};
+  tbb::parallel_for(
+      size_t{0}, runs,
+      [&](size_t r) {
+        for (size_t s = r == 0 ? 0 : run_end_[r - 1]; s < run_end_[r]; ++s) {
+          const Segment& seg = segments[s];
+          const HullStatus hs = builders_[r].build(labeller_.runs(static_cast<std::int32_t>(s + 1)), near.data(),
+                                                   PixelBox{seg.x_min, seg.y_min, seg.x_max, seg.y_max},
+                                                   hulls[first + s].polytope, pull);
+          if (hs != HullStatus::ok && hs != HullStatus::thickened) failed.store(true, std::memory_order_relaxed);
+        }
+      },
+      tbb::simple_partitioner{});
+  return failed.load() ? Status::hull_failed : Status::ok;
 }
 
 }  // namespace cellwatch

@@ -184,7 +184,9 @@ class SensorStage {
   std::vector<std::int32_t> pooled_links_;
   RayBoxClip clip_;  // the rays' [t_in, t_out] in the box: fixed for a static sensor
   ShadowConfig real_shadow_, virtual_shadow_;
-  ShadowHullBuilder builder_;
+  // Two per thread of the arena (copies of the first), each building a run of segments.
+  std::vector<ShadowHullBuilder> builders_;
+  std::vector<size_t> run_end_;  // per builder: the end of its run of segments
   Labeller labeller_;
   double focal_;  // pixels per unit of depth across a footprint (the smaller focal length)
   double known_pull_;  // the virtual hulls' pull: the least shift of a virtual near depth by known_hull_slack

@@ -69,37 +69,40 @@ ShadowHullBuilder::ShadowHullBuilder(const Sensor& sensor, const Aabb& clip_box,
   const int columns = (w + k - 1) / k, rows = (h + k - 1) / k;
   corner_columns_ = columns + 1;
   const size_t corners = static_cast<size_t>(columns + 1) * (rows + 1);
-  corner_dir_S_.resize(corners);
-  corner_factor_.resize(corners);
-  corner_exit_depth_.resize(corners);
-  corner_t_.resize(corners);
-  corner_s_.resize(corners);
-  corner_z_factor_.resize(corners);
+  auto rays = std::make_shared<CornerRays>();
+  CornerRays& r = *rays;
+  r.dir_S.resize(corners);
+  r.factor.resize(corners);
+  r.exit_depth.resize(corners);
+  r.t.resize(corners);
+  r.s.resize(corners);
+  r.z_factor.resize(corners);
   const Vec3 o = sensor.origin_W();
   for (int j = 0; j <= rows; ++j) {
     for (int i = 0; i <= columns; ++i) {
       const size_t c = static_cast<size_t>(j) * corner_columns_ + i;
       const double x = std::min(i * k, w) - 0.5, y = std::min(j * k, h) - 0.5;
-      corner_dir_S_[c] = sensor.ray_S(x, y);
-      corner_factor_[c] = sensor.range_factor(x, y);
+      r.dir_S[c] = sensor.ray_S(x, y);
+      r.factor[c] = sensor.range_factor(x, y);
       double t_in, t_out;
-      const bool hit = ray_box(o, sensor.X_WS().rotate(corner_dir_S_[c]), clip_box, t_in, t_out);
-      corner_exit_depth_[c] = hit ? t_out / corner_factor_[c] : std::numeric_limits<double>::quiet_NaN();
+      const bool hit = ray_box(o, sensor.X_WS().rotate(r.dir_S[c]), clip_box, t_in, t_out);
+      r.exit_depth[c] = hit ? t_out / r.factor[c] : std::numeric_limits<double>::quiet_NaN();
       // Pinhole rays have z > 0 (Sensor::ray_S).
-      corner_t_[c] = corner_dir_S_[c].x / corner_dir_S_[c].z;
-      corner_s_[c] = corner_dir_S_[c].y / corner_dir_S_[c].z;
-      corner_z_factor_[c] = corner_factor_[c] * corner_dir_S_[c].z;
+      r.t[c] = r.dir_S[c].x / r.dir_S[c].z;
+      r.s[c] = r.dir_S[c].y / r.dir_S[c].z;
+      r.z_factor[c] = r.factor[c] * r.dir_S[c].z;
     }
   }
-  min_z_factor_ = *std::min_element(corner_z_factor_.begin(), corner_z_factor_.end());
+  min_z_factor_ = *std::min_element(r.z_factor.begin(), r.z_factor.end());
   // The reduction's chord test needs the abscissae increasing along rows and columns (positive
   // focal lengths); otherwise every near point is kept.
   for (int j = 0; j <= rows; ++j)
     for (int i = 0; i <= columns; ++i) {
       const size_t c = static_cast<size_t>(j) * corner_columns_ + i;
-      if (i > 0 && !(corner_t_[c] > corner_t_[c - 1])) monotone_abscissae_ = false;
-      if (j > 0 && !(corner_s_[c] > corner_s_[c - corner_columns_])) monotone_abscissae_ = false;
+      if (i > 0 && !(r.t[c] > r.t[c - 1])) monotone_abscissae_ = false;
+      if (j > 0 && !(r.s[c] > r.s[c - corner_columns_])) monotone_abscissae_ = false;
     }
+  corners_ = std::move(rays);
   box_polytope_ = ConvexPolytope::box(clip_box);
   back_facing_.resize(box_polytope_.face_count());
   // Rays leave the box through the faces whose inner side holds the optical centre (all of them
@@ -186,8 +189,8 @@ HullStatus ShadowHullBuilder::build(std::span<const PixelRun> runs, const float*
       // Depth 0 puts the corner at the optical centre: one point stands for all of them.
       if (!(d > 0 && d < kInf)) continue;
       const size_t c = row + i;
-      inv_z_[local] = 1 / (d * corner_z_factor_[c]);
-      keep_[local] = d <= corner_exit_depth_[c] ? kKept | kRemovable : kKept;  // false for NaN: misses
+      inv_z_[local] = 1 / (d * corners_->z_factor[c]);
+      keep_[local] = d <= corners_->exit_depth[c] ? kKept | kRemovable : kKept;  // false for NaN: misses
       nearest = std::min(nearest, d);
       ++near_before_reduction_;
     }
@@ -208,7 +211,7 @@ HullStatus ShadowHullBuilder::build(std::span<const PixelRun> runs, const float*
       const size_t local = static_cast<size_t>(j) * cw + i;
       if (!keep_[local]) continue;
       const size_t c = row + i;
-      points_.push_back(X_WS * (corner_dir_S_[c] * ((corner_depth_[local] - pull) * corner_factor_[c])));
+      points_.push_back(X_WS * (corners_->dir_S[c] * ((corner_depth_[local] - pull) * corners_->factor[c])));
     }
   }
   if (origin_point) points_.push_back(sensor_.origin_W());
@@ -228,7 +231,7 @@ HullStatus ShadowHullBuilder::hull_of_points(ConvexPolytope& out) {
 void ShadowHullBuilder::reduce_line(bool along_rows, int fixed, int count, double slack_z) {
   // The abscissa t of the projective test: the rays' x/z along a row, y/z along a column (both
   // increasing, checked in the constructor).
-  const std::vector<double>& abscissa = along_rows ? corner_t_ : corner_s_;
+  const std::vector<double>& abscissa = along_rows ? corners_->t : corners_->s;
   const size_t step = along_rows ? 1 : static_cast<size_t>(box_corner_columns_);
   const size_t global_step = along_rows ? 1 : static_cast<size_t>(corner_columns_);
   const size_t first = along_rows ? static_cast<size_t>(fixed) * box_corner_columns_ : static_cast<size_t>(fixed);

@@ -48,6 +48,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -81,6 +82,8 @@ class ShadowHullBuilder {
 
   // Precomputes corner rays (double precision) and their exits from `clip_box`.
   ShadowHullBuilder(const Sensor& sensor, const Aabb& clip_box, const Config& config);
+  // A copy shares the corner rays and has scratch of its own: copies build in parallel.
+  ShadowHullBuilder(const ShadowHullBuilder&) = default;
 
   // Builds the hull of segment `label` of `labels` (width x height, row-major), whose pixels lie in
   // `box`. near_depth[p] is where pixel p's occupied interval starts, as a depth value in the
@@ -118,14 +121,18 @@ class ShadowHullBuilder {
   Config config_;
   int block_ = 1;           // pixels per block side
   int corner_columns_ = 0;  // block corners per image row
-  // Per block corner (pixel corner (min(k i, width), min(k j, height))):
-  std::vector<Vec3> corner_dir_S_;         // unit corner rays, sensor frame (double precision)
-  std::vector<double> corner_factor_;      // range per metre of depth, per corner
-  std::vector<double> corner_exit_depth_;  // depth value where the corner ray leaves the box; NaN: misses
-  std::vector<double> corner_t_, corner_s_;  // the ray's x/z and y/z: abscissae along rows and columns
-  std::vector<double> corner_z_factor_;      // z_S of the near point per unit of depth value
+  // Per block corner (pixel corner (min(k i, width), min(k j, height))). Fixed for the sensor and
+  // shared by a builder's copies (one per thread builds the same sensor's hulls in parallel).
+  struct CornerRays {
+    std::vector<Vec3> dir_S;         // unit corner rays, sensor frame (double precision)
+    std::vector<double> factor;      // range per metre of depth, per corner
+    std::vector<double> exit_depth;  // depth value where the corner ray leaves the box; NaN: misses
+    std::vector<double> t, s;        // the ray's x/z and y/z: abscissae along rows and columns
+    std::vector<double> z_factor;    // z_S of the near point per unit of depth value
+  };
+  std::shared_ptr<const CornerRays> corners_;
   bool monotone_abscissae_ = true;
-  double min_z_factor_ = 0;  // the smallest corner_z_factor_: z per unit of depth value
+  double min_z_factor_ = 0;  // the smallest corner z_factor: z per unit of depth value
   ConvexPolytope box_polytope_;
   std::vector<bool> back_facing_;          // per box face (ConvexPolytope::box order): rays exit here
 
