@@ -431,7 +431,7 @@ void Engine::Impl::start_report(const CycleInput& in) {
   r.speck_pixels.assign(n, 0);
   r.camera_shift.assign(n, std::numeric_limits<double>::quiet_NaN());
   r.fused = r.robot_pieces = r.known = r.zones = 0;
-  r.fusion_clips = r.fusion_covers = r.fusion_known_covers = r.fusion_voxel_pruned = r.voxel_misses = 0;
+  r.fusion_clips = r.fusion_covers = r.fusion_known_covers = r.fusion_voxel_pruned = r.fusion_body_boxed = r.voxel_misses = 0;
   r.fusion_grouped = 0;
   r.work_spent = 0;
   r.fallbacks = {};
@@ -641,6 +641,7 @@ void Engine::Impl::fuse() {
   r.fusion_tried.assign(fs.tried.begin(), fs.tried.end());
   r.fusion_survived.assign(fs.survived.begin(), fs.survived.end());
   r.fusion_voxel_pruned = fs.voxel_pruned;
+  r.fusion_body_boxed = fs.body_boxed;
   r.fusion_grouped = groups.merge(hull_views, space.polytope(), fused, explained, &work);
   if (voxels) {  // the second opinion: every vertex of an exact fused object lies in marked voxels
     r.voxels_marked = voxels->marked_count();

@@ -49,7 +49,7 @@ struct Fusion::Search {
     total = nullptr;
     overrun = false;
     out.clear();
-    stats.covers = stats.known_covers = stats.pruned = stats.explained = stats.voxel_pruned = 0;
+    stats.covers = stats.known_covers = stats.pruned = stats.explained = stats.voxel_pruned = stats.body_boxed = 0;
     stats.tried.assign(sensors, 0);
     stats.survived.assign(sensors, 0);
   }
@@ -100,7 +100,8 @@ Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, 
   known_ = known && !known->empty() ? known : nullptr;
   link_filter_ = link_filter;
   const int n = static_cast<int>(hulls.size());
-  stats_.clips = stats_.covers = stats_.known_covers = stats_.pruned = stats_.explained = stats_.voxel_pruned = 0;
+  stats_.clips = stats_.covers = stats_.known_covers = stats_.pruned = stats_.explained = stats_.voxel_pruned =
+      stats_.body_boxed = 0;
   stats_.parts = 0;
   stats_.overrun = false;
   stats_.tried.assign(n, 0);
@@ -129,6 +130,7 @@ Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, 
     stats_.pruned += s.pruned;
     stats_.explained += s.explained;
     stats_.voxel_pruned += s.voxel_pruned;
+    stats_.body_boxed += s.body_boxed;
     for (int l = 0; l < n; ++l) stats_.tried[l] += s.tried[l], stats_.survived[l] += s.survived[l];
   };
   add(main_->stats);
@@ -280,11 +282,11 @@ int Fusion::next_sensor(const Search& s, const ConvexPolytope& so_far, bool real
   return best;
 }
 
-bool Fusion::real_hull_ahead(const Search& s, const ConvexPolytope& so_far) const {
+bool Fusion::real_hull_ahead(const Search& s, const Aabb& box) const {
   for (int sensor = 0; sensor < static_cast<int>(hulls_.size()); ++sensor) {
     if (s.used[sensor]) continue;
     for (const ShadowHull& h : hulls_[sensor])
-      if (h.link < 0 && meets(h, so_far.bounds())) return true;
+      if (h.link < 0 && meets(h, box)) return true;
   }
   return false;
 }
@@ -363,6 +365,18 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
     return spent;
   }
   ++s.stats.tried[level];
+  // The rule below for all-known partial tuples near the bodies, decided before the intersection
+  // where it can be: the overlap of the two boxes holds the intersection, so when a grown body box
+  // holds the overlap the tuple lies in N (and in K by construction), and when no real hull still
+  // to come meets the overlap, nothing in its subtree stays. Such tuples took 38-46 % of the
+  // paper cell's clipping time.
+  if (known_here && s.known) {
+    const Aabb overlap = so_far.bounds().intersection(h.polytope.bounds());
+    if (s.known->bodies_hold(overlap) && !real_hull_ahead(s, overlap)) {
+      ++s.stats.body_boxed;
+      return spent;
+    }
+  }
   if ((level >= 2 && certainly_disjoint(so_far, h.polytope)) || !s.clipper.intersect(so_far, h.polytope, here))
     return spent;
   ++s.stats.survived[level];
@@ -386,7 +400,7 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
   // Near the bodies, an all-known partial tuple's all-known completions are explained: what may
   // stay goes through a real hull of a sensor still to come. None of those meets it (always so
   // at the last level): nothing in its subtree stays.
-  if (near_here && !real_hull_ahead(s, here)) {
+  if (near_here && !real_hull_ahead(s, here.bounds())) {
     ++s.stats.pruned;
     return spent;
   }

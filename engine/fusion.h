@@ -80,6 +80,8 @@ class Fusion {
                                // complete), all-known partial ones near the bodies; as a whole, or because
                                // every real hull ahead meets them inside its sensor's virtual hulls
     int voxel_pruned = 0;      // partial tuples dropped: no voxel marked by every sensor in their box
+    int body_boxed = 0;        // all-known partial tuples dropped unintersected (possibly empty): a grown
+                               // body box holds their boxes' overlap, and no real hull ahead meets it
     int parts = 0;             // independent parts the search ran in (0: the serial search)
     bool overrun = false;      // the parts needed more than the budget: the first level's covers
     std::vector<int> tried, survived;
@@ -145,8 +147,8 @@ class Fusion {
   // The unused sensor with the fewest candidates for `so_far` (ties: the fixed order); with
   // real_first, among those with a real candidate if any has one.
   int next_sensor(const Search& s, const ConvexPolytope& so_far, bool real_first) const;
-  // Some unused sensor has a real (not known) hull whose box meets `so_far`.
-  bool real_hull_ahead(const Search& s, const ConvexPolytope& so_far) const;
+  // Some unused sensor has a real (not known) hull whose box meets `box`.
+  bool real_hull_ahead(const Search& s, const Aabb& box) const;
   // Every unused sensor's real hull meets `so_far` only inside that sensor's virtual hulls (for a
   // partial tuple near the bodies whose members lie in theirs: then every completion is
   // explained). Spends at most `budget` units (an intersection each, and the containment tests'

@@ -241,6 +241,19 @@ bool KnownSpace::near_bodies_within(const ConvexPolytope& p, int max_differences
   return covered(p, bodies_, 0);
 }
 
+bool KnownSpace::bodies_hold(const Aabb& box) const {
+  if (bodies_.empty()) return true;  // N is everything
+  if (box.empty()) return false;
+  const Vec3 c = box.center();
+  for (const ConvexPolytope* b : bodies_) {
+    const auto planes = b->planes();  // a body may be posed: its planes, not its bounds
+    if (std::all_of(planes.begin(), planes.end(),
+                    [&](const Plane& p) { return dot(p.normal, c) + box.reach(p.normal) <= p.offset; }))
+      return true;
+  }
+  return false;
+}
+
 void KnownSpace::unexplained_within(const ConvexPolytope& p, int max_differences, ReusableList<ConvexPolytope>& out,
                                     std::span<const unsigned char> inside) {
   budget_ = limit_ = std::max(0, std::min(max_differences, config_.max_differences));

@@ -70,6 +70,9 @@ class KnownSpace {
   bool near_bodies(const ConvexPolytope& p) { return near_bodies_within(p, config_.max_differences); }
   // The same with at most max_differences convex differences (fewer errs safe: "not near").
   bool near_bodies_within(const ConvexPolytope& p, int max_differences);
+  // box ⊆ N, decided by one grown body box holding it (sufficient, not necessary: N is their
+  // union). O(planes): for a partial tuple not yet intersected.
+  bool bodies_hold(const Aabb& box) const;
   // Appends convex pieces whose union covers p \ (K ∩ N) (pieces may overlap); `inside` as for
   // explains (a sensor whose union holds p leaves no piece).
   void unexplained(const ConvexPolytope& p, ReusableList<ConvexPolytope>& out, std::span<const unsigned char> inside = {}) {

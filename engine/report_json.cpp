@@ -107,7 +107,8 @@ std::string to_json_line(const CycleReport& r, bool dump, std::span<const Report
                  {"zones", r.zones},                {"hidden_pixels", r.hidden_pixels},
                  {"robot_pixels", r.robot_pixels},  {"speck_pixels", r.speck_pixels}};
   j["fusion"] = {{"clips", r.fusion_clips},           {"covers", r.fusion_covers},
-                 {"known_covers", r.fusion_known_covers}, {"voxel_pruned", r.fusion_voxel_pruned}, {"grouped", r.fusion_grouped},
+                 {"known_covers", r.fusion_known_covers}, {"voxel_pruned", r.fusion_voxel_pruned},
+                 {"body_boxed", r.fusion_body_boxed}, {"grouped", r.fusion_grouped},
                  {"tried", r.fusion_tried},           {"survived", r.fusion_survived}};
   j["voxels"] = {{"marked", r.voxels_marked}, {"misses", r.voxel_misses}};
   j["budget"] = {{"spent", r.work_spent},

@@ -201,7 +201,7 @@ TEST(AdversarialFusion, ShatteredImagesAroundARobotKeepTheBudgetThroughTheCycle)
     ASSERT_LE(r.fusion_clips, budget) << "scene " << iter;
     ASSERT_LE(r.fused, budget + 1) << "scene " << iter;
     with_covers += r.fusion_covers > 0;
-    tested += r.robot_pieces > 0;
+    tested += r.robot_pieces + r.fusion_body_boxed > 0;
     double truth;
     const long n = check_against_truth(c, rng, iter, truth);
     ASSERT_GE(n, 0);

@@ -305,7 +305,8 @@ TEST(Engine, TheRobotAloneIsNeverAnObstacle) {
       // ball cover's circumradius times the margin beyond its link.
       const double zone_reach = unit_ball_cover(kInflationSubdivisions).circumradius * c.safety_margin;
       EXPECT_GE(r.min_distance, c.known_extent - zone_reach - 1e-6) << name << " " << testing::case_label(iter);
-      EXPECT_GT(r.robot_pieces, 0);
+      // The robot was seen and explained: as pieces, or as tuples a body box held unintersected.
+      EXPECT_GT(r.robot_pieces + r.fusion_body_boxed, 0);
     }
   }
 }

@@ -111,5 +111,43 @@ TEST(KnownSpace, SensorsKnownToHoldThePolytopeGiveTheSameAnswers) {
   EXPECT_GT(explained, 0);
 }
 
+TEST(KnownSpace, BodiesHoldABoxExactlyWhenOnePosedBodyHoldsEveryCorner) {
+  // Fusion drops an all-known partial tuple unintersected when a grown body box holds its boxes'
+  // overlap. The bodies are posed boxes: their bounds are not them. Oracle: the box's 8 corners
+  // against each body polytope; boxes inside a body's bounds but not inside the body must fail.
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> u(-1.5, 1.5), size(0.02, 1.2);
+  int held = 0, only_in_bounds = 0;
+  for (int iter = 0; iter < testing::property_cases(200); ++iter) {
+    std::vector<ConvexPolytope> bodies;
+    for (int b = 0; b < 2; ++b) bodies.push_back(rotated_box(rng, 0.8, 1.0, 3.0));
+    KnownSpace known;
+    known.set({}, bodies);
+    for (int k = 0; k < 50; ++k) {
+      const Vec3 lo{u(rng), u(rng), u(rng)};
+      const Aabb box = Aabb::from_min_max(lo, lo + Vec3{size(rng), size(rng), size(rng)});
+      bool oracle = false, in_bounds = false;
+      for (const ConvexPolytope& b : bodies) {
+        bool all = true, all_bounds = true;
+        for (int c = 0; c < 8; ++c) {
+          const Vec3 v{c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y, c & 4 ? box.max.z : box.min.z};
+          all = all && b.contains(v, 0);
+          all_bounds = all_bounds && b.bounds().contains(v);
+        }
+        oracle = oracle || all;
+        in_bounds = in_bounds || all_bounds;
+      }
+      ASSERT_EQ(known.bodies_hold(box), oracle) << "iteration " << iter << " box " << k;
+      held += oracle;
+      only_in_bounds += in_bounds && !oracle;
+    }
+  }
+  EXPECT_GT(held, 0);
+  EXPECT_GT(only_in_bounds, 0);
+  KnownSpace everywhere;  // no bodies: N is everything
+  everywhere.set({}, {});
+  EXPECT_TRUE(everywhere.bodies_hold(Aabb::from_min_max({0, 0, 0}, {1, 1, 1})));
+}
+
 }  // namespace
 }  // namespace cellwatch
