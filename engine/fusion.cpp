@@ -26,6 +26,7 @@ struct Fusion::Search {
   std::vector<std::vector<int>> candidates;  // per level: hulls whose boxes meet the partial tuple
   ConvexPolytope cover;
   ConvexPolytope probe;                  // a partial tuple met by one real hull ahead
+  ConvexPolytope overlap;                // body_boxed(): the overlap of two members' boxes
   std::vector<unsigned char> only;       // "inside" for every sensor but one: test that one alone
   KnownSpace own_known;  // a part search's copy of the known space's sets
   KnownSpace* known = nullptr;
@@ -58,6 +59,9 @@ struct Fusion::Search {
 namespace {
 
 constexpr int kChunksPerThread = 4;
+// body_boxed(): convex differences of a box by the grown body boxes (a box across two or three of
+// them takes a few; more: not decided, and the tuple is intersected).
+constexpr int kBoxDifferences = 8;
 
 // A partial tuple of two members or more and the next candidate hull: their GJK separating axis
 // (a certificate: a gap over every vertex of both) says "empty" for about 2.5k cycles, where the
@@ -291,6 +295,15 @@ bool Fusion::real_hull_ahead(const Search& s, const Aabb& box) const {
   return false;
 }
 
+bool Fusion::body_boxed(Search& s, const Aabb& overlap) const {
+  if (s.known->bodies_hold(overlap)) return !real_hull_ahead(s, overlap);
+  // An overlap across body boxes: their union, by a few differences of the box (a fraction of the
+  // tuple's clip, and covered by its unit of the budget: at most kBoxDifferences per tuple tried).
+  if (overlap.empty() || real_hull_ahead(s, overlap)) return false;
+  s.overlap.set_box(overlap);
+  return s.known->near_bodies_within(s.overlap, kBoxDifferences);
+}
+
 int Fusion::real_completions_explained(Search& s, const ConvexPolytope& so_far, int budget, bool& explained) const {
   explained = false;
   int cost = 0;
@@ -366,16 +379,10 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
   }
   ++s.stats.tried[level];
   // The rule below for all-known partial tuples near the bodies, decided before the intersection
-  // where it can be: the overlap of the two boxes holds the intersection, so when a grown body box
-  // holds the overlap the tuple lies in N (and in K by construction), and when no real hull still
-  // to come meets the overlap, nothing in its subtree stays. Such tuples took 38-46 % of the
-  // paper cell's clipping time.
-  if (known_here && s.known) {
-    const Aabb overlap = so_far.bounds().intersection(h.polytope.bounds());
-    if (s.known->bodies_hold(overlap) && !real_hull_ahead(s, overlap)) {
-      ++s.stats.body_boxed;
-      return spent;
-    }
+  // where it can be (body_boxed): such tuples took 88-98 % of the paper cell's clipping time.
+  if (known_here && s.known && body_boxed(s, so_far.bounds().intersection(h.polytope.bounds()))) {
+    ++s.stats.body_boxed;
+    return spent;
   }
   if ((level >= 2 && certainly_disjoint(so_far, h.polytope)) || !s.clipper.intersect(so_far, h.polytope, here))
     return spent;

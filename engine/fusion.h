@@ -149,6 +149,10 @@ class Fusion {
   int next_sensor(const Search& s, const ConvexPolytope& so_far, bool real_first) const;
   // Some unused sensor has a real (not known) hull whose box meets `box`.
   bool real_hull_ahead(const Search& s, const Aabb& box) const;
+  // An all-known partial tuple whose members' boxes overlap in `overlap`: N holds the overlap (one
+  // grown body box, or their union) and no real hull still to come meets it, so nothing in its
+  // subtree stays (decided before the intersection, which the overlap holds).
+  bool body_boxed(Search& s, const Aabb& overlap) const;
   // Every unused sensor's real hull meets `so_far` only inside that sensor's virtual hulls (for a
   // partial tuple near the bodies whose members lie in theirs: then every completion is
   // explained). Spends at most `budget` units (an intersection each, and the containment tests'

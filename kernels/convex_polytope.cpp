@@ -12,19 +12,24 @@ namespace cellwatch {
 
 ConvexPolytope ConvexPolytope::box(const Aabb& b) {
   ConvexPolytope p;
-  if (b.empty()) return p;
-  p.reserve(8, 6, 24);
+  p.set_box(b);
+  return p;
+}
+
+void ConvexPolytope::set_box(const Aabb& b) {
+  clear();
+  if (b.empty()) return;
+  reserve(8, 6, 24);
   for (int i = 0; i < 8; ++i) {
-    p.add_vertex({(i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z});
+    add_vertex({(i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z});
   }
   // Vertex i has bit 0 = x, bit 1 = y, bit 2 = z. Faces counter-clockwise seen from outside.
-  p.add_face({0, 4, 6, 2}, Plane{{-1, 0, 0}, -b.min.x});
-  p.add_face({1, 3, 7, 5}, Plane{{1, 0, 0}, b.max.x});
-  p.add_face({0, 1, 5, 4}, Plane{{0, -1, 0}, -b.min.y});
-  p.add_face({2, 6, 7, 3}, Plane{{0, 1, 0}, b.max.y});
-  p.add_face({0, 2, 3, 1}, Plane{{0, 0, -1}, -b.min.z});
-  p.add_face({4, 5, 7, 6}, Plane{{0, 0, 1}, b.max.z});
-  return p;
+  add_face({0, 4, 6, 2}, Plane{{-1, 0, 0}, -b.min.x});
+  add_face({1, 3, 7, 5}, Plane{{1, 0, 0}, b.max.x});
+  add_face({0, 1, 5, 4}, Plane{{0, -1, 0}, -b.min.y});
+  add_face({2, 6, 7, 3}, Plane{{0, 1, 0}, b.max.y});
+  add_face({0, 2, 3, 1}, Plane{{0, 0, -1}, -b.min.z});
+  add_face({4, 5, 7, 6}, Plane{{0, 0, 1}, b.max.z});
 }
 
 ConvexPolytope ConvexPolytope::box(const Pose& X_WB, const Vec3& size) {

@@ -40,6 +40,8 @@ class ConvexPolytope {
 
   // The closed box [min, max]; empty when the box is.
   static ConvexPolytope box(const Aabb& box);
+  // The same in place, within the capacity this polytope has (8 vertices, 6 faces, 24 indices).
+  void set_box(const Aabb& box);
   // A box of edge lengths `size` centred at X_WB's origin, axes along X_WB's rotation.
   static ConvexPolytope box(const Pose& X_WB, const Vec3& size);
 
