@@ -50,11 +50,25 @@ struct Fusion::Search {
     total = nullptr;
     overrun = false;
     out.clear();
-    stats.covers = stats.known_covers = stats.pruned = stats.explained = stats.voxel_pruned = stats.body_boxed = 0;
-    stats.tried.assign(sensors, 0);
-    stats.survived.assign(sensors, 0);
+    stats.reset_counts(sensors);
   }
 };
+
+void Fusion::Stats::reset_counts(int sensors) {
+  covers = known_covers = pruned = explained = voxel_pruned = body_boxed = 0;
+  tried.assign(sensors, 0);
+  survived.assign(sensors, 0);
+}
+
+void Fusion::Stats::add_counts(const Stats& s) {
+  covers += s.covers;
+  known_covers += s.known_covers;
+  pruned += s.pruned;
+  explained += s.explained;
+  voxel_pruned += s.voxel_pruned;
+  body_boxed += s.body_boxed;
+  for (size_t l = 0; l < tried.size() && l < s.tried.size(); ++l) tried[l] += s.tried[l], survived[l] += s.survived[l];
+}
 
 namespace {
 
@@ -104,12 +118,9 @@ Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, 
   known_ = known && !known->empty() ? known : nullptr;
   link_filter_ = link_filter;
   const int n = static_cast<int>(hulls.size());
-  stats_.clips = stats_.covers = stats_.known_covers = stats_.pruned = stats_.explained = stats_.voxel_pruned =
-      stats_.body_boxed = 0;
-  stats_.parts = 0;
+  stats_.reset_counts(n);
+  stats_.clips = stats_.parts = 0;
   stats_.overrun = false;
-  stats_.tried.assign(n, 0);
-  stats_.survived.assign(n, 0);
   if (n == 0) {
     stats_.order.clear();
     return Status::ok;
@@ -128,17 +139,8 @@ Fusion::Status Fusion::fuse(std::span<const std::span<const ShadowHull>> hulls, 
   int budget = config_.max_clips;
   if (work) budget = std::min(budget, work->allowance(static_cast<int>(config_.later_share * work->limit())));
   stats_.clips = n >= 2 ? fuse_in_parts(budget, out) : descend(*main_, 0, budget, true, false, out);
-  auto add = [&](const Stats& s) {
-    stats_.covers += s.covers;
-    stats_.known_covers += s.known_covers;
-    stats_.pruned += s.pruned;
-    stats_.explained += s.explained;
-    stats_.voxel_pruned += s.voxel_pruned;
-    stats_.body_boxed += s.body_boxed;
-    for (int l = 0; l < n; ++l) stats_.tried[l] += s.tried[l], stats_.survived[l] += s.survived[l];
-  };
-  add(main_->stats);
-  for (const auto& s : searches_) add(s->stats);
+  stats_.add_counts(main_->stats);
+  for (const auto& s : searches_) stats_.add_counts(s->stats);
   if (work) {
     work->charge(stats_.clips);
     work->fallbacks().covers += stats_.covers;

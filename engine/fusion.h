@@ -86,6 +86,11 @@ class Fusion {
     bool overrun = false;      // the parts needed more than the budget: the first level's covers
     std::vector<int> tried, survived;
     std::vector<int> order;    // sensors by ascending hull count (the first two levels; then per partial tuple)
+
+    // The search's counters (covers to body_boxed, tried and survived for `sensors` levels) to zero,
+    // and another search's added to them; clips, parts, overrun and order are fuse()'s own.
+    void reset_counts(int sensors);
+    void add_counts(const Stats& s);
   };
 
   // fuse() cannot fail (bounded work, covers instead of overflow); the status stays for callers.

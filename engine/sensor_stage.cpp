@@ -337,6 +337,23 @@ void SensorStage::join_known_holes(Output& out) {
                             });
 }
 
+size_t SensorStage::split_into_runs(std::span<const Segment> segments) {
+  if (builders_.size() == 1) {  // the first call: two builders per thread of the arena
+    const int threads = tbb::this_task_arena::max_concurrency();
+    while (threads > 1 && static_cast<int>(builders_.size()) < 2 * threads) builders_.push_back(builders_.front());
+  }
+  const size_t runs = std::min(builders_.size(), segments.size());
+  long total = 0;
+  for (const Segment& seg : segments) total += seg.pixels + kHullPixelsPerSegment;
+  run_end_.assign(runs, segments.size());
+  long sum = 0;
+  for (size_t s = 0, r = 0; s < segments.size() && r + 1 < runs; ++s) {
+    sum += segments[s].pixels + kHullPixelsPerSegment;
+    while (r + 1 < runs && sum * static_cast<long>(runs) >= total * static_cast<long>(r + 1)) run_end_[r++] = s + 1;
+  }
+  return runs;
+}
+
 SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, std::span<const float> t_also,
                                                   std::span<const std::int32_t> key,
                                                   const ReusableList<ShadowHull>* key_hulls,
@@ -356,23 +373,11 @@ SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, s
   }
   // The hulls are independent and built in parallel: a thread done with its own sensor builds
   // hulls of a busier one (otherwise the per-sensor section lasts as long as its slowest sensor,
-  // which in the paper cell has twice the other's work). The segments go in runs of about equal
-  // pixels to builders of their own, two runs per thread: which builder builds a segment does not
-  // depend on the threads' timing, so neither do the builders' scratch sizes (no allocation once
-  // warmed up) nor, like every hull, their results.
-  if (builders_.size() == 1) {
-    const int threads = tbb::this_task_arena::max_concurrency();
-    while (threads > 1 && static_cast<int>(builders_.size()) < 2 * threads) builders_.push_back(builders_.front());
-  }
-  const size_t runs = std::min(builders_.size(), segments.size());
-  long total = 0;
-  for (const Segment& seg : segments) total += seg.pixels + kHullPixelsPerSegment;
-  run_end_.assign(runs, segments.size());
-  long sum = 0;
-  for (size_t s = 0, r = 0; s < segments.size() && r + 1 < runs; ++s) {
-    sum += segments[s].pixels + kHullPixelsPerSegment;
-    while (r + 1 < runs && sum * static_cast<long>(runs) >= total * static_cast<long>(r + 1)) run_end_[r++] = s + 1;
-  }
+  // and a cell with fewer sensors than threads leaves cores idle). Each run of segments has a
+  // builder of its own: which builder builds a segment does not depend on the threads' timing, so
+  // neither do the builders' scratch sizes (no allocation once warmed up) nor, like every hull,
+  // their results.
+  const size_t runs = split_into_runs(segments);
   std::atomic<bool> failed{false};
   tbb::parallel_for(
       size_t{0}, runs,

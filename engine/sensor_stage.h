@@ -166,6 +166,9 @@ class SensorStage {
   // The real pass's second continuity image: the dilated near depths, with the fringe of kept
   // flying pixels at the depth of the surface beside them (empty when there is none).
   std::span<const float> fringe_joined();
+  // Consecutive runs of `segments` of about equal pixels, one per builder (run_end_); returns
+  // their count.
+  size_t split_into_runs(std::span<const Segment> segments);
   // Segments the occupied pixels of `near` by continuity of `near` or of `t_also` (when given),
   // split by `key` (with key_hulls, the real pass, adjacent pixels of one known key joined), and
   // builds one hull per segment. A hull's link is its key (>= 0), or with key_hulls the link of
