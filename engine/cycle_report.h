@@ -103,7 +103,7 @@ struct CycleReport {
   int fusion_clips = 0, fusion_covers = 0, fusion_known_covers = 0;
   std::vector<int> fusion_tried, fusion_survived;  // per level of the search: intersections taken, non-empty
   int fusion_voxel_pruned = 0;  // partial tuples the voxel layer dropped
-  int fusion_body_boxed = 0;    // all-known partial tuples dropped unintersected, inside a grown body box
+  int fusion_body_boxed = 0;    // all-known partial tuples dropped before or during their intersection, inside a grown body box
   int fusion_grouped = 0;       // fused pieces merged into a group's superset (FragmentGroups)
   // The cycle's work budget (WorkBudget, engine key max_clips): geometric operations spent by
   // fusion, fragment groups, the known space's tests and the distance stage together, and the

@@ -80,8 +80,9 @@ class Fusion {
                                // complete), all-known partial ones near the bodies; as a whole, or because
                                // every real hull ahead meets them inside its sensor's virtual hulls
     int voxel_pruned = 0;      // partial tuples dropped: no voxel marked by every sensor in their box
-    int body_boxed = 0;        // all-known partial tuples dropped unintersected (possibly empty): a grown
-                               // body box holds their boxes' overlap, and no real hull ahead meets it
+    int body_boxed = 0;        // all-known partial tuples dropped before or during their intersection
+                               // (possibly empty): a grown body box holds their boxes' overlap, or the
+                               // box of what a cut left of it, and no real hull ahead meets that box
     int parts = 0;             // independent parts the search ran in (0: the serial search)
     bool overrun = false;      // the parts needed more than the budget: the first level's covers
     std::vector<int> tried, survived;

@@ -419,32 +419,34 @@ bool PolytopeClipper::clip(ConvexPolytope& p, const Aabb& box, double tolerance)
   return true;
 }
 
-bool PolytopeClipper::intersect(const ConvexPolytope& a, const ConvexPolytope& b, ConvexPolytope& out,
-                                double tolerance) {
+PolytopeClipper::Start PolytopeClipper::start_intersection(const ConvexPolytope& a, const ConvexPolytope& b,
+                                                           ConvexPolytope& out, double& tolerance,
+                                                           const ConvexPolytope*& other) {
   tolerance = sanitized(tolerance);
   out.clear();
-  if (a.empty() || b.empty()) return false;
-  if (!a.bounds().intersects(b.bounds().inflated(tolerance))) return false;
+  if (a.empty() || b.empty()) return Start::empty;
+  if (!a.bounds().intersects(b.bounds().inflated(tolerance))) return Start::empty;
   const bool clip_a = clips_first(a, b);  // the smaller box is clipped by the other's planes
   const ConvexPolytope& subject = clip_a ? a : b;
-  const ConvexPolytope& other = clip_a ? b : a;
-  if (other.contains(subject, tolerance)) {
+  other = clip_a ? &b : &a;
+  if (other->contains(subject, tolerance)) {
     out = subject;
-    return true;
+    return Start::done;
   }
-  if (subject.contains(other, tolerance)) {
-    out = other;
-    return true;
+  if (subject.contains(*other, tolerance)) {
+    out = *other;
+    return Start::done;
   }
   // Beyond 2 tolerances a cut finds no vertex inside its pushed plane's band; 1e-12 m more
   // covers the round-off of the cut vertices (and a zero tolerance).
-  if (separated(subject, other, 2 * tolerance + 1e-12)) return false;
+  if (separated(subject, *other, 2 * tolerance + 1e-12)) return Start::empty;
   load(subject);
-  for (const Plane& pl : other.planes()) {
-    if (cut_or_keep(pl, tolerance) == Result::empty) return false;
-  }
-  store(out);
-  return true;
+  return Start::clip;
+}
+
+bool PolytopeClipper::intersect(const ConvexPolytope& a, const ConvexPolytope& b, ConvexPolytope& out,
+                                double tolerance) {
+  return intersect_unless(a, b, out, [](const Aabb&) { return false; }, tolerance) == Outcome::intersected;
 }
 
 bool clips_first(const ConvexPolytope& a, const ConvexPolytope& b) {

@@ -43,6 +43,27 @@ class PolytopeClipper {
   // inputs that pass validate(tolerance / 4).
   bool intersect(const ConvexPolytope& a, const ConvexPolytope& b, ConvexPolytope& out,
                  double tolerance = kClipTolerance);
+  // intersect(), which stops early when `settled(box)` accepts a box around a ∩ b, asked after
+  // each cut: the box of what is left of the clipped polytope (cuts only remove) within the other's
+  // box. It holds all of a ∩ b (out's vertices may lie in the tolerance band beyond it), so a
+  // caller that decides on a box around the intersection decides before the last cuts (out is
+  // then unspecified).
+  enum class Outcome { empty, intersected, settled };
+  template <class Settled>
+  Outcome intersect_unless(const ConvexPolytope& a, const ConvexPolytope& b, ConvexPolytope& out, Settled&& settled,
+                           double tolerance = kClipTolerance) {
+    const ConvexPolytope* other = nullptr;
+    const Start start = start_intersection(a, b, out, tolerance, other);
+    if (start != Start::clip) return start == Start::empty ? Outcome::empty : Outcome::intersected;
+    const Aabb other_box = other->bounds().inflated(tolerance);  // b's planes may lie a round-off beyond its vertices
+    for (const Plane& pl : other->planes()) {
+      const Result r = cut_or_keep(pl, tolerance);
+      if (r == Result::empty) return Outcome::empty;
+      if (r == Result::clipped && settled(bounds_.intersection(other_box))) return Outcome::settled;
+    }
+    store(out);
+    return Outcome::intersected;
+  }
 
  private:
   // The polytope being clipped, kept between the planes of one intersect() so that a cut only
@@ -59,6 +80,12 @@ class PolytopeClipper {
     int face, next;  // next entry of the same vertex, -1 at the end
   };
   enum class Result { unchanged, clipped, empty, failed };
+  enum class Start { empty, done, clip };
+  // intersect()'s tests before the cuts: empty, done (out is the intersection: one contains the
+  // other), or clip (the subject loaded, `other` the polytope whose planes cut it, tolerance
+  // sanitised).
+  Start start_intersection(const ConvexPolytope& a, const ConvexPolytope& b, ConvexPolytope& out, double& tolerance,
+                           const ConvexPolytope*& other);
   void load(const ConvexPolytope& p);
   void store(ConvexPolytope& out);
   void compact();

@@ -540,6 +540,50 @@ TEST(Intersect, FaceSeparatedPairsAnswerAsThePlaneByPlaneClip) {
   EXPECT_GT(tally.empty, tally.cases / 4);
 }
 
+// intersect_unless: every box it asks about holds a ∩ b (the oracle: sample points inside both,
+// uniform in the boxes' overlap and on both surfaces), a predicate that never settles gives the
+// plain intersect's result bit for bit, and one that settles at its k-th question stops there.
+TEST(Intersect, UnlessAsksOnlyBoxesHoldingTheIntersection) {
+  auto rng = testing::test_rng();
+  PolytopeClipper plain, early;
+  ConvexPolytope exact, out;
+  int asked = 0, settled = 0;
+  for (int i = 0; i < testing::property_cases(300); ++i) {
+    const auto a = testing::hull_of(testing::sphere_cloud(rng, 100, {}, 1));
+    const auto b = testing::hull_of(testing::sphere_cloud(rng, 100, testing::uniform_in_box(rng, Aabb::from_center_size({}, {2.5, 2.5, 2.5})), 1));
+    const bool hit = plain.intersect(a, b, exact);
+    std::vector<Aabb> boxes;
+    const auto never = [&](const Aabb& box) {
+      boxes.push_back(box);
+      return false;
+    };
+    const auto outcome = early.intersect_unless(a, b, out, never);
+    ASSERT_EQ(outcome, hit ? PolytopeClipper::Outcome::intersected : PolytopeClipper::Outcome::empty) << "case " << i;
+    if (!hit) continue;
+    ASSERT_EQ(out.vertices().size(), exact.vertices().size()) << "case " << i;
+    for (size_t v = 0; v < out.vertices().size(); ++v) ASSERT_EQ(out.vertices()[v], exact.vertices()[v]) << "case " << i;
+    std::vector<Vec3> inside;
+    const Aabb region = a.bounds().intersection(b.bounds());
+    for (int k = 0; k < 2000; ++k) inside.push_back(testing::uniform_in_box(rng, region));
+    for (const Vec3& p : testing::surface_samples(rng, a, 300)) inside.push_back(p);
+    for (const Vec3& p : testing::surface_samples(rng, b, 300)) inside.push_back(p);
+    std::erase_if(inside, [&](const Vec3& p) { return !(a.contains(p, 0) && b.contains(p, 0)); });
+    asked += static_cast<int>(boxes.size());
+    for (const Aabb& box : boxes)
+      for (const Vec3& p : inside) ASSERT_TRUE(box.contains(p)) << "case " << i;
+    if (boxes.empty()) continue;
+    // Settling at a chosen question: it stops there, asked exactly that many times.
+    const int k = 1 + static_cast<int>(uniform(rng, 0, boxes.size() - 0.001));
+    int questions = 0;
+    const auto at_k = [&](const Aabb&) { return ++questions == k; };
+    ASSERT_EQ(early.intersect_unless(a, b, out, at_k), PolytopeClipper::Outcome::settled) << "case " << i;
+    EXPECT_EQ(questions, k);
+    ++settled;
+  }
+  EXPECT_GT(asked, testing::property_cases(300));
+  EXPECT_GT(settled, 0);
+}
+
 TEST(Intersect, ChainedClipsStayValid) {
   // Fusion intersects one object with several sensors' hulls in turn.
   auto rng = testing::test_rng();
