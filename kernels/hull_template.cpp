@@ -26,7 +26,6 @@ void HullTemplate::reserve(int points) {
   source_.reserve(n);
   face_begin_.reserve(2 * n + 1);
   face_indices_.reserve(6 * n);
-  for (auto* column : {&xs_, &ys_, &zs_}) column->reserve(n);
 }
 
 bool HullTemplate::record(std::span<const Vec3> points, const ConvexPolytope& hull) {
@@ -51,17 +50,18 @@ bool HullTemplate::record(std::span<const Vec3> points, const ConvexPolytope& hu
   return !source_.empty();
 }
 
-bool HullTemplate::refit(std::span<const Vec3> points, ConvexPolytope& out) {
+bool HullTemplate::refit(std::span<const Vec3> points, ConvexPolytope& out, Columns& columns) const {
   if (source_.empty() || static_cast<int>(points.size()) != point_count_) return false;
   double scale = 0;
-  xs_.clear();
-  ys_.clear();
-  zs_.clear();
+  std::vector<double>&xs = columns.x, &ys = columns.y, &zs = columns.z;
+  xs.clear();
+  ys.clear();
+  zs.clear();
   for (const Vec3& q : points) {
     scale = std::max(scale, std::fabs(q.x) + std::fabs(q.y) + std::fabs(q.z));
-    xs_.push_back(q.x);
-    ys_.push_back(q.y);
-    zs_.push_back(q.z);
+    xs.push_back(q.x);
+    ys.push_back(q.y);
+    zs.push_back(q.z);
   }
   if (!std::isfinite(scale)) return false;
   // QuickHull's margin and face tolerance (kernels/quick_hull.cpp), so a refit meets its contract.
@@ -84,7 +84,7 @@ bool HullTemplate::refit(std::span<const Vec3> points, ConvexPolytope& out) {
     const double area2 = norm(n);
     if (!(area2 > min_area2)) return false;
     n /= area2;
-    const double offset = largest_dot(n, xs_.data(), ys_.data(), zs_.data(), xs_.size()) + margin;
+    const double offset = largest_dot(n, xs.data(), ys.data(), zs.data(), xs.size()) + margin;
     for (const int i : face)
       if (offset - dot(n, v[i]) > face_tolerance) return false;
     out.add_face(face, Plane{n, offset});

@@ -33,7 +33,12 @@ class HullTemplate {
   // The recorded structure over `points` (the same count as recorded), certified as above; false
   // (out unspecified) when not certified or nothing matching is recorded. Allocation-free once
   // `out` has held this hull.
-  bool refit(std::span<const Vec3> points, ConvexPolytope& out);
+  // The points by coordinate, the refit's scratch: the caller's, so that refits of one template
+  // may run in parallel.
+  struct Columns {
+    std::vector<double> x, y, z;
+  };
+  bool refit(std::span<const Vec3> points, ConvexPolytope& out, Columns& columns) const;
   // Room for any hull of this many points (at most 2n - 4 triangles), so that neither record()
   // nor taking a copy of a template of the same count allocates.
   void reserve(int points);
@@ -45,7 +50,6 @@ class HullTemplate {
   std::vector<int> source_;        // output vertex -> input point index
   std::vector<int> face_indices_;  // faces, in output vertex indices
   std::vector<int> face_begin_;
-  std::vector<double> xs_, ys_, zs_;  // scratch: the refit's points by coordinate
 };
 
 }  // namespace cellwatch

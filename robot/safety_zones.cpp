@@ -6,6 +6,9 @@
 #include <string>
 #include <utility>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "sensors/config_error.h"
 
 namespace cellwatch {
@@ -53,15 +56,18 @@ SafetyZoneGenerator::SafetyZoneGenerator(const RobotModel& model, const SafetyZo
     }
   }
   X_WL_.resize(model.link_count());
-  q_.resize(model.dof());
-  step_speed_.resize(zone_links_.size());
 }
 
 void SafetyZoneGenerator::generate(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out,
                                    bool transform_polytopes) {
+  place(configs, X_WB, out, transform_polytopes ? configs.count() : 0);
+}
+
+void SafetyZoneGenerator::place(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out,
+                                int moved_configs) {
   const std::span<const int> links = zone_links_;
   const int n = configs.count() * static_cast<int>(links.size());
-  out.zones.resize(transform_polytopes ? n : 0);
+  out.zones.resize(moved_configs > 0 ? n : 0);
   out.sources.resize(n);
   out.X_WL.resize(n);
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -74,7 +80,7 @@ void SafetyZoneGenerator::generate(const JointConfigurations& configs, const Pos
     for (const int l : links) {
       out.sources[z] = {k, l};
       out.X_WL[z] = finite ? X_WL_[l] : invalid;
-      if (transform_polytopes) {
+      if (k < moved_configs) {
         ConvexPolytope& zone = out.zones[z];
         if (finite) {
           zone = inflated_[l];  // copy-assignment reuses the zone's capacity
@@ -125,37 +131,40 @@ int SafetyZoneGenerator::sweep_steps(int link, std::span<const double> qa, std::
   return m;
 }
 
-void SafetyZoneGenerator::sample_motion(std::span<const double> qa, std::span<const double> qb, const Pose& X_WB,
-                                        int m) {
+void SafetyZoneGenerator::sample_motion(StepScratch& s, std::span<const double> qa, std::span<const double> qb,
+                                        const Pose& X_WB, int m) const {
   const int links = model_->link_count();
-  sample_poses_.resize(static_cast<size_t>(m + 1) * links);
+  s.q.resize(model_->dof());
+  s.link_poses.resize(links);
+  s.sample_poses.resize(static_cast<size_t>(m + 1) * links);
   for (int i = 0; i <= m; ++i) {
-    const double s = static_cast<double>(i) / m;
-    for (int j = 0; j < model_->dof(); ++j) q_[j] = qa[j] + s * (qb[j] - qa[j]);
-    model_->link_poses(q_, X_WB, X_WL_);
-    std::copy(X_WL_.begin(), X_WL_.end(), sample_poses_.begin() + static_cast<std::ptrdiff_t>(i) * links);
+    const double t = static_cast<double>(i) / m;
+    for (int j = 0; j < model_->dof(); ++j) s.q[j] = qa[j] + t * (qb[j] - qa[j]);
+    model_->link_poses(s.q, X_WB, s.link_poses);
+    std::copy(s.link_poses.begin(), s.link_poses.end(), s.sample_poses.begin() + static_cast<std::ptrdiff_t>(i) * links);
   }
 }
 
-void SafetyZoneGenerator::sweep_points(int link, int m) {
+void SafetyZoneGenerator::sweep_points(StepScratch& s, int link, int m) const {
   const ConvexPolytope& shape = inflated_sweep_[link];
   const int links = model_->link_count();
-  points_.clear();
+  s.points.clear();
   for (int i = 0; i <= m; ++i)
-    for (const Vec3& v : shape.vertices()) points_.push_back(sample_poses_[static_cast<size_t>(i) * links + link] * v);
+    for (const Vec3& v : shape.vertices()) s.points.push_back(s.sample_poses[static_cast<size_t>(i) * links + link] * v);
 }
 
-HullStatus SafetyZoneGenerator::hull_of_points(ConvexPolytope& out) {
-  const HullStatus status = quick_hull_.build(points_, out);
+HullStatus SafetyZoneGenerator::hull_of_points(StepScratch& s, ConvexPolytope& out) {
+  const HullStatus status = s.quick_hull.build(s.points, out);
   if (status == HullStatus::ok || status == HullStatus::thickened) return status;
-  return convex_hull(points_, out);  // the reference hull, should the own one ever fail
+  return convex_hull(s.points, out);  // the reference hull, should the own one ever fail
 }
 
-HullStatus SafetyZoneGenerator::reused_sweep_hull(int link, int m, int z, int per_config, ConvexPolytope& out) {
-  sweep_points(link, m);
-  ++swept_hulls_;
+HullStatus SafetyZoneGenerator::reused_sweep_hull(StepScratch& s, int link, int m, int z, int per_config,
+                                                  ConvexPolytope& out) {
+  sweep_points(s, link, m);
+  ++s.swept;
   // Room for any hull of these points (at most 2n - 4 triangles), so a zone never grows later.
-  const int n = static_cast<int>(points_.size());
+  const int n = static_cast<int>(s.points.size());
   out.reserve(n, 2 * n, 6 * n);
   // Candidates: the window moves by 1/15 s = 1.33 lookahead steps per cycle of the paper cell, so
   // the last call's next slots hold the nearest motions, then this slot's own (87 % of the paper
@@ -163,58 +172,89 @@ HullStatus SafetyZoneGenerator::reused_sweep_hull(int link, int m, int z, int pe
   HullTemplate& own = templates_[z];
   own.reserve(n);
   for (const int c : {z + per_config, z + 2 * per_config, z}) {
-    if (c >= static_cast<int>(templates_.size()) || !templates_[c].refit(points_, out)) continue;
-    if (c != z) own = templates_[c];  // copy-assignment within the reserved capacity
-    ++refitted_hulls_;
+    if (c >= static_cast<int>(last_templates_.size()) || !last_templates_[c].refit(s.points, out, s.columns)) continue;
+    own = last_templates_[c];  // copy-assignment within the reserved capacity
+    ++s.refitted;
     return HullStatus::ok;
   }
-  const HullStatus status = hull_of_points(out);
-  if (status != HullStatus::ok || !own.record(points_, out)) own.clear();
+  const HullStatus status = hull_of_points(s, out);
+  if (status != HullStatus::ok || !own.record(s.points, out)) own.clear();
   return status;
 }
 
-int SafetyZoneGenerator::generate_swept(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out) {
-  generate(configs, X_WB, out);  // configuration 0 as is; sources and end poses for the others
+void SafetyZoneGenerator::sweep_step(const JointConfigurations& configs, const Pose& X_WB, int k, SafetyZones& out) {
+  StepScratch& s = steps_[k];
+  s.swept = s.refitted = 0;
+  s.first_failed = -1;
   const int per_config = static_cast<int>(zone_links_.size());
+  s.step_speed.resize(per_config);
   const double tol = options_.sweep_tolerance;
-  int first_failed = -1;
-  templates_.resize(out.zones.size());  // allocates only when the zone count grows
-  swept_hulls_ = refitted_hulls_ = 0;
-  for (int k = 1; k < configs.count(); ++k) {
-    // A link whose points move at most 2 tol in this step stays within tol of one of the two
-    // samples (arc length V / 2 to the nearer end): the two samples' hulls inflated by margin +
-    // tol cover it without a hull. Otherwise the hull over m + 1 samples (m shared by the step).
-    int m = 1;
-    bool ok = true;
-    for (int i = 0; i < per_config; ++i) {
-      double deviation = 0;
-      const int steps = sweep_steps(zone_links_[i], configs[k - 1], configs[k], deviation, &step_speed_[i]);
-      ok = ok && steps > 0;
-      m = std::max(m, steps);
+  // A link whose points move at most 2 tol in this step stays within tol of one of the two
+  // samples (arc length V / 2 to the nearer end): the two samples' hulls inflated by margin +
+  // tol cover it without a hull. Otherwise the hull over m + 1 samples (m shared by the step).
+  int m = 1;
+  bool ok = true;
+  for (int i = 0; i < per_config; ++i) {
+    double deviation = 0;
+    const int steps = sweep_steps(zone_links_[i], configs[k - 1], configs[k], deviation, &s.step_speed[i]);
+    ok = ok && steps > 0;
+    m = std::max(m, steps);
+  }
+  bool sampled = false;
+  for (int i = 0; i < per_config; ++i) {
+    const int z = k * per_config + i, l = zone_links_[i];
+    HullStatus status = HullStatus::failed;
+    if (ok && s.step_speed[i] <= 2 * tol) {
+      out.zones[z] = inflated_sweep_[l];  // copy-assignment reuses the capacity
+      out.zones[z].transform(out.X_WL[z]);
+      if (k == 1) {  // configuration 0's zone must reach margin + tol too
+        out.zones[i] = inflated_sweep_[l];
+        out.zones[i].transform(out.X_WL[i]);
+      }
+      status = HullStatus::ok;
+    } else if (ok) {
+      if (!sampled) sample_motion(s, configs[k - 1], configs[k], X_WB, m);
+      sampled = true;
+      status = reused_sweep_hull(s, l, m, z, per_config, out.zones[z]);
+      swept_zone_[z] = 1;
     }
-    bool sampled = false;
-    for (int i = 0; i < per_config; ++i) {
-      const int z = k * per_config + i, l = zone_links_[i];
-      HullStatus status = HullStatus::failed;
-      if (ok && step_speed_[i] <= 2 * tol) {
-        out.zones[z] = inflated_sweep_[l];  // copy-assignment reuses the capacity
-        out.zones[z].transform(out.X_WL[z]);
-        if (k == 1) {  // configuration 0's zone must reach margin + tol too
-          out.zones[i] = inflated_sweep_[l];
-          out.zones[i].transform(out.X_WL[i]);
-        }
-        status = HullStatus::ok;
-      } else if (ok) {
-        if (!sampled) sample_motion(configs[k - 1], configs[k], X_WB, m);
-        sampled = true;
-        status = reused_sweep_hull(l, m, z, per_config, out.zones[z]);
-      }
-      if (status != HullStatus::ok && status != HullStatus::thickened) {
-        out.zones[z].clear();
-        if (first_failed < 0) first_failed = z;
-      }
+    if (status != HullStatus::ok && status != HullStatus::thickened) {
+      out.zones[z].clear();
+      if (s.first_failed < 0) s.first_failed = z;
     }
   }
+}
+
+int SafetyZoneGenerator::generate_swept(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out) {
+  // Configuration 0's zones as generate() makes them, the sources and end poses of the others
+  // (whose zones the steps write, every one).
+  place(configs, X_WB, out, 1);
+  const int count = configs.count();
+  const size_t zones = out.zones.size();
+  templates_.swap(last_templates_);  // the last call's, read by every step of this one
+  templates_.resize(zones);          // allocates only when the zone count grows
+  last_templates_.resize(zones);
+  swept_zone_.assign(zones, 0);
+  if (static_cast<int>(steps_.size()) < count) steps_.resize(count);
+  // One step per task: a step's cost is its links' hulls, and a fixed assignment of scratch to
+  // steps keeps the sizes (and so the allocations) independent of the threads.
+  if (count > 1)
+    tbb::parallel_for(
+        tbb::blocked_range<int>(1, count, 1),
+        [&](const tbb::blocked_range<int>& r) {
+          for (int k = r.begin(); k < r.end(); ++k) sweep_step(configs, X_WB, k, out);
+        },
+        tbb::simple_partitioner());
+  int first_failed = -1;
+  swept_hulls_ = refitted_hulls_ = 0;
+  for (int k = 1; k < count; ++k) {
+    swept_hulls_ += steps_[k].swept;
+    refitted_hulls_ += steps_[k].refitted;
+    if (first_failed < 0) first_failed = steps_[k].first_failed;
+  }
+  // A zone not swept keeps the structure it had: the last call's copy (no step reads them now).
+  for (size_t z = 0; z < zones; ++z)
+    if (!swept_zone_[z]) std::swap(templates_[z], last_templates_[z]);
   return first_failed;
 }
 
@@ -228,10 +268,10 @@ SweptZoneResult SafetyZoneGenerator::swept_zone(int link, std::span<const double
   }
   const int m = sweep_steps(link, qa, qb, result.deviation_bound);
   if (m == 0) return result;
-  sample_motion(qa, qb, X_WB, m);
+  sample_motion(single_, qa, qb, X_WB, m);
   result.samples = m + 1;
-  sweep_points(link, m);
-  result.status = hull_of_points(out);
+  sweep_points(single_, link, m);
+  result.status = hull_of_points(single_, out);
   if (result.status != HullStatus::ok && result.status != HullStatus::thickened) out.clear();
   return result;
 }

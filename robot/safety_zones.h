@@ -94,6 +94,8 @@ class SafetyZoneGenerator {
   // Each zone slot keeps the structure of its last swept hull (kernels/hull_template.h): when the
   // lookahead window has moved little since the last call, the slot's new points usually keep the
   // same hull, which a refit certifies at a fraction of a QuickHull's cost (same contract).
+  // The steps k >= 1 are built in parallel (TBB, in the caller's arena); the result does not
+  // depend on the threads.
   int generate_swept(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out);
   // Of the last generate_swept(): swept hulls built, and how many of them were certified refits.
   int last_swept_hulls() const { return swept_hulls_; }
@@ -117,21 +119,39 @@ class SafetyZoneGenerator {
                              ConvexPolytope& out);
 
  private:
+  // generate() with the polytopes of the first `moved_configs` configurations only (0: no zones).
+  void place(const JointConfigurations& configs, const Pose& X_WB, SafetyZones& out, int moved_configs);
+  // Scratch of one lookahead step: generate_swept() builds its steps in parallel, each with its own
+  // (the same one for the same step every call, so none allocates once warmed up).
+  struct StepScratch {
+    std::vector<Pose> link_poses;    // X_WL of one configuration
+    std::vector<double> q;
+    std::vector<Pose> sample_poses;  // link poses per sweep sample
+    std::vector<Vec3> points;        // the link's hulls at the samples
+    std::vector<double> step_speed;  // per zone link, V of the step
+    HullTemplate::Columns columns;
+    QuickHull quick_hull;
+    int swept = 0, refitted = 0, first_failed = -1;
+  };
+
   // The sweep's sample count m for the link (0 when a value is not finite or more than
   // max_sweep_samples would be needed) and the deviation bound it leaves.
   // speed_bound (optional): V, the bound on how far any link point travels in the motion.
   int sweep_steps(int link, std::span<const double> qa, std::span<const double> qb, double& deviation,
                   double* speed_bound = nullptr) const;
-  // points_: the link's margin + sweep_tolerance hull at the m + 1 sampled poses (link_poses of
-  // sample i at sample_poses_[i * link_count]).
-  void sweep_points(int link, int m);
-  // The hull of points_: QuickHull, qhull should it fail.
-  HullStatus hull_of_points(ConvexPolytope& out);
-  // generate_swept()'s hull for zone z: a certified refit of a recent hull's structure when one
+  // s.points: the link's margin + sweep_tolerance hull at the m + 1 sampled poses (link_poses of
+  // sample i at s.sample_poses[i * link_count]).
+  void sweep_points(StepScratch& s, int link, int m) const;
+  // The hull of s.points: QuickHull, qhull should it fail.
+  static HullStatus hull_of_points(StepScratch& s, ConvexPolytope& out);
+  // generate_swept()'s zones of configuration k >= 1 (zone z's template into templates_[z]).
+  void sweep_step(const JointConfigurations& configs, const Pose& X_WB, int k, SafetyZones& out);
+  // generate_swept()'s hull for zone z: a certified refit of one of the last call's hulls when one
   // fits, else hull_of_points(); templates_[z] ends up holding the hull's structure.
-  HullStatus reused_sweep_hull(int link, int m, int z, int per_config, ConvexPolytope& out);
-  // sample_poses_ for m equal steps from qa to qb.
-  void sample_motion(std::span<const double> qa, std::span<const double> qb, const Pose& X_WB, int m);
+  HullStatus reused_sweep_hull(StepScratch& s, int link, int m, int z, int per_config, ConvexPolytope& out);
+  // s.sample_poses for m equal steps from qa to qb.
+  void sample_motion(StepScratch& s, std::span<const double> qa, std::span<const double> qb, const Pose& X_WB,
+                     int m) const;
 
   const RobotModel* model_;
   SafetyZoneOptions options_;
@@ -139,13 +159,13 @@ class SafetyZoneGenerator {
   std::vector<int> zone_links_;
   std::vector<ConvexPolytope> inflated_;        // per link, margin
   std::vector<ConvexPolytope> inflated_sweep_;  // per link, margin + sweep_tolerance
-  std::vector<Pose> X_WL_;                      // scratch
-  std::vector<double> q_;                       // scratch
-  std::vector<Vec3> points_;                    // scratch for swept hulls
-  std::vector<Pose> sample_poses_;              // scratch: link poses per sweep sample
-  std::vector<double> step_speed_;              // scratch: per zone link, V of the current step
-  QuickHull quick_hull_;
-  std::vector<HullTemplate> templates_;  // per zone of generate_swept(): its last swept hull
+  std::vector<Pose> X_WL_;                      // scratch of generate()
+  std::vector<StepScratch> steps_;              // per configuration step of generate_swept()
+  StepScratch single_;                          // swept_zone()'s
+  // Per zone of generate_swept(): this call's hull structures, and the last call's, which the
+  // parallel steps read while they write this call's. A zone not swept keeps the one it had.
+  std::vector<HullTemplate> templates_, last_templates_;
+  std::vector<unsigned char> swept_zone_;  // per zone: swept in this call
   int swept_hulls_ = 0, refitted_hulls_ = 0;
 };
 

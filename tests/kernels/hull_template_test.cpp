@@ -50,6 +50,7 @@ TEST(HullTemplate, CertifiedRefitsOfMovedPointsAreTheirHull) {
   // compared with qhull.
   QuickHull quick;
   HullTemplate reuse;
+  HullTemplate::Columns columns;
   ConvexPolytope hull, refit;
   int certified[3] = {}, tried[3] = {};
   const double sizes[3] = {1e-7, 1e-3, 0.2};
@@ -62,7 +63,7 @@ TEST(HullTemplate, CertifiedRefitsOfMovedPointsAreTheirHull) {
     const int level = c % 3;
     move(rng, points, sizes[level], sizes[level]);
     ++tried[level];
-    if (!reuse.refit(points, refit)) continue;
+    if (!reuse.refit(points, refit, columns)) continue;
     ++certified[level];
     testing::expect_is_the_hull(refit, points);
     if (HasFailure()) return;
@@ -77,6 +78,7 @@ TEST(HullTemplate, AStructureOfOtherPointsIsRefused) {
   // Another body's hull with as many points: refused, or (by chance the same structure) the hull.
   QuickHull quick;
   HullTemplate reuse;
+  HullTemplate::Columns columns;
   ConvexPolytope hull, refit;
   int certified = 0, cases = 0;
   for (int c = 0; c < testing::property_cases(300); ++c) {
@@ -87,7 +89,7 @@ TEST(HullTemplate, AStructureOfOtherPointsIsRefused) {
     ASSERT_EQ(quick.build(a, hull), HullStatus::ok);
     ASSERT_TRUE(reuse.record(a, hull));
     ++cases;
-    if (!reuse.refit(b, refit)) continue;
+    if (!reuse.refit(b, refit, columns)) continue;
     ++certified;
     testing::expect_is_the_hull(refit, b);
     if (HasFailure()) return;
@@ -95,9 +97,9 @@ TEST(HullTemplate, AStructureOfOtherPointsIsRefused) {
   EXPECT_LT(certified, cases);
   // A different point count, or nothing recorded: never a refit.
   std::vector<Vec3> fewer(hull.vertices().begin(), hull.vertices().end() - 1);
-  EXPECT_FALSE(reuse.refit(fewer, refit));
+  EXPECT_FALSE(reuse.refit(fewer, refit, columns));
   HullTemplate none;
-  EXPECT_FALSE(none.refit(fewer, refit));
+  EXPECT_FALSE(none.refit(fewer, refit, columns));
   // A hull whose vertices are not among the points cannot be recorded.
   EXPECT_FALSE(none.record(fewer, ConvexPolytope::box(Aabb::from_min_max({5, 5, 5}, {6, 6, 6}))));
   EXPECT_TRUE(none.empty());
@@ -108,14 +110,15 @@ TEST(HullTemplate, RefitDoesNotAllocateOnceWarm) {
   std::vector<Vec3> points = two_poses(rng, 0.2, 0.05);
   QuickHull quick;
   HullTemplate reuse;
+  HullTemplate::Columns columns;
   ConvexPolytope hull, refit;
   ASSERT_EQ(quick.build(points, hull), HullStatus::ok);
   ASSERT_TRUE(reuse.record(points, hull));
-  ASSERT_TRUE(reuse.refit(points, refit));  // warm-up: the output's capacity
+  ASSERT_TRUE(reuse.refit(points, refit, columns));  // warm-up: the output's capacity
   const std::uint64_t before = testing::allocation_count();
   for (int i = 0; i < 20; ++i) {
     move(rng, points, 1e-9, 1e-9);
-    reuse.refit(points, refit);
+    reuse.refit(points, refit, columns);
   }
   EXPECT_EQ(testing::allocation_count(), before);
 }
