@@ -216,7 +216,7 @@ void SafetyZoneGenerator::sweep_step(const JointConfigurations& configs, const P
       if (!sampled) sample_motion(s, configs[k - 1], configs[k], X_WB, m);
       sampled = true;
       status = reused_sweep_hull(s, l, m, z, per_config, out.zones[z]);
-      swept_zone_[z] = 1;
+      swept_now_[z] = 1;
     }
     if (status != HullStatus::ok && status != HullStatus::thickened) {
       out.zones[z].clear();
@@ -234,7 +234,7 @@ int SafetyZoneGenerator::generate_swept(const JointConfigurations& configs, cons
   templates_.swap(last_templates_);  // the last call's, read by every step of this one
   templates_.resize(zones);          // allocates only when the zone count grows
   last_templates_.resize(zones);
-  swept_zone_.assign(zones, 0);
+  swept_now_.assign(zones, 0);
   if (static_cast<int>(steps_.size()) < count) steps_.resize(count);
   // One step per task: a step's cost is its links' hulls, and a fixed assignment of scratch to
   // steps keeps the sizes (and so the allocations) independent of the threads.
@@ -254,7 +254,7 @@ int SafetyZoneGenerator::generate_swept(const JointConfigurations& configs, cons
   }
   // A zone not swept keeps the structure it had: the last call's copy (no step reads them now).
   for (size_t z = 0; z < zones; ++z)
-    if (!swept_zone_[z]) std::swap(templates_[z], last_templates_[z]);
+    if (!swept_now_[z]) std::swap(templates_[z], last_templates_[z]);
   return first_failed;
 }
 

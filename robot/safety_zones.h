@@ -165,7 +165,7 @@ class SafetyZoneGenerator {
   // Per zone of generate_swept(): this call's hull structures, and the last call's, which the
   // parallel steps read while they write this call's. A zone not swept keeps the one it had.
   std::vector<HullTemplate> templates_, last_templates_;
-  std::vector<unsigned char> swept_zone_;  // per zone: swept in this call
+  std::vector<unsigned char> swept_now_;  // per zone: swept in this call
   int swept_hulls_ = 0, refitted_hulls_ = 0;
 };
 
