@@ -297,8 +297,12 @@ bool Fusion::real_hull_ahead(const Search& s, const Aabb& box) const {
   return false;
 }
 
+bool Fusion::body_held(const Search& s, const Aabb& box) const {
+  return s.known->bodies_hold(box) && !real_hull_ahead(s, box);
+}
+
 bool Fusion::body_boxed(Search& s, const Aabb& overlap) const {
-  if (s.known->bodies_hold(overlap)) return !real_hull_ahead(s, overlap);
+  if (s.known->bodies_hold(overlap)) return !real_hull_ahead(s, overlap);  // body_held, or no union helps
   // An overlap across body boxes: their union, by a few differences of the box (a fraction of the
   // tuple's clip, and covered by its unit of the budget: at most kBoxDifferences per tuple tried).
   if (overlap.empty() || real_hull_ahead(s, overlap)) return false;
@@ -382,7 +386,8 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
   ++s.stats.tried[level];
   // The rule below for all-known partial tuples near the bodies, decided before the intersection
   // where it can be (body_boxed): such tuples took 88-98 % of the paper cell's clipping time.
-  if (known_here && s.known && body_boxed(s, so_far.bounds().intersection(h.polytope.bounds()))) {
+  const bool boxable = known_here && s.known;
+  if (boxable && body_boxed(s, so_far.bounds().intersection(h.polytope.bounds()))) {
     ++s.stats.body_boxed;
     return spent;
   }
@@ -390,8 +395,7 @@ int Fusion::step(Search& s, int level, int i, int allowance, bool all_known, Reu
   // The same rule, asked again of the clipped part's box after each cut: it usually shrinks into a
   // body box long before the last cut (92 % of those the rule above left in the bench's paper row,
   // at a quarter of their clipping time).
-  const bool boxable = known_here && s.known;
-  const auto settled = [&](const Aabb& box) { return boxable && s.known->bodies_hold(box) && !real_hull_ahead(s, box); };
+  const auto settled = [&](const Aabb& box) { return boxable && body_held(s, box); };
   const PolytopeClipper::Outcome outcome = s.clipper.intersect_unless(so_far, h.polytope, here, settled);
   if (outcome == PolytopeClipper::Outcome::settled) ++s.stats.body_boxed;
   if (outcome != PolytopeClipper::Outcome::intersected) return spent;

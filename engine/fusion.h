@@ -155,6 +155,8 @@ class Fusion {
   int next_sensor(const Search& s, const ConvexPolytope& so_far, bool real_first) const;
   // Some unused sensor has a real (not known) hull whose box meets `box`.
   bool real_hull_ahead(const Search& s, const Aabb& box) const;
+  // One grown body box holds `box` (so N does) and no real hull still to come meets it.
+  bool body_held(const Search& s, const Aabb& box) const;
   // An all-known partial tuple whose members' boxes overlap in `overlap`: N holds the overlap (one
   // grown body box, or their union) and no real hull still to come meets it, so nothing in its
   // subtree stays (decided before the intersection, which the overlap holds).

@@ -30,14 +30,14 @@ class HullTemplate {
   // Records `hull`, built over `points`, whose every vertex must be one of the points (bitwise, as
   // QuickHull's are). False (and empty) otherwise. Allocation-free once it has held as much.
   bool record(std::span<const Vec3> points, const ConvexPolytope& hull);
-  // The recorded structure over `points` (the same count as recorded), certified as above; false
-  // (out unspecified) when not certified or nothing matching is recorded. Allocation-free once
-  // `out` has held this hull.
   // The points by coordinate, the refit's scratch: the caller's, so that refits of one template
   // may run in parallel.
   struct Columns {
     std::vector<double> x, y, z;
   };
+  // The recorded structure over `points` (the same count as recorded), certified as above; false
+  // (out unspecified) when not certified or nothing matching is recorded. Allocation-free once
+  // `out` and `columns` have held this hull's points.
   bool refit(std::span<const Vec3> points, ConvexPolytope& out, Columns& columns) const;
   // Room for any hull of this many points (at most 2n - 4 triangles), so that neither record()
   // nor taking a copy of a template of the same count allocates.
