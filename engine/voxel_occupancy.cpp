@@ -147,26 +147,33 @@ void VoxelOccupancy::slab_rows(const ConvexPolytope& hull, int j0, int j1, std::
   for (int f = 0; f < hull.face_count(); ++f) {
     const auto face = hull.face(f);
     for (size_t a = 0; a < face.size(); ++a) {
-      const int ia = face[a], ib = face[(a + 1) % face.size()];
-      const Vec3& p = vertices[ia];
-      const Vec3& q = vertices[ib];
+      const Vec3& p = vertices[face[a]];
+      const Vec3& q = vertices[face[(a + 1) % face.size()]];
       const double y_min = std::min(p.y, q.y), y_max = std::max(p.y, q.y);
       const int ja = std::max(j0, static_cast<int>(std::max(-1.0, std::floor((y_min - kSlack - origin_.y) / v))));
       const int jb = std::min(j1, static_cast<int>(std::min<double>(ny_, std::floor((y_max + kSlack - origin_.y) / v))));
+      if (ja > jb) continue;
+      const double zp_lo = std::min(p.z, q.z), zp_hi = std::max(p.z, q.z);
       const double dy = q.y - p.y;
-      for (int j = ja; j <= jb; ++j) {
-        const double y0 = origin_.y + j * v - kSlack, y1 = origin_.y + (j + 1) * v + kSlack;
-        double t0 = 0, t1 = 1;  // the part of p + t (q - p) inside the slab
-        if (dy == 0) {
-          if (p.y < y0 || p.y > y1) continue;
-        } else {
-          double ta = (y0 - p.y) / dy, tb = (y1 - p.y) / dy;
-          if (ta > tb) std::swap(ta, tb);
-          t0 = std::max(t0, ta);
-          t1 = std::min(t1, tb);
-          if (t0 > t1) continue;
+      // An edge within one slab, or too flat in y for a slope: its whole z-range (a superset of
+      // its part in the slab; the part itself for an edge inside the slab).
+      if (ja == jb || !(std::fabs(dy) > 1e-5 * v)) {
+        for (int j = ja; j <= jb; ++j) {
+          double& lo = z_lo[static_cast<size_t>(j - j0)];
+          double& hi = z_hi[static_cast<size_t>(j - j0)];
+          lo = std::min(lo, zp_lo);
+          hi = std::max(hi, zp_hi);
         }
-        const double za = p.z + t0 * (q.z - p.z), zb = p.z + t1 * (q.z - p.z);
+        continue;
+      }
+      // Otherwise z is linear in y along the edge: its part in a slab spans the z of the slab's
+      // bounds clamped to the edge's y-range (one division per edge, none per slab).
+      const double slope = (q.z - p.z) / dy;
+      for (int j = ja; j <= jb; ++j) {
+        const double ya = std::max(y_min, origin_.y + j * v - kSlack);
+        const double yb = std::min(y_max, origin_.y + (j + 1) * v + kSlack);
+        if (ya > yb) continue;
+        const double za = p.z + (ya - p.y) * slope, zb = p.z + (yb - p.y) * slope;
         double& lo = z_lo[static_cast<size_t>(j - j0)];
         double& hi = z_hi[static_cast<size_t>(j - j0)];
         lo = std::min({lo, za, zb});
