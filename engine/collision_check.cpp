@@ -1,5 +1,8 @@
 #include "engine/collision_check.h"
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <limits>
 
@@ -35,25 +38,20 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
   // Pass 1b: the others, nearest box first, until a box lies beyond the best distance. Either way
   // every distance that needs no rest is taken; the best is the same (the smallest, ties to the
   // first pair in lookahead order), only fewer pairs are computed than in lookahead order.
+  near_.clear();
   far_.clear();
   for (int n = 0; n < static_cast<int>(zones.size()); ++n) {
     for (int j = 0; j < static_cast<int>(objects.size()); ++j) {
       if (known_object_[j]) continue;
       const double gap = zones[n].bounds().distance(objects[j].polytope.bounds());
-      if (gap > kContactReach) {
-        far_.push_back({gap, n, j});
-        continue;
-      }
-      if (const Step s = visit(zones, sources, objects, known, n, j); s != Step::go_on) return r;
+      (gap > kContactReach ? far_ : near_).push_back({gap, n, j});
     }
   }
+  if (visit_in_order(near_, false, zones, sources, objects, known) != Step::go_on) return r;
   std::sort(far_.begin(), far_.end(), [](const Pair& a, const Pair& b) {
     return a.gap < b.gap || (a.gap == b.gap && before(a.zone, a.object, b.zone, b.object));
   });
-  for (const Pair& p : far_) {
-    if (p.gap > r.min_distance) break;
-    if (const Step s = visit(zones, sources, objects, known, p.zone, p.object); s != Step::go_on) return r;
-  }
+  if (visit_in_order(far_, true, zones, sources, objects, known) != Step::go_on) return r;
 
   // Pass 2, nearest lower bound first: the rests.
   std::sort(deferred_.begin(), deferred_.end(), [](const Deferred& a, const Deferred& b) {
@@ -75,12 +73,46 @@ const CollisionCheck::Result& CollisionCheck::check(std::span<const ConvexPolyto
   return r;
 }
 
+CollisionCheck::Step CollisionCheck::visit_in_order(std::span<const Pair> pairs, bool by_gap,
+                                                    std::span<const ConvexPolytope> zones,
+                                                    std::span<const ZoneSource> sources,
+                                                    std::span<const FusedObject> objects, KnownSpace& known) {
+  // Blocks of pairs: their distances in parallel, then visited one by one in order, as if
+  // computed there. A block holds only pairs the order reaches unless the best distance drops
+  // within it (by_gap), and grows from a few per thread (a stop soon wastes little) to where the
+  // threads' start-up is paid for; the distances past a stop are computed for nothing. One
+  // thread: one pair at a time.
+  const int threads = tbb::this_task_arena::max_concurrency();
+  size_t block = threads > 1 ? kFirstPairsPerThread * static_cast<size_t>(threads) : 1;
+  const size_t largest = threads > 1 ? kLargestBlock : 1;
+  distances_.resize(largest);
+  for (size_t i = 0; i < pairs.size(); block = std::min(2 * block, largest)) {
+    size_t end = i;
+    while (end < pairs.size() && end - i < block && !(by_gap && pairs[end].gap > result_.min_distance)) ++end;
+    if (end == i) break;  // the next box lies beyond the best distance, and so do all after it
+    if (end - i == 1) {
+      distances_[0] = distance(zones[pairs[i].zone], objects[pairs[i].object].polytope);
+    } else {
+      tbb::parallel_for(i, end, [&](size_t k) {
+        distances_[k - i] = distance(zones[pairs[k].zone], objects[pairs[k].object].polytope);
+      });
+    }
+    for (size_t k = i; k < end; ++k) {
+      if (by_gap && pairs[k].gap > result_.min_distance) return Step::go_on;
+      if (visit(zones, sources, objects, known, pairs[k].zone, pairs[k].object, distances_[k - i]) != Step::go_on)
+        return Step::stop;
+    }
+    i = end;
+  }
+  return Step::go_on;
+}
+
 CollisionCheck::Step CollisionCheck::visit(std::span<const ConvexPolytope> zones, std::span<const ZoneSource> sources,
-                                           std::span<const FusedObject> objects, KnownSpace& known, int n, int j) {
+                                           std::span<const FusedObject> objects, KnownSpace& known, int n, int j,
+                                           const DistanceResult& d) {
   Result& r = result_;
   const ConvexPolytope& zone = zones[n];
   const ConvexPolytope& object = objects[j].polytope;
-  const DistanceResult d = distance(zone, object);
   if (d.status == DistanceStatus::failed) {
     fail(n, j);
     return Step::stop;

@@ -13,7 +13,9 @@
 // nearest box first, and takes every exact distance (the result of lookahead order throughout). Pairs whose
 // distance is that of an unexplained rest are deferred with the object's own distance, a lower
 // bound of the rest's; the second pass resolves them nearest first and stops at the first bound
-// beyond the best distance. Decomposing a rest is the expensive step (convex differences against
+// beyond the best distance. Pass 1's distances (GJK, most of its time) are computed a block of
+// pairs at a time on the caller's TBB arena, the visits kept in order, so the result is the same
+// on any number of threads. Decomposing a rest is the expensive step (convex differences against
 // every virtual hull), so it is done only for the region a nearer distance could come from: the
 // zone's box grown by the best distance so far. A GJK that fails makes the result unsafe.
 // Bounded work (with a WorkBudget, the cycle's): each containment test is charged its convex
@@ -94,10 +96,17 @@ class CollisionCheck {
     int zone, object;
   };
   enum class Step { go_on, stop };
-  // Pass 1 for zone n and object j: a collision or a failure stops the check (result_ says which),
-  // an exact distance is offered, a distance that needs the rest is deferred.
+  // Pass 1 for zone n and object j at distance d: a collision or a failure stops the check
+  // (result_ says which), an exact distance is offered, a distance that needs the rest is deferred.
   Step visit(std::span<const ConvexPolytope> zones, std::span<const ZoneSource> sources,
-             std::span<const FusedObject> objects, KnownSpace& known, int n, int j);
+             std::span<const FusedObject> objects, KnownSpace& known, int n, int j, const DistanceResult& d);
+  // visit() for each pair in order (with by_gap, until a pair's box gap exceeds the best distance).
+  // The distances (GJK, the pass's cost) are computed a block at a time on the caller's arena's
+  // threads; the visits, which charge the budget and decide the stop, stay in order on this thread,
+  // so the result does not depend on the threads.
+  Step visit_in_order(std::span<const Pair> pairs, bool by_gap, std::span<const ConvexPolytope> zones,
+                      std::span<const ZoneSource> sources, std::span<const FusedObject> objects, KnownSpace& known);
+  static constexpr size_t kFirstPairsPerThread = 4, kLargestBlock = 64;
   void fail(int n, int j);
   // Records d for zone n and object j when it is the best so far; with tie_to_first also when it
   // ties with the best and (n, j) comes first in lookahead order (pass 1 in any order gives the
@@ -112,7 +121,8 @@ class CollisionCheck {
   ConvexPolytope overlap_, near_part_;
   ReusableList<ConvexPolytope> rest_;  // pieces covering the near part's unexplained rest
   std::vector<Deferred> deferred_;
-  std::vector<Pair> far_;
+  std::vector<Pair> near_, far_;  // pass 1a's pairs (lookahead order), pass 1b's (box gap order)
+  std::vector<DistanceResult> distances_;  // one block's
   std::vector<unsigned char> known_object_;
 };
 

@@ -403,7 +403,7 @@ const CycleReport& Engine::Impl::process(const CycleInput& in) {
   r.stage_ms.zones += lap();  // the wait for the zone task beyond the steps above
   if (!join_zones() || !ok) return finish(dt);
   r.safety_zones = std::span<const ConvexPolytope>(zones.zones.data(), zones.size());
-  r.safe = check_collisions();
+  arena.execute([&] { r.safe = check_collisions(); });  // its distances on the arena's threads
   r.stage_ms.distance = lap();
   if (r.safe || r.collision) explain_objects(in);
   r.stage_ms.explain = lap();

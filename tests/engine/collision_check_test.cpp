@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tbb/task_arena.h>
+
 #include <cmath>
 #include <random>
 
@@ -277,6 +279,56 @@ TEST(CollisionCheck, ABudgetIsKeptAndErrsSafe) {
   }
   EXPECT_GT(needing, testing::property_cases(500) / 2);
   EXPECT_GT(short_cases, testing::property_cases(500) / 10);  // the fallbacks were exercised
+}
+
+// The distances of pass 1 are computed in parallel blocks (visit_in_order): on any number of
+// threads the check must give what one thread gives, one pair at a time - every field of the
+// result, the work it spent and its fallbacks (with a budget that runs short in some cases).
+TEST(CollisionCheck, TheSameResultOnAnyNumberOfThreads) {
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> u(0, 1);
+  std::uniform_int_distribution<int> nz(1, 40), no(1, 8), nk(0, 4);
+  int collisions = 0, separated = 0;
+  for (int iter = 0; iter < testing::property_cases(300); ++iter) {
+    const int z = nz(rng);
+    const RandomScene scene(rng, 4, z, no(rng));
+    const auto& [zones, refs, objects] = scene;
+    Known known(overlapping_boxes(rng, objects, nk(rng)));
+    const int limit = u(rng) < 0.3 ? 1 + static_cast<int>(u(rng) * 20) : 1 << 30;
+    std::vector<CollisionCheck::Result> results;
+    std::vector<int> spent, fallbacks;
+    for (const int threads : {1, 2, 4}) {
+      tbb::task_arena arena(threads);
+      CollisionCheck check;
+      WorkBudget work(limit);
+      arena.execute([&] { results.push_back(check.check(zones, refs, objects, known.space, &work)); });
+      spent.push_back(work.spent());
+      fallbacks.push_back(work.fallbacks().total());
+    }
+    const CollisionCheck::Result& one = results[0];
+    collisions += one.collision;
+    separated += !one.collision && one.closest_zone >= 0;
+    for (size_t t = 1; t < results.size(); ++t) {
+      const CollisionCheck::Result& r = results[t];
+      EXPECT_EQ(r.ok, one.ok) << "case " << iter;
+      EXPECT_EQ(r.collision, one.collision) << "case " << iter;
+      EXPECT_EQ(r.collision_config, one.collision_config) << "case " << iter;
+      EXPECT_EQ(r.collision_zone, one.collision_zone) << "case " << iter;
+      EXPECT_EQ(r.collision_object, one.collision_object) << "case " << iter;
+      EXPECT_EQ(r.min_distance, one.min_distance) << "case " << iter;
+      EXPECT_EQ(r.closest_zone, one.closest_zone) << "case " << iter;
+      EXPECT_EQ(r.closest_object, one.closest_object) << "case " << iter;
+      EXPECT_EQ(r.closest_point_zone, one.closest_point_zone) << "case " << iter;
+      EXPECT_EQ(r.closest_point_object, one.closest_point_object) << "case " << iter;
+      EXPECT_EQ(r.skipped_known, one.skipped_known) << "case " << iter;
+      EXPECT_EQ(r.explained_overlaps, one.explained_overlaps) << "case " << iter;
+      EXPECT_EQ(spent[t], spent[0]) << "case " << iter;
+      EXPECT_EQ(fallbacks[t], fallbacks[0]) << "case " << iter;
+    }
+  }
+  // Both endings were exercised.
+  EXPECT_GT(collisions, testing::property_cases(300) / 10);
+  EXPECT_GT(separated, testing::property_cases(300) / 10);
 }
 
 }  // namespace
