@@ -1,7 +1,10 @@
 #include "engine/fragment_groups.h"
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include <algorithm>
-#include <utility>
+#include <memory>
 
 namespace cellwatch {
 
@@ -33,7 +36,8 @@ int FragmentGroups::merge(std::span<const std::span<const ShadowHull>> hulls, co
     if (unknown >= std::max(1, config_.min_unknown)) order_.push_back(j);
   }
   std::sort(order_.begin(), order_.end(), [&](int a, int b) { return key_[a] < key_[b] || (key_[a] == key_[b] && a < b); });
-  int merged = 0;
+  // In order (the budget's decisions): which groups are formed, and the box of each one's pieces.
+  formed_.clear();
   for (size_t g = 0; g < order_.size();) {
     size_t end = g + 1;
     while (end < order_.size() && key_[order_[end]] == key_[order_[g]]) ++end;
@@ -53,31 +57,50 @@ int FragmentGroups::merge(std::span<const std::span<const ShadowHull>> hulls, co
     if (count >= 2 && work && !work->pay(clips)) {
       ++work->fallbacks().groups;
     } else if (count >= 2) {
-      acc_ = space;
-      bool nonempty = clipper_.clip(acc_, box);
-      const std::vector<int>& key = key_[first];
-      for (int i = 0; i < n && nonempty; ++i) {
-        if (key[i] < 0) continue;
-        nonempty = clipper_.intersect(acc_, hulls[i][key[i]].polytope, next_);
-        std::swap(acc_, next_);
-      }
-      if (nonempty) {  // (cannot be empty: the pieces lie in it)
-        for (size_t k = g; k < end; ++k) {
-          const int j = order_[k];
-          if (j == first || explained_[j]) continue;
-          drop_[j] = 1;
-          ++merged;
-        }
-        FusedObject& o = objects[first];
-        // Copied, not swapped: acc_ and next_ keep their buffers, and a slot grows only when a
-        // larger polytope lands in it (no allocation per cycle once the sizes have been seen).
-        o.polytope = acc_;
-        o.tuple.assign(key.begin(), key.end());
-        o.group = true;
-        o.unexplained = false;  // a new polytope: not asked
-      }
+      formed_.push_back({g, end, first, box});
     }
     g = end;
+  }
+  // The supersets, independent of each other: in parallel, in interleaved chunks with a scratch
+  // each (a fixed assignment, so the scratch sizes, and with them the allocations, do not depend
+  // on the threads).
+  const int count = static_cast<int>(formed_.size());
+  const int chunks = std::min(count, kChunksPerThread * std::max(1, tbb::this_task_arena::max_concurrency()));
+  while (static_cast<int>(scratch_.size()) < chunks) scratch_.push_back(std::make_unique<Scratch>());
+  tbb::parallel_for(0, chunks, [&](int c) {
+    Scratch& s = *scratch_[static_cast<size_t>(c)];
+    for (int f = c; f < count; f += chunks) {
+      Formed& group = formed_[static_cast<size_t>(f)];
+      s.acc = space;  // copy-assignment reuses the scratch's buffers
+      bool nonempty = s.clipper.clip(s.acc, group.box);
+      const std::vector<int>& key = key_[group.first];
+      for (int i = 0; i < n && nonempty; ++i) {
+        if (key[i] < 0) continue;
+        nonempty = s.clipper.intersect(s.acc, hulls[i][key[i]].polytope, s.next);
+        std::swap(s.acc, s.next);
+      }
+      group.nonempty = nonempty;
+      if (!nonempty) continue;  // (cannot be empty: the pieces lie in it)
+      // The group's first piece becomes the superset (each piece is in one group only). Copied,
+      // not swapped: a slot grows only when a larger polytope lands in it (no allocation per
+      // cycle once the sizes have been seen).
+      FusedObject& o = objects[group.first];
+      o.polytope = s.acc;
+      o.tuple.assign(key.begin(), key.end());
+      o.group = true;
+      o.unexplained = false;  // a new polytope: not asked
+    }
+  });
+  // The others of each formed group are merged away.
+  int merged = 0;
+  for (const Formed& group : formed_) {
+    if (!group.nonempty) continue;
+    for (size_t k = group.begin; k < group.end; ++k) {
+      const int j = order_[k];
+      if (j == group.first || explained_[j]) continue;
+      drop_[j] = 1;
+      ++merged;
+    }
   }
   // Compact, keeping the order. Copied, not swapped: a swap moves buffers between slots, so a
   // large polytope later lands in a slot that gave its buffer away (allocations in cycles long

@@ -11,6 +11,7 @@
 // covers pass unchanged.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -40,19 +41,35 @@ class FragmentGroups {
   // differences (out of budget: not explained, so merged — a superset either way), and a group's
   // superset one clip per bound (the box and each unknown member); a group that cannot be paid
   // for is not formed — its pieces stay as they are (exact) — and counted as a fallback.
+  // The budget's decisions are taken in order on this thread, then the supersets (the cost: their
+  // clips) are built in parallel on the caller's TBB arena: the result does not depend on the
+  // threads.
   int merge(std::span<const std::span<const ShadowHull>> hulls, const ConvexPolytope& space,
             ReusableList<FusedObject>& objects, KnownSpace* known, WorkBudget* work = nullptr);
 
  private:
   bool groupable(std::span<const std::span<const ShadowHull>> hulls, const FusedObject& o) const;
 
+  // A group the budget pays for: its pieces order_[begin, end), the first not explained, their box.
+  struct Formed {
+    size_t begin, end;
+    int first;
+    Aabb box;
+    bool nonempty = false;  // its superset
+  };
+  struct Scratch {  // one per chunk of the parallel supersets
+    PolytopeClipper clipper;
+    ConvexPolytope acc, next;
+  };
+  static constexpr int kChunksPerThread = 4;
+
   Config config_;
-  PolytopeClipper clipper_;
   std::vector<int> order_;                // groupable objects, sorted by key
   std::vector<unsigned char> drop_;       // per object: merged into another
   std::vector<unsigned char> explained_;  // per object of a group: the known space explains it
   std::vector<std::vector<int>> key_;     // per object: unknown members, -1 for known ones
-  ConvexPolytope acc_, next_;
+  std::vector<Formed> formed_;
+  std::vector<std::unique_ptr<Scratch>> scratch_;
 };
 
 }  // namespace cellwatch

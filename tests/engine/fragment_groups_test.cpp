@@ -1,6 +1,7 @@
 #include "engine/fragment_groups.h"
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include "engine/fusion.h"
 #include "tests/support/property.h"
@@ -64,26 +65,40 @@ TEST(FragmentGroups, PiecesDifferingOnlyInKnownFragmentsBecomeOne) {
   EXPECT_EQ(out.size(), 3u);
 }
 
-TEST(FragmentGroups, EveryPieceStaysCoveredAndExplainedPiecesStayApart) {
-  // Random boxes over three sensors, half of them a known body's, with a known space: after the
-  // merge every point of every unexplained piece is in an output object, groups lie in their
-  // unknown hulls, and explained pieces are unchanged.
-  auto rng = testing::test_rng();
-  std::uniform_real_distribution<double> c(-2, 2), s(0.3, 2.5);
-  int merged = 0;
-  for (int iter = 0; iter < testing::property_cases(200); ++iter) {
-    std::vector<std::vector<ShadowHull>> per(3), virt(3);
+// Random boxes over three sensors, half of them a known body's, with a known space of the known
+// ones (grown) and one body.
+struct RandomGroupScene {
+  std::vector<std::vector<ShadowHull>> per, virt;
+  std::vector<std::span<const ShadowHull>> hulls, virtual_hulls;
+  std::vector<ConvexPolytope> bodies = {ConvexPolytope::box(Aabb::from_min_max({-1, -1, -1}, {1, 1, 1}))};
+  KnownSpace known;  // keeps pointers to the hulls and bodies: the scene is not copied
+  RandomGroupScene(const RandomGroupScene&) = delete;
+  // per_sensor boxes per sensor with corners in [-extent, extent]^3 (denser: more groups).
+  explicit RandomGroupScene(std::mt19937_64& rng, int per_sensor = 6, double extent = 2) : per(3), virt(3) {
+    std::uniform_real_distribution<double> c(-extent, extent), s(0.3, 2.5);
     for (int i = 0; i < 3; ++i)
-      for (int k = 0; k < 6; ++k) {
+      for (int k = 0; k < per_sensor; ++k) {
         const Vec3 lo{c(rng), c(rng), c(rng)};
         const Aabb box = Aabb::from_min_max(lo, lo + Vec3{s(rng), s(rng), s(rng)});
         per[i].push_back(hull(i, k, box, k % 2 ? 1 : -1));
         if (k % 2) virt[i].push_back(hull(i, k, box.inflated(0.1), 1));
       }
-    std::vector<std::span<const ShadowHull>> hulls(per.begin(), per.end()), virtual_hulls(virt.begin(), virt.end());
-    const std::vector<ConvexPolytope> bodies = {ConvexPolytope::box(Aabb::from_min_max({-1, -1, -1}, {1, 1, 1}))};
-    KnownSpace known;
+    hulls.assign(per.begin(), per.end());
+    virtual_hulls.assign(virt.begin(), virt.end());
     known.set(virtual_hulls, bodies);
+  }
+};
+
+TEST(FragmentGroups, EveryPieceStaysCoveredAndExplainedPiecesStayApart) {
+  // Random scenes (RandomGroupScene): after the merge every point of every unexplained piece is
+  // in an output object, groups lie in their unknown hulls, and explained pieces are unchanged.
+  auto rng = testing::test_rng();
+  int merged = 0;
+  for (int iter = 0; iter < testing::property_cases(200); ++iter) {
+    RandomGroupScene scene(rng);
+    const auto& per = scene.per;
+    const auto& hulls = scene.hulls;
+    KnownSpace& known = scene.known;
     Fusion fusion({});
     ReusableList<FusedObject> out;
     fusion.fuse(hulls, kGroupSpace, out);
@@ -115,6 +130,54 @@ TEST(FragmentGroups, EveryPieceStaysCoveredAndExplainedPiecesStayApart) {
     }
   }
   EXPECT_GT(merged, 0);
+}
+
+// The groups' supersets are built in parallel: on any number of threads the merge must give what
+// one thread gives - the same objects bit for bit, the same work and fallbacks (with budgets that
+// run short in some cases).
+TEST(FragmentGroups, TheSameResultOnAnyNumberOfThreads) {
+  auto rng = testing::test_rng();
+  std::uniform_real_distribution<double> u(0, 1);
+  int merged = 0, short_budgets = 0;
+  for (int iter = 0; iter < testing::property_cases(200); ++iter) {
+    RandomGroupScene scene(rng, 14, 1.5);
+    Fusion fusion({});
+    ReusableList<FusedObject> fused;
+    fusion.fuse(scene.hulls, kGroupSpace, fused);
+    const int limit = u(rng) < 0.3 ? 1 + static_cast<int>(u(rng) * 20) : 1 << 30;
+    std::vector<std::vector<FusedObject>> outs;
+    std::vector<int> merges, spent, fallbacks;
+    for (const int threads : {1, 2, 4}) {
+      ReusableList<FusedObject> out;
+      for (const FusedObject& o : fused) out.push() = o;
+      FragmentGroups groups({});
+      WorkBudget work(limit);
+      tbb::task_arena arena(threads);
+      arena.execute([&] { merges.push_back(groups.merge(scene.hulls, kGroupSpace, out, &scene.known, &work)); });
+      outs.emplace_back(out.begin(), out.end());
+      spent.push_back(work.spent());
+      fallbacks.push_back(work.fallbacks().total());
+    }
+    merged += merges[0];
+    short_budgets += fallbacks[0] > 0;
+    for (size_t t = 1; t < outs.size(); ++t) {
+      ASSERT_EQ(merges[t], merges[0]) << "case " << iter;
+      EXPECT_EQ(spent[t], spent[0]) << "case " << iter;
+      EXPECT_EQ(fallbacks[t], fallbacks[0]) << "case " << iter;
+      ASSERT_EQ(outs[t].size(), outs[0].size()) << "case " << iter;
+      for (size_t j = 0; j < outs[0].size(); ++j) {
+        const FusedObject &a = outs[0][j], &b = outs[t][j];
+        EXPECT_EQ(b.tuple, a.tuple) << "case " << iter;
+        EXPECT_EQ(b.group, a.group) << "case " << iter;
+        EXPECT_EQ(b.unexplained, a.unexplained) << "case " << iter;
+        const auto va = a.polytope.vertices(), vb = b.polytope.vertices();
+        ASSERT_EQ(vb.size(), va.size()) << "case " << iter;
+        for (size_t k = 0; k < va.size(); ++k) EXPECT_EQ(vb[k], va[k]) << "case " << iter;
+      }
+    }
+  }
+  EXPECT_GT(merged, testing::property_cases(200));  // groups were formed, several per scene
+  EXPECT_GT(short_budgets, 0);                      // and some were not paid for
 }
 
 }  // namespace
