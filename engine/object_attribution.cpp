@@ -63,8 +63,12 @@ void ObjectAttribution::explain(const FusedObject& object, std::span<const Senso
     const bool with_known = v.virtual_near.size() == v.labels.size();
     e.u_min = w;
     e.v_min = rows;
-    for (int y = 0; y < rows; ++y)
-      for (int x = 0; x < w; ++x) {
+    // Only the segment's pixel box holds its label (the whole image when the box is not known).
+    const bool boxed = hull.x_max >= hull.x_min;
+    const int x0 = boxed ? std::max(0, hull.x_min) : 0, x1 = boxed ? std::min(w - 1, hull.x_max) : w - 1;
+    const int y0 = boxed ? std::max(0, hull.y_min) : 0, y1 = boxed ? std::min(rows - 1, hull.y_max) : rows - 1;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
         const size_t p = static_cast<size_t>(y) * w + x;
         if (v.labels[p] != label) continue;
         ++e.pixels;

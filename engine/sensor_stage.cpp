@@ -370,6 +370,7 @@ SensorStage::Status SensorStage::segment_and_hull(std::span<const float> near, s
     h.segment = static_cast<int>(hulls.size()) - 1;
     h.link = seg.key < 0 ? -1 : (key_hulls ? (*key_hulls)[static_cast<size_t>(seg.key) - 1].link : seg.key);
     h.pixels = seg.pixels;
+    h.x_min = seg.x_min, h.y_min = seg.y_min, h.x_max = seg.x_max, h.y_max = seg.y_max;
   }
   // The hulls are independent and built in parallel: a thread done with its own sensor builds
   // hulls of a busier one (otherwise the per-sensor section lasts as long as its slowest sensor,

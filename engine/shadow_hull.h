@@ -14,6 +14,9 @@ struct ShadowHull {
   int link = -1;            // known part whose pixels these are (robot link, or known object after the
                             // links), -1: unknown
   int pixels = 0;           // pixels in the segment
+  // The segment's pixel box (inclusive; x_max < x_min: not known, e.g. a hull made elsewhere):
+  // scans for its pixels need not look beyond it.
+  int x_min = 0, y_min = 0, x_max = -1, y_max = -1;
 };
 
 }  // namespace cellwatch

@@ -92,45 +92,60 @@ TEST(ObjectAttribution, CountsBoxesAndKindsMatchABruteForceRecount) {
     FusedObject o;
     o.tuple = {h};
     std::vector<SegmentExplanation> out;
-    ObjectAttribution().explain(o, std::span<const ObjectAttribution::SensorView>(&view, 1), out);
-    ASSERT_EQ(out.size(), 1u);
-    const SegmentExplanation& e = out[0];
-    expect_matches_recount(e, view, h);
-    if (e.pixels == 0) continue;
-    EXPECT_EQ(e.in_front, [&] {
-      int f = 0;
-      for (size_t p = 0; p < n; ++p)  // a valid reading on a hidden ray: a surface in front of the box
-        f += labels[p] == h + 1 && depth[p] > 0.5f && depth[p] < 5.0f && cls[p] == static_cast<std::uint8_t>(PixelClass::kHidden);
-      return f;
-    }()) << testing::case_label(k);
-    // Contacts with known pixels, recounted pair by pair; pixels on the bodies' image.
-    int contacts = 0, on_known = 0, unmatched = 0;
-    if (hulls[static_cast<size_t>(h)].link < 0)
-      for (size_t p = 0; p < n; ++p) {
-        if (labels[p] != h + 1) continue;
-        const int x = static_cast<int>(p % 24), y = static_cast<int>(p / 24);
-        for (const auto& [dx, dy] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
-          if (x + dx < 0 || x + dx >= 24 || y + dy < 0 || y + dy >= 18) continue;
-          const size_t q = static_cast<size_t>((y + dy) * 24 + x + dx);
-          contacts += labels[q] != 0 && hulls[static_cast<size_t>(labels[q] - 1)].link >= 0;
-        }
-        if (virtual_near[p] < INFINITY) {
-          ++on_known;
-          unmatched += near[p] > 0 && virtual_near[p] - near[p] <= 0.1f;
+    // Without the segment's pixel box (the whole image scanned), then with it (the stage's hulls
+    // carry it): the same explanation.
+    for (const bool boxed : {false, true}) {
+      if (boxed) {
+        ShadowHull& b = hulls[static_cast<size_t>(h)];
+        b.x_min = b.y_min = 1000, b.x_max = b.y_max = -1;
+        for (size_t p = 0; p < n; ++p) {
+          if (labels[p] != h + 1) continue;
+          const int x = static_cast<int>(p % 24), y = static_cast<int>(p / 24);
+          b.x_min = std::min(b.x_min, x), b.x_max = std::max(b.x_max, x);
+          b.y_min = std::min(b.y_min, y), b.y_max = std::max(b.y_max, y);
         }
       }
-    EXPECT_EQ(e.known_contacts, contacts) << testing::case_label(k);
-    EXPECT_EQ(e.on_known, on_known) << testing::case_label(k);
-    EXPECT_EQ(e.unmatched, unmatched) << testing::case_label(k);
-    if (hulls[static_cast<size_t>(h)].link >= 0) EXPECT_EQ(e.kind, SegmentKind::known);
-    else EXPECT_TRUE(is_hidden(e.kind)) << to_string(e.kind);  // every random segment holds a hidden ray
-    if (is_hidden(e.kind)) {
-      EXPECT_EQ(e.kind, hidden_kind(e));
+      ObjectAttribution().explain(o, std::span<const ObjectAttribution::SensorView>(&view, 1), out);
+      ASSERT_EQ(out.size(), 1u);
+      const SegmentExplanation& e = out[0];
+      expect_matches_recount(e, view, h);
+      if (e.pixels == 0) continue;
+      EXPECT_EQ(e.in_front, [&] {
+        int f = 0;
+        for (size_t p = 0; p < n; ++p)  // a valid reading on a hidden ray: a surface in front of the box
+          f += labels[p] == h + 1 && depth[p] > 0.5f && depth[p] < 5.0f &&
+               cls[p] == static_cast<std::uint8_t>(PixelClass::kHidden);
+        return f;
+      }()) << testing::case_label(k);
+      // Contacts with known pixels, recounted pair by pair; pixels on the bodies' image.
+      int contacts = 0, on_known = 0, unmatched = 0;
+      if (hulls[static_cast<size_t>(h)].link < 0)
+        for (size_t p = 0; p < n; ++p) {
+          if (labels[p] != h + 1) continue;
+          const int x = static_cast<int>(p % 24), y = static_cast<int>(p / 24);
+          for (const auto& [dx, dy] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+            if (x + dx < 0 || x + dx >= 24 || y + dy < 0 || y + dy >= 18) continue;
+            const size_t q = static_cast<size_t>((y + dy) * 24 + x + dx);
+            contacts += labels[q] != 0 && hulls[static_cast<size_t>(labels[q] - 1)].link >= 0;
+          }
+          if (virtual_near[p] < INFINITY) {
+            ++on_known;
+            unmatched += near[p] > 0 && virtual_near[p] - near[p] <= 0.1f;
+          }
+        }
+      EXPECT_EQ(e.known_contacts, contacts) << testing::case_label(k);
+      EXPECT_EQ(e.on_known, on_known) << testing::case_label(k);
+      EXPECT_EQ(e.unmatched, unmatched) << testing::case_label(k);
+      if (hulls[static_cast<size_t>(h)].link >= 0) EXPECT_EQ(e.kind, SegmentKind::known);
+      else EXPECT_TRUE(is_hidden(e.kind)) << to_string(e.kind);  // every random segment holds a hidden ray
+      if (is_hidden(e.kind)) {
+        EXPECT_EQ(e.kind, hidden_kind(e));
+      }
+      // Once `out` has its capacity, explaining allocates nothing (it runs in every cycle).
+      const auto before = testing::allocation_count();
+      ObjectAttribution().explain(o, std::span<const ObjectAttribution::SensorView>(&view, 1), out);
+      EXPECT_EQ(testing::allocation_count(), before);
     }
-    // Once `out` has its capacity, explaining allocates nothing (it runs in every cycle).
-    const auto before = testing::allocation_count();
-    ObjectAttribution().explain(o, std::span<const ObjectAttribution::SensorView>(&view, 1), out);
-    EXPECT_EQ(testing::allocation_count(), before);
   }
   // A cover's missing sensor is reported as not intersected.
   FusedObject cover;
