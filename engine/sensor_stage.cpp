@@ -287,6 +287,7 @@ void SensorStage::remove_specks(std::span<const float> depth, bool with_robot, O
   // body: to continue behind the body the surface would have to fall away by more than the
   // footprint slope allows, and within that slope the body's own dilated near depth covers it.
   const auto bounds = [&](size_t p, size_t q) { return valid(q) && (!valid(p) || depth[q] > depth[p]); };
+  depth_component_starts(depth, shape_, lo, hi, jump_abs, jump_rel, starts_);  // the few pixels to test
   small_enclosed_components(shape_, config_.speck_pixels, every, connected, bounds, component_,
                             [&](std::span<const size_t> speck) {
                               for (const size_t p : speck) {
@@ -298,7 +299,8 @@ void SensorStage::remove_specks(std::span<const float> depth, bool with_robot, O
                                                ? std::max(near_[p], virtual_near0_[p])
                                                : kInf;
                               }
-                            });
+                            },
+                            starts_);
 }
 
 void SensorStage::join_known_holes(Output& out) {

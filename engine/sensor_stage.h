@@ -194,6 +194,7 @@ class SensorStage {
   double focal_;  // pixels per unit of depth across a footprint (the smaller focal length)
   double known_pull_;  // the virtual hulls' pull: the least shift of a virtual near depth by known_hull_slack
   std::vector<size_t> component_;  // a small component's pixels (speck removal, holes)
+  std::vector<std::uint8_t> starts_;  // speck removal: pixels that may start a component
 
   std::vector<float> filtered_a_, filtered_b_, join_t_;
   std::vector<std::uint32_t> kept_flying_;  // rejected flying pixels that kept their reading

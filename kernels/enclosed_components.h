@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -31,10 +32,13 @@ namespace cellwatch {
 // the callback may edit what the predicates read only for pixels of the component it is given
 // and only where that changes no other component's judgement (pixels of two components are never
 // 4-adjacent). `found` is scratch (allocation-free once it holds `limit` entries). Cost per flood
-// fill O(limit^2): meant for small limits (speck sizes).
+// fill O(limit^2): meant for small limits (speck sizes). `starts` (optional, one byte per pixel):
+// 0 where a pixel is known to be joined to its left or upper neighbour (not a component's first
+// pixel, e.g. from depth_component_starts); those pixels are skipped without a test.
 template <class In, class Connected, class Bounds, class Enclosed>
 void small_enclosed_components(const ImageShape& shape, int limit, const In& in, const Connected& connected,
-                               const Bounds& bounds, std::vector<std::size_t>& found, const Enclosed& enclosed) {
+                               const Bounds& bounds, std::vector<std::size_t>& found, const Enclosed& enclosed,
+                               std::span<const std::uint8_t> starts = {}) {
   if (limit <= 1) return;
   const std::size_t w = static_cast<std::size_t>(shape.width), h = static_cast<std::size_t>(shape.height);
   const auto limit_size = static_cast<std::size_t>(limit);
@@ -42,6 +46,7 @@ void small_enclosed_components(const ImageShape& shape, int limit, const In& in,
   const auto member = [&](std::size_t q) { return std::find(found.begin(), found.end(), q) != found.end(); };
   for (std::size_t y = 0, p = 0; y < h; ++y)
     for (std::size_t x = 0; x < w; ++x, ++p) {
+      if (!starts.empty() && starts[p] == 0) continue;
       if (!in(p)) continue;
       if (x > 0 && in(p - 1) && connected(p, p - 1)) continue;
       if (y > 0 && in(p - w) && connected(p, p - w)) continue;

@@ -150,4 +150,36 @@ bool Labeller::label(const LabelInputs& in, std::vector<std::int32_t>& labels) {
   return true;
 }
 
+namespace {
+
+// Two pixels joined by depth_component_starts' rule; bitwise, not short-circuit, so that the
+// loops below have no branches.
+inline bool joined(float a, float b, float lo, float hi, float jump_abs, float jump_rel) {
+  const bool va = (a > 0) & (a >= lo) & (a <= hi) & (a < INFINITY);
+  const bool vb = (b > 0) & (b >= lo) & (b <= hi) & (b < INFINITY);
+  return (va == vb) & (!va | depth_continuous(a, b, jump_abs, jump_rel));
+}
+
+}  // namespace
+
+void depth_component_starts(std::span<const float> depth, const ImageShape& shape, float lo, float hi, float jump_abs,
+                            float jump_rel, std::vector<std::uint8_t>& starts) {
+  const std::size_t w = static_cast<std::size_t>(shape.width), h = static_cast<std::size_t>(shape.height);
+  starts.resize(w * h);
+  if (w == 0) return;
+  for (std::size_t y = 0; y < h; ++y) {
+    const float* row = depth.data() + y * w;
+    std::uint8_t* out = starts.data() + y * w;
+    if (y == 0) {
+      out[0] = 1;
+      for (std::size_t x = 1; x < w; ++x) out[x] = !joined(row[x], row[x - 1], lo, hi, jump_abs, jump_rel);
+      continue;
+    }
+    const float* up = row - w;
+    out[0] = !joined(row[0], up[0], lo, hi, jump_abs, jump_rel);
+    for (std::size_t x = 1; x < w; ++x)
+      out[x] = !(joined(row[x], row[x - 1], lo, hi, jump_abs, jump_rel) | joined(row[x], up[x], lo, hi, jump_abs, jump_rel));
+  }
+}
+
 }  // namespace cellwatch

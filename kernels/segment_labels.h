@@ -43,6 +43,16 @@ inline bool depth_continuous(float ta, float tb, float jump_abs, float jump_rel)
   return std::fabs(ta - tb) <= jump_abs + jump_rel * std::min(ta, tb);
 }
 
+// Components of a whole depth image: a reading is valid when finite, positive and in [lo, hi];
+// 4-adjacent valid pixels are joined by depth_continuous, invalid ones among themselves (speck
+// removal's rule, engine/sensor_stage.cpp). `starts` gets 1 for every pixel joined neither to its
+// left nor to its upper neighbour (the only pixels that can be a component's first in raster
+// order), 0 for the others: one branch-free pass the compiler vectorises, so that a search for
+// small components (kernels/enclosed_components.h) tests the few starts, not every pixel.
+// Allocation-free once `starts` has held the image.
+void depth_component_starts(std::span<const float> depth, const ImageShape& shape, float lo, float hi, float jump_abs,
+                            float jump_rel, std::vector<std::uint8_t>& starts);
+
 // A horizontal run of one segment's pixels: row y, columns x0 .. x1 (inclusive).
 struct PixelRun {
   int y = 0, x0 = 0, x1 = -1;

@@ -43,9 +43,10 @@ std::vector<std::vector<std::size_t>> enclosed_by_labelling(const LabelInputs& i
   return out;
 }
 
-// small_enclosed_components against the oracle on one image; returns how many it found.
+// small_enclosed_components against the oracle on one image (with `starts`, if given, too);
+// returns how many it found.
 long expect_same_as_labelling(const LabelInputs& labelled, int limit, const auto& in, const auto& connected,
-                              const auto& bounds) {
+                              const auto& bounds, std::span<const std::uint8_t> starts = {}) {
   const auto expected = enclosed_by_labelling(labelled, limit, bounds);
   std::vector<std::vector<std::size_t>> got;
   std::vector<std::size_t> found;
@@ -53,6 +54,13 @@ long expect_same_as_labelling(const LabelInputs& labelled, int limit, const auto
     EXPECT_EQ(*std::min_element(c.begin(), c.end()), c.front());  // found from its first pixel
     got.emplace_back(c.begin(), c.end());
   });
+  if (!starts.empty()) {  // skipping the pixels that start nothing finds the same, in the same order
+    std::vector<std::vector<std::size_t>> with_starts;
+    small_enclosed_components(
+        labelled.shape, limit, in, connected, bounds, found,
+        [&](std::span<const std::size_t> c) { with_starts.emplace_back(c.begin(), c.end()); }, starts);
+    EXPECT_EQ(with_starts, got);
+  }
   const ImageShape& shape = labelled.shape;
   EXPECT_EQ(got.size(), expected.size()) << shape.width << "x" << shape.height << " limit " << limit;
   for (std::size_t i = 0; i < std::min(got.size(), expected.size()); ++i) {
@@ -86,10 +94,19 @@ TEST(EnclosedComponents, SmallComponentsMatchTheLabellingOnRandomImages) {
     const auto connected = [&](std::size_t p, std::size_t q) {
       return valid(p) == valid(q) && (!valid(p) || depth_continuous(depth[p], depth[q], 0.1f, 0.02f));
     };
+    // The starts kernel against the rule, pixel by pixel: joined neither left nor up.
+    std::vector<std::uint8_t> starts;
+    depth_component_starts(depth, shape, 0.0f, INFINITY, 0.1f, 0.02f, starts);
+    ASSERT_EQ(starts.size(), n);
+    const std::size_t w = static_cast<std::size_t>(shape.width);
+    for (std::size_t p = 0; p < n; ++p) {
+      const bool left = p % w > 0 && connected(p, p - 1), up = p >= w && connected(p, p - w);
+      ASSERT_EQ(starts[p], !left && !up) << "pixel " << p << " of " << shape.width << "x" << shape.height;
+    }
     const auto bounds = [&](std::size_t p, std::size_t q) { return valid(q) && (!valid(p) || depth[q] > depth[p]); };
     const int limit = 1 + static_cast<int>(u(rng) * 6);
     seen += expect_same_as_labelling({shape, mask, t, cls, key}, limit, [](std::size_t) { return true; }, connected,
-                                     bounds);
+                                     bounds, starts);
     if (::testing::Test::HasFailure()) return;
   }
   EXPECT_GT(seen, 100);  // the images do have enclosed specks
