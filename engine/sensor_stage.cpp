@@ -250,7 +250,7 @@ void SensorStage::key_real_pixels(bool with_robot, Output& out) {
     const float* vnear = virtual_near_.data();
     for (size_t p = 0; p < n; ++p) {
       const float d = near[p];
-      const bool known = d < kInf && label[p] > 0 && d >= vnear[p];
+      const bool known = (d < kInf) & (label[p] > 0) & (d >= vnear[p]);  // bitwise: no branch
       const std::int32_t k = known ? label[p] : (d == 0 ? kHiddenKey : kUnknownKey);
       key[p] = k;
       robot += known;
@@ -310,9 +310,12 @@ void SensorStage::join_known_holes(Output& out) {
   // its virtual silhouette, are left to the footprint dilation of their known neighbours). A hole
   // at the image border, or next to anything else occupied, may be part of something larger.
   const size_t n = near_.size();
-  auto known_at = [&](size_t p) { return virtual_links0_[p] >= 0 && near_[p] < kInf && near_[p] >= virtual_near0_[p]; };
+  // Bitwise, not short-circuit: the mask's pass has no branch (the compiler vectorises it).
+  auto known_at = [&](size_t p) {
+    return (virtual_links0_[p] >= 0) & (near_[p] < kInf) & (near_[p] >= virtual_near0_[p]);
+  };
   mask_.resize(n);
-  for (size_t p = 0; p < n; ++p) mask_[p] = near_[p] < kInf && !known_at(p);
+  for (size_t p = 0; p < n; ++p) mask_[p] = (near_[p] < kInf) & !known_at(p);
   // Bounded by pixels empty by measurement (the ray saw through the box; not emptied by speck
   // removal) and by known pixels (at least one) whose occupied interval starts farther than the
   // hole's: a known body nearer than the hole may hide the rest of what the hole shows (an object
