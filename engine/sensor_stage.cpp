@@ -315,7 +315,10 @@ void SensorStage::join_known_holes(Output& out) {
     return (virtual_links0_[p] >= 0) & (near_[p] < kInf) & (near_[p] >= virtual_near0_[p]);
   };
   mask_.resize(n);
-  for (size_t p = 0; p < n; ++p) mask_[p] = (near_[p] < kInf) & !known_at(p);
+  for (size_t p = 0; p < n; ++p) {
+    const bool known = known_at(p);
+    mask_[p] = (near_[p] < kInf) & !known;
+  }
   // Bounded by pixels empty by measurement (the ray saw through the box; not emptied by speck
   // removal) and by known pixels (at least one) whose occupied interval starts farther than the
   // hole's: a known body nearer than the hole may hide the rest of what the hole shows (an object

@@ -157,7 +157,8 @@ namespace {
 inline bool joined(float a, float b, float lo, float hi, float jump_abs, float jump_rel) {
   const bool va = (a > 0) & (a >= lo) & (a <= hi) & (a < INFINITY);
   const bool vb = (b > 0) & (b >= lo) & (b <= hi) & (b < INFINITY);
-  return (va == vb) & (!va | depth_continuous(a, b, jump_abs, jump_rel));
+  const bool continuous = depth_continuous(a, b, jump_abs, jump_rel);
+  return (va == vb) & (!va | continuous);
 }
 
 }  // namespace
@@ -177,8 +178,11 @@ void depth_component_starts(std::span<const float> depth, const ImageShape& shap
     }
     const float* up = row - w;
     out[0] = !joined(row[0], up[0], lo, hi, jump_abs, jump_rel);
-    for (std::size_t x = 1; x < w; ++x)
-      out[x] = !(joined(row[x], row[x - 1], lo, hi, jump_abs, jump_rel) | joined(row[x], up[x], lo, hi, jump_abs, jump_rel));
+    for (std::size_t x = 1; x < w; ++x) {
+      const bool left = joined(row[x], row[x - 1], lo, hi, jump_abs, jump_rel);
+      const bool above = joined(row[x], up[x], lo, hi, jump_abs, jump_rel);
+      out[x] = !(left | above);
+    }
   }
 }
 
