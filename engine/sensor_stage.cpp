@@ -312,7 +312,8 @@ void SensorStage::join_known_holes(Output& out) {
   const size_t n = near_.size();
   // Bitwise, not short-circuit: the mask's pass has no branch (the compiler vectorises it).
   auto known_at = [&](size_t p) {
-    return (virtual_links0_[p] >= 0) & (near_[p] < kInf) & (near_[p] >= virtual_near0_[p]);
+    const bool body = virtual_links0_[p] >= 0, occupied = near_[p] < kInf, behind = near_[p] >= virtual_near0_[p];
+    return body & occupied & behind;
   };
   mask_.resize(n);
   for (size_t p = 0; p < n; ++p) {

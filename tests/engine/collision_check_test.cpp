@@ -292,7 +292,9 @@ TEST(CollisionCheck, TheSameResultOnAnyNumberOfThreads) {
   for (int iter = 0; iter < testing::property_cases(300); ++iter) {
     const int z = nz(rng);
     const RandomScene scene(rng, 4, z, no(rng));
-    const auto& [zones, refs, objects] = scene;
+    const auto& zones = scene.zones;  // named, not bound: the arena's lambda captures them
+    const auto& refs = scene.refs;
+    const auto& objects = scene.objects;
     Known known(overlapping_boxes(rng, objects, nk(rng)));
     const int limit = u(rng) < 0.3 ? 1 + static_cast<int>(u(rng) * 20) : 1 << 30;
     std::vector<CollisionCheck::Result> results;
