@@ -1,10 +1,11 @@
 #include "engine/fragment_groups.h"
 
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <memory>
+
+#include "engine/interleaved_chunks.h"
 
 namespace cellwatch {
 
@@ -61,11 +62,9 @@ int FragmentGroups::merge(std::span<const std::span<const ShadowHull>> hulls, co
     }
     g = end;
   }
-  // The supersets, independent of each other: in parallel, in interleaved chunks with a scratch
-  // each (a fixed assignment, so the scratch sizes, and with them the allocations, do not depend
-  // on the threads).
+  // The supersets, independent of each other: in parallel (engine/interleaved_chunks.h).
   const int count = static_cast<int>(formed_.size());
-  const int chunks = std::min(count, kChunksPerThread * std::max(1, tbb::this_task_arena::max_concurrency()));
+  const int chunks = interleaved_chunks(count);
   while (static_cast<int>(scratch_.size()) < chunks) scratch_.push_back(std::make_unique<Scratch>());
   tbb::parallel_for(0, chunks, [&](int c) {
     Scratch& s = *scratch_[static_cast<size_t>(c)];

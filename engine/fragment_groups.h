@@ -57,11 +57,10 @@ class FragmentGroups {
     Aabb box;
     bool nonempty = false;  // its superset
   };
-  struct Scratch {  // one per chunk of the parallel supersets
+  struct Scratch {  // one per chunk of the parallel supersets (engine/interleaved_chunks.h)
     PolytopeClipper clipper;
     ConvexPolytope acc, next;
   };
-  static constexpr int kChunksPerThread = 4;
 
   Config config_;
   std::vector<int> order_;                // groupable objects, sorted by key

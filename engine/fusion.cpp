@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "engine/interleaved_chunks.h"
 #include "kernels/distance.h"
 #include "sensors/config_error.h"
 #include "sensors/number_text.h"
@@ -72,7 +73,6 @@ void Fusion::Stats::add_counts(const Stats& s) {
 
 namespace {
 
-constexpr int kChunksPerThread = 4;
 // body_boxed(): convex differences of a box by the grown body boxes (a box across two or three of
 // them takes a few; more: not decided, and the tuple is intersected).
 constexpr int kBoxDifferences = 8;
@@ -185,7 +185,7 @@ int Fusion::fuse_in_parts(int budget, ReusableList<FusedObject>& out) {
   }
   // Parts in interleaved chunks, a few per thread (balance), each chunk with its own search: what a
   // search does depends on the input only, so its buffers settle like the serial search's.
-  const int chunks = std::min(count, kChunksPerThread * std::max(1, tbb::this_task_arena::max_concurrency()));
+  const int chunks = interleaved_chunks(count);
   while (static_cast<int>(searches_.size()) < chunks) {
     searches_.push_back(std::make_unique<Search>());
     searches_.back()->start(n, nullptr);

@@ -271,14 +271,10 @@ void SensorStage::remove_specks(std::span<const float> depth, bool with_robot, O
   // Components of the whole image: valid pixels by depth continuity, invalid ones among themselves.
   const float lo = static_cast<float>(sensor_.min_range()), hi = static_cast<float>(sensor_.max_range());
   const float jump_abs = config_.segmentation.jump_abs, jump_rel = config_.segmentation.jump_rel;
-  const auto valid = [&](size_t p) {
-    const float d = depth[p];
-    return d > 0 && d >= lo && d <= hi && d < kInf;
-  };
+  const auto valid = [&](size_t p) { return valid_reading(depth[p], lo, hi); };
   const auto every = [](size_t) { return true; };
   const auto connected = [&](size_t p, size_t q) {
-    const bool vp = valid(p);
-    return vp == valid(q) && (!vp || depth_continuous(depth[p], depth[q], jump_abs, jump_rel));
+    return readings_joined(depth[p], depth[q], lo, hi, jump_abs, jump_rel);  // depth_component_starts' rule
   };
   // A speck's true extent is known to be small only when every neighbouring centre ray saw past
   // it: a valid measurement farther away (for a dropout component: any valid measurement). The

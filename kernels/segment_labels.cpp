@@ -150,19 +150,6 @@ bool Labeller::label(const LabelInputs& in, std::vector<std::int32_t>& labels) {
   return true;
 }
 
-namespace {
-
-// Two pixels joined by depth_component_starts' rule; bitwise, not short-circuit, so that the
-// loops below have no branches.
-inline bool joined(float a, float b, float lo, float hi, float jump_abs, float jump_rel) {
-  const bool va = (a > 0) & (a >= lo) & (a <= hi) & (a < INFINITY);
-  const bool vb = (b > 0) & (b >= lo) & (b <= hi) & (b < INFINITY);
-  const bool continuous = depth_continuous(a, b, jump_abs, jump_rel);
-  return (va == vb) & (!va | continuous);
-}
-
-}  // namespace
-
 void depth_component_starts(std::span<const float> depth, const ImageShape& shape, float lo, float hi, float jump_abs,
                             float jump_rel, std::vector<std::uint8_t>& starts) {
   const std::size_t w = static_cast<std::size_t>(shape.width), h = static_cast<std::size_t>(shape.height);
@@ -173,14 +160,14 @@ void depth_component_starts(std::span<const float> depth, const ImageShape& shap
     std::uint8_t* out = starts.data() + y * w;
     if (y == 0) {
       out[0] = 1;
-      for (std::size_t x = 1; x < w; ++x) out[x] = !joined(row[x], row[x - 1], lo, hi, jump_abs, jump_rel);
+      for (std::size_t x = 1; x < w; ++x) out[x] = !readings_joined(row[x], row[x - 1], lo, hi, jump_abs, jump_rel);
       continue;
     }
     const float* up = row - w;
-    out[0] = !joined(row[0], up[0], lo, hi, jump_abs, jump_rel);
+    out[0] = !readings_joined(row[0], up[0], lo, hi, jump_abs, jump_rel);
     for (std::size_t x = 1; x < w; ++x) {
-      const bool left = joined(row[x], row[x - 1], lo, hi, jump_abs, jump_rel);
-      const bool above = joined(row[x], up[x], lo, hi, jump_abs, jump_rel);
+      const bool left = readings_joined(row[x], row[x - 1], lo, hi, jump_abs, jump_rel);
+      const bool above = readings_joined(row[x], up[x], lo, hi, jump_abs, jump_rel);
       out[x] = !(left | above);
     }
   }

@@ -43,9 +43,19 @@ inline bool depth_continuous(float ta, float tb, float jump_abs, float jump_rel)
   return std::fabs(ta - tb) <= jump_abs + jump_rel * std::min(ta, tb);
 }
 
-// Components of a whole depth image: a reading is valid when finite, positive and in [lo, hi];
-// 4-adjacent valid pixels are joined by depth_continuous, invalid ones among themselves (speck
-// removal's rule, engine/sensor_stage.cpp). `starts` gets 1 for every pixel joined neither to its
+// Components of a whole depth image (speck removal's rule, engine/sensor_stage.cpp): a reading is
+// valid when finite, positive and in [lo, hi]; 4-adjacent valid pixels are joined by
+// depth_continuous, invalid ones among themselves. Bitwise, not short-circuit, so that loops over
+// pixels have no branches.
+inline bool valid_reading(float d, float lo, float hi) {
+  return (d > 0) & (d >= lo) & (d <= hi) & (d < INFINITY);
+}
+inline bool readings_joined(float a, float b, float lo, float hi, float jump_abs, float jump_rel) {
+  const bool va = valid_reading(a, lo, hi), vb = valid_reading(b, lo, hi);
+  const bool continuous = depth_continuous(a, b, jump_abs, jump_rel);
+  return (va == vb) & (!va | continuous);
+}
+// `starts` gets 1 for every pixel joined neither to its
 // left nor to its upper neighbour (the only pixels that can be a component's first in raster
 // order), 0 for the others: one branch-free pass the compiler vectorises, so that a search for
 // small components (kernels/enclosed_components.h) tests the few starts, not every pixel.
